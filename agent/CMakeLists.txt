@@ -1,0 +1,1 @@
+# agent: the Fast DDS runtime (issue 4)

@@ -1,0 +1,1 @@
+# benchmarks: added with bench/bench_agent_step.cpp

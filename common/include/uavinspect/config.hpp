@@ -1,0 +1,90 @@
+#pragma once
+/// @file config.hpp One YAML schema for a whole scenario. Defaults (the paper's, Section VI) live
+/// here and only here. Parsing is strict: unknown keys, wrong types and out-of-range values are
+/// InputError with "FILE: KEY: value 'V': expected ...".
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "uavinspect/box.hpp"
+
+namespace uavinspect {
+
+enum class LawVariant {
+  kPaperLiteral,     ///< eq. (15) as written: k_p M_V (C_V - p) - k_d v
+  kPaperNormalised,  ///< k_p (C_V - p) - k_d v
+  kComplete,         ///< the default law (docs/algorithm.md), issue "finish every inspection"
+};
+enum class InspectionRule {
+  kPaperHalfSquare,  ///< eq. (13) as written: 1/2 |qbar - p|^2 <= r  (distance <= sqrt(2 r))
+  kRadius,           ///< |qbar - p| <= r
+};
+enum class ObjectKind { kBuiltin, kMesh, kPointCloud };
+
+struct ObjectConfig {
+  ObjectKind kind = ObjectKind::kBuiltin;
+  std::string builtin = "paper-standin";  ///< only built-in so far
+  std::filesystem::path file;             ///< mesh or point cloud (relative to the config file)
+  double scale = 1.0;                     ///< applied about the origin, before offset
+  Vec3 offset = Vec3::Zero();             ///< [m], applied after scale
+  bool center_in_region = false;          ///< place the scaled object's x-y centre at Q's centre, base on z=lo
+  std::size_t max_points = 20000;         ///< point clouds: subsample before reconstruction
+};
+
+struct StartConfig {
+  std::vector<Vec3> positions;    ///< explicit start positions; size must equal uav_count
+  bool random = false;            ///< seeded random placement in `random_box` instead
+  std::uint64_t seed = 1;
+  Box random_box{{0, 0, 0}, {50, 40, 20}};
+  double min_separation = 2.0;    ///< [m] between random starts, and to the surface
+};
+
+struct ScenarioConfig {
+  std::string source = "<built-in default>";  ///< file the config came from, for messages
+  Box region;                                  ///< Q
+  ObjectConfig object;
+  double projection_offset = 6.0;  ///< [m] qbar = q + offset n (docs/algorithm.md)
+  double alpha = 1.0;              ///< eq. (12)
+  double beta = 0.0075;            ///< eq. (12) [1/m^2]
+  InspectionRule inspection_rule = InspectionRule::kRadius;
+  double inspection_r = 10.0;      ///< r of eq. (13): [m] for kRadius, [m^2] for kPaperHalfSquare
+  double kp = 0.32, kd = 0.86;     ///< eq. (15)
+  double mu_o = 1000.0;            ///< eq. (19)
+  double d_o = 12.0;               ///< eqs. (19)-(20) [m]
+  LawVariant law = LawVariant::kPaperNormalised;
+  bool exclude_object_from_density = false;  ///< integrate over Q - W instead of Q (7c)
+  int uav_count = 5;
+  StartConfig start;
+  double dt = 0.01;                ///< [s] control and integration step
+  double time_limit = 300.0;       ///< [s] simulated
+  // Limits and safety (used by the complete law and checked by the runners).
+  double v_max = 15.0;             ///< [m/s]
+  double a_max = 10.0;             ///< [m/s^2]
+  double clearance_margin = 3.0;   ///< [m] minimum distance to the object's surface
+  double separation = 3.0;         ///< [m] minimum distance between two UAVs
+  // Complete-law parameters (docs/algorithm.md).
+  double stall_speed = 0.5;        ///< [m/s]
+  double stall_time = 2.0;         ///< [s] without new inspection below stall_speed
+};
+
+/// The paper's scenario (Section VI): 5 UAVs at the Section VI-B start positions.
+ScenarioConfig default_scenario();
+/// The embedded default config as YAML text (what `uavinspect-sim --print-default-config` shows).
+std::string default_config_yaml();
+/// Parses YAML text; `source` names it in messages. Relative file paths resolve against
+/// `base_dir`. Throws InputError.
+ScenarioConfig parse_config(const std::string& yaml_text, const std::string& source,
+                            const std::filesystem::path& base_dir = {});
+/// Reads and parses a YAML file. Throws InputError (also for a missing/unreadable file).
+ScenarioConfig load_config(const std::filesystem::path& file);
+/// Checks cross-field constraints that need the object (start inside Q, outside W, not closer
+/// than clearance_margin to its surface). Throws InputError naming the offending key.
+class SurfaceDistance;
+void validate_starts(const ScenarioConfig& config, const SurfaceDistance& surface);
+
+const char* to_string(LawVariant v);
+const char* to_string(InspectionRule r);
+
+}  // namespace uavinspect

@@ -1,0 +1,1 @@
+# idl: the Fast DDS runtime (issue 4)

@@ -1,0 +1,1 @@
+# launcher: the Fast DDS runtime (issue 4)

@@ -1,0 +1,22 @@
+include(GoogleTest)
+
+# One executable per area; each links only the library it tests so that editing one area does not
+# relink the others.
+function(uavinspect_test name)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main uavinspect_warnings)
+  target_compile_definitions(${name} PRIVATE
+    UAVINSPECT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    UAVINSPECT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+uavinspect_test(test_polytope_voronoi LIBS uavinspect_geometry)
+uavinspect_test(test_density LIBS uavinspect_geometry)
+uavinspect_test(test_object_model LIBS uavinspect_object)
+uavinspect_test(test_config LIBS uavinspect_config)
+uavinspect_test(test_inspection LIBS uavinspect_core)
+uavinspect_test(test_control LIBS uavinspect_core)
+uavinspect_test(test_dynamics LIBS uavinspect_core)
+uavinspect_test(test_mission LIBS uavinspect_core)

@@ -1,0 +1,1 @@
+# world_sim: the Fast DDS runtime (issue 4)
