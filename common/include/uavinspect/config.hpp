@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "uavinspect/box.hpp"
+#include "uavinspect/object_model.hpp"
 
 namespace uavinspect {
 
@@ -45,7 +46,7 @@ struct ScenarioConfig {
   std::string source = "<built-in default>";  ///< file the config came from, for messages
   Box region;                                  ///< Q
   ObjectConfig object;
-  double projection_offset = 6.0;  ///< [m] qbar = q + offset n (docs/algorithm.md)
+  double projection_offset = 12.0;  ///< [m] qbar = q + offset n; default d_o (docs/algorithm.md)
   double alpha = 1.0;              ///< eq. (12)
   double beta = 0.0075;            ///< eq. (12) [1/m^2]
   InspectionRule inspection_rule = InspectionRule::kRadius;
@@ -73,16 +74,26 @@ struct ScenarioConfig {
 ScenarioConfig default_scenario();
 /// The embedded default config as YAML text (what `uavinspect-sim --print-default-config` shows).
 std::string default_config_yaml();
+/// The config as YAML text in the schema of docs/config.md, with unit comments; parse_config()
+/// of the result gives back `config` (all fields but `source`). File paths are written as stored.
+std::string to_yaml(const ScenarioConfig& config);
 /// Parses YAML text; `source` names it in messages. Relative file paths resolve against
 /// `base_dir`. Throws InputError.
 ScenarioConfig parse_config(const std::string& yaml_text, const std::string& source,
                             const std::filesystem::path& base_dir = {});
 /// Reads and parses a YAML file. Throws InputError (also for a missing/unreadable file).
 ScenarioConfig load_config(const std::filesystem::path& file);
-/// Checks cross-field constraints that need the object (start inside Q, outside W, not closer
-/// than clearance_margin to its surface). Throws InputError naming the offending key.
-class SurfaceDistance;
-void validate_starts(const ScenarioConfig& config, const SurfaceDistance& surface);
+/// Builds the object W the config names: the built-in stand-in, a mesh file, or a point cloud
+/// reconstructed into a mesh; then applies scale, offset and centring. Errors (missing file,
+/// malformed mesh, empty cloud, object not inside Q) are InputError naming the config file, the
+/// key (object.mesh, object.point_cloud, ...) and the value.
+SurfaceMesh load_object(const ScenarioConfig& config, MeshReport* report = nullptr);
+/// The start positions: the explicit list, checked, or a seeded random placement (deterministic
+/// for a seed, platform-independent). Every start must be inside Q, outside W, at least
+/// clearance_margin from the surface and start.min_separation from the others; InputError names
+/// the key (uavs.start[i]) and the value otherwise.
+std::vector<Vec3> resolve_start_positions(const ScenarioConfig& config,
+                                          const SurfaceDistance& surface);
 
 const char* to_string(LawVariant v);
 const char* to_string(InspectionRule r);
