@@ -34,6 +34,7 @@ add_library(uavinspect_core STATIC
   src/dynamics.cpp
   src/world.cpp
   src/agent_core.cpp
+  src/complete_law.cpp
   src/mission.cpp
   src/results.cpp
 )

@@ -1,1 +1,59 @@
-int main() { return 0; }
+// uavinspect-sim: runs a scenario in one process (every agent core stepped through the same
+// per-agent step the agent processes use) and writes a results directory.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "uavinspect/results.hpp"
+
+int main(int argc, char** argv) {
+  using namespace uavinspect;
+  CLI::App app{"uavinspect-sim: in-process multi-UAV inspection run"};
+  std::string config_file;
+  std::string out_dir = "results/run";
+  bool print_default = false;
+  double stall_window = 30.0;
+  app.add_option("config", config_file, "scenario YAML (default: the embedded paper scenario)");
+  app.add_option("-o,--out", out_dir, "results directory")->capture_default_str();
+  app.add_option("--stall-window", stall_window,
+                 "stop when nothing new was inspected for this long and every UAV is slow [s]; 0 = never")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--print-default-config", print_default, "print the embedded default config and exit");
+  CLI11_PARSE(app, argc, argv);
+  if (print_default) {
+    std::cout << default_config_yaml();
+    return 0;
+  }
+  try {
+    const ScenarioConfig cfg = config_file.empty() ? default_scenario() : load_config(config_file);
+    const auto world = World::build(cfg);
+    std::fprintf(stderr, "uavinspect-sim: %s, %d UAVs, %zu targets, law %s, rule %s, dt %.4g s\n",
+                 cfg.source.c_str(), cfg.uav_count, world->targets.size(), to_string(cfg.law),
+                 to_string(cfg.inspection_rule), cfg.dt);
+    MissionOptions opt;
+    opt.stall_window = stall_window;
+    const auto t0 = std::chrono::steady_clock::now();
+    const MissionResult r = run_mission(world, opt);
+    RunInfo info;
+    info.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    write_results(out_dir, *world, r, info);
+    std::fprintf(stderr,
+                 "uavinspect-sim: %.1f %% inspected, mission time %s s, end %.2f s%s%s; "
+                 "min clearance %.2f m, min separation %.2f m, peak |u| %.3g, peak |v| %.3g; "
+                 "wall %.2f s -> %s\n",
+                 100.0 * r.completeness,
+                 r.mission_time >= 0 ? std::to_string(r.mission_time).c_str() : "-", r.end_time,
+                 r.stalled ? " (stalled)" : "", r.diverged ? " (diverged)" : "",
+                 r.safety.min_clearance, r.safety.min_separation, r.safety.peak_accel,
+                 r.safety.peak_speed, info.wall_seconds, out_dir.c_str());
+    return r.complete ? 0 : 3;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "uavinspect-sim: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "uavinspect-sim: internal error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,28 @@
+#pragma once
+/// @file world.hpp Everything a scenario fixes before the first step: Q, the object W, its targets
+/// and their projections, the surface-distance structure and the start positions. Built once per
+/// process from a ScenarioConfig; shared read-only by every agent core in that process.
+#include <memory>
+#include <vector>
+
+#include "uavinspect/config.hpp"
+#include "uavinspect/object_model.hpp"
+
+namespace uavinspect {
+
+struct World {
+  ScenarioConfig config;
+  SurfaceMesh mesh;
+  MeshReport mesh_report;
+  TargetSet targets;
+  std::vector<Vec3> projected;        ///< qbar_l, Section V-B
+  std::unique_ptr<SurfaceDistance> surface;
+  std::vector<Vec3> starts;           ///< one per UAV
+  double inspection_radius = 0.0;     ///< eq. (13) as a distance [m]
+
+  /// Loads the object, builds targets and projections, resolves start positions. Throws
+  /// InputError for bad input.
+  static std::shared_ptr<const World> build(const ScenarioConfig& config);
+};
+
+}  // namespace uavinspect
