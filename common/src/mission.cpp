@@ -69,21 +69,88 @@ std::size_t inspect_truth(const World& w, const std::vector<Vec3>& from,
 
 }  // namespace
 
+MissionRecorder::MissionRecorder(std::shared_ptr<const World> world, MissionOptions options)
+    : world_(std::move(world)), opt_(options), truth_(world_->targets.size()) {
+  const ScenarioConfig& c = world_->config;
+  const auto n = static_cast<std::size_t>(c.uav_count);
+  r_.target_time.assign(world_->targets.size(), -1.0);
+  r_.target_by.assign(world_->targets.size(), -1);
+  r_.path_length.assign(n, 0.0);
+  max_steps_ = static_cast<std::int64_t>(std::ceil(c.time_limit / c.dt - 1e-9));
+}
+
+bool MissionRecorder::observe(std::int64_t k, const std::vector<Vec3>& p,
+                              const std::vector<Vec3>& v) {
+  const double dt = world_->config.dt;
+  const double t = static_cast<double>(k) * dt;
+  k_ = k;
+  pos_ = p;
+  vel_ = v;
+  if (k > 0 && inspect_truth(*world_, prev_, pos_, t - dt, dt, truth_, r_) > 0) last_new_ = t;
+  r_.steps = k;
+  r_.end_time = t;
+  return truth_.complete() || k >= max_steps_;
+}
+
+void MissionRecorder::record(std::int64_t k, double cost, const std::vector<Vec3>& u,
+                             const std::vector<VoronoiCell>* cells_t0) {
+  if (k == 0 && cells_t0) r_.cells_t0 = *cells_t0;
+  update_safety(*world_, pos_, vel_, u, r_.safety);
+  if (opt_.record_series && k % std::max<std::int64_t>(1, opt_.series_stride) == 0) {
+    r_.series.push_back({static_cast<double>(k) * world_->config.dt, truth_.fraction(), cost,
+                         pos_, vel_, u});
+  }
+}
+
+bool MissionRecorder::after_integration(const std::vector<Vec3>& p_next,
+                                        const std::vector<Vec3>& v_next) {
+  const ScenarioConfig& c = world_->config;
+  const double t_next = static_cast<double>(k_ + 1) * c.dt;
+  bool diverged = false;
+  double max_speed = 0.0;
+  for (std::size_t i = 0; i < p_next.size(); ++i) {
+    r_.path_length[i] += (p_next[i] - pos_[i]).norm();
+    max_speed = std::max(max_speed, v_next[i].norm());
+    if (!p_next[i].allFinite() || !v_next[i].allFinite() ||
+        (p_next[i] - c.region.center()).norm() > 2.0 * c.region.diameter()) {
+      diverged = true;
+    }
+  }
+  prev_ = pos_;
+  if (diverged) {
+    r_.diverged = true;
+  }
+  const bool settled = opt_.stall_window > 0 && t_next - last_new_ >= opt_.stall_window &&
+                       max_speed < opt_.stall_stop_speed;
+  if (diverged || settled) {
+    r_.steps = k_ + 1;
+    r_.end_time = t_next;
+    return true;
+  }
+  return false;
+}
+
+MissionResult MissionRecorder::finish() {
+  r_.completeness = truth_.fraction();
+  r_.complete = truth_.complete();
+  r_.mission_time = -1.0;
+  for (double tt : r_.target_time) r_.mission_time = std::max(r_.mission_time, tt);
+  r_.stalled = !r_.complete && opt_.stall_window > 0 && r_.end_time - last_new_ >= opt_.stall_window;
+  return r_;
+}
+
 MissionResult run_mission(const std::shared_ptr<const World>& world, const MissionOptions& opt) {
   const ScenarioConfig& c = world->config;
   const int n = c.uav_count;
-  const std::size_t targets = world->targets.size();
-  MissionResult r;
-  r.target_time.assign(targets, -1.0);
-  r.target_by.assign(targets, -1);
-  r.path_length.assign(static_cast<std::size_t>(n), 0.0);
+  const auto un = static_cast<std::size_t>(n);
+  MissionRecorder rec(world, opt);
 
   std::vector<AgentCore> agents;
-  std::vector<KinematicState> state(static_cast<std::size_t>(n));
-  std::vector<PositionMsg> sent_pos(static_cast<std::size_t>(n));
-  std::vector<std::optional<BitsetMsg>> sent_bits(static_cast<std::size_t>(n));
-  std::vector<PositionFilter> filters(static_cast<std::size_t>(n));
-  agents.reserve(static_cast<std::size_t>(n));
+  std::vector<KinematicState> state(un);
+  std::vector<PositionMsg> sent_pos(un);
+  std::vector<std::optional<BitsetMsg>> sent_bits(un);
+  std::vector<PositionFilter> filters(un);
+  agents.reserve(un);
   for (int i = 0; i < n; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     agents.emplace_back(world, i);
@@ -92,22 +159,17 @@ MissionResult run_mission(const std::shared_ptr<const World>& world, const Missi
     filters[ui] = agents.back().filter();
   }
 
-  InspectionBits truth(targets);
-  std::vector<Vec3> prev(static_cast<std::size_t>(n)), pos(static_cast<std::size_t>(n)),
-      vel(static_cast<std::size_t>(n)), u(static_cast<std::size_t>(n));
-  std::vector<AgentOutput> outs(static_cast<std::size_t>(n));
-  const auto max_steps = static_cast<std::int64_t>(std::ceil(c.time_limit / c.dt - 1e-9));
-  double last_new = 0.0;
+  std::vector<Vec3> pos(un), vel(un), u(un);
+  std::vector<AgentOutput> outs(un);
+  std::vector<VoronoiCell> cells(un);
+  std::int64_t radius_misses = 0, positions_delivered = 0, bitsets_delivered = 0, words = 0;
   for (std::int64_t k = 0;; ++k) {
     const double t = static_cast<double>(k) * c.dt;
-    for (int i = 0; i < n; ++i) {
-      pos[static_cast<std::size_t>(i)] = state[static_cast<std::size_t>(i)].p;
-      vel[static_cast<std::size_t>(i)] = state[static_cast<std::size_t>(i)].v;
+    for (std::size_t i = 0; i < un; ++i) {
+      pos[i] = state[i].p;
+      vel[i] = state[i].v;
     }
-    if (k > 0 && inspect_truth(*world, prev, pos, t - c.dt, c.dt, truth, r) > 0) last_new = t;
-    r.steps = k;
-    r.end_time = t;
-    if (truth.complete() || k >= max_steps) break;
+    if (rec.observe(k, pos, vel)) break;
 
     // The exchange: what each agent's transport would deliver at this step.
     for (int i = 0; i < n; ++i) {
@@ -121,65 +183,43 @@ MissionResult run_mission(const std::shared_ptr<const World>& world, const Missi
         if (j == i) continue;
         if (filters[ui].passes(sent_pos[uj].position)) {
           in.positions.push_back(sent_pos[uj]);
-          ++r.positions_delivered;
+          ++positions_delivered;
         }
         const auto& b = sent_bits[uj];
         if (b && std::binary_search(b->recipients.begin(), b->recipients.end(), i)) {
           in.bitsets.push_back(*b);
-          ++r.bitsets_delivered;
-          r.bitset_words_delivered += static_cast<std::int64_t>(b->words.size());
+          ++bitsets_delivered;
+          words += static_cast<std::int64_t>(b->words.size());
         }
       }
       outs[ui] = agents[ui].step(in);
     }
     double cost = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const auto ui = static_cast<std::size_t>(i);
-      AgentOutput& o = outs[ui];
-      sent_pos[ui] = o.position;
-      sent_bits[ui] = std::move(o.bitset);
-      filters[ui] = o.filter;
-      u[ui] = o.u;
+    for (std::size_t i = 0; i < un; ++i) {
+      AgentOutput& o = outs[i];
+      sent_pos[i] = o.position;
+      sent_bits[i] = std::move(o.bitset);
+      filters[i] = o.filter;
+      u[i] = o.u;
       cost += o.diag.integrals.cost;
-      if (!o.diag.radius_sufficient) ++r.radius_misses;
-      if (k == 0) r.cells_t0.push_back(o.diag.cell);
+      if (!o.diag.radius_sufficient) ++radius_misses;
+      if (k == 0) cells[i] = o.diag.cell;
     }
-    update_safety(*world, pos, vel, u, r.safety);
-    if (opt.record_series && k % std::max<std::int64_t>(1, opt.series_stride) == 0) {
-      r.series.push_back({t, truth.fraction(), cost, pos, vel, u});
-    }
+    rec.record(k, cost, u, &cells);
 
     // The world: eq. (6), exact for the zero-order hold of u over dt.
-    bool diverged = false;
-    double max_speed = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const auto ui = static_cast<std::size_t>(i);
-      prev[ui] = state[ui].p;
-      state[ui] = step_double_integrator(state[ui], u[ui], c.dt);
-      r.path_length[ui] += (state[ui].p - prev[ui]).norm();
-      max_speed = std::max(max_speed, state[ui].v.norm());
-      if (!state[ui].p.allFinite() || !state[ui].v.allFinite() ||
-          (state[ui].p - c.region.center()).norm() > 2.0 * c.region.diameter()) {
-        diverged = true;
-      }
+    for (std::size_t i = 0; i < un; ++i) {
+      state[i] = step_double_integrator(state[i], u[i], c.dt);
+      pos[i] = state[i].p;
+      vel[i] = state[i].v;
     }
-    if (diverged) {
-      r.diverged = true;
-      r.steps = k + 1;
-      r.end_time = t + c.dt;
-      break;
-    }
-    if (opt.stall_window > 0 && t + c.dt - last_new >= opt.stall_window &&
-        max_speed < opt.stall_stop_speed) {
-      r.steps = k + 1;
-      r.end_time = t + c.dt;
-      break;
-    }
+    if (rec.after_integration(pos, vel)) break;
   }
-  r.completeness = truth.fraction();
-  r.complete = truth.complete();
-  for (double tt : r.target_time) r.mission_time = std::max(r.mission_time, tt);
-  r.stalled = !r.complete && opt.stall_window > 0 && r.end_time - last_new >= opt.stall_window;
+  MissionResult r = rec.finish();
+  r.radius_misses = radius_misses;
+  r.positions_delivered = positions_delivered;
+  r.bitsets_delivered = bitsets_delivered;
+  r.bitset_words_delivered = words;
   return r;
 }
 

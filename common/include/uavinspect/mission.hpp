@@ -6,6 +6,7 @@
 /// result. Ground truth (inspection from true positions, clearance, separation) is evaluated
 /// here, independently of what the agents believe.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "uavinspect/agent_core.hpp"
@@ -66,6 +67,41 @@ struct MissionResult {
 
 MissionResult run_mission(const std::shared_ptr<const World>& world,
                           const MissionOptions& options = {});
+
+/// The world side of a mission, shared by every runner (the in-process one and the world
+/// simulator process) so that they inspect, record, judge safety and stop identically:
+///   observe(k, p, v)  at the start of step k with the true state (inspects the segments flown
+///                     since step k-1, returns true when the mission must stop now);
+///   record(k, cost, u) after the agents answered step k;
+///   after_integration(p_next, v_next) once the world integrated step k (returns true to stop:
+///                     divergence or a settled stall);
+///   finish()          the MissionResult.
+class MissionRecorder {
+ public:
+  MissionRecorder(std::shared_ptr<const World> world, MissionOptions options);
+  bool observe(std::int64_t k, const std::vector<Vec3>& p, const std::vector<Vec3>& v);
+  void record(std::int64_t k, double cost, const std::vector<Vec3>& u,
+              const std::vector<VoronoiCell>* cells_t0 = nullptr);
+  bool after_integration(const std::vector<Vec3>& p_next, const std::vector<Vec3>& v_next);
+  /// Marks that the run stopped for an outside reason (e.g. every agent dead).
+  void abort(const std::string& reason) { aborted_ = reason; }
+  [[nodiscard]] const InspectionBits& truth() const { return truth_; }
+  [[nodiscard]] const MissionResult& partial() const { return r_; }
+  [[nodiscard]] std::int64_t max_steps() const { return max_steps_; }
+  [[nodiscard]] const std::string& abort_reason() const { return aborted_; }
+  MissionResult finish();
+  MissionResult& result() { return r_; }
+
+ private:
+  std::shared_ptr<const World> world_;
+  MissionOptions opt_;
+  MissionResult r_;
+  InspectionBits truth_;
+  std::vector<Vec3> prev_, pos_, vel_;
+  std::int64_t k_ = 0, max_steps_ = 0;
+  double last_new_ = 0.0;
+  std::string aborted_;
+};
 
 /// Ground-truth safety bookkeeping for one step, shared by every runner (the in-process one and
 /// the world simulator). `positions`, `velocities` and `inputs` are per UAV.
