@@ -1,1 +1,2 @@
-# benchmarks: added with bench/bench_agent_step.cpp
+add_executable(bench_agent_step bench_agent_step.cpp)
+target_link_libraries(bench_agent_step PRIVATE uavinspect_core benchmark::benchmark uavinspect_warnings)
