@@ -161,6 +161,7 @@ MissionResult run_mission(const std::shared_ptr<const World>& world, const Missi
 
   std::vector<Vec3> pos(un), vel(un), u(un);
   std::vector<AgentOutput> outs(un);
+  std::vector<AgentInput> ins(opt.observer ? un : 0);
   std::vector<VoronoiCell> cells(un);
   std::int64_t radius_misses = 0, positions_delivered = 0, bitsets_delivered = 0, words = 0;
   for (std::int64_t k = 0;; ++k) {
@@ -193,7 +194,9 @@ MissionResult run_mission(const std::shared_ptr<const World>& world, const Missi
         }
       }
       outs[ui] = agents[ui].step(in);
+      if (opt.observer) ins[ui] = std::move(in);
     }
+    if (opt.observer) opt.observer(k, ins, outs);
     double cost = 0.0;
     for (std::size_t i = 0; i < un; ++i) {
       AgentOutput& o = outs[i];

@@ -6,6 +6,7 @@
 /// result. Ground truth (inspection from true positions, clearance, separation) is evaluated
 /// here, independently of what the agents believe.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,11 @@ struct MissionOptions {
   double stall_stop_speed = 0.05;   ///< [m/s]
   bool record_series = true;        ///< one row per step in MissionResult::series
   std::int64_t series_stride = 1;   ///< keep every n-th step
+  /// Called after every agent answered step k, with what each agent was given and returned
+  /// (tests use it to check cells and message addressing). Must not throw.
+  std::function<void(std::int64_t k, const std::vector<AgentInput>& inputs,
+                     const std::vector<AgentOutput>& outputs)>
+      observer;
 };
 
 struct StepRecord {
