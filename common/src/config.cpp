@@ -651,7 +651,12 @@ SurfaceMesh load_object(const ScenarioConfig& config, MeshReport* report) {
     case ObjectKind::kBuiltin:
       key = "object.builtin";
       if (o.builtin != "paper-standin") fail(config.source, key, o.builtin, "paper-standin");
-      mesh = make_paper_standin(config.region);
+      try {
+        mesh = make_paper_standin(config.region);
+      } catch (const InputError& e) {
+        fail(config.source, key, o.builtin,
+             std::string("a region that can hold the built-in object: ") + e.what());
+      }
       if (report != nullptr) {
         *report = MeshReport{};
         report->source = "builtin: " + o.builtin;
