@@ -1,5 +1,16 @@
 #pragma once
 /// @file density.hpp The Gaussian density of eq. (12) and its integrals over a cell, eqs. (9), (11).
+///
+/// Method: globally adaptive cubature on the cell's tetrahedra. Each tetrahedron is integrated
+/// with a symmetric degree-5 rule (tetrahedron_rule()) and with the same rule on its 8
+/// midpoint-subdivision children; the difference is the error estimate and the children's sum is
+/// the value. The region with the largest error is split until the summed error is below
+/// max(rel_tol * |M|, abs_tol), a region reaches max_depth, or max_points is spent. Gaussians are
+/// culled first against the cell's bounding sphere at cutoff_sigmas, then, in each tetrahedron,
+/// when their bound there is negligible against a tenth of the tolerance (so a cell whose whole
+/// mass comes from distant Gaussians keeps them where they matter).
+#include <array>
+#include <cstddef>
 #include <functional>
 #include <vector>
 
@@ -15,21 +26,34 @@ struct GaussianField {
   double alpha = 1.0;           ///< peak value [1]
   double beta = 0.0075;         ///< [1/m^2]
 
+  /// phi(q), every Gaussian included (no cutoff). Throws InputError when weights.size() differs
+  /// from centers.size().
   [[nodiscard]] double operator()(const Vec3& q) const;
 };
 
 /// Optional exclusion of space from the integrals (the object's interior W, constraint (7c)).
-/// Called with a batch of points; sets out[k] = true for points to exclude.
+/// Called with a batch of points; sets out[k] = true for points to exclude. `out` arrives sized
+/// like `points` and all false. Excluded quadrature points get weight 0, which makes the
+/// integrand discontinuous across the boundary of the excluded set: the cubature then converges
+/// only to first order there, and the error estimate drives refinement down to max_depth (or
+/// until max_points) in the tetrahedra the boundary crosses. The estimate is then pessimistic
+/// (errors along the boundary largely cancel): rel_tol ~ 1e-2 gives ~1e-3 actual on a plane cut.
 using ExclusionFn = std::function<void(const std::vector<Vec3>& points, std::vector<char>& out)>;
 
 struct IntegrationOptions {
   double rel_tol = 1e-5;  ///< target relative error on the mass and first moment
   double abs_tol = 1e-12; ///< absolute floor on the mass error [1 * m^3]
-  int max_depth = 6;      ///< maximum recursive subdivisions of a tetrahedron
-  /// Gaussians farther than this many standard deviations from the cell are ignored
-  /// (exp(-beta d^2) < 1e-12 at the default).
+  /// Maximum recursive subdivisions of a tetrahedron: the finest tetrahedra evaluated have edges
+  /// 2^-max_depth of the cell's own tetrahedra. Must be in [1, 12].
+  int max_depth = 6;
+  /// Gaussians farther than this many standard deviations (sigma = 1/sqrt(2 beta)) from the
+  /// cell's bounding sphere are ignored (exp(-beta d^2) < 1e-12 at the default). This is an
+  /// absolute cut: a cell whose mass comes only from Gaussians near this distance loses accuracy.
   double cutoff_sigmas = 7.5;
   const ExclusionFn* exclude = nullptr;  ///< nullptr: integrate over the whole cell (Q, the paper)
+  /// Budget of quadrature points per cell; refinement stops (with the best estimate so far) when
+  /// the next split would exceed it. Bounds the work when exclude makes the tolerance unreachable.
+  std::size_t max_points = 2'000'000;
 };
 
 /// Integrals of phi over a cell, with respect to a reference point p (the UAV position).
@@ -37,6 +61,13 @@ struct CellIntegrals {
   double mass = 0.0;                       ///< M_V = int phi, eq. (11)
   Vec3 first_moment = Vec3::Zero();        ///< int q phi dq
   double cost = 0.0;                       ///< int 1/2 |q - p|^2 phi dq, the cell's term of eq. (9)
+  /// Estimated error, in mass units: the sum over the final regions of
+  /// max(|dM|, |d int (q - c) phi| / R, |dH| / (D^2 / 2)) (d: children minus parent, times 1/8,
+  /// or times 1 with an exclusion), with c, R the centre and radius of the cell's bounding sphere
+  /// and D the largest distance from p to the cell.
+  double error_estimate = 0.0;
+  std::size_t points = 0;             ///< quadrature points at which phi was evaluated
+  std::size_t kernel_evaluations = 0; ///< (point, Gaussian) pairs evaluated, i.e. exp() calls
   /// C_V of eq. (11); when the mass is below `min_mass` returns `fallback` (documented choice:
   /// the caller passes the geometric centroid).
   [[nodiscard]] Vec3 centroid(const Vec3& fallback, double min_mass = 1e-300) const {
@@ -44,7 +75,30 @@ struct CellIntegrals {
   }
 };
 
+/// Integrals of `field` over `cell` (its tetrahedra()) w.r.t. the UAV position p [m]: eqs. (9),
+/// (11). An empty cell gives zeros. Throws InputError for inconsistent field sizes, beta <= 0 or
+/// out-of-range options.
 CellIntegrals integrate_cell(const ConvexPolytope& cell, const GaussianField& field, const Vec3& p,
                              const IntegrationOptions& options = {});
+
+using Tetrahedron = std::array<Vec3, 4>;
+
+/// As integrate_cell, over the union of non-overlapping tetrahedra (any orientation; zero-volume
+/// ones are skipped). The tolerance applies to the union as a whole.
+CellIntegrals integrate_tetrahedra(const std::vector<Tetrahedron>& tetrahedra,
+                                   const GaussianField& field, const Vec3& p,
+                                   const IntegrationOptions& options = {});
+
+/// A fully symmetric cubature rule on a tetrahedron: barycentric nodes and weights summing to 1
+/// (multiply by the volume). Exact for polynomials up to `degree`.
+struct TetrahedronRule {
+  std::vector<std::array<double, 4>> nodes;
+  std::vector<double> weights;
+  int degree = 0;
+};
+
+/// The 14-point, degree-5 rule used by the integrator (two 4-point orbits (a,a,a,1-3a) and one
+/// 6-point orbit (b,b,1/2-b,1/2-b), all weights positive).
+const TetrahedronRule& tetrahedron_rule();
 
 }  // namespace uavinspect
