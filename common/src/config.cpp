@@ -172,7 +172,6 @@ class Section {
     return nullptr;
   }
   [[nodiscard]] std::string path(std::string_view name) const { return join_key(key_, name); }
-  [[nodiscard]] const std::string& key() const { return key_; }
 
  private:
   std::string key_;
