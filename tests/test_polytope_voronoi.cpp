@@ -275,6 +275,26 @@ TEST(Polytope, RepeatedCutsThroughSharedVerticesStayExact) {
   EXPECT_LT((p.centroid() - Vec3(0.25, 0.25, 0.25)).norm(), 1e-15);
 }
 
+TEST(Polytope, ClipOfAPolytopeWithTJunctionsStillGivesTheVolume) {
+  // The unit cube with its face x = 1 split into two coplanar halves at y = 0.5, whose middle
+  // vertices (1, 0.5, 0) and (1, 0.5, 1) the faces z = 0 and z = 1 do not list (T-junctions).
+  // Cutting at y = 0.75 then crosses the edge (1,0,0)-(1,1,0) and the half edge (1,.5,0)-(1,1,0)
+  // separately, so the cap boundary cannot be chained and the angular fallback orders it.
+  ConvexPolytope p = make_box_polytope(Box{{0, 0, 0}, {1, 1, 1}});
+  p.vertices.emplace_back(1, 0.5, 0);  // 8
+  p.vertices.emplace_back(1, 0.5, 1);  // 9
+  PolytopeFace upper = p.faces[1];
+  p.faces[1].vertices = {1, 8, 9, 5};  // x = 1, y <= 0.5
+  upper.vertices = {8, 3, 7, 9};       // x = 1, y >= 0.5
+  p.faces.push_back(upper);
+  ASSERT_NEAR(p.volume(), 1.0, 1e-15);
+  const ConvexPolytope c = clip(p, plane({0, 1, 0}, 0.75), 9);
+  EXPECT_NEAR(c.volume(), 0.75, 1e-12);
+  EXPECT_LT((c.centroid() - Vec3(0.5, 0.375, 0.5)).norm(), 1e-12);
+  EXPECT_EQ(c.neighbour_ids(), std::vector<int>{9});
+  for (const Vec3& v : c.vertices) EXPECT_LE(v.y(), 0.75 + 1e-15);
+}
+
 TEST(Polytope, TetrahedraCoverTheVolumeExactly) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -451,7 +471,7 @@ TEST_P(VoronoiLattice, GivesExactBoxesAndFaceNeighbours) {
     EXPECT_EQ(p.vertices.size(), 8u);
     EXPECT_EQ(p.faces.size(), 6u);
     EXPECT_NEAR(p.volume(), volume, 1e-12 * volume);
-    EXPECT_LT((p.centroid() - g[a].position).norm(), 1e-12 * lc.region.diameter());
+    EXPECT_LT((p.centroid() - g[a].position).norm(), 1e-12);
     for (std::size_t f = 0; f < p.faces.size(); ++f)
       EXPECT_GT(p.face_area(f), 0.1 * h.minCoeff() * h.minCoeff());
     std::vector<int> expected;

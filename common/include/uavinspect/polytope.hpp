@@ -41,8 +41,10 @@ struct ConvexPolytope {
   std::vector<PolytopeFace> faces;
 
   [[nodiscard]] bool empty() const { return faces.empty(); }
+  /// Volume [m^3] (divergence theorem over the faces; 0 when empty).
   [[nodiscard]] double volume() const;
-  /// Geometric (uniform-density) centroid; the vertex mean for a degenerate polytope.
+  /// Geometric (uniform-density) centroid; the vertex mean for a degenerate polytope, (0, 0, 0)
+  /// for an empty one.
   [[nodiscard]] Vec3 centroid() const;
   /// Largest distance between two vertices.
   [[nodiscard]] double diameter() const;

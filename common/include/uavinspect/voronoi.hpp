@@ -33,7 +33,9 @@ struct VoronoiCell {
 /// - Neighbours: N_i = the generators that made a face of positive area. A generator that only
 ///   touches V_i along an edge or at a vertex (zero-area contact, e.g. the diagonal neighbours
 ///   in a lattice) is not a neighbour, and neither is one whose face is thinner than 1e-9 m
-///   (2 * area / perimeter; such a face is kept with source kSliverFace).
+///   (2 * area / perimeter; such a face is kept with source kSliverFace). Contacts whose width
+///   is within a few times 1e-9 m of that threshold may be judged differently by the two cells
+///   (N_i need not be symmetric then); take the union where symmetry matters.
 /// - Efficiency: others are clipped in order of increasing distance |p_j - p_i| (ties by id),
 ///   and clipping stops once |p_j - p_i| > 2 (R + 1e-9), R = the largest distance from p_i to a
 ///   vertex of the current cell, since such a bisector cannot cut the cell. The result is exact
