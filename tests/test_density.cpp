@@ -471,6 +471,22 @@ TEST(IntegrateTetrahedra, UniformDensityGivesTheGeometricCentroid) {
   EXPECT_LT((rb.centroid(Vec3::Zero()) - kBox.center()).norm(), 1e-6 * kBox.diameter());
 }
 
+TEST(IntegrateCell, NarrowGaussiansBetweenNodesAreNotMissed) {
+  // Regression: with sigma = 0.5 m and 1 m the first tetrahedra's nodes are tens of metres apart,
+  // and a peak between them was invisible to |children - parent| (up to 2 of 3 peaks lost).
+  for (double beta : {0.5, 2.0}) {
+    GaussianField f;
+    f.beta = beta;
+    f.centers = {Vec3(17.3, 21.1, 13.7), Vec3(41.2, 8.9, 22.5), Vec3(33.3, 37.7, 9.1)};
+    f.weights = {1.0, 1.0, 1.0};
+    IntegrationOptions o;
+    o.rel_tol = 1e-3;
+    const Vec3 p = kBox.center();
+    expect_close(integrate_cell(make_box_polytope(kBox), f, p, o), box_reference(kBox, f, p),
+                 kBox.diameter(), beta < 1.0 ? "narrow Gaussians, beta 0.5" : "narrow, beta 2");
+  }
+}
+
 TEST(IntegrateCell, ZeroWeightsGiveZeroMassAndTheFallbackCentroid) {
   GaussianField f = mixed_field();
   std::fill(f.weights.begin(), f.weights.end(), 0.0);

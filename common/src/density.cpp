@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <string>
 
@@ -24,6 +25,7 @@ namespace {
 using Moments = Eigen::Matrix<double, 5, 1>;
 
 constexpr int kChildren = 8;
+constexpr double kPi = std::numbers::pi;
 
 [[noreturn]] void bad_input(const std::string& key, double value, const std::string& expected) {
   std::ostringstream s;
@@ -106,33 +108,37 @@ class Integrator {
  public:
   Integrator(const Kernels& k, double beta, const Vec3& center, const Vec3& p,
              const IntegrationOptions& o)
-      : k_(k), beta_(beta), c_(center), p_(p), o_(o) {
+      : k_(k), beta_(beta), sigma_(1.0 / std::sqrt(2.0 * beta)), c_(center), p_(p), o_(o) {
     const auto& rule = tetrahedron_rule();
     nodes_ = static_cast<int>(rule.weights.size());
   }
 
+  struct Culled {
+    std::vector<int> kept;
+    double dropped = 0.0;      // sum of the dropped Gaussians' density bounds
+    double near_weight = 0.0;  // sum of |w| of the kept Gaussians centred within r + sigma
+  };
   // The Gaussians of `from` that matter over the sphere s. Gaussian l is dropped when its bound
   // on the density anywhere in the sphere, |w_l| exp(-beta (d_l - r)_+^2), is at most
-  // budget / |from|, so the dropped bounds sum to at most `budget`; that sum is added to *used.
-  std::vector<int> cull(const std::vector<int>& from, const Sphere& s, double budget,
-                        double* used) const {
-    std::vector<int> out;
-    out.reserve(from.size());
+  // budget / |from|, so the dropped bounds sum to at most `budget`.
+  Culled cull(const std::vector<int>& from, const Sphere& s, double budget) const {
+    Culled c;
+    c.kept.reserve(from.size());
     const double share = from.empty() ? 0.0 : budget / static_cast<double>(from.size());
-    double dropped = 0.0;
     for (int l : from) {
       const double dx = k_.x[l] - s.center.x(), dy = k_.y[l] - s.center.y();
       const double dz = k_.z[l] - s.center.z();
       const double gap = std::max(0.0, std::sqrt(dx * dx + dy * dy + dz * dz) - s.radius);
-      const double bound = std::abs(k_.w[l]) * std::exp(-beta_ * gap * gap);
+      const double w = std::abs(k_.w[l]);
+      const double bound = w * std::exp(-beta_ * gap * gap);
       if (bound <= share) {
-        dropped += bound;
+        c.dropped += bound;
       } else {
-        out.push_back(l);
+        c.kept.push_back(l);
+        if (gap <= sigma_) c.near_weight += w;
       }
     }
-    *used += dropped;
-    return out;
+    return c;
   }
 
   // The degree-5 rule on each of n tetrahedra, all with Gaussians `g` (a superset of what each
@@ -188,7 +194,7 @@ class Integrator {
 
  private:
   const Kernels& k_;
-  double beta_;
+  double beta_, sigma_;
   Vec3 c_, p_;
   const IntegrationOptions& o_;
   int nodes_ = 0;
@@ -329,8 +335,15 @@ CellIntegrals integrate_tetrahedra(const std::vector<Tetrahedron>& tetrahedra,
   // wherever they matter. Along any chain of nested regions the dropped density bounds sum to at
   // most kCullShare * tolerance / volume, so over the cell the dropped mass is at most
   // kCullShare * tolerance.
+  // The mass estimate behind the budget is capped by the Gaussians' total mass, because a coarse
+  // rule with a node on a narrow peak can overestimate it by orders of magnitude.
   constexpr double kCullShare = 0.1;
-  auto cull_budget = [&](double mass) { return kCullShare * tolerance(mass) / volume; };
+  double mass_cap = 0.0;
+  for (double w : k.w) mass_cap += std::abs(w);
+  mass_cap *= std::pow(kPi / field.beta, 1.5);
+  auto cull_budget = [&](double mass) {
+    return kCullShare * tolerance(std::min(std::abs(mass), mass_cap)) / volume;
+  };
 
   std::vector<Region> regions;
   std::vector<std::size_t> heap;  // indices of splittable regions, max-heap on error
@@ -341,12 +354,21 @@ CellIntegrals integrate_tetrahedra(const std::vector<Tetrahedron>& tetrahedra,
   Moments running = Moments::Zero();
 
   // A region for tetrahedron t at depth d whose own rule value is known: evaluate its children.
+  // While a region is large against sigma, a Gaussian centred in it can fall between all the
+  // nodes of both the parent and the children, and |children - parent| would not see it. So a
+  // region of radius above kResolve sigma has at least the mass of the Gaussians centred within
+  // sigma of its sphere as error, which splits it (tolerance permitting) until the children's
+  // nodes are at most ~2 sigma apart. Sums of many overlapping Gaussians do not need this, but
+  // telling them apart from isolated peaks is not worth the risk.
+  constexpr double kResolve = 5.0;
+  const double gaussian_mass = std::pow(kPi / field.beta, 1.5);
   auto make_region = [&](const Tetrahedron& t, int depth, const Moments& own,
-                         std::vector<int> gaussians, double dropped) {
+                         Integrator::Culled culled, double dropped_before) {
+    std::vector<int> gaussians = std::move(culled.kept);
     Region r;
     r.tet = t;
     r.depth = depth;
-    r.dropped = dropped;
+    r.dropped = dropped_before + culled.dropped;
     if (!gaussians.empty()) {
       const auto children = subdivide(t);
       integ.evaluate(children.data(), kChildren, gaussians, r.child_values.data());
@@ -355,6 +377,9 @@ CellIntegrals integrate_tetrahedra(const std::vector<Tetrahedron>& tetrahedra,
     }
     for (const auto& v : r.child_values) r.value += v;
     r.error = error_of(r.value - own);
+    if (tet_sphere(t).radius > kResolve * sigma) {
+      r.error = std::max(r.error, culled.near_weight * gaussian_mass);
+    }
     const bool splittable = depth + 2 <= options.max_depth && !gaussians.empty();
     if (splittable) r.gaussians = std::move(gaussians);
     running += r.value;
@@ -374,9 +399,8 @@ CellIntegrals integrate_tetrahedra(const std::vector<Tetrahedron>& tetrahedra,
   for (const Moments& m : own) first_pass += m;
   regions.reserve(4 * tets.size());
   for (std::size_t i = 0; i < tets.size(); ++i) {
-    double dropped = 0.0;
-    std::vector<int> g = integ.cull(all, tet_sphere(tets[i]), cull_budget(first_pass[0]), &dropped);
-    make_region(tets[i], 0, own[i], std::move(g), dropped);
+    make_region(tets[i], 0, own[i], integ.cull(all, tet_sphere(tets[i]), cull_budget(first_pass[0])),
+                0.0);
   }
 
   const std::size_t split_cost =
@@ -406,9 +430,8 @@ CellIntegrals integrate_tetrahedra(const std::vector<Tetrahedron>& tetrahedra,
     // `parent` may dangle from here on: make_region grows `regions`.
     const auto children = subdivide(tet);
     for (int c = 0; c < kChildren; ++c) {
-      double used = dropped;
-      std::vector<int> gc = integ.cull(g, tet_sphere(children[c]), budget, &used);
-      make_region(children[c], depth + 1, child_own[c], std::move(gc), used);
+      make_region(children[c], depth + 1, child_own[c], integ.cull(g, tet_sphere(children[c]), budget),
+                  dropped);
     }
   }
 

@@ -8,7 +8,10 @@
 /// max(rel_tol * |M|, abs_tol), a region reaches max_depth, or max_points is spent. Gaussians are
 /// culled first against the cell's bounding sphere at cutoff_sigmas, then, in each tetrahedron,
 /// when their bound there is negligible against a tenth of the tolerance (so a cell whose whole
-/// mass comes from distant Gaussians keeps them where they matter).
+/// mass comes from distant Gaussians keeps them where they matter). Tetrahedra with a bounding
+/// radius above 5 sigma that hold a Gaussian centre are split regardless of the estimate, so that
+/// a peak narrower than the node spacing is not missed; this holds down to max_depth, i.e. for
+/// sigma >= (radius of the cell's tetrahedra) / (5 * 2^(max_depth - 1)).
 #include <array>
 #include <cstddef>
 #include <functional>
