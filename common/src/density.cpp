@@ -157,21 +157,30 @@ class Integrator {
         px_[i * nodes_ + j] = x.x(), py_[i * nodes_ + j] = x.y(), pz_[i * nodes_ + j] = x.z();
       }
     }
-    const double nb = -beta_;
-    for (int l : g) {
-      const double qx = k_.x[l], qy = k_.y[l], qz = k_.z[l];
-      phi_ += k_.w[l] *
-              (nb * ((px_ - qx).square() + (py_ - qy).square() + (pz_ - qz).square())).exp();
-    }
     points_ += static_cast<std::size_t>(np);
-    kernel_evaluations_ += static_cast<std::size_t>(np) * g.size();
+    bool all_excluded = false;
     if (o_.exclude != nullptr) {
       batch_.resize(np);
       for (int k = 0; k < np; ++k) batch_[k] = Vec3(px_[k], py_[k], pz_[k]);
       excluded_.assign(np, 0);
       (*o_.exclude)(batch_, excluded_);
-      for (int k = 0; k < np; ++k) {
-        if (excluded_[k]) phi_[k] = 0.0;
+      excluded_.resize(np, 0);  // tolerate a callee that resizes `out`
+      all_excluded = std::all_of(excluded_.begin(), excluded_.begin() + np,
+                                 [](char e) { return e != 0; });
+    }
+    if (!all_excluded) {
+      // The hot loop: one vectorised exp over the batch per Gaussian.
+      const double nb = -beta_;
+      for (int l : g) {
+        const double qx = k_.x[l], qy = k_.y[l], qz = k_.z[l];
+        phi_ += k_.w[l] *
+                (nb * ((px_ - qx).square() + (py_ - qy).square() + (pz_ - qz).square())).exp();
+      }
+      kernel_evaluations_ += static_cast<std::size_t>(np) * g.size();
+      if (o_.exclude != nullptr) {
+        for (int k = 0; k < np; ++k) {
+          if (excluded_[k]) phi_[k] = 0.0;
+        }
       }
     }
     for (int i = 0; i < n; ++i) {
