@@ -229,6 +229,8 @@ void expect_close(const CellIntegrals& got, const Reference& ref, double diamete
   EXPECT_LT(em, mass_tol) << what;
   EXPECT_LT(ec, centroid_tol) << what;
   EXPECT_LT(eh, mass_tol) << what;
+  // The error estimate bounds the actual mass error (slack: the reference's own error).
+  EXPECT_LE(std::abs(got.mass - ref.mass), got.error_estimate + 1e-9 * ref.mass) << what;
 }
 
 const Box kBox{Vec3(0, 0, 0), Vec3(60, 50, 30)};
@@ -242,7 +244,7 @@ GaussianField mixed_field() {
   return f;
 }
 
-// Only Gaussians about 60 m outside the box: M ~ 1e-10.
+// Only Gaussians about 60 m outside the box: M ~ 5e-9, 6e-13 of one Gaussian's mass.
 GaussianField far_field() {
   GaussianField f;
   f.centers = {Vec3(120, 25, 15), Vec3(-58, 10, 20), Vec3(100, 95, 5)};
@@ -390,6 +392,7 @@ TEST(IntegrateCell, NearlyEmptyBoxWithDefaultOptionsMeetsTheAbsoluteFloor) {
   std::cout << "[density] nearly empty box, default options: |dM| " << std::abs(r.mass - ref.mass)
             << " (abs_tol " << o.abs_tol << "), points " << r.points << "\n";
   EXPECT_LT(std::abs(r.mass - ref.mass), o.abs_tol);
+  expect_close(r, ref, kBox.diameter(), "box, Gaussians ~60 m outside, default options");
 }
 
 TEST(IntegrateTetrahedra, HandMadeBoxTetrahedraMatchErfProducts) {
