@@ -273,13 +273,14 @@ TEST_F(MeshIo, BadFilesGiveInputErrorNamingTheFile) {
   EXPECT_THAT(message(unknown), HasSubstr("unknown extension '.foo'"));
 
   const fs::path garbage = write("garbage.off", "this is not a mesh\nat all 1 2 3\n");
-  EXPECT_THAT(message(garbage), HasSubstr(garbage.string() + ": cannot read mesh"));
+  EXPECT_THAT(message(garbage), HasSubstr(garbage.string() + ": cannot read mesh: not a valid OFF"));
 
   const fs::path empty = write("empty.obj", "");
-  EXPECT_THAT(message(empty), HasSubstr(empty.string() + ": cannot read mesh"));
+  EXPECT_THAT(message(empty), HasSubstr(empty.string() + ": cannot read mesh: the file is empty"));
 
-  const fs::path bad_index = write("bad_index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
-  EXPECT_THAT(message(bad_index), HasSubstr(bad_index.string() + ": cannot read mesh"));
+  const fs::path bad_index = write("bad_index.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\n");
+  EXPECT_THAT(message(bad_index), HasSubstr(bad_index.string() + ": cannot read mesh: face 0 "
+                                                                  "refers to vertex 2"));
 
   const fs::path flat = write("flat.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n");
   EXPECT_THAT(message(flat), HasSubstr("no non-degenerate face"));
@@ -475,6 +476,25 @@ TEST(Reconstruction, FibonacciSphereGivesAClosedOutwardMeshWithTheSphereArea) {
     EXPECT_GT(t.normals[l].dot(t.points[l].normalized()), 0.9) << l;
 }
 
+TEST(Reconstruction, OpenHemisphereIsOrientedAwayFromItsCentre) {
+  const double r = 10.0;
+  std::vector<Vec3> points;
+  for (const Vec3& p : fibonacci_sphere(3000, r))
+    if (p.z() >= 0.0) points.push_back(p);
+  MeshReport report;
+  const SurfaceMesh mesh = reconstruct_surface(points, {}, &report);
+  EXPECT_FALSE(report.closed);
+  const double area_error = mesh.area() / (2.0 * kPi * r * r) - 1.0;
+  std::printf("hemisphere R=10, %zu points: %zu facets, area error %.4f %%\n", points.size(),
+              mesh.faces.size(), 100 * area_error);
+  // The rim is jagged: about half a lattice spacing (0.65 m) is missing along the 63 m equator,
+  // i.e. ~3 % at most; measured -1.9 %.
+  EXPECT_LT(std::abs(area_error), 0.03);
+  const TargetSet t = make_targets(mesh);
+  for (std::size_t l = t.vertex_count; l < t.size(); ++l)
+    EXPECT_GT(t.normals[l].dot(t.points[l].normalized()), 0.9) << l;
+}
+
 TEST(Reconstruction, LargeCloudsAreSubsampledToTheBudget) {
   const double r = 10.0;
   ReconstructionOptions options;
@@ -537,6 +557,13 @@ TEST(SurfaceDistanceTest, StandinDistancesAndInside) {
     }
   }
   EXPECT_EQ(checked, 12 * 5 * 6);
+
+  // A point whose first (tilted) ray meets the roof at the roof vertex (12 + 3 * 156 / 9, 90, 26)
+  // within rounding: the edge-graze guard must fall back to another direction.
+  const double h = 13.0;
+  const Vec3 aimed(12.0 + 3.0 * 156.0 / 9.0 - 1.4142135623e-3 * h, 90.0 - 1.7320508075e-3 * h, h);
+  EXPECT_TRUE(sd.inside(aimed));
+  EXPECT_FALSE(sd.inside(aimed + Vec3(0, 0, 2 * h)));  // the same column above the roof
 }
 
 TEST(SurfaceDistanceTest, ClosedBoxMatchesAnalyticDistanceAndContainment) {
@@ -552,7 +579,7 @@ TEST(SurfaceDistanceTest, ClosedBoxMatchesAnalyticDistanceAndContainment) {
       EXPECT_EQ(sd.inside(x), in) << x.transpose();
     }
   }
-  // Rays straight through the box's diagonal edges and vertices.
+  // Vertical rays would run through the box's face diagonals.
   EXPECT_TRUE(sd.inside(Vec3(2, 1.5, 1)));
   EXPECT_TRUE(sd.inside(Vec3(1, 1, 1)));
   EXPECT_FALSE(sd.inside(Vec3(0, 0, -1)));

@@ -87,6 +87,7 @@ std::string open_problem(const std::filesystem::path& file) {
   if (std::filesystem::is_directory(file, ec)) return "it is a directory";
   std::ifstream probe(file, std::ios::binary);
   if (!probe) return "cannot open the file";
+  if (std::filesystem::file_size(file, ec) == 0 && !ec) return "the file is empty";
   return {};
 }
 

@@ -4,12 +4,16 @@
 #include <CGAL/Advancing_front_surface_reconstruction.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <Eigen/Geometry>
+
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <iterator>
 #include <sstream>
+#include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "uavinspect/object_model.hpp"
@@ -136,6 +140,23 @@ SurfaceMesh reconstruct_surface(const std::vector<Vec3>& points,
   MeshReport local;
   MeshReport& r = report != nullptr ? *report : local;
   SurfaceMesh mesh = mesh_from_polygon_soup(std::move(vs), std::move(polys), &r);
+  if (!r.closed) {
+    // An open reconstruction (e.g. a structure standing on the ground, sampled without its base)
+    // has no inside to orient against: take the orientation whose area-weighted normals point
+    // away from the centre of the bounding box, on the whole.
+    const Vec3 c = mesh.bounding_box().center();
+    double outwardness = 0.0;
+    for (const auto& f : mesh.faces) {
+      const Vec3& a = mesh.vertices[static_cast<std::size_t>(f[0])];
+      const Vec3& b = mesh.vertices[static_cast<std::size_t>(f[1])];
+      const Vec3& d = mesh.vertices[static_cast<std::size_t>(f[2])];
+      outwardness += (b - a).cross(d - a).dot((a + b + d) / 3.0 - c);
+    }
+    if (outwardness < 0.0) {
+      for (auto& f : mesh.faces) std::swap(f[1], f[2]);
+      r.notes.push_back("open surface: all faces flipped so normals point away from its centre");
+    }
+  }
   r.source = "reconstruction";
   r.input_vertices = points.size();
   r.notes.insert(r.notes.begin(), notes.begin(), notes.end());
