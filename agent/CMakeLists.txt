@@ -1,1 +1,10 @@
-# agent: the Fast DDS runtime (issue 4)
+# agent: one UAV's controller as a process. agent_node (no DDS) is the logic the tests drive;
+# dds_agent is the thin adapter; main parses the command line.
+add_library(uavinspect_agent_node STATIC agent_node.cpp)
+target_include_directories(uavinspect_agent_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  ${PROJECT_SOURCE_DIR}/idl/include)
+target_link_libraries(uavinspect_agent_node PUBLIC uavinspect_core PRIVATE uavinspect_warnings)
+
+add_executable(uavinspect-agent main.cpp dds_agent.cpp)
+target_link_libraries(uavinspect-agent PRIVATE uavinspect_agent_node uavinspect_dds CLI11::CLI11
+  Threads::Threads uavinspect_warnings)

@@ -1,1 +1,49 @@
-# idl: the Fast DDS runtime (issue 4)
+# idl: the topics of the distributed runtime as a contract (docs/topics.md).
+# fastddsgen runs at build time; its output goes to ONE static library, uavinspect_msgs.
+# uavinspect_dds is the thin shared layer every runtime process uses: the QoS profiles
+# (config/qos.xml, embedded), participant creation, topic names and conversions between the
+# generated types and the core's structs.
+
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+
+set(UAVINSPECT_IDL ${CMAKE_CURRENT_SOURCE_DIR}/uavinspect_msgs.idl)
+set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(GEN_SOURCES
+  ${GEN_DIR}/uavinspect_msgs.cxx
+  ${GEN_DIR}/uavinspect_msgsPubSubTypes.cxx
+  ${GEN_DIR}/uavinspect_msgsTypeObject.cxx)
+set(GEN_HEADERS
+  ${GEN_DIR}/uavinspect_msgs.h
+  ${GEN_DIR}/uavinspect_msgsPubSubTypes.h
+  ${GEN_DIR}/uavinspect_msgsTypeObject.h)
+file(MAKE_DIRECTORY ${GEN_DIR})
+# fastddsgen needs the -d folder to exist; -replace overwrites the previous output;
+# -typeobject generates the type objects that content-filtered topics need.
+add_custom_command(
+  OUTPUT ${GEN_SOURCES} ${GEN_HEADERS}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${GEN_DIR}
+  COMMAND ${FASTDDSGEN} -typeobject -replace -d ${GEN_DIR} ${UAVINSPECT_IDL}
+  DEPENDS ${UAVINSPECT_IDL}
+  COMMENT "fastddsgen uavinspect_msgs.idl"
+  VERBATIM)
+
+add_library(uavinspect_msgs STATIC ${GEN_SOURCES})
+# Generated code: included as a system directory and compiled without the project's warning flags.
+target_include_directories(uavinspect_msgs SYSTEM PUBLIC ${GEN_DIR})
+target_link_libraries(uavinspect_msgs PUBLIC fastrtps fastcdr)
+set_target_properties(uavinspect_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The QoS profile file is compiled in, so the loopback-only default is always in force.
+set(QOS_XML ${PROJECT_SOURCE_DIR}/config/qos.xml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${QOS_XML})
+file(READ ${QOS_XML} UAVINSPECT_QOS_XML)
+configure_file(src/embedded_qos.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_qos.cpp @ONLY)
+
+add_library(uavinspect_dds STATIC
+  src/runtime.cpp
+  src/convert.cpp
+  src/type_objects.cpp
+  src/process.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_qos.cpp)
+target_include_directories(uavinspect_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(uavinspect_dds PUBLIC uavinspect_msgs uavinspect_core PRIVATE uavinspect_warnings)

@@ -1,0 +1,344 @@
+#include "dds_agent.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "uavinspect/runtime/convert.hpp"
+
+namespace uavinspect::agent {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+eprosima::fastrtps::Duration_t duration(double s) {
+  const auto sec = static_cast<std::int32_t>(s);
+  return {sec, static_cast<std::uint32_t>((s - sec) * 1e9)};
+}
+}  // namespace
+
+struct AgentApp::Dds {
+  runtime::Wakeup wake;
+  runtime::ReaderEvents state_ev{wake}, pos_ev{wake}, bits_ev{wake}, status_ev{wake}, hello_ev{wake};
+  runtime::WriterEvents writer_ev{wake};
+  std::unique_ptr<runtime::Participant> p;  // after the listeners: destroyed before them
+  dds::DataWriter* hello_w = nullptr;
+  dds::DataWriter* pos_w = nullptr;
+  dds::DataWriter* bits_w = nullptr;
+  dds::DataWriter* cmd_w = nullptr;
+  dds::DataReader* hello_r = nullptr;
+  dds::DataReader* state_r = nullptr;
+  dds::DataReader* pos_r = nullptr;
+  dds::DataReader* bits_r = nullptr;
+  dds::DataReader* status_r = nullptr;
+  dds::ContentFilteredTopic* pos_cft = nullptr;
+  std::map<dds::InstanceHandle_t, int> pos_writer_sender;
+  struct Hello {
+    runtime::AgentHello h;
+    dds::InstanceHandle_t writer;
+  };
+  std::vector<Hello> hellos;
+};
+
+AgentApp::AgentApp(AgentOptions options) : opt_(std::move(options)) {
+  start_ns_ = runtime::wall_ns();
+  const ScenarioConfig cfg = runtime::load_runtime_config(opt_.config_file, opt_.agents);
+  if (opt_.id < 0 || opt_.id >= cfg.uav_count) {
+    throw InputError("--id: value '" + std::to_string(opt_.id) + "': expected an integer in [0, " +
+                     std::to_string(cfg.uav_count - 1) + "] (uavs.count is " +
+                     std::to_string(cfg.uav_count) + " in " + opt_.config_file + ")");
+  }
+  world_ = World::build(cfg);
+  runtime::check_runtime_limits(*world_);
+  node_ = std::make_unique<AgentNode>(world_, opt_.id);
+  if (!opt_.debug_log.empty()) {
+    debug_.open(opt_.debug_log);
+    if (!debug_) {
+      throw InputError("--debug-log: value '" + opt_.debug_log + "': expected a writable file");
+    }
+    node_->set_debug_log(&debug_);
+  }
+  opt_.transport.expected_participants = cfg.uav_count + 2;
+  runtime::load_qos(opt_.transport);
+}
+
+AgentApp::~AgentApp() = default;
+
+void AgentApp::stop() {
+  stop_.store(true);
+  if (dds_) dds_->wake.notify();
+}
+
+int AgentApp::run() {
+  dds_ = std::make_unique<Dds>();
+  const int rc = run_checked();
+  if (dds_->hello_w != nullptr) publish_hello(runtime::AgentPhase::kStopping, 0);
+  dds_.reset();  // delete_contained_entities(), then delete_participant()
+  return rc;
+}
+
+void AgentApp::publish_hello(runtime::AgentPhase phase, std::uint32_t peers) {
+  runtime::AgentHello h;
+  h.sender = opt_.id;
+  h.phase = phase;
+  h.pid = static_cast<int>(::getpid());
+  h.host = runtime::host_name();
+  h.start_ns = start_ns_;
+  h.peers_matched = peers;
+  h.stamp_ns = runtime::wall_ns();
+  msgs::AgentStatus s = runtime::to_wire(h);
+  dds_->hello_w->write(&s);
+}
+
+bool AgentApp::id_is_free(std::string& who) {
+  Dds& d = *dds_;
+  msgs::AgentStatus s;
+  dds::SampleInfo info;
+  while (d.hello_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+    if (info.valid_data) d.hellos.push_back({runtime::from_wire(s), info.publication_handle});
+  }
+  std::vector<dds::InstanceHandle_t> live;
+  d.hello_r->get_matched_publications(live);
+  const dds::InstanceHandle_t own = d.hello_w->get_instance_handle();
+  for (const auto& [h, writer] : d.hellos) {
+    if (h.sender != opt_.id || writer == own) continue;
+    if (std::find(live.begin(), live.end(), writer) == live.end()) continue;
+    if (h.phase == runtime::AgentPhase::kStopping) continue;
+    // Two starting at once: the earlier start (then the lower pid) keeps the id.
+    const bool mine_first = start_ns_ < h.start_ns ||
+                            (start_ns_ == h.start_ns && ::getpid() < h.pid);
+    if (h.phase == runtime::AgentPhase::kStarting && mine_first) continue;
+    who = "pid " + std::to_string(h.pid) + " on host " + h.host;
+    return false;
+  }
+  return true;
+}
+
+bool AgentApp::wait_ready() {
+  Dds& d = *dds_;
+  const std::size_t peers = static_cast<std::size_t>(world_->config.uav_count - 1);
+  const auto t0 = Clock::now();
+  std::uint64_t seen = 0;
+  bool ready_sent = false;
+  while (!stop_.load()) {
+    pump();
+    if (node_->last_step() >= 0 || mission_phase_ >= 2) return true;  // the world started
+    const bool world = runtime::remote_matched(d.state_r) >= 1 &&
+                       runtime::remote_matched(d.cmd_w) >= 1;
+    if (world) world_seen_ = true;
+    const std::size_t matched =
+        std::min({runtime::remote_matched(d.pos_r), runtime::remote_matched(d.pos_w),
+                  runtime::remote_matched(d.bits_r), runtime::remote_matched(d.bits_w)});
+    const std::size_t announced = d.pos_writer_sender.size();  // peers whose announcement arrived
+    if (world && matched >= peers && announced >= peers && !ready_sent) {
+      publish_hello(runtime::AgentPhase::kReady, static_cast<std::uint32_t>(matched));
+      ready_sent = true;
+    }
+    if (seconds_since(t0) > opt_.startup_timeout) {
+      if (!world) return false;
+      if (!ready_sent) {
+        std::fprintf(stderr,
+                     "uavinspect-agent %d: only %zu of %zu peers matched after %.0f s; waiting "
+                     "for the world to start without the others\n",
+                     opt_.id, matched, peers, opt_.startup_timeout);
+        publish_hello(runtime::AgentPhase::kReady, static_cast<std::uint32_t>(matched));
+        ready_sent = true;
+      }
+    }
+    d.wake.wait(seen, std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+void AgentApp::pump() {
+  Dds& d = *dds_;
+  std::vector<runtime::StateMsg> states;
+  {
+    msgs::MeasuredState s;
+    dds::SampleInfo info;
+    while (d.state_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data && s.uav() == opt_.id) states.push_back(runtime::from_wire(s));
+    }
+  }
+  // Positions and bitsets after the states: everything of step k-1 was acknowledged before the
+  // world wrote state k, so it is in the reader caches now.
+  {
+    msgs::PositionSample s;
+    dds::SampleInfo info;
+    while (d.pos_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      d.pos_writer_sender[info.publication_handle] = s.sender();
+      node_->on_position(runtime::from_wire(s));
+    }
+  }
+  {
+    msgs::BitsetSample s;
+    dds::SampleInfo info;
+    while (d.bits_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) node_->on_bitset(runtime::from_wire(s), s.recipient());
+    }
+  }
+  {
+    msgs::MissionStatus s;
+    dds::SampleInfo info;
+    while (d.status_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) mission_phase_ = s.phase();
+    }
+  }
+  for (const auto& h : d.pos_ev.take_lost()) {
+    auto it = d.pos_writer_sender.find(h);
+    if (it != d.pos_writer_sender.end()) node_->on_peer_lost(it->second);
+  }
+  if (states.empty()) return;
+  if (states.back().mode == runtime::ClockMode::kRealtime) {
+    step_on(states.back());  // real time: the newest state only
+  } else {
+    for (const auto& s : states) step_on(s);
+  }
+}
+
+void AgentApp::step_on(const runtime::StateMsg& state) {
+  Dds& d = *dds_;
+  auto r = node_->step(state);
+  if (!r) return;
+  if (r->new_box) {
+    if (d.pos_cft->set_expression_parameters(runtime::box_parameters(*r->new_box)) !=
+        ReturnCode_t::RETCODE_OK) {
+      std::fprintf(stderr, "uavinspect-agent %d: could not update the position filter\n", opt_.id);
+    }
+  }
+  const std::int64_t stamp = runtime::wall_ns();
+  msgs::PositionSample ps = runtime::to_wire(r->out.position, stamp);
+  d.pos_w->write(&ps);
+  if (r->out.bitset) {
+    for (int rec : r->out.bitset->recipients) {
+      msgs::BitsetSample bs =
+          runtime::to_wire(*r->out.bitset, rec, world_->targets.size(), stamp);
+      d.bits_w->write(&bs);
+    }
+  }
+  if (state.mode == runtime::ClockMode::kLockstep) {
+    // Deterministic delivery: every step-k sample is in its readers' caches before the command
+    // lets the world write state k+1.
+    const auto wait = duration(opt_.ack_timeout);
+    if (d.pos_w->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK) ++ack_timeouts_;
+    if (r->out.bitset && d.bits_w->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK) {
+      ++ack_timeouts_;
+    }
+  }
+  r->command.stamp_ns = runtime::wall_ns();
+  msgs::Command c = runtime::to_wire(r->command);
+  d.cmd_w->write(&c);
+}
+
+int AgentApp::run_checked() {
+  Dds& d = *dds_;
+  const int id = opt_.id;
+  const int n = world_->config.uav_count;
+  d.p = std::make_unique<runtime::Participant>(opt_.transport, "uavinspect-agent-" + std::to_string(id));
+
+  // 1. Hello: is the id free?
+  d.hello_r = d.p->reader(d.p->topic(runtime::topic::kAgent), "uavinspect_agent_status_reader",
+                          &d.hello_ev);
+  d.hello_w = d.p->writer(d.p->topic(runtime::topic::kAgent), "uavinspect_agent_status_writer");
+  d.status_r = d.p->reader(d.p->topic(runtime::topic::kStatus), "uavinspect_mission_status_reader",
+                           &d.status_ev);
+  {
+    const auto t0 = Clock::now();
+    while (!stop_.load() && seconds_since(t0) < opt_.id_check_time) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    std::string who;
+    if (!id_is_free(who)) {
+      std::fprintf(stderr,
+                   "uavinspect-agent: error: agent id %d is already alive (%s) on domain %d; "
+                   "refusing to start a second one\n",
+                   id, who.c_str(), opt_.transport.domain);
+      return kExitRefused;
+    }
+    publish_hello(runtime::AgentPhase::kStarting, 0);
+    const auto t1 = Clock::now();
+    while (!stop_.load() && seconds_since(t1) < 0.3) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (!id_is_free(who)) {
+      std::fprintf(stderr,
+                   "uavinspect-agent: error: agent id %d was claimed at the same time by %s on "
+                   "domain %d, which started first; refusing to start a second one\n",
+                   id, who.c_str(), opt_.transport.domain);
+      return kExitRefused;
+    }
+  }
+
+  // 2. The data path.
+  const std::string sid = std::to_string(id);
+  auto* state_t = d.p->filtered("uavinspect/state/" + sid, d.p->topic(runtime::topic::kState),
+                                "uav = %0", {sid});
+  d.state_r = d.p->reader(state_t, "uavinspect_state_reader", &d.state_ev);
+  d.cmd_w = d.p->writer(d.p->topic(runtime::topic::kCommand), "uavinspect_command_writer",
+                        &d.writer_ev);
+  const PositionMsg announcement = node_->announce();
+  d.pos_cft = d.p->filtered("uavinspect/position/" + sid, d.p->topic(runtime::topic::kPosition),
+                            runtime::kPositionFilter, runtime::box_parameters(node_->box()));
+  d.pos_r = d.p->reader(d.pos_cft, "uavinspect_position_reader", &d.pos_ev);
+  d.pos_w = d.p->writer(d.p->topic(runtime::topic::kPosition), "uavinspect_position_writer",
+                        &d.writer_ev, static_cast<std::size_t>(n));
+  auto* bits_t = d.p->filtered("uavinspect/bitset/" + sid, d.p->topic(runtime::topic::kBitset),
+                               "recipient = %0", {sid});
+  d.bits_r = d.p->reader(bits_t, "uavinspect_bitset_reader", &d.bits_ev);
+  d.bits_w = d.p->writer(d.p->topic(runtime::topic::kBitset), "uavinspect_bitset_writer",
+                         &d.writer_ev, static_cast<std::size_t>(n));
+  msgs::PositionSample a = runtime::to_wire(announcement, runtime::wall_ns());
+  d.pos_w->write(&a);
+
+  // 3. Ready when matched with the world and every peer.
+  if (!wait_ready()) {
+    std::fprintf(stderr, "uavinspect-agent %d: error: no world simulator on domain %d after %.0f s\n",
+                 id, opt_.transport.domain, opt_.startup_timeout);
+    return kExitWorldLost;
+  }
+  publish_hello(runtime::AgentPhase::kRunning, static_cast<std::uint32_t>(n - 1));
+
+  // 4. Step on every state until the world ends the mission.
+  std::uint64_t seen = 0;
+  auto world_missing_since = Clock::now();
+  bool world_missing = false;
+  while (!stop_.load()) {
+    pump();
+    if (mission_phase_ >= 2) break;
+    const bool world = runtime::remote_matched(d.state_r) >= 1;
+    if (world) {
+      world_seen_ = true;
+      world_missing = false;
+    } else if (!world_missing) {
+      world_missing = true;
+      world_missing_since = Clock::now();
+    } else if (seconds_since(world_missing_since) > opt_.world_lost_timeout) {
+      std::fprintf(stderr, "uavinspect-agent %d: error: the world simulator disappeared at step %lld\n",
+                   id, static_cast<long long>(node_->last_step()));
+      return kExitWorldLost;
+    }
+    d.wake.wait(seen, std::chrono::milliseconds(20));
+  }
+  const NodeCounters& c = node_->counters();
+  std::fprintf(stderr,
+               "uavinspect-agent %d: %lld steps; positions received %lld, used %lld; bitsets "
+               "received %lld, used %lld; box changes %lld, box uncovered %lld, radius misses "
+               "%lld, ack timeouts %lld, dropped peers %zu\n",
+               id, static_cast<long long>(c.steps), static_cast<long long>(c.positions_received),
+               static_cast<long long>(c.positions_used), static_cast<long long>(c.bitsets_received),
+               static_cast<long long>(c.bitsets_used), static_cast<long long>(c.box_changes),
+               static_cast<long long>(c.box_uncovered), static_cast<long long>(c.radius_misses),
+               static_cast<long long>(ack_timeouts_), node_->dropped().size());
+  return kExitOk;
+}
+
+}  // namespace uavinspect::agent

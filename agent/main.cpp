@@ -1,0 +1,43 @@
+// uavinspect-agent: one UAV's controller as its own process (docs/runtime.md).
+//   uavinspect-agent --config FILE --id I [--domain D] [--agents N] [--debug-log FILE] ...
+// Its only inputs are its measured state (from the world simulator) and its Voronoi neighbours'
+// positions and bitsets; its outputs are its command, position and bitset.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "dds_agent.hpp"
+
+int main(int argc, char** argv) {
+  using namespace uavinspect;
+  agent::AgentOptions o;
+  CLI::App app{"uavinspect-agent: one UAV of the distributed inspection (Fast DDS)"};
+  app.add_option("--config", o.config_file, "scenario YAML (docs/config.md)")->required();
+  app.add_option("--id", o.id, "this UAV's id, 0..N-1")->required();
+  app.add_option("--domain", o.transport.domain, "DDS domain id")->capture_default_str();
+  app.add_option("--agents", o.agents, "override uavs.count (the first N start positions)");
+  app.add_option("--qos", o.transport.qos_file, "Fast DDS XML profile file (default: the compiled-in config/qos.xml)");
+  app.add_option("--profile", o.transport.profile, "participant profile")->capture_default_str();
+  app.add_option("--debug-log", o.debug_log, "write each step's cell and every received bitset to this CSV file");
+  app.add_option("--startup-timeout", o.startup_timeout, "wait this long for the world and the peers [s]")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--ack-timeout", o.ack_timeout, "lock-step wait for acknowledgements [s]")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  std::unique_ptr<agent::AgentApp> a;
+  runtime::SignalWatcher signals([&a](int) {
+    if (a) a->stop();
+  });
+  try {
+    a = std::make_unique<agent::AgentApp>(o);
+    const int rc = a->run();
+    if (signals.received() != 0) return 128 + signals.received();
+    return rc;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "uavinspect-agent: error: %s\n", e.what());
+    return agent::kExitInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "uavinspect-agent %d: internal error: %s\n", o.id, e.what());
+    return agent::kExitInternal;
+  }
+}

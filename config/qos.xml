@@ -1,0 +1,358 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  Fast DDS 2.9 QoS profiles of the uavinspect runtime (docs/topics.md explains each choice).
+  This file is compiled into every runtime binary (agent, world simulator, launcher), so the
+  loopback-only default holds even when the file is not found at run time; pass
+  `--qos FILE` to load an edited copy instead, and `--profile NAME` to select a participant
+  profile by name.
+
+  Participant profiles:
+    uavinspect_loopback   (default) DDS traffic never leaves the host: no builtin transports,
+                          shared memory plus UDPv4 whitelisted to 127.0.0.1, discovery by unicast
+                          to initial peers on 127.0.0.1 (no multicast).
+    uavinspect_multihost  (opt-in, `- -profile uavinspect_multihost`) the builtin UDPv4 transport on
+                          every interface with multicast discovery, for processes on several
+                          hosts of one domain.
+  The runtime raises maxInitialPeersRange of the UDPv4 transport to at least N + 8 at start-up,
+  so every participant of an N-UAV run on one host is probed.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>uavinspect_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>uavinspect_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+        <maxInitialPeersRange>32</maxInitialPeersRange>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="uavinspect_loopback" is_default_profile="true">
+      <rtps>
+        <name>uavinspect</name>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>uavinspect_shm</transport_id>
+          <transport_id>uavinspect_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <!-- A participant killed with SIGKILL is removed after at most 1 s, which unmatches
+                 its readers, so reliable writers stop waiting for their acknowledgements. -->
+            <leaseDuration><sec>1</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <participant profile_name="uavinspect_multihost">
+      <rtps>
+        <name>uavinspect</name>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- uavinspect/state: world -> one agent (content filter uav = %0). In lock-step the world
+         writes state k+1 only after every command of step k, so two samples per instance is
+         enough; in real time the agent steps on the newest. -->
+    <data_writer profile_name="uavinspect_state_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>520</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>2</max_samples_per_instance><allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>100000000</nanosec></announcement_period>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="uavinspect_state_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>4</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>2</max_samples_per_instance><allocated_samples>2</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>0</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+
+    <!-- uavinspect/command: agent -> world. The agent's liveliness (400 ms lease) is how the
+         world learns that an agent died. -->
+    <data_writer profile_name="uavinspect_command_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>4</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>4</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>100000000</nanosec></announcement_period>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="uavinspect_command_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1030</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>0</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+
+    <!-- uavinspect/position: agent -> agents whose box filter contains the position.
+         TRANSIENT_LOCAL so an agent that matches late still gets the announcement (step -1).
+         Depth 4: a neighbour's step k+1 sample may arrive before this agent used step k. -->
+    <data_writer profile_name="uavinspect_position_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>4</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>4</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>100000000</nanosec></announcement_period>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="uavinspect_position_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1030</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>0</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+
+    <!-- uavinspect/bitset: agent -> one Voronoi neighbour per sample (static filter
+         recipient = %0). Keyed by (sender, recipient). -->
+    <data_writer profile_name="uavinspect_bitset_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>520</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>2</max_samples_per_instance><allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>100000000</nanosec></announcement_period>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="uavinspect_bitset_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1030</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>0</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+
+    <!-- uavinspect/agent: hello and readiness; TRANSIENT_LOCAL so a late agent sees who is
+         already alive. -->
+    <data_writer profile_name="uavinspect_agent_status_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>100000000</nanosec></announcement_period>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <!-- Depth 8 per instance: a second agent with a live id writes to the same instance, and
+         the first one's hello must stay visible next to it. -->
+    <data_reader profile_name="uavinspect_agent_status_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>2400</max_samples><max_instances>300</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance><allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- uavinspect/status: world -> launcher and observers; the latest one for late joiners. -->
+    <data_writer profile_name="uavinspect_mission_status_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>100000000</nanosec></announcement_period>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="uavinspect_mission_status_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- uavinspect/clock: world -> observers; only the newest value matters. -->
+    <data_writer profile_name="uavinspect_clock_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="uavinspect_clock_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

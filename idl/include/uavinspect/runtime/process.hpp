@@ -1,0 +1,85 @@
+#pragma once
+/// @file process.hpp Process plumbing shared by the runtime binaries: signals handled in an
+/// ordinary thread (sigwait, never user code in a signal handler), and a wake-up that DDS
+/// listeners poke so the main loop sleeps until something arrived.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "uavinspect/runtime/dds.hpp"
+
+namespace uavinspect::runtime {
+
+/// Blocks SIGINT and SIGTERM (and SIGUSR1, used to stop the watcher) in the calling thread and
+/// starts a thread that waits for them with sigwait(). Construct it first in main(), before any
+/// DDS thread exists, so every thread inherits the mask. On a signal the flag is set and
+/// `on_signal` runs in the watcher thread.
+class SignalWatcher {
+ public:
+  explicit SignalWatcher(std::function<void(int)> on_signal);
+  ~SignalWatcher();
+  SignalWatcher(const SignalWatcher&) = delete;
+  SignalWatcher& operator=(const SignalWatcher&) = delete;
+  /// The signal received, 0 when none.
+  [[nodiscard]] int received() const { return received_.load(); }
+
+ private:
+  std::function<void(int)> on_signal_;
+  std::atomic<int> received_{0};
+  std::atomic<bool> stopping_{false};
+  std::thread thread_;
+};
+
+/// A counter with a condition variable: DDS listeners notify(), the main loop waits.
+class Wakeup {
+ public:
+  void notify();
+  /// Waits until the counter differs from `seen` or `timeout` passes; updates `seen`.
+  void wait(std::uint64_t& seen, std::chrono::microseconds timeout);
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::uint64_t count_ = 0;
+};
+
+/// A reader listener that only wakes the main loop and queues liveliness losses (the
+/// publication handles of writers that stopped asserting liveliness). Never throws.
+class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  explicit ReaderEvents(Wakeup& w) : wake_(w) {}
+  void on_data_available(eprosima::fastdds::dds::DataReader*) override;
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus&) override;
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& s) override;
+  /// Handles whose liveliness was lost since the last call.
+  std::vector<eprosima::fastdds::dds::InstanceHandle_t> take_lost();
+
+ private:
+  Wakeup& wake_;
+  std::mutex m_;
+  std::vector<eprosima::fastdds::dds::InstanceHandle_t> lost_;
+};
+
+/// Writers' publication-matched events only wake the main loop.
+class WriterEvents : public eprosima::fastdds::dds::DataWriterListener {
+ public:
+  explicit WriterEvents(Wakeup& w) : wake_(w) {}
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus&) override;
+
+ private:
+  Wakeup& wake_;
+};
+
+/// Matched remote endpoints of a reader / writer, not counting this participant's own.
+std::size_t remote_matched(eprosima::fastdds::dds::DataReader* r);
+std::size_t remote_matched(eprosima::fastdds::dds::DataWriter* w);
+
+}  // namespace uavinspect::runtime
