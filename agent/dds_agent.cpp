@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "uavinspect/runtime/convert.hpp"
+#include "uavinspect_msgsPubSubTypes.h"
 
 namespace uavinspect::agent {
 
@@ -44,8 +45,19 @@ struct AgentApp::Dds {
   struct Hello {
     runtime::AgentHello h;
     dds::InstanceHandle_t writer;
+    bool alive = true;
   };
   std::vector<Hello> hellos;
+  // Serialized sizes (CDR payload bytes) of what this agent writes, for the traffic figures.
+  msgs::PositionSamplePubSubType pos_type;
+  msgs::BitsetSamplePubSubType bits_type;
+  msgs::CommandPubSubType cmd_type;
+  std::function<std::uint32_t()> size_of(eprosima::fastdds::dds::TopicDataType& t, void* data) {
+    return t.getSerializedSizeProvider(data);
+  }
+  std::function<std::uint32_t()> pos_size(void* p) { return size_of(pos_type, p); }
+  std::function<std::uint32_t()> bits_size(void* p) { return size_of(bits_type, p); }
+  std::function<std::uint32_t()> cmd_size(void* p) { return size_of(cmd_type, p); }
 };
 
 AgentApp::AgentApp(AgentOptions options) : opt_(std::move(options)) {
@@ -103,15 +115,17 @@ bool AgentApp::id_is_free(std::string& who) {
   msgs::AgentStatus s;
   dds::SampleInfo info;
   while (d.hello_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-    if (info.valid_data) d.hellos.push_back({runtime::from_wire(s), info.publication_handle});
+    // Samples come only from writers that are matched; the instance is ALIVE while one of them
+    // still asserts liveliness (this agent has not written its own hello yet at the first check).
+    if (info.valid_data) {
+      d.hellos.push_back({runtime::from_wire(s), info.publication_handle,
+                          info.instance_state == dds::ALIVE_INSTANCE_STATE});
+    }
   }
-  std::vector<dds::InstanceHandle_t> live;
-  d.hello_r->get_matched_publications(live);
   const dds::InstanceHandle_t own = d.hello_w->get_instance_handle();
-  for (const auto& [h, writer] : d.hellos) {
+  for (const auto& [h, writer, alive] : d.hellos) {
     if (h.sender != opt_.id || writer == own) continue;
-    if (std::find(live.begin(), live.end(), writer) == live.end()) continue;
-    if (h.phase == runtime::AgentPhase::kStopping) continue;
+    if (!alive || h.phase == runtime::AgentPhase::kStopping) continue;
     // Two starting at once: the earlier start (then the lower pid) keeps the id.
     const bool mine_first = start_ns_ < h.start_ns ||
                             (start_ns_ == h.start_ns && ::getpid() < h.pid);
@@ -131,13 +145,18 @@ bool AgentApp::wait_ready() {
   while (!stop_.load()) {
     pump();
     if (node_->last_step() >= 0 || mission_phase_ >= 2) return true;  // the world started
-    const bool world = runtime::remote_matched(d.state_r) >= 1 &&
-                       runtime::remote_matched(d.cmd_w) >= 1;
+    const bool world = runtime::matched_count(d.state_r) >= 1 &&
+                       runtime::matched_count(d.cmd_w) >= 1;
     if (world) world_seen_ = true;
-    const std::size_t matched =
-        std::min({runtime::remote_matched(d.pos_r), runtime::remote_matched(d.pos_w),
-                  runtime::remote_matched(d.bits_r), runtime::remote_matched(d.bits_w)});
-    const std::size_t announced = d.pos_writer_sender.size();  // peers whose announcement arrived
+    // Own writer and reader of a topic match each other: N matched = every peer and itself.
+    const std::size_t all =
+        std::min({runtime::matched_count(d.pos_r), runtime::matched_count(d.pos_w),
+                  runtime::matched_count(d.bits_r), runtime::matched_count(d.bits_w)});
+    const std::size_t matched = all > 0 ? all - 1 : 0;
+    std::size_t announced = 0;  // peers whose announcement arrived (not this agent's own)
+    for (const auto& [handle, sender] : d.pos_writer_sender) {
+      if (sender != opt_.id) ++announced;
+    }
     if (world && matched >= peers && announced >= peers && !ready_sent) {
       publish_hello(runtime::AgentPhase::kReady, static_cast<std::uint32_t>(matched));
       ready_sent = true;
@@ -146,9 +165,12 @@ bool AgentApp::wait_ready() {
       if (!world) return false;
       if (!ready_sent) {
         std::fprintf(stderr,
-                     "uavinspect-agent %d: only %zu of %zu peers matched after %.0f s; waiting "
-                     "for the world to start without the others\n",
-                     opt_.id, matched, peers, opt_.startup_timeout);
+                     "uavinspect-agent %d: after %.0f s: %zu of %zu peers matched (position "
+                     "reader %zu, writer %zu; bitset reader %zu, writer %zu), %zu announcements; "
+                     "waiting for the world to start without the others\n",
+                     opt_.id, opt_.startup_timeout, matched, peers, runtime::matched_count(d.pos_r),
+                     runtime::matched_count(d.pos_w), runtime::matched_count(d.bits_r),
+                     runtime::matched_count(d.bits_w), announced);
         publish_hello(runtime::AgentPhase::kReady, static_cast<std::uint32_t>(matched));
         ready_sent = true;
       }
@@ -207,8 +229,11 @@ void AgentApp::pump() {
 
 void AgentApp::step_on(const runtime::StateMsg& state) {
   Dds& d = *dds_;
+  const auto c0 = Clock::now();
   auto r = node_->step(state);
   if (!r) return;
+  const auto c1 = Clock::now();
+  compute_s_ += std::chrono::duration<double>(c1 - c0).count();
   if (r->new_box) {
     if (d.pos_cft->set_expression_parameters(runtime::box_parameters(*r->new_box)) !=
         ReturnCode_t::RETCODE_OK) {
@@ -218,25 +243,33 @@ void AgentApp::step_on(const runtime::StateMsg& state) {
   const std::int64_t stamp = runtime::wall_ns();
   msgs::PositionSample ps = runtime::to_wire(r->out.position, stamp);
   d.pos_w->write(&ps);
+  sent_samples_ += 1;
+  sent_bytes_ += d.pos_size(&ps)();
   if (r->out.bitset) {
     for (int rec : r->out.bitset->recipients) {
       msgs::BitsetSample bs =
           runtime::to_wire(*r->out.bitset, rec, world_->targets.size(), stamp);
       d.bits_w->write(&bs);
+      sent_samples_ += 1;
+      sent_bytes_ += d.bits_size(&bs)();
     }
   }
   if (state.mode == runtime::ClockMode::kLockstep) {
     // Deterministic delivery: every step-k sample is in its readers' caches before the command
     // lets the world write state k+1.
+    const auto a0 = Clock::now();
     const auto wait = duration(opt_.ack_timeout);
     if (d.pos_w->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK) ++ack_timeouts_;
     if (r->out.bitset && d.bits_w->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK) {
       ++ack_timeouts_;
     }
+    ack_s_ += std::chrono::duration<double>(Clock::now() - a0).count();
   }
   r->command.stamp_ns = runtime::wall_ns();
   msgs::Command c = runtime::to_wire(r->command);
   d.cmd_w->write(&c);
+  sent_samples_ += 1;
+  sent_bytes_ += d.cmd_size(&c)();
 }
 
 int AgentApp::run_checked() {
@@ -308,13 +341,14 @@ int AgentApp::run_checked() {
   publish_hello(runtime::AgentPhase::kRunning, static_cast<std::uint32_t>(n - 1));
 
   // 4. Step on every state until the world ends the mission.
+  const auto run0 = Clock::now();
   std::uint64_t seen = 0;
   auto world_missing_since = Clock::now();
   bool world_missing = false;
   while (!stop_.load()) {
     pump();
     if (mission_phase_ >= 2) break;
-    const bool world = runtime::remote_matched(d.state_r) >= 1;
+    const bool world = runtime::matched_count(d.state_r) >= 1;
     if (world) {
       world_seen_ = true;
       world_missing = false;
@@ -329,6 +363,13 @@ int AgentApp::run_checked() {
     d.wake.wait(seen, std::chrono::milliseconds(20));
   }
   const NodeCounters& c = node_->counters();
+  std::fprintf(stderr,
+               "uavinspect-agent %d: wall %.3f s stepping (%.3f ms per step: core %.3f ms, "
+               "waiting for acknowledgements %.3f ms); sent %lld samples, %lld bytes\n",
+               id, seconds_since(run0), 1e3 * seconds_since(run0) / std::max<double>(1, c.steps),
+               1e3 * compute_s_ / std::max<double>(1, c.steps),
+               1e3 * ack_s_ / std::max<double>(1, c.steps), static_cast<long long>(sent_samples_),
+               static_cast<long long>(sent_bytes_));
   std::fprintf(stderr,
                "uavinspect-agent %d: %lld steps; positions received %lld, used %lld; bitsets "
                "received %lld, used %lld; box changes %lld, box uncovered %lld, radius misses "

@@ -62,6 +62,8 @@ class AgentApp {
   std::ofstream debug_;
   std::int64_t start_ns_ = 0;
   std::int64_t ack_timeouts_ = 0;
+  double compute_s_ = 0.0, ack_s_ = 0.0;  ///< [s] wall in AgentNode::step / acknowledgements
+  std::int64_t sent_samples_ = 0, sent_bytes_ = 0;
   int mission_phase_ = -1;
   bool world_seen_ = false;
 };

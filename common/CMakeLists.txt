@@ -37,6 +37,7 @@ add_library(uavinspect_core STATIC
   src/complete_law.cpp
   src/mission.cpp
   src/results.cpp
+  src/quadrotor.cpp
 )
 target_include_directories(uavinspect_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(uavinspect_core

@@ -1,1 +1,10 @@
-# world_sim: the Fast DDS runtime (issue 4)
+# world_sim: the world simulator process. world_core (no DDS) is the logic the tests drive;
+# dds_world is the thin adapter; main parses the command line.
+add_library(uavinspect_world_core STATIC world_core.cpp)
+target_include_directories(uavinspect_world_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  ${PROJECT_SOURCE_DIR}/idl/include)
+target_link_libraries(uavinspect_world_core PUBLIC uavinspect_core PRIVATE uavinspect_warnings)
+
+add_executable(uavinspect-world main.cpp dds_world.cpp)
+target_link_libraries(uavinspect-world PRIVATE uavinspect_world_core uavinspect_dds CLI11::CLI11
+  nlohmann_json::nlohmann_json Threads::Threads uavinspect_warnings)

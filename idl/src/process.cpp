@@ -4,7 +4,7 @@
 #include <signal.h>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/rtps/common/InstanceHandle.h>
+#include <algorithm>
 
 namespace uavinspect::runtime {
 
@@ -59,7 +59,15 @@ void Wakeup::wait(std::uint64_t& seen, std::chrono::microseconds timeout) {
 
 void ReaderEvents::on_data_available(dds::DataReader*) { wake_.notify(); }
 
-void ReaderEvents::on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus&) {
+void ReaderEvents::on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) {
+  if (s.current_count_change < 0) {  // a writer went away (its participant left or was lost)
+    try {
+      std::lock_guard<std::mutex> lock(m_);
+      lost_.push_back(s.last_publication_handle);
+    } catch (...) {
+      // Never throw out of a listener.
+    }
+  }
   wake_.notify();
 }
 
@@ -86,27 +94,16 @@ void WriterEvents::on_publication_matched(dds::DataWriter*, const dds::Publicati
   wake_.notify();
 }
 
-namespace {
-std::size_t count_remote(const std::vector<dds::InstanceHandle_t>& handles,
-                         const eprosima::fastrtps::rtps::GuidPrefix_t& own) {
-  std::size_t n = 0;
-  for (const auto& h : handles) {
-    if (eprosima::fastrtps::rtps::iHandle2GUID(h).guidPrefix != own) ++n;
-  }
-  return n;
-}
-}  // namespace
-
-std::size_t remote_matched(dds::DataReader* r) {
-  std::vector<dds::InstanceHandle_t> h;
-  r->get_matched_publications(h);
-  return count_remote(h, r->get_subscriber()->get_participant()->guid().guidPrefix);
+std::size_t matched_count(dds::DataReader* r) {
+  dds::SubscriptionMatchedStatus st;
+  r->get_subscription_matched_status(st);
+  return static_cast<std::size_t>(std::max(0, st.current_count));
 }
 
-std::size_t remote_matched(dds::DataWriter* w) {
-  std::vector<dds::InstanceHandle_t> h;
-  w->get_matched_subscriptions(h);
-  return count_remote(h, w->get_publisher()->get_participant()->guid().guidPrefix);
+std::size_t matched_count(dds::DataWriter* w) {
+  dds::PublicationMatchedStatus st;
+  w->get_publication_matched_status(st);
+  return static_cast<std::size_t>(std::max(0, st.current_count));
 }
 
 }  // namespace uavinspect::runtime

@@ -48,8 +48,8 @@ class Wakeup {
   std::uint64_t count_ = 0;
 };
 
-/// A reader listener that only wakes the main loop and queues liveliness losses (the
-/// publication handles of writers that stopped asserting liveliness). Never throws.
+/// A reader listener that only wakes the main loop and queues losses: the publication handles
+/// of writers that stopped asserting liveliness or were unmatched. Never throws.
 class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
  public:
   explicit ReaderEvents(Wakeup& w) : wake_(w) {}
@@ -78,8 +78,10 @@ class WriterEvents : public eprosima::fastdds::dds::DataWriterListener {
   Wakeup& wake_;
 };
 
-/// Matched remote endpoints of a reader / writer, not counting this participant's own.
-std::size_t remote_matched(eprosima::fastdds::dds::DataReader* r);
-std::size_t remote_matched(eprosima::fastdds::dds::DataWriter* w);
+/// Endpoints matched now (the publication / subscription matched status's current_count). A
+/// participant's own writer and reader of one topic match each other and count here. (Fast DDS
+/// 2.9 does not implement get_matched_publications() / get_matched_subscriptions().)
+std::size_t matched_count(eprosima::fastdds::dds::DataReader* r);
+std::size_t matched_count(eprosima::fastdds::dds::DataWriter* w);
 
 }  // namespace uavinspect::runtime
