@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -51,6 +52,11 @@ void validate(const GaussianField& field, const IntegrationOptions& o) {
   }
   if (!(o.cutoff_sigmas > 0.0)) {
     bad_input("IntegrationOptions.cutoff_sigmas", o.cutoff_sigmas, "> 0");
+  }
+  if (o.method == IntegrationMethod::kAnalytic && o.exclude != nullptr) {
+    throw InputError(
+        "density integration: IntegrationOptions.method = kAnalytic with an exclusion set: "
+        "expected kAuto or kCubature (the analytic method integrates over the whole cell)");
   }
 }
 
@@ -224,6 +230,493 @@ struct Region {
   bool live = true;
 };
 
+
+// =============================================================================================
+// Semi-analytic integration (the default when nothing is excluded).
+//
+// For one Gaussian centred at c, in coordinates x = q - c with r = |x| and f = exp(-beta r^2):
+//
+// Mass. G(r) = int_0^r s^2 f(s) ds tends to G_inf = sqrt(pi) / (4 beta^{3/2}), and the field
+// x G(r) / r^3 is smooth with divergence f. On face F (outward unit normal n_F) x . n_F = h_F, the
+// signed distance from c to the plane (offset - n_F . c, > 0 when c is on the cell's side), so
+//   M_c = sum_F h_F int_F G / r^3 dA = G_inf sum_F Omega_F - sum_F T_F,
+//   T_F = h_F int_F H(r) dA,  H(r) = (G_inf - G(r)) / r^3,
+// where Omega_F = h_F int_F r^-3 dA is the signed solid angle of F seen from c; the solid angles
+// add up to 4 pi when c is inside and to 0 when it is outside. H decays like a Gaussian, so only
+// faces near c matter in T_F.
+// Each face integral is a fan of signed triangles (foot point o of c on the plane, edge e):
+// in polar coordinates about o, int_0^R H(sqrt(h^2 + rho^2)) rho drho
+//   = G_inf [erfc(sqrt(beta) |h|) / |h| - erfc(sqrt(beta) r) / r],  r = sqrt(h^2 + R^2),
+// (d/ds of -G_inf erfc(sqrt(beta) s) / s is s H(s)), and R(psi) = d_e / cos(psi) along the edge.
+// With t the coordinate along the edge line from the foot of o (so d psi = d_e dt / (d_e^2 + t^2)
+// and r^2 = rho_e^2 + t^2, rho_e = distance from c to the edge line):
+//   T_F = G_inf [sgn(h) erfc(sqrt(beta) |h|) Theta_F
+//               - h sum_e sgn(delta_e) int erfc(sqrt(beta) r) / r  d_e / (d_e^2 + t^2) dt],
+// Theta_F = the angle the polygon subtends at o (2 pi inside, 0 outside), delta_e = signed
+// in-plane distance from o to the edge line (> 0 on the polygon's side), d_e = |delta_e|.
+// Face Gaussian. Likewise F_F = int_F f dA
+//   = [exp(-beta h^2) Theta_F - sum_e sgn(delta_e) int exp(-beta r^2) d_e / (d_e^2 + t^2) dt] / 2b.
+// Moments. x f = -grad f / (2 beta) gives int_P x f = -sum_F n_F F_F / (2 beta), and
+// div(x f) = 3 f - 2 beta r^2 f gives int_P r^2 f = (3 M_c - sum_F h_F F_F) / (2 beta).
+//
+// Both edge integrands decay like exp(-beta r^2), so each edge needs quadrature only where r is
+// below a cutoff, and nowhere when c is far from the edge line. The integrand depends on the
+// face only through the weight d_e / (d_e^2 + t^2), so an edge's two faces share the nodes.
+// Quadrature: Gauss-Legendre on pieces of the t range. A piece starts no nearer than its own
+// length to the poles t = +-i d_e (pieces double in length from min d_e) and spans a bounded
+// change of beta t^2, larger for pieces whose integrand is small against the Gaussian's scale.
+//
+// Special cases. sgn(0) = +1 and c is inside when every h_F >= 0: this is the limit from inside,
+// and M_c is continuous. When c is within kSingular of an edge of the cell, the faces through
+// it have h_F ~ 0 and the split into Omega_F and T_F is singular; then the exact
+// M_c = sum over the other faces of (G_inf Omega_F - T_F) is used (the faces with |h_F| below
+// kSingular contribute O(|h_F| sqrt(beta)) there and are dropped). When d_e is negligible
+// against the scales of the integrand and the foot of c lies on the edge, the weight is a delta
+// of mass pi and the integral is its value at t = 0 times the weight's integral.
+
+constexpr int kGaussNodes = 8;  // Gauss-Legendre nodes per piece
+// sigma / (cell diameter) above which the cubature is used instead (see integrate_cell).
+constexpr double kWideGaussian = 4.0;
+
+struct LegendreRule {
+  std::array<double, kGaussNodes> x{}, w{};  // on [0, 1]
+};
+
+// Nodes and weights on [0, 1] by Newton's method on P_n, in long double.
+const LegendreRule& legendre_rule() {
+  static const LegendreRule rule = [] {
+    LegendreRule r;
+    const int n = kGaussNodes;
+    for (int i = 0; i < n; ++i) {
+      long double t = std::cos(kPi * (i + 0.75) / (n + 0.5));
+      long double dp = 0.0L;
+      for (int it = 0; it < 100; ++it) {
+        long double p0 = 1.0L, p1 = t;
+        for (int k = 2; k <= n; ++k) {
+          const long double p2 = ((2.0L * k - 1.0L) * t * p1 - (k - 1.0L) * p0) / k;
+          p0 = p1, p1 = p2;
+        }
+        dp = n * (t * p1 - p0) / (t * t - 1.0L);
+        const long double dt = p1 / dp;
+        t -= dt;
+        if (std::abs(dt) < 1e-19L) break;
+      }
+      r.x[i] = static_cast<double>(0.5L * (1.0L - t));
+      r.w[i] = static_cast<double>(1.0L / ((1.0L - t * t) * dp * dp));
+    }
+    return r;
+  }();
+  return rule;
+}
+
+// The cell as the semi-analytic method needs it: unique edges with their (up to two) faces.
+struct CellEdge {
+  Vec3 a;       // start vertex (in the loop of face[0])
+  Vec3 u;       // unit direction
+  double length = 0.0;
+  int faces = 0;               // 1 or 2
+  std::array<int, 2> face{};   // indices into CellGeometry::faces
+  std::array<Vec3, 2> inward{Vec3::Zero(), Vec3::Zero()};  // per face: in-plane unit normal to
+                                                          // the edge, pointing into the face
+};
+struct CellFace {
+  Vec3 n;
+  double offset = 0.0;
+  std::vector<std::pair<int, int>> edges;  // (edge, side)
+  std::vector<Vec3> loop;                  // vertices, counter-clockwise about n
+};
+struct CellGeometry {
+  std::vector<CellFace> faces;
+  std::vector<CellEdge> edges;
+};
+
+CellGeometry prepare_cell(const ConvexPolytope& p) {
+  CellGeometry g;
+  const double scale = std::max(1.0, p.diameter());
+  const double min_edge = 1e-13 * scale;
+  struct Open {
+    int from, to, edge;
+  };
+  std::vector<Open> open;  // directed edges waiting for their twin
+  for (const PolytopeFace& pf : p.faces) {
+    // Distinct consecutive vertices; orientation checked against the plane normal.
+    std::vector<int> idx;
+    for (int v : pf.vertices) {
+      if (idx.empty() || (p.vertices[v] - p.vertices[idx.back()]).norm() > min_edge) idx.push_back(v);
+    }
+    while (idx.size() > 1 && (p.vertices[idx.front()] - p.vertices[idx.back()]).norm() <= min_edge) {
+      idx.pop_back();
+    }
+    if (idx.size() < 3) continue;  // no area
+    Vec3 area = Vec3::Zero();
+    for (std::size_t i = 0; i < idx.size(); ++i) {
+      area += p.vertices[idx[i]].cross(p.vertices[idx[(i + 1) % idx.size()]]);
+    }
+    if (area.dot(pf.plane.normal) < 0.0) std::reverse(idx.begin(), idx.end());
+    CellFace face;
+    face.n = pf.plane.normal;
+    face.offset = pf.plane.offset;
+    const int fi = static_cast<int>(g.faces.size());
+    for (std::size_t i = 0; i < idx.size(); ++i) {
+      const int from = idx[i], to = idx[(i + 1) % idx.size()];
+      face.loop.push_back(p.vertices[from]);
+      const Vec3 d = p.vertices[to] - p.vertices[from];
+      const double len = d.norm();
+      const Vec3 u = d / len;
+      auto twin = std::find_if(open.begin(), open.end(),
+                               [&](const Open& o) { return o.from == to && o.to == from; });
+      if (twin != open.end()) {
+        CellEdge& e = g.edges[twin->edge];
+        e.face[1] = fi;
+        e.inward[1] = face.n.cross(-e.u);
+        e.faces = 2;
+        face.edges.emplace_back(twin->edge, 1);
+        open.erase(twin);
+      } else {
+        CellEdge e;
+        e.a = p.vertices[from];
+        e.u = u;
+        e.length = len;
+        e.faces = 1;
+        e.face[0] = fi;
+        e.inward[0] = face.n.cross(u);
+        open.push_back({from, to, static_cast<int>(g.edges.size())});
+        face.edges.emplace_back(static_cast<int>(g.edges.size()), 0);
+        g.edges.push_back(e);
+      }
+    }
+    g.faces.push_back(std::move(face));
+  }
+  return g;
+}
+
+// Unit-weight integrals of exp(-beta |q - c|^2) over the cell: mass, first moment about c and
+// second moment int |q - c|^2 f about c.
+struct GaussianMoments {
+  double mass = 0.0;
+  Vec3 first = Vec3::Zero();
+  double second = 0.0;
+  double error = 0.0;      // estimated error in mass units
+  std::size_t nodes = 0;   // quadrature nodes used
+};
+
+class AnalyticIntegrator {
+ public:
+  AnalyticIntegrator(const CellGeometry& g, double beta, double cutoff_sigmas)
+      : g_(g),
+        beta_(beta),
+        sqrt_beta_(std::sqrt(beta)),
+        sigma_(1.0 / std::sqrt(2.0 * beta)),
+        cutoff_(cutoff_sigmas * sigma_),
+        g_inf_(std::sqrt(kPi) / (4.0 * beta * std::sqrt(beta))),
+        full_mass_(std::pow(kPi / beta, 1.5)),
+        singular_(kSingular * sigma_) {
+    const std::size_t nf = g.faces.size(), ne = g.edges.size();
+    h_.resize(nf), theta_.resize(nf), dist2_.resize(nf), int_f_.resize(nf), int_t_.resize(nf);
+    delta_.resize(ne), rho2_.resize(ne), t0_.resize(ne), seg2_.resize(ne);
+  }
+
+  GaussianMoments integrate(const Vec3& c);
+
+ private:
+  // Relative size of the quadrature error aimed at, against the Gaussian's scale.
+  static constexpr double kTarget = 1e-13;
+  // A piece spans beta dt^2 <= kSpan exp(u / (2 n)), u = how far (in beta r^2) its integrand
+  // is below the Gaussian's scale: the Gauss-Legendre error on exp(-lambda x) over [0, 1] is
+  // ~ lambda^{2n} (n!)^4 / ((2n + 1) ((2n)!)^3), ~ kTarget at lambda = kSpan for n = 8.
+  static constexpr double kSpan = 4.0;
+  // Distance to an edge of the cell, in sigma, below which c counts as on it.
+  static constexpr double kSingular = 1e-9;
+  // d_e against the integrand's scales below which the weight is taken as a delta.
+  static constexpr double kDelta = 1e-9;
+
+  struct Side {
+    int face;
+    double d, sign, h;
+    double sum_f = 0.0, sum_t = 0.0;
+  };
+  void quadrature(double lo, double hi, double rho2, double r_min2, std::array<Side, 2>& sides,
+                  int count);
+  double solid_angle(const CellFace& f, const Vec3& c) const;
+
+  const CellGeometry& g_;
+  double beta_, sqrt_beta_, sigma_, cutoff_, g_inf_, full_mass_, singular_;
+  std::vector<double> h_, theta_, dist2_, int_f_, int_t_;
+  std::vector<std::array<double, 2>> delta_;
+  std::vector<double> rho2_, t0_, seg2_;
+  std::size_t nodes_ = 0;
+};
+
+// Adds int over |t| in [lo, hi] of {exp(-beta r^2), erfc(sqrt(beta) r) / r} d / (d^2 + t^2) dt,
+// r^2 = rho2 + t^2, to each side's sums (lo >= 0).
+void AnalyticIntegrator::quadrature(double lo, double hi, double rho2, double r_min2,
+                                    std::array<Side, 2>& sides, int count) {
+  const LegendreRule& rule = legendre_rule();
+  double d_min = std::numeric_limits<double>::infinity();
+  bool need_t = false;
+  for (int k = 0; k < count; ++k) {
+    d_min = std::min(d_min, sides[k].d);
+    need_t = need_t || sides[k].h != 0.0;
+  }
+  double tau = lo;
+  while (tau < hi) {
+    double next = tau < d_min ? d_min : 2.0 * tau;
+    const double excess = std::max(0.0, beta_ * (rho2 + tau * tau - r_min2));
+    const double span = kSpan * std::exp(excess / (2.0 * kGaussNodes));
+    next = std::min({next, std::sqrt(tau * tau + span / beta_), hi});
+    const double len = next - tau;
+    for (int j = 0; j < kGaussNodes; ++j) {
+      const double t = tau + len * rule.x[j];
+      const double wt = len * rule.w[j];
+      const double r2 = rho2 + t * t;
+      const double e = std::exp(-beta_ * r2);
+      double q = 0.0;
+      if (need_t) {
+        const double r = std::sqrt(r2);
+        q = std::erfc(sqrt_beta_ * r) / r;
+      }
+      for (int k = 0; k < count; ++k) {
+        const double c = wt * sides[k].d / (sides[k].d * sides[k].d + t * t);
+        sides[k].sum_f += c * e;
+        sides[k].sum_t += c * q;
+      }
+    }
+    nodes_ += kGaussNodes;
+    tau = next;
+  }
+}
+
+// Signed solid angle of face f seen from c (> 0 when c is on the inner side): fan of triangles,
+// each by tan(Omega / 2) = a . (b x c) / (|a||b||c| + (a.b)|c| + (a.c)|b| + (b.c)|a|).
+double AnalyticIntegrator::solid_angle(const CellFace& f, const Vec3& c) const {
+  double omega = 0.0;
+  const Vec3 a = f.loop[0] - c;
+  const double la = a.norm();
+  for (std::size_t i = 1; i + 1 < f.loop.size(); ++i) {
+    const Vec3 b = f.loop[i] - c, d = f.loop[i + 1] - c;
+    const double lb = b.norm(), ld = d.norm();
+    const double num = a.dot(b.cross(d));
+    const double den = la * lb * ld + a.dot(b) * ld + a.dot(d) * lb + b.dot(d) * la;
+    omega += 2.0 * std::atan2(num, den);
+  }
+  return omega;
+}
+
+GaussianMoments AnalyticIntegrator::integrate(const Vec3& c) {
+  GaussianMoments out;
+  const std::size_t nf = g_.faces.size(), ne = g_.edges.size();
+  nodes_ = 0;
+  bool inside = true;
+  double max_out = 0.0, min_h = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < nf; ++f) {
+    h_[f] = g_.faces[f].offset - g_.faces[f].n.dot(c);
+    inside = inside && h_[f] >= 0.0;
+    max_out = std::max(max_out, -h_[f]);
+    min_h = std::min(min_h, h_[f]);
+  }
+  // Outside some face plane by more than the cutoff: negligible. Its mass is at most that of the
+  // half-space beyond that plane.
+  if (max_out > cutoff_) {
+    out.error = 0.5 * full_mass_ * std::erfc(sqrt_beta_ * max_out);
+    return out;
+  }
+  // Deeper than the cutoff inside every face plane: the whole Gaussian. The error is the mass
+  // beyond the ball of radius min_h (chi distribution with 3 degrees of freedom).
+  if (min_h >= cutoff_) {
+    out.mass = full_mass_;
+    out.second = 1.5 / beta_ * full_mass_;
+    const double k = min_h / sigma_;
+    out.error = full_mass_ * (std::erfc(k / std::sqrt(2.0)) +
+                              std::sqrt(2.0 / kPi) * k * std::exp(-0.5 * k * k));
+    return out;
+  }
+
+  // Edge geometry: foot of c on the edge line at t = 0, the edge spans [t0, t0 + length].
+  bool singular = false;
+  for (std::size_t e = 0; e < ne; ++e) {
+    const CellEdge& edge = g_.edges[e];
+    const Vec3 ca = c - edge.a;
+    const double s = ca.dot(edge.u);
+    t0_[e] = -s;
+    rho2_[e] = (ca - s * edge.u).squaredNorm();
+    const double t1 = t0_[e] + edge.length;
+    const double along = t0_[e] > 0.0 ? t0_[e] : (t1 < 0.0 ? t1 : 0.0);
+    seg2_[e] = rho2_[e] + along * along;
+    singular = singular || seg2_[e] <= singular_ * singular_;
+    for (int k = 0; k < edge.faces; ++k) delta_[e][k] = ca.dot(edge.inward[k]);
+  }
+  // Per face: the angle the polygon subtends at the foot point, and the squared distance from c.
+  double r_min2 = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < nf; ++f) {
+    bool all_inside = true, any_outside = false;
+    double d2 = std::numeric_limits<double>::infinity();
+    for (const auto& [e, side] : g_.faces[f].edges) {
+      const double dl = delta_[e][side];
+      any_outside = any_outside || dl < 0.0;
+      all_inside = all_inside && dl > 0.0;
+      d2 = std::min(d2, seg2_[e]);
+    }
+    if (all_inside) {
+      theta_[f] = 2.0 * kPi;
+    } else if (any_outside) {
+      theta_[f] = 0.0;
+    } else {  // the foot point on the polygon's boundary: the interior angle there
+      double sum = 0.0;
+      for (const auto& [e, side] : g_.faces[f].edges) {
+        const double d = delta_[e][side];
+        if (d <= 0.0) continue;
+        const double ta = t0_[e], tb = t0_[e] + g_.edges[e].length;
+        sum += std::atan2(d * (tb - ta), d * d + ta * tb);
+      }
+      theta_[f] = sum;
+    }
+    dist2_[f] = any_outside ? d2 : h_[f] * h_[f];
+    r_min2 = std::min(r_min2, dist2_[f]);
+  }
+  if (inside || singular) r_min2 = 0.0;
+  if (r_min2 > cutoff_ * cutoff_) {
+    out.error = 0.5 * full_mass_ * std::erfc(sqrt_beta_ * std::sqrt(r_min2));
+    return out;
+  }
+  // Integrands below exp(-beta r_cut^2) = exp(-beta r_min^2) exp(-cutoff^2 / (2 sigma^2)) are
+  // dropped: the cutoff is relative to the Gaussian's own scale over the cell.
+  const double rcut2 = r_min2 + cutoff_ * cutoff_;
+  std::fill(int_f_.begin(), int_f_.end(), 0.0);
+  std::fill(int_t_.begin(), int_t_.end(), 0.0);
+
+  for (std::size_t e = 0; e < ne; ++e) {
+    const double rho2 = rho2_[e];
+    if (rho2 >= rcut2) continue;
+    const CellEdge& edge = g_.edges[e];
+    std::array<Side, 2> sides;
+    int count = 0;
+    for (int k = 0; k < edge.faces; ++k) {
+      const int f = edge.face[k];
+      const double dl = delta_[e][k];
+      if (dl == 0.0 || h_[f] * h_[f] >= rcut2) continue;
+      sides[count++] = Side{f, std::abs(dl), dl > 0.0 ? 1.0 : -1.0, h_[f]};
+    }
+    if (count == 0) continue;
+    const double tcut = std::sqrt(rcut2 - rho2);
+    const double ta = t0_[e], tb = t0_[e] + edge.length;
+    // The ranges of |t|: two halves when the foot of c lies on the edge.
+    std::array<std::pair<double, double>, 2> ranges;
+    int nranges = 0;
+    if (ta < 0.0 && tb > 0.0) {
+      ranges[nranges++] = {0.0, std::min(-ta, tcut)};
+      ranges[nranges++] = {0.0, std::min(tb, tcut)};
+    } else {
+      const double lo = std::min(std::abs(ta), std::abs(tb));
+      const double hi = std::max(std::abs(ta), std::abs(tb));
+      if (lo < tcut) ranges[nranges++] = {lo, std::min(hi, tcut)};
+    }
+    const double rho = std::sqrt(rho2);
+    const double scale = std::min(rho, sigma_);
+    for (int i = 0; i < nranges; ++i) {
+      const auto [lo, hi] = ranges[i];
+      if (!(hi > lo)) continue;
+      // Weights narrower than the integrand's scales, at the foot of c: a delta at t = 0.
+      std::array<Side, 2> quad;
+      int nquad = 0;
+      for (int k = 0; k < count; ++k) {
+        Side s = sides[k];
+        if (lo == 0.0 && s.d < kDelta * scale) {
+          const double mass = std::atan2(hi, s.d);
+          int_f_[s.face] += s.sign * mass * std::exp(-beta_ * rho2);
+          int_t_[s.face] += s.sign * mass * (rho > 0.0 ? std::erfc(sqrt_beta_ * rho) / rho : 0.0);
+        } else {
+          quad[nquad++] = s;
+        }
+      }
+      if (nquad == 0) continue;
+      quadrature(lo, hi, rho2, r_min2, quad, nquad);
+      for (int k = 0; k < nquad; ++k) {
+        int_f_[quad[k].face] += quad[k].sign * quad[k].sum_f;
+        int_t_[quad[k].face] += quad[k].sign * quad[k].sum_t;
+      }
+    }
+  }
+
+  double mass = 0.0;
+  if (!singular) mass = inside ? 4.0 * kPi * g_inf_ : 0.0;
+  Vec3 surface = Vec3::Zero();  // sum_F n_F F_F
+  double offset_sum = 0.0;      // sum_F h_F F_F
+  for (std::size_t f = 0; f < nf; ++f) {
+    const double h = h_[f];
+    const bool near_plane = std::abs(h) <= singular_;
+    if (singular && !near_plane) mass += g_inf_ * solid_angle(g_.faces[f], c);
+    if (h * h >= rcut2) continue;
+    const double sgn = h >= 0.0 ? 1.0 : -1.0;
+    const double t_face =
+        g_inf_ * (sgn * std::erfc(sqrt_beta_ * std::abs(h)) * theta_[f] - h * int_t_[f]);
+    if (!(singular && near_plane)) mass -= t_face;
+    const double f_face = (std::exp(-beta_ * h * h) * theta_[f] - int_f_[f]) / (2.0 * beta_);
+    surface += g_.faces[f].n * f_face;
+    offset_sum += h * f_face;
+  }
+  out.mass = mass;
+  out.first = -surface / (2.0 * beta_);
+  out.second = (3.0 * mass - offset_sum) / (2.0 * beta_);
+  // Dropped integrands are below exp(-beta rcut2) relative to exp(-beta r_min2) over a region
+  // of a few sigma^2 per face; the quadrature aims at kTarget of the Gaussian's scale.
+  out.error = full_mass_ * (std::exp(-0.5 * cutoff_ * cutoff_ / (sigma_ * sigma_)) + kTarget) *
+              std::exp(-beta_ * r_min2) * static_cast<double>(nf);
+  out.nodes = nodes_;
+  return out;
+}
+
+// A tetrahedron as a polytope: faces counter-clockwise seen from outside, outward planes.
+ConvexPolytope tetrahedron_polytope(Tetrahedron t) {
+  if ((t[1] - t[0]).dot((t[2] - t[0]).cross(t[3] - t[0])) < 0.0) std::swap(t[1], t[2]);
+  ConvexPolytope p;
+  p.vertices.assign(t.begin(), t.end());
+  for (const std::array<int, 3>& loop : {std::array<int, 3>{0, 2, 1}, std::array<int, 3>{0, 1, 3},
+                                          std::array<int, 3>{0, 3, 2}, std::array<int, 3>{1, 2, 3}}) {
+    PolytopeFace f;
+    f.vertices.assign(loop.begin(), loop.end());
+    const Vec3 n = (t[loop[1]] - t[loop[0]]).cross(t[loop[2]] - t[loop[0]]).normalized();
+    f.plane = HalfSpace{n, n.dot(t[loop[0]])};
+    f.source = kSliverFace;
+    p.faces.push_back(std::move(f));
+  }
+  return p;
+}
+
+// Integrals of the field over the cell by the semi-analytic method.
+CellIntegrals analytic_cell(const ConvexPolytope& cell, const GaussianField& field, const Vec3& p,
+                            const IntegrationOptions& options) {
+  CellIntegrals result;
+  if (cell.empty() || field.alpha == 0.0) return result;
+  const CellGeometry geometry = prepare_cell(cell);
+  if (geometry.faces.empty()) return result;
+  AnalyticIntegrator integ(geometry, field.beta, options.cutoff_sigmas);
+  double mass = 0.0, cost = 0.0, error = 0.0;
+  Vec3 first = Vec3::Zero();
+  for (std::size_t l = 0; l < field.centers.size(); ++l) {
+    const double w = field.weights[l];
+    if (w == 0.0) continue;
+    const Vec3& c = field.centers[l];
+    const GaussianMoments m = integ.integrate(c);
+    result.points += m.nodes;
+    if (m.mass == 0.0 && m.second == 0.0) {
+      error += std::abs(w) * m.error;
+      continue;
+    }
+    const Vec3 cp = c - p;
+    mass += w * m.mass;
+    first += w * (c * m.mass + m.first);
+    cost += w * 0.5 * (m.second + 2.0 * cp.dot(m.first) + cp.squaredNorm() * m.mass);
+    error += std::abs(w) * m.error;
+  }
+  const double a = field.alpha;
+  result.mass = a * mass;              // eq. (11)
+  result.first_moment = a * first;
+  result.cost = a * cost;              // the cell's term of eq. (9)
+  result.error_estimate = std::abs(a) * error;
+  result.kernel_evaluations = result.points;
+  return result;
+}
+
 }  // namespace
 
 double GaussianField::operator()(const Vec3& q) const {
@@ -277,6 +770,26 @@ CellIntegrals integrate_tetrahedra(const std::vector<Tetrahedron>& tetrahedra,
                                    const IntegrationOptions& options) {
   validate(field, options);
   CellIntegrals result;
+  bool wide = false;
+  for (const Tetrahedron& t : tetrahedra) {
+    double d = 0.0;
+    for (const Vec3& a : t)
+      for (const Vec3& b : t) d = std::max(d, (a - b).norm());
+    wide = wide || (tet_volume(t) > 0.0 && 1.0 / std::sqrt(2.0 * field.beta) > kWideGaussian * d);
+  }
+  if (options.method == IntegrationMethod::kAnalytic && !wide) {
+    for (const Tetrahedron& t : tetrahedra) {
+      if (tet_volume(t) == 0.0) continue;
+      const CellIntegrals r = analytic_cell(tetrahedron_polytope(t), field, p, options);
+      result.mass += r.mass;
+      result.first_moment += r.first_moment;
+      result.cost += r.cost;
+      result.error_estimate += r.error_estimate;
+      result.points += r.points;
+      result.kernel_evaluations += r.kernel_evaluations;
+    }
+    return result;
+  }
 
   std::vector<Tetrahedron> tets;
   std::vector<double> volumes;
@@ -465,7 +978,18 @@ CellIntegrals integrate_cell(const ConvexPolytope& cell, const GaussianField& fi
                              const IntegrationOptions& options) {
   validate(field, options);
   if (cell.empty()) return {};
-  return integrate_tetrahedra(cell.tetrahedra(), field, p, options);
+  // Gaussians much wider than the cell: the analytic terms (~ sigma^3 each) cancel down to the
+  // cell's mass (~ D^3), losing ~1e-14 (sigma / D)^3 relatively (and (sigma / D)^4 on the first
+  // moment); the density is nearly polynomial over the cell there and the cubature is cheap.
+  const double sigma = 1.0 / std::sqrt(2.0 * field.beta);
+  const bool wide = sigma > kWideGaussian * cell.diameter();
+  const bool analytic = !wide && (options.method == IntegrationMethod::kAnalytic ||
+                                  (options.method == IntegrationMethod::kAuto &&
+                                   options.exclude == nullptr));
+  if (analytic) return analytic_cell(cell, field, p, options);
+  IntegrationOptions cubature = options;
+  cubature.method = IntegrationMethod::kCubature;
+  return integrate_tetrahedra(cell.tetrahedra(), field, p, cubature);
 }
 
 }  // namespace uavinspect

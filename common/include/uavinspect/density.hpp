@@ -43,15 +43,35 @@ struct GaussianField {
 /// (errors along the boundary largely cancel): rel_tol ~ 1e-2 gives ~1e-3 actual on a plane cut.
 using ExclusionFn = std::function<void(const std::vector<Vec3>& points, std::vector<char>& out)>;
 
+/// How the integrals are computed.
+enum class IntegrationMethod {
+  /// kAnalytic when nothing is excluded (IntegrationOptions::exclude == nullptr), else kCubature.
+  kAuto,
+  /// Semi-analytic, per Gaussian: the divergence theorem reduces the cell integral to face
+  /// integrals and these, in polar coordinates about the Gaussian centre's foot point, to 1-D
+  /// integrals along the edges with closed-form radial parts (see density.cpp). Fixed accuracy
+  /// (~1e-12 of each Gaussian's mass over the cell, plus the cutoff); rel_tol, abs_tol,
+  /// max_depth and max_points do not apply. Cannot exclude space: with exclude set,
+  /// integrate_cell throws InputError. For Gaussians much wider than the cell (sigma > 4 times
+  /// its diameter) its terms cancel badly and the cubature is used instead.
+  kAnalytic,
+  /// Globally adaptive tetrahedral cubature (the reference; the only one honouring exclude).
+  kCubature,
+};
+
 struct IntegrationOptions {
+  IntegrationMethod method = IntegrationMethod::kAuto;
   double rel_tol = 1e-5;  ///< target relative error on the mass and first moment
   double abs_tol = 1e-12; ///< absolute floor on the mass error [1 * m^3]
   /// Maximum recursive subdivisions of a tetrahedron: the finest tetrahedra evaluated have edges
   /// 2^-max_depth of the cell's own tetrahedra. Must be in [1, 12].
   int max_depth = 6;
   /// Gaussians farther than this many standard deviations (sigma = 1/sqrt(2 beta)) from the
-  /// cell's bounding sphere are ignored (exp(-beta d^2) < 1e-12 at the default). This is an
-  /// absolute cut: a cell whose mass comes only from Gaussians near this distance loses accuracy.
+  /// cell's bounding sphere (cubature) or from the cell itself (analytic) are ignored
+  /// (exp(-beta d^2) < 1e-12 at the default). This is an absolute cut: a cell whose mass comes
+  /// only from Gaussians near this distance loses accuracy. The analytic method also drops,
+  /// per Gaussian, integrands below exp(-cutoff_sigmas^2 / 2) times their largest value on the
+  /// cell, which is relative and costs no accuracy on nearly empty cells.
   double cutoff_sigmas = 7.5;
   const ExclusionFn* exclude = nullptr;  ///< nullptr: integrate over the whole cell (Q, the paper)
   /// Budget of quadrature points per cell; refinement stops (with the best estimate so far) when
@@ -69,8 +89,11 @@ struct CellIntegrals {
   /// or times 1 with an exclusion), with c, R the centre and radius of the cell's bounding sphere
   /// and D the largest distance from p to the cell.
   double error_estimate = 0.0;
-  std::size_t points = 0;             ///< quadrature points at which phi was evaluated
-  std::size_t kernel_evaluations = 0; ///< (point, Gaussian) pairs evaluated, i.e. exp() calls
+  /// Cubature: quadrature points at which phi was evaluated. Analytic: 1-D quadrature nodes
+  /// along edges, each for one Gaussian.
+  std::size_t points = 0;
+  /// Cubature: (point, Gaussian) pairs evaluated, i.e. exp() calls. Analytic: as points.
+  std::size_t kernel_evaluations = 0;
   /// C_V of eq. (11); when the mass is below `min_mass` returns `fallback` (documented choice:
   /// the caller passes the geometric centroid).
   [[nodiscard]] Vec3 centroid(const Vec3& fallback, double min_mass = 1e-300) const {
@@ -78,16 +101,18 @@ struct CellIntegrals {
   }
 };
 
-/// Integrals of `field` over `cell` (its tetrahedra()) w.r.t. the UAV position p [m]: eqs. (9),
-/// (11). An empty cell gives zeros. Throws InputError for inconsistent field sizes, beta <= 0 or
-/// out-of-range options.
+/// Integrals of `field` over `cell` w.r.t. the UAV position p [m]: eqs. (9), (11), by
+/// options.method (the cubature runs on cell.tetrahedra()). An empty cell gives zeros. Throws
+/// InputError for inconsistent field sizes, beta <= 0, out-of-range options, or kAnalytic
+/// together with an exclusion.
 CellIntegrals integrate_cell(const ConvexPolytope& cell, const GaussianField& field, const Vec3& p,
                              const IntegrationOptions& options = {});
 
 using Tetrahedron = std::array<Vec3, 4>;
 
 /// As integrate_cell, over the union of non-overlapping tetrahedra (any orientation; zero-volume
-/// ones are skipped). The tolerance applies to the union as a whole.
+/// ones are skipped). kAuto means kCubature here, whose tolerance applies to the union as a
+/// whole; kAnalytic integrates each tetrahedron as a polytope and adds them up.
 CellIntegrals integrate_tetrahedra(const std::vector<Tetrahedron>& tetrahedra,
                                    const GaussianField& field, const Vec3& p,
                                    const IntegrationOptions& options = {});
