@@ -35,6 +35,8 @@ add_library(uavinspect_core STATIC
   src/world.cpp
   src/agent_core.cpp
   src/complete_law.cpp
+  src/routing.cpp
+  src/tour.cpp
   src/mission.cpp
   src/results.cpp
   src/quadrotor.cpp

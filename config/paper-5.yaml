@@ -20,7 +20,7 @@ inspection:                             # eq. (13)
   rule: radius                          # radius | paper-half-square
   r: 10.0                               # > 0 [m] (radius) or [m^2] (paper-half-square)
 control:                                # eqs. (15), (18)-(20)
-  law: paper-normalised                 # paper-literal | paper-normalised | complete
+  law: paper-normalised                 # paper-literal | paper-normalised | complete | greedy | centralised-tour
   kp: 0.32                              # > 0
   kd: 0.86                              # > 0
   mu_o: 1000.0                          # >= 0, eq. (19)
@@ -30,9 +30,14 @@ limits:
   a_max: 10.0                           # > 0 [m/s^2]
   clearance_margin: 3.0                 # >= 0 [m] to the object's surface
   separation: 3.0                       # >= 0 [m] between two UAVs
-complete:                               # the complete law only
-  stall_speed: 0.5                      # > 0 [m/s]
-  stall_time: 2.0                       # > 0 [s]
+complete:                               # complete law and its baselines
+  stall_speed: 0.5                      # > 0 [m/s] stuck: slower than this
+  stall_time: 2.0                       # > 0 [s] ... without progress this long
+  plan_buffer: 2.0                      # >= 0 [m] paths: margin + this
+  guard_buffer: 0.5                     # >= 0 [m] safety filter floor
+  brake_fraction: 0.5                   # (0, 1] of a_max for braking
+  claim_weight: 0.5                     # [0, 1] empty-cell goal choice
+  replan_period: 0.5                    # > 0 [s]
 uavs:
   count: 5                              # 1 to 256
   start:                                # [m] inside Q, outside W (Section VI-B)

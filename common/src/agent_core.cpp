@@ -35,7 +35,7 @@ AgentCore::AgentCore(std::shared_ptr<const World> world, int id)
     };
     integration_.exclude = &exclusion_;
   }
-  if (c.law == LawVariant::kComplete) complete_ = std::make_unique<CompleteLaw>(*world_, id);
+  if (uses_goal_layer(c.law)) complete_ = std::make_unique<CompleteLaw>(*world_, id);
 }
 
 AgentCore::~AgentCore() = default;

@@ -1,15 +1,140 @@
+// The complete law and the greedy / centralised-tour baselines: goal layer, path tracking and the
+// velocity safety filter. docs/algorithm.md, "The complete law", explains every part.
 #include "uavinspect/complete_law.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "uavinspect/control.hpp"
+#include "uavinspect/tour.hpp"
 
 namespace uavinspect {
+namespace {
 
-CompleteLaw::CompleteLaw(const World& world, int id) : world_(world), id_(id) {}
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
-void CompleteLaw::shape_weights(const InspectionBits& /*bits*/, std::vector<double>& /*w*/) const {}
+/// Solves the equality-constrained projection v = desired + A^T lambda, A v = b for the rows in
+/// `rows` (1 to 3). Returns false when the normals are (nearly) dependent.
+bool solve_active(const Vec3& desired, std::span<const VelocityConstraint> cs,
+                  const int* rows, int m, Vec3& v) {
+  Eigen::Matrix3d g = Eigen::Matrix3d::Identity();
+  Vec3 rhs = Vec3::Zero();
+  for (int a = 0; a < m; ++a) {
+    const VelocityConstraint& ca = cs[static_cast<std::size_t>(rows[a])];
+    rhs[a] = ca.bound - ca.normal.dot(desired);
+    for (int b = 0; b < m; ++b) g(a, b) = ca.normal.dot(cs[static_cast<std::size_t>(rows[b])].normal);
+  }
+  const Eigen::MatrixXd gm = g.topLeftCorner(m, m);
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(gm);
+  if (lu.rank() < m) return false;
+  const Eigen::VectorXd lambda = lu.solve(rhs.head(m));
+  v = desired;
+  for (int a = 0; a < m; ++a) v += lambda[a] * cs[static_cast<std::size_t>(rows[a])].normal;
+  return true;
+}
+
+double worst_violation(const Vec3& v, std::span<const VelocityConstraint> cs) {
+  double w = 0.0;
+  for (const auto& c : cs) w = std::max(w, c.bound - c.normal.dot(v));
+  return w;
+}
+
+/// Exact projection onto the polyhedron (all constraints in `cs`), or false if it is empty.
+bool project_exact(const Vec3& desired, std::span<const VelocityConstraint> cs, Vec3& out,
+                   Vec3& least_bad, double& least_bad_violation) {
+  constexpr double kTol = 1e-9;
+  const auto consider = [&](const Vec3& v, double& best, bool& found) {
+    const double viol = worst_violation(v, cs);
+    if (viol < least_bad_violation) {
+      least_bad_violation = viol;
+      least_bad = v;
+    }
+    if (viol <= kTol) {
+      const double dist = (v - desired).squaredNorm();
+      if (dist < best) {
+        best = dist;
+        out = v;
+        found = true;
+      }
+    }
+  };
+  double best = kInf;
+  bool found = false;
+  consider(desired, best, found);
+  if (found) return true;
+  const int m = static_cast<int>(cs.size());
+  int rows[3];
+  Vec3 v;
+  for (int i = 0; i < m; ++i) {
+    rows[0] = i;
+    if (solve_active(desired, cs, rows, 1, v)) consider(v, best, found);
+    for (int j = i + 1; j < m; ++j) {
+      rows[1] = j;
+      if (solve_active(desired, cs, rows, 2, v)) consider(v, best, found);
+      for (int k = j + 1; k < m; ++k) {
+        rows[2] = k;
+        if (solve_active(desired, cs, rows, 3, v)) consider(v, best, found);
+      }
+    }
+  }
+  return found;
+}
+
+/// Unit vector perpendicular to n, horizontal when possible ("keep right" for head-on meetings).
+Vec3 right_of(const Vec3& n) {
+  Vec3 r = n.cross(Vec3::UnitZ());
+  if (r.norm() < 1e-6) r = n.cross(Vec3::UnitX());
+  return r.normalized();
+}
+
+}  // namespace
+
+bool uses_goal_layer(LawVariant law) {
+  return law == LawVariant::kComplete || law == LawVariant::kGreedy ||
+         law == LawVariant::kCentralisedTour;
+}
+
+RoutingOptions routing_options(const ScenarioConfig& c, double inspection_distance) {
+  RoutingOptions o;
+  o.clearance = c.clearance_margin + c.plan_buffer;
+  o.region_inset = 1.5;
+  o.viewpoint_reach = 0.8 * inspection_distance;
+  return o;
+}
+
+double approach_limit(double room, double decel) {
+  if (room >= 0) return std::sqrt(2.0 * decel * room);
+  return -std::min(2.0, 2.0 * -room);
+}
+
+Vec3 project_velocity(const Vec3& desired, std::span<const VelocityConstraint> constraints,
+                      double v_max, bool* feasible) {
+  std::vector<VelocityConstraint> cs(constraints.begin(), constraints.end());
+  // Soft constraints in the order they are given up: smallest share first (stable).
+  std::stable_sort(cs.begin(), cs.end(), [](const VelocityConstraint& a, const VelocityConstraint& b) {
+    const double ka = a.hard ? 2.0 : a.share, kb = b.hard ? 2.0 : b.share;
+    return ka > kb;
+  });
+  Vec3 out = desired, least_bad = desired;
+  double least = kInf;
+  bool ok = project_exact(desired, cs, out, least_bad, least);
+  bool gave_up = false;
+  while (!ok && !cs.empty() && !cs.back().hard) {
+    cs.pop_back();
+    gave_up = true;
+    least = kInf;
+    ok = project_exact(desired, cs, out, least_bad, least);
+  }
+  if (!ok) {
+    out = least_bad;
+    gave_up = true;
+  }
+  if (feasible != nullptr) *feasible = !gave_up;
+  const double s = out.norm();
+  if (s > v_max) out *= v_max / s;
+  return out;
+}
 
 Vec3 limit_command(const Vec3& u, const Vec3& v, double v_max, double a_max, double dt) {
   Vec3 out = u;
@@ -27,80 +152,414 @@ Vec3 limit_command(const Vec3& u, const Vec3& v, double v_max, double a_max, dou
   return out;
 }
 
-Vec3 CompleteLaw::command(const AgentInput& in, AgentDiagnostics& d, const InspectionBits& bits,
-                          const std::vector<Generator>& others) {
+CompleteLaw::CompleteLaw(const World& world, int id)
+    : world_(world), id_(id), law_(world.config.law) {
+  if (world_.routing) {
+    graph_ = world_.routing.get();
+  } else {
+    own_graph_ = std::make_unique<RoutingGraph>(
+        *world_.surface, world_.config.region, world_.projected,
+        routing_options(world_.config, world_.inspection_radius));
+    graph_ = own_graph_.get();
+  }
+  if (law_ == LawVariant::kCentralisedTour) {
+    if (world_.tour) {
+      route_ = world_.tour->routes.at(static_cast<std::size_t>(id));
+    } else {
+      const TourPlan plan = plan_centralised_tours(*graph_, world_.starts);
+      route_ = plan.routes.at(static_cast<std::size_t>(id));
+    }
+  }
+}
+
+void CompleteLaw::shape_weights(const InspectionBits& /*bits*/, std::vector<double>& /*w*/) const {}
+
+void CompleteLaw::update_neighbours(const AgentInput& in) {
+  for (const PositionMsg& m : in.positions) {
+    if (m.sender == id_ || !m.position.allFinite()) continue;
+    auto it = neighbours_.find(m.sender);
+    if (it == neighbours_.end()) {
+      neighbours_[m.sender] = Neighbour{m.position, m.t, Vec3::Zero(), false};
+      continue;
+    }
+    Neighbour& nb = it->second;
+    if (m.t > nb.t) {
+      const double span = m.t - nb.t;
+      // A velocity from two fixes up to 1 s apart; older fixes are too stale to differentiate.
+      if (span <= 1.0 + 1e-9) {
+        nb.v = (m.position - nb.p) / span;
+        nb.has_v = true;
+      } else {
+        nb.has_v = false;
+      }
+      nb.p = m.position;
+      nb.t = m.t;
+    }
+  }
+  // Forget UAVs not heard of for 2 s (they left the filter or were dropped).
+  for (auto it = neighbours_.begin(); it != neighbours_.end();) {
+    if (in.t - it->second.t > 2.0) {
+      it = neighbours_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void CompleteLaw::choose_goal(const AgentInput& in, const AgentDiagnostics& d,
+                              const InspectionBits& bits) {
   const ScenarioConfig& c = world_.config;
   const Vec3& p = in.measured.p;
   const Vec3& v = in.measured.v;
+  const RoutingGraph& g = *graph_;
+  const std::size_t nt = g.target_count();
+  const auto open = [&](std::size_t l) {
+    if (bits.inspected(l) || !g.reachable(l)) return false;
+    const auto b = blocked_.find(static_cast<int>(l));
+    return b == blocked_.end() || b->second <= in.t;
+  };
+  const int previous = goal_;
+  goal_ = -1;
+  next_ = -1;
 
-  // Stall detection: slow and nothing new for stall_time -> fly to uninspected targets.
-  const bool progress = d.newly_inspected + d.merged > 0;
-  if (!progress && v.norm() < c.stall_speed) {
-    quiet_time_ += c.dt;
-  } else if (progress) {
-    quiet_time_ = 0.0;
-  }
-  if (quiet_time_ >= c.stall_time) goal_mode_ = true;
-
-  Vec3 u;
-  if (goal_mode_) {
-    if (goal_ >= 0 && bits.inspected(static_cast<std::size_t>(goal_))) goal_ = -1;
-    if (goal_ < 0) {
-      double best_in = 1e300, best_any = 1e300;
-      int in_cell = -1, any = -1;
-      for (std::size_t l = 0; l < world_.projected.size(); ++l) {
-        if (bits.inspected(l)) continue;
-        const double dist = (world_.projected[l] - p).squaredNorm();
-        if (dist < best_any) {
-          best_any = dist;
-          any = static_cast<int>(l);
-        }
-        if (dist < best_in && d.cell.polytope.contains(world_.projected[l], 1e-6)) {
-          best_in = dist;
-          in_cell = static_cast<int>(l);
+  if (law_ == LawVariant::kCentralisedTour) {
+    while (route_pos_ < route_.size() && bits.inspected(static_cast<std::size_t>(route_[route_pos_])))
+      ++route_pos_;
+    for (std::size_t k = route_pos_; k < route_.size(); ++k) {
+      if (!open(static_cast<std::size_t>(route_[k]))) continue;
+      if (goal_ < 0) {
+        goal_ = route_[k];
+      } else {
+        next_ = route_[k];
+        break;
+      }
+    }
+  } else if (law_ == LawVariant::kGreedy) {
+    // Nearest uninspected projected target (straight-line distance) in the own cell; with none
+    // there, the nearest anywhere.
+    double best_in = kInf, best_any = kInf;
+    int in_cell = -1, any = -1;
+    for (std::size_t l = 0; l < nt; ++l) {
+      if (!open(l)) continue;
+      const double dist = (g.viewpoint(l) - p).squaredNorm();
+      if (dist < best_any) {
+        best_any = dist;
+        any = static_cast<int>(l);
+      }
+      if (dist < best_in && d.cell.polytope.contains(g.viewpoint(l), 1e-6)) {
+        best_in = dist;
+        in_cell = static_cast<int>(l);
+      }
+    }
+    goal_ = in_cell >= 0 ? in_cell : any;
+  } else {
+    // Complete: estimated flight time along the routing graph, with the turn the current
+    // velocity needs; own-cell targets first; with none, the target this UAV can claim soonest
+    // relative to its current (Voronoi) owner.
+    const ShortestPaths sp = g.from_point(p);
+    const auto first_leg = [&](std::size_t l) {
+      int x = static_cast<int>(l);
+      for (int guard = 0; guard < 100000 && sp.parent[static_cast<std::size_t>(x)] >= 0; ++guard)
+        x = sp.parent[static_cast<std::size_t>(x)];
+      const Vec3 dir = g.node(x) - p;
+      const double n = dir.norm();
+      return n > 1e-9 ? Vec3(dir / n) : Vec3::Zero();
+    };
+    const auto flight_time = [&](std::size_t l) {
+      const Vec3 dir = first_leg(l);
+      return sp.dist[l] / c.v_max + (c.v_max * dir - v).norm() / c.a_max;
+    };
+    std::vector<int> own;
+    for (std::size_t l = 0; l < nt; ++l) {
+      if (open(l) && std::isfinite(sp.dist[l]) && d.cell.polytope.contains(g.viewpoint(l), 1e-6))
+        own.push_back(static_cast<int>(l));
+    }
+    double best = kInf;
+    if (!own.empty()) {
+      for (const int l : own) {
+        const double s = flight_time(static_cast<std::size_t>(l));
+        if (s < best) {
+          best = s;
+          goal_ = l;
         }
       }
-      goal_ = in_cell >= 0 ? in_cell : any;
-    }
-    if (goal_ >= 0) {
-      const Vec3 to = world_.projected[static_cast<std::size_t>(goal_)] - p;
-      const double dist = to.norm();
-      const double speed = std::min(c.v_max, std::sqrt(2.0 * 0.5 * c.a_max * dist));
-      const Vec3 v_des = dist > 1e-9 ? Vec3(to * (speed / dist)) : Vec3::Zero();
-      d.attraction = (v_des - v) / 0.5;
+      // Hysteresis: keep the previous goal while it is in the cell and nearly as good.
+      if (previous >= 0 && previous != goal_ &&
+          std::find(own.begin(), own.end(), previous) != own.end() &&
+          flight_time(static_cast<std::size_t>(previous)) <= best + c.replan_period) {
+        goal_ = previous;
+      }
     } else {
-      d.attraction = -c.kd * v;
+      for (std::size_t l = 0; l < nt; ++l) {
+        if (!open(l) || !std::isfinite(sp.dist[l])) continue;
+        double owner = kInf;
+        for (const auto& [j, nb] : neighbours_) owner = std::min(owner, (nb.p - g.viewpoint(l)).norm());
+        if (!std::isfinite(owner)) owner = 0.0;
+        const double s = flight_time(l) - c.claim_weight * owner / c.v_max;
+        if (s < best) {
+          best = s;
+          goal_ = static_cast<int>(l);
+        }
+      }
     }
-  } else {
-    d.attraction = centroidal_control(LawVariant::kPaperNormalised, c.kp, c.kd,
-                                      d.integrals.mass, d.centroid, p, v);
+    // The target expected after this one (for the speed through the goal): the nearest open
+    // own-cell target to the goal.
+    if (goal_ >= 0) {
+      double bn = kInf;
+      for (const int l : own) {
+        if (l == goal_) continue;
+        const double dist = (g.viewpoint(static_cast<std::size_t>(l)) -
+                             g.viewpoint(static_cast<std::size_t>(goal_)))
+                                .squaredNorm();
+        if (dist < bn) {
+          bn = dist;
+          next_ = l;
+        }
+      }
+    }
+    waypoints_.clear();
+    if (goal_ >= 0) {
+      const GraphPath path = sp.path_to(goal_);
+      for (const int x : path.nodes) waypoints_.push_back(g.node(x));
+    }
+  }
+  if (law_ != LawVariant::kComplete) {
+    waypoints_.clear();
+    if (goal_ >= 0) {
+      const ShortestPaths sp = g.from_point(p);
+      const GraphPath path = sp.path_to(goal_);
+      for (const int x : path.nodes) waypoints_.push_back(g.node(x));
+    }
+  }
+  if (goal_ >= 0 && waypoints_.empty()) waypoints_.push_back(g.viewpoint(static_cast<std::size_t>(goal_)));
+  if (goal_ != previous) {
+    progress_best_ = kInf;
+    progress_time_ = in.t;
+  }
+  next_replan_ = in.t + c.replan_period;
+}
+
+Vec3 CompleteLaw::track(const Vec3& p, const Vec3& v) {
+  const ScenarioConfig& c = world_.config;
+  const RoutingGraph& g = *graph_;
+  if (goal_ < 0 || waypoints_.empty()) {
+    return Vec3::Zero();
+  }
+  // String pulling: aim at the farthest of the next few waypoints in clear sight; drop the ones
+  // before it.
+  const double sight = std::min(g.options().clearance, 0.9 * world_.surface->distance(p));
+  std::size_t aim = 0;
+  for (std::size_t k = std::min<std::size_t>(waypoints_.size(), 4); k-- > 1;) {
+    if (g.sight_clear(p, waypoints_[k], sight)) {
+      aim = k;
+      break;
+    }
+  }
+  if (aim > 0) waypoints_.erase(waypoints_.begin(), waypoints_.begin() + static_cast<std::ptrdiff_t>(aim));
+  const Vec3 carrot = waypoints_.front();
+  double remaining = (carrot - p).norm();
+  for (std::size_t k = 1; k < waypoints_.size(); ++k) remaining += (waypoints_[k] - waypoints_[k - 1]).norm();
+  progress_ = remaining;
+
+  // Speed at the goal: full speed through when the next target lies straight ahead, slower for
+  // a turn, zero when nothing follows.
+  const Vec3 goal_pt = waypoints_.back();
+  double v_end = 0.0;
+  if (next_ >= 0) {
+    const Vec3 in_dir = waypoints_.size() > 1 ? Vec3(goal_pt - waypoints_[waypoints_.size() - 2])
+                                              : Vec3(goal_pt - p);
+    const Vec3 out_dir = g.viewpoint(static_cast<std::size_t>(next_)) - goal_pt;
+    double cosang = 1.0;
+    if (in_dir.norm() > 1e-6 && out_dir.norm() > 1e-6) cosang = in_dir.normalized().dot(out_dir.normalized());
+    v_end = c.v_max * std::max(0.2, 0.5 * (1.0 + cosang));
+  }
+  // The target is inspected within the inspection distance of its projected point, before the
+  // viewpoint is reached: brake for the point that much earlier than the viewpoint.
+  const double slack =
+      0.8 * std::max(0.0, world_.inspection_radius -
+                              (g.viewpoint(static_cast<std::size_t>(goal_)) -
+                               world_.projected[static_cast<std::size_t>(goal_)]).norm());
+  const double room = std::max(0.0, remaining - slack);
+  const double decel = c.brake_fraction * c.a_max;
+  double speed = std::min(c.v_max, std::sqrt(v_end * v_end + 2.0 * decel * room));
+  const Vec3 to = carrot - p;
+  const double dist = to.norm();
+  if (dist < 1e-9) return Vec3::Zero();
+  // Never faster than what stops at the carrot itself when it is the last waypoint.
+  if (waypoints_.size() == 1 && next_ < 0) speed = std::min(speed, std::sqrt(2.0 * decel * dist));
+  (void)v;
+  return to * (speed / dist);
+}
+
+std::vector<VelocityConstraint> CompleteLaw::constraints(const AgentInput& in,
+                                                         const Vec3& v_des) const {
+  const ScenarioConfig& c = world_.config;
+  const Vec3& p = in.measured.p;
+  const Vec3& v = in.measured.v;
+  const double decel = c.brake_fraction * c.a_max;
+  const double speed = v.norm();
+  // Approach speeds this fast or faster can never bind below v_max: leave such constraints out.
+  const double never = -(c.v_max + 1.0);
+  std::vector<VelocityConstraint> out;
+  const auto add = [&](const Vec3& n, double bound, bool hard) {
+    if (bound <= never) return;
+    for (const auto& e : out) {
+      if (e.hard == hard && e.normal.dot(n) > 0.995 && std::abs(e.bound - bound) < 0.05) return;
+    }
+    out.push_back({n, bound, hard});
+  };
+
+  // The real surface: the closest point to p, and to points ahead along the current and the
+  // desired velocity (so a wall met at an angle, or a concave corner, is seen before the
+  // closest-point normal turns towards it).
+  const double floor_s = c.clearance_margin + c.guard_buffer;
+  const double step_travel = speed * c.dt + 0.5 * c.a_max * c.dt * c.dt;  // the most of one step
+  const double d0 = world_.surface->distance(p);
+  std::vector<Vec3> probes{p};
+  const double reach = (c.v_max * c.v_max) / (2.0 * decel) + 2.0;
+  if (d0 < floor_s + reach + step_travel) {
+    for (const Vec3& dir : {v, v_des}) {
+      const double s = dir.norm();
+      if (s < 1e-6) continue;
+      const Vec3 u = dir / s;
+      const double ahead = std::min(reach, s * s / (2.0 * decel) + 2.0 + s * c.dt);
+      for (const double f : {0.35, 0.7, 1.0}) probes.push_back(p + f * ahead * u);
+    }
+  }
+  for (std::size_t k = 0; k < probes.size(); ++k) {
+    const Vec3 cp = world_.surface->closest_point(probes[k]);
+    Vec3 n = p - cp;
+    double dist = n.norm();
+    if (dist < 1e-9) continue;
+    n /= dist;
+    if (k == 0 && dist < floor_s && world_.surface->inside(p)) {
+      n = -n;
+      dist = -dist;
+    }
+    add(n, -approach_limit(dist - floor_s - step_travel, decel), true);
   }
 
-  // Safety: keep clear of the real surface and of the other UAVs.
-  d.repulsion = Vec3::Zero();
-  const double guard = c.clearance_margin + 4.0;
-  const Vec3 closest = world_.surface->closest_point(p);
-  Vec3 away = p - closest;
-  double dist = away.norm();
-  if (world_.surface->inside(p)) {
-    away = -away;
+  // Q's faces (positions inside Q, with a 0.5 m buffer).
+  const double floor_q = 0.5;
+  for (int k = 0; k < 3; ++k) {
+    Vec3 e = Vec3::Zero();
+    e[k] = 1.0;
+    add(e, -approach_limit(p[k] - c.region.lo[k] - floor_q - step_travel, decel), true);
+    add(-e, -approach_limit(c.region.hi[k] - p[k] - floor_q - step_travel, decel), true);
   }
-  if (dist > 1e-9 && dist < guard) {
-    const Vec3 nrm = away / dist;
-    const double depth = (guard - dist) / (guard - c.clearance_margin + 1e-9);
-    d.repulsion += c.a_max * std::min(1.0, depth) * nrm;
-    const double vin = v.dot(nrm);
-    if (vin < 0) d.repulsion -= vin * nrm / 0.5;
+
+  // Other UAVs, from their last published positions moved on by their estimated velocity to
+  // now. The pair's constraint on the relative velocity, n.(v_i - v_j) >= -sqrt(2 a room), is
+  // shared (reciprocally, as in ORCA): each UAV corrects its share of the pair's error, and the
+  // share is larger for the UAV that is doing the approaching (the follower in a queue), so a
+  // UAV squeezed between a leader and a follower only has to yield a little to the follower.
+  const double floor_u = c.separation + c.guard_buffer;
+  for (const auto& [j, nb] : neighbours_) {
+    const Vec3 vj = nb.has_v ? nb.v : Vec3::Zero();
+    const Vec3 pj = nb.p + vj * std::max(0.0, in.t - nb.t);
+    Vec3 n = p - pj;
+    double dist = n.norm();
+    if (dist < 1e-9) {
+      n = (id_ < j ? -1.0 : 1.0) * Vec3::UnitX();
+    } else {
+      n /= dist;
+    }
+    const double room = dist - floor_u - (speed + vj.norm()) * c.dt - c.a_max * c.dt * c.dt;
+    const double b_rel = -approach_limit(room, decel);
+    const double g0 = n.dot(v - vj) - b_rel;  // >= 0: the pair is within its envelope
+    const double mine = -n.dot(v), theirs = n.dot(vj);  // speeds towards each other
+    const double share =
+        std::clamp(0.5 + 0.5 * (mine - theirs) / (std::abs(mine) + std::abs(theirs) + 1.0), 0.1, 0.9);
+    VelocityConstraint k{n, n.dot(v) - share * g0, false, share};
+    if (k.bound > never) out.push_back(k);
   }
-  for (const Generator& g : others) {
-    const Vec3 diff = p - g.position;
-    const double s = diff.norm();
-    const double sguard = c.separation + 3.0;
-    if (s > 1e-9 && s < sguard) d.repulsion += c.a_max * (sguard - s) / sguard * diff / s;
+  // Keep the tightest 14 (by slack at the desired velocity); the QP enumerates subsets of 3.
+  if (out.size() > 14) {
+    std::stable_sort(out.begin(), out.end(), [&](const VelocityConstraint& a, const VelocityConstraint& b) {
+      return a.normal.dot(v_des) - a.bound < b.normal.dot(v_des) - b.bound;
+    });
+    out.resize(14);
   }
-  u = d.attraction + d.repulsion;
-  (void)id_;
-  return limit_command(u, v, c.v_max, c.a_max, c.dt);
+  return out;
+}
+
+Vec3 CompleteLaw::command(const AgentInput& in, AgentDiagnostics& d, const InspectionBits& bits,
+                          const std::vector<Generator>& /*others*/) {
+  const ScenarioConfig& c = world_.config;
+  const Vec3& p = in.measured.p;
+  const Vec3& v = in.measured.v;
+  t_ = in.t;
+  update_neighbours(in);
+
+  // Goal layer.
+  const bool goal_done = goal_ >= 0 && bits.inspected(static_cast<std::size_t>(goal_));
+  const bool left_cell = law_ != LawVariant::kCentralisedTour && goal_ >= 0 &&
+                         !d.cell.polytope.contains(graph_->viewpoint(static_cast<std::size_t>(goal_)), 1e-6);
+  if (goal_ < 0 || goal_done || in.t >= next_replan_ || (left_cell && law_ == LawVariant::kGreedy)) {
+    choose_goal(in, d, bits);
+  }
+  Vec3 v_des = track(p, v);
+  // Stuck: the remaining path has not shrunk by 1 m for a while -> leave this goal for a while.
+  if (goal_ >= 0) {
+    if (progress_ < progress_best_ - 1.0) {
+      progress_best_ = progress_;
+      progress_time_ = in.t;
+    } else if ((in.t - progress_time_ >= c.stall_time && v.norm() < c.stall_speed) ||
+               in.t - progress_time_ >= 4.0 * c.stall_time) {
+      blocked_[goal_] = in.t + 10.0 * c.stall_time;
+      choose_goal(in, d, bits);
+      v_des = track(p, v);
+    }
+  }
+  if (goal_ < 0) {
+    // Nothing left that this UAV can reach: the paper's centroidal behaviour (eq. (15),
+    // normalised) as a velocity reference, so it still spreads over the remaining density.
+    const Vec3 uc = centroidal_control(LawVariant::kPaperNormalised, c.kp, c.kd,
+                                       d.integrals.mass, d.centroid, p, Vec3::Zero());
+    v_des = uc / c.kd;
+    if (v_des.norm() > c.v_max) v_des *= c.v_max / v_des.norm();
+  }
+
+  // Safety filter.
+  std::vector<VelocityConstraint> cs = constraints(in, v_des);
+  // Head-on meetings: a UAV constraint that binds gets a small "keep right" bias so that two
+  // UAVs whose paths cross slide past each other instead of stopping nose to nose.
+  for (const auto& k : cs) {
+    if (!k.hard && k.normal.dot(v_des) < k.bound) {
+      v_des += 0.15 * c.v_max * right_of(k.normal);
+      break;
+    }
+  }
+  bool feasible = true;
+  const Vec3 v_cmd = project_velocity(v_des, cs, c.v_max, &feasible);
+  if (!feasible) ++infeasible_;
+  // PD tracking (eq. (15) with the position error shaped by the speed profile): the velocity
+  // error removed in one step, within |u| <= a_max. When the whole change is not possible in one
+  // step, the safe part comes first: v_safe is the smallest change that satisfies the
+  // constraints, and the step goes from it towards v_cmd as far as a_max allows (both are in the
+  // convex constraint set, so every point between them is too).
+  const double reach = c.a_max * c.dt;
+  Vec3 v_next = v_cmd;
+  if ((v_cmd - v).norm() > reach) {
+    const Vec3 v_safe = project_velocity(v, cs, c.v_max);
+    const Vec3 to_safe = v_safe - v;
+    if (to_safe.norm() >= reach) {
+      v_next = v + to_safe * (reach / to_safe.norm());
+    } else {
+      // Largest s in [0, 1] with |to_safe + s (v_cmd - v_safe)| <= reach.
+      const Vec3 e = v_cmd - v_safe;
+      const double a = e.squaredNorm(), b = 2.0 * to_safe.dot(e),
+                   cc = to_safe.squaredNorm() - reach * reach;
+      double sl = 1.0;
+      if (a > 1e-18) sl = std::clamp((-b + std::sqrt(std::max(0.0, b * b - 4.0 * a * cc))) / (2.0 * a), 0.0, 1.0);
+      v_next = v_safe + sl * e;
+    }
+  }
+  const Vec3 u_track = (v_des - v) / c.dt;
+  const Vec3 u = limit_command((v_next - v) / c.dt, v, c.v_max, c.a_max, c.dt);
+  d.attraction = limit_command(u_track, v, c.v_max, c.a_max, c.dt);
+  d.repulsion = u - d.attraction;
+  return u;
 }
 
 }  // namespace uavinspect

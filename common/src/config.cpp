@@ -223,14 +223,16 @@ class Parser {
         const std::string name = text(*v, s.path("law"));
         bool known = false;
         for (const LawVariant law :
-             {LawVariant::kPaperLiteral, LawVariant::kPaperNormalised, LawVariant::kComplete}) {
+             {LawVariant::kPaperLiteral, LawVariant::kPaperNormalised, LawVariant::kComplete,
+              LawVariant::kGreedy, LawVariant::kCentralisedTour}) {
           if (name == to_string(law)) {
             c.law = law;
             known = true;
           }
         }
         if (!known)
-          fail(source_, s.path("law"), name, "one of paper-literal, paper-normalised, complete");
+          fail(source_, s.path("law"), name,
+               "one of paper-literal, paper-normalised, complete, greedy, centralised-tour");
       }
       real(s, "kp", kPositive, c.kp);  // eq. (15): k_p, k_d > 0
       real(s, "kd", kPositive, c.kd);
@@ -245,9 +247,16 @@ class Parser {
       real(s, "separation", kNonNegative, c.separation);
     }
     if (const auto* n = top.find("complete")) {
-      const Section s(source_, *n, "complete", {"stall_speed", "stall_time"});
+      const Section s(source_, *n, "complete",
+                      {"stall_speed", "stall_time", "plan_buffer", "guard_buffer",
+                       "brake_fraction", "claim_weight", "replan_period"});
       real(s, "stall_speed", kPositive, c.stall_speed);
       real(s, "stall_time", kPositive, c.stall_time);
+      real(s, "plan_buffer", kNonNegative, c.plan_buffer);
+      real(s, "guard_buffer", kNonNegative, c.guard_buffer);
+      real(s, "brake_fraction", Range{0.0, 1.0, true, false}, c.brake_fraction);
+      real(s, "claim_weight", Range{0.0, 1.0, false, false}, c.claim_weight);
+      real(s, "replan_period", kPositive, c.replan_period);
     }
     if (const auto* n = top.find("simulation")) {
       const Section s(source_, *n, "simulation", {"dt", "time_limit"});
@@ -509,6 +518,10 @@ const char* to_string(LawVariant v) {
       return "paper-normalised";
     case LawVariant::kComplete:
       return "complete";
+    case LawVariant::kGreedy:
+      return "greedy";
+    case LawVariant::kCentralisedTour:
+      return "centralised-tour";
   }
   return "unknown";
 }
@@ -571,7 +584,7 @@ std::string to_yaml(const ScenarioConfig& c) {
   line(os, "  r: " + fmt_real(c.inspection_r), "> 0 [m] (radius) or [m^2] (paper-half-square)");
   line(os, "control:", "eqs. (15), (18)-(20)");
   line(os, std::string("  law: ") + to_string(c.law),
-       "paper-literal | paper-normalised | complete");
+       "paper-literal | paper-normalised | complete | greedy | centralised-tour");
   line(os, "  kp: " + fmt_real(c.kp), "> 0");
   line(os, "  kd: " + fmt_real(c.kd), "> 0");
   line(os, "  mu_o: " + fmt_real(c.mu_o), ">= 0, eq. (19)");
@@ -582,9 +595,14 @@ std::string to_yaml(const ScenarioConfig& c) {
   line(os, "  clearance_margin: " + fmt_real(c.clearance_margin),
        ">= 0 [m] to the object's surface");
   line(os, "  separation: " + fmt_real(c.separation), ">= 0 [m] between two UAVs");
-  line(os, "complete:", "the complete law only");
-  line(os, "  stall_speed: " + fmt_real(c.stall_speed), "> 0 [m/s]");
-  line(os, "  stall_time: " + fmt_real(c.stall_time), "> 0 [s]");
+  line(os, "complete:", "complete law and its baselines");
+  line(os, "  stall_speed: " + fmt_real(c.stall_speed), "> 0 [m/s] stuck: slower than this");
+  line(os, "  stall_time: " + fmt_real(c.stall_time), "> 0 [s] ... without progress this long");
+  line(os, "  plan_buffer: " + fmt_real(c.plan_buffer), ">= 0 [m] paths: margin + this");
+  line(os, "  guard_buffer: " + fmt_real(c.guard_buffer), ">= 0 [m] safety filter floor");
+  line(os, "  brake_fraction: " + fmt_real(c.brake_fraction), "(0, 1] of a_max for braking");
+  line(os, "  claim_weight: " + fmt_real(c.claim_weight), "[0, 1] empty-cell goal choice");
+  line(os, "  replan_period: " + fmt_real(c.replan_period), "> 0 [s]");
   line(os, "uavs:");
   line(os, "  count: " + std::to_string(c.uav_count), "1 to 256");
   if (c.start.random) {

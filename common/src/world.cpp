@@ -1,5 +1,6 @@
 #include "uavinspect/world.hpp"
 
+#include "uavinspect/complete_law.hpp"
 #include "uavinspect/inspection.hpp"
 
 namespace uavinspect {
@@ -13,6 +14,13 @@ std::shared_ptr<const World> World::build(const ScenarioConfig& config) {
   w->surface = std::make_unique<SurfaceDistance>(w->mesh);
   w->starts = resolve_start_positions(config, *w->surface);
   w->inspection_radius = inspection_distance(config.inspection_rule, config.inspection_r);
+  if (uses_goal_layer(config.law)) {
+    w->routing = std::make_shared<const RoutingGraph>(*w->surface, config.region, w->projected,
+                                                      routing_options(config, w->inspection_radius));
+    if (config.law == LawVariant::kCentralisedTour) {
+      w->tour = std::make_shared<const TourPlan>(plan_centralised_tours(*w->routing, w->starts));
+    }
+  }
   return w;
 }
 

@@ -123,7 +123,7 @@ class AgentCore {
   std::vector<int> dropped_;
   std::vector<Generator> others_;   ///< generators of the current step
   std::size_t malformed_ = 0;
-  std::unique_ptr<CompleteLaw> complete_;  ///< set when the law is kComplete
+  std::unique_ptr<CompleteLaw> complete_;  ///< set for complete, greedy, centralised-tour
 };
 
 /// Steps between periodic bitset publications (1 s of simulated time at dt).

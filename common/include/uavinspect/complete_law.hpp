@@ -1,28 +1,112 @@
 #pragma once
 /// @file complete_law.hpp The default control law ("complete"): the paper's structure (Voronoi
 /// partition, Gaussian density on projected targets, neighbour bitsets, PD tracking) plus what
-/// completion and safety need. docs/algorithm.md describes each addition and why.
+/// completion and safety need; and the two comparison baselines that share its tracker and
+/// safety filter ("greedy", "centralised-tour"). docs/algorithm.md ("The complete law")
+/// describes each addition and why.
+///
+/// Layers, per step, for one UAV (all inputs local: own state, own cell, own bitset, and the
+/// positions its transport delivered):
+///  1. goal: a projected target to inspect (complete: own-cell targets by estimated flight time,
+///     or, with none in the cell, the target where this UAV's claim beats its owner's most;
+///     greedy: the nearest own-cell target; tour: the next one of the precomputed route),
+///     reached along a shortest path of the RoutingGraph (clear of the real surface);
+///  2. tracking: a desired velocity along the path (speed profile that brakes with a fraction
+///     of a_max before the goal), followed by u = (v_cmd - v) / dt, the PD law of eq. (15) with
+///     the position error shaped by the profile;
+///  3. safety filter: v_cmd = the velocity nearest the desired one that satisfies braking
+///     constraints towards the real surface, Q's faces and every known UAV (exact small QP),
+///     then |u| <= a_max and |v| <= v_max.
+#include <map>
+#include <memory>
+#include <span>
 #include <vector>
 
 #include "uavinspect/agent_core.hpp"
+#include "uavinspect/routing.hpp"
 
 namespace uavinspect {
 
+/// True for the laws that CompleteLaw handles (complete, greedy, centralised-tour).
+bool uses_goal_layer(LawVariant law);
+
+/// The RoutingGraph options a World's config implies (clearance_margin + complete.plan_buffer,
+/// viewpoints within 0.8 of the inspection distance, Q inset 1.5 m).
+RoutingOptions routing_options(const ScenarioConfig& config, double inspection_distance);
+
+/// A half-space of velocities: normal . v >= bound [m/s]; `hard` for surface and Q constraints,
+/// soft for inter-UAV ones, which are dropped one by one (smallest `share` first) when the set
+/// has no solution.
+struct VelocityConstraint {
+  Vec3 normal = Vec3::UnitX();  ///< unit
+  double bound = 0.0;
+  bool hard = true;
+  double share = 1.0;  ///< soft constraints: this UAV's share of the pair's correction, (0, 1]
+};
+
+/// The velocity nearest `desired` (Euclidean) that satisfies every constraint: exact, by
+/// enumerating active sets of up to three constraints. If the set is empty, soft constraints
+/// are dropped (smallest share first) until it is not; if the hard ones alone have no solution,
+/// the candidate with the smallest worst violation is returned. *feasible is false whenever a
+/// constraint had to be given up. The result is finally scaled to |v| <= v_max (which keeps
+/// every constraint with bound <= 0).
+Vec3 project_velocity(const Vec3& desired, std::span<const VelocityConstraint> constraints,
+                      double v_max, bool* feasible = nullptr);
+
+/// Braking envelope: the largest approach speed [m/s] from which a deceleration `decel` stops
+/// within `room` metres, sqrt(2 decel room); for room < 0 (inside the buffer) the negative of
+/// the required escape speed, min(2, 2 |room|).
+double approach_limit(double room, double decel);
+
 class CompleteLaw {
  public:
+  /// Builds (or takes from the World) the routing graph and, for centralised-tour, this UAV's
+  /// route. Precondition: uses_goal_layer(world.config.law).
   CompleteLaw(const World& world, int id);
-  /// Re-weights b_l before the density integrals (hook for density shaping).
+  /// Re-weights b_l before the density integrals (hook for density shaping; the complete law
+  /// keeps the paper's b_l, see docs/algorithm.md).
   void shape_weights(const InspectionBits& bits, std::vector<double>& weights) const;
-  /// The command for this step; fills d.attraction / d.repulsion.
+  /// The command for this step; fills d.attraction (the tracking term) and d.repulsion (what the
+  /// safety filter changed).
   Vec3 command(const AgentInput& in, AgentDiagnostics& d, const InspectionBits& bits,
                const std::vector<Generator>& others);
 
+  /// Target currently flown to (-1: none).
+  [[nodiscard]] int goal() const { return goal_; }
+  /// Safety-filter steps whose constraint set had no solution (best effort was applied).
+  [[nodiscard]] std::size_t infeasible_steps() const { return infeasible_; }
+
  private:
+  struct Neighbour {
+    Vec3 p = Vec3::Zero();
+    double t = 0.0;
+    Vec3 v = Vec3::Zero();
+    bool has_v = false;
+  };
+  void update_neighbours(const AgentInput& in);
+  void choose_goal(const AgentInput& in, const AgentDiagnostics& d, const InspectionBits& bits);
+  [[nodiscard]] Vec3 track(const Vec3& p, const Vec3& v);
+  [[nodiscard]] std::vector<VelocityConstraint> constraints(const AgentInput& in,
+                                                            const Vec3& v_des) const;
+
   const World& world_;
   int id_;
-  int goal_ = -1;              ///< projected target being flown to, -1 none
-  double quiet_time_ = 0.0;    ///< [s] slow and without new inspection
-  bool goal_mode_ = false;
+  LawVariant law_;
+  const RoutingGraph* graph_ = nullptr;
+  std::unique_ptr<RoutingGraph> own_graph_;  ///< when the World carries none (hand-built worlds)
+  std::vector<int> route_;                   ///< centralised-tour: this UAV's targets in order
+  std::size_t route_pos_ = 0;
+  int goal_ = -1;
+  int next_ = -1;                 ///< expected target after the goal (speed at the goal)
+  std::vector<Vec3> waypoints_;   ///< path to the goal's viewpoint
+  double next_replan_ = -1.0;     ///< [s]
+  double progress_ = 0.0;         ///< [m] remaining path length to the goal
+  double progress_best_ = 1e300;  ///< [m] shortest remaining path length seen for this goal
+  double progress_time_ = 0.0;    ///< [s] when it last improved by 1 m
+  std::map<int, double> blocked_; ///< target -> time until which it is not chosen
+  std::map<int, Neighbour> neighbours_;
+  double t_ = 0.0;
+  std::size_t infeasible_ = 0;
 };
 
 /// Limits a command to what the vehicle can do: |u| <= a_max, and no acceleration that would

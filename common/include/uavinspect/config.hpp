@@ -17,6 +17,8 @@ enum class LawVariant {
   kPaperLiteral,     ///< eq. (15) as written: k_p M_V (C_V - p) - k_d v
   kPaperNormalised,  ///< k_p (C_V - p) - k_d v
   kComplete,         ///< the default law (docs/algorithm.md), issue "finish every inspection"
+  kGreedy,           ///< baseline: nearest uninspected target in the own cell (comparison only)
+  kCentralisedTour,  ///< baseline: offline min-max tours over all targets (comparison only)
 };
 enum class InspectionRule {
   kPaperHalfSquare,  ///< eq. (13) as written: 1/2 |qbar - p|^2 <= r  (distance <= sqrt(2 r))
@@ -65,9 +67,15 @@ struct ScenarioConfig {
   double a_max = 10.0;             ///< [m/s^2]
   double clearance_margin = 3.0;   ///< [m] minimum distance to the object's surface
   double separation = 3.0;         ///< [m] minimum distance between two UAVs
-  // Complete-law parameters (docs/algorithm.md).
-  double stall_speed = 0.5;        ///< [m/s]
-  double stall_time = 2.0;         ///< [s] without new inspection below stall_speed
+  // Complete-law parameters (docs/algorithm.md, "The complete law"); the greedy and
+  // centralised-tour baselines share them (same tracker and safety filter).
+  double stall_speed = 0.5;        ///< [m/s] a UAV slower than this ...
+  double stall_time = 2.0;         ///< [s] ... without 1 m of progress to its goal for this long gives the goal up
+  double plan_buffer = 2.0;        ///< [m] routing paths keep clearance_margin + this from the surface
+  double guard_buffer = 0.5;       ///< [m] safety-filter floor above clearance_margin and separation
+  double brake_fraction = 0.5;     ///< fraction of a_max the tracker and the safety filter brake with
+  double claim_weight = 0.5;       ///< empty own cell: weight of the owner's distance in the goal choice
+  double replan_period = 0.5;      ///< [s] goal re-choice period (and goal hysteresis)
 };
 
 /// The paper's scenario (Section VI): 5 UAVs at the Section VI-B start positions.

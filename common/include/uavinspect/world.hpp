@@ -7,6 +7,8 @@
 
 #include "uavinspect/config.hpp"
 #include "uavinspect/object_model.hpp"
+#include "uavinspect/routing.hpp"
+#include "uavinspect/tour.hpp"
 
 namespace uavinspect {
 
@@ -19,9 +21,14 @@ struct World {
   std::unique_ptr<SurfaceDistance> surface;
   std::vector<Vec3> starts;           ///< one per UAV
   double inspection_radius = 0.0;     ///< eq. (13) as a distance [m]
+  /// Routing graph of the goal-seeking laws (complete, greedy, centralised-tour; complete_law.hpp),
+  /// built by build() for those laws: static map knowledge every agent derives identically.
+  std::shared_ptr<const RoutingGraph> routing;
+  /// The centralised-tour baseline's routes (built by build() for that law only).
+  std::shared_ptr<const TourPlan> tour;
 
-  /// Loads the object, builds targets and projections, resolves start positions. Throws
-  /// InputError for bad input.
+  /// Loads the object, builds targets and projections, resolves start positions, and the
+  /// routing graph (and tour) when the law needs them. Throws InputError for bad input.
   static std::shared_ptr<const World> build(const ScenarioConfig& config);
 };
 
