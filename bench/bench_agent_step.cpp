@@ -68,6 +68,27 @@ void BM_AgentStep(benchmark::State& state) {
 }
 BENCHMARK(BM_AgentStep)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// The integrals of one paper-scenario cell (UAV 5 at the Section VI-B start, 132 Gaussians):
+// the semi-analytic method against the adaptive cubature at two tolerances, in the same run.
+void BM_CellIntegrals(benchmark::State& state) {
+  auto world = make_world(false);
+  std::vector<Generator> others;
+  for (int j = 0; j < 4; ++j) others.push_back({j, world->starts[static_cast<std::size_t>(j)]});
+  const VoronoiCell cell = voronoi_cell(world->config.region, world->starts[4], 4, others);
+  GaussianField field;
+  field.centers = world->projected;
+  field.weights.assign(field.centers.size(), 1.0);
+  IntegrationOptions opt;
+  const int mode = static_cast<int>(state.range(0));
+  opt.method = mode == 0 ? IntegrationMethod::kAnalytic : IntegrationMethod::kCubature;
+  opt.rel_tol = mode == 1 ? 1e-3 : 1e-5;
+  for (auto _ : state) {
+    CellIntegrals r = integrate_cell(cell.polytope, field, world->starts[4], opt);
+    benchmark::DoNotOptimize(r.mass);
+  }
+}
+BENCHMARK(BM_CellIntegrals)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace uavinspect
 
