@@ -38,7 +38,7 @@ PositionMsg AgentNode::announce() {
   const PositionMsg m = core_.announce(s);
   const PositionFilter& f = core_.filter();
   const double half = f.half_width;
-  box_ = grown(filter_box(f), std::max(policy_.grow_min, policy_.grow_fraction * half));
+  box_ = grown(relevant(f), std::max(policy_.grow_min, policy_.grow_fraction * half));
   box_history_.assign(1, {-2, box_});
   announced_ = true;
   return m;
@@ -77,8 +77,17 @@ void AgentNode::on_peer_lost(int sender) {
   if (mode_ == Mode::kRealtime) drop(sender);
 }
 
-void AgentNode::update_box(const PositionFilter& request, std::int64_t k) {
+Box AgentNode::relevant(const PositionFilter& request) const {
+  const Box& q = world_->config.region;
+  const Box limit = grown(q, policy_.region_margin_fraction * q.diameter());
   const Box r = filter_box(request);
+  Box c{r.lo.cwiseMax(limit.lo), r.hi.cwiseMin(limit.hi)};
+  c.hi = c.hi.cwiseMax(c.lo);  // empty intersections collapse to a point
+  return c;
+}
+
+void AgentNode::update_box(const PositionFilter& request, std::int64_t k) {
+  const Box r = relevant(request);
   const double margin = std::max(policy_.grow_min, policy_.grow_fraction * request.half_width);
   const double keep = policy_.keep_fraction * margin;
   const bool near_edge = !box_contains(grown(box_, -keep), r);
@@ -107,7 +116,7 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state) {
 
   // The box in force when the positions used now were written (step k-1): the newest one set
   // at step k-2 or before; the core's request must lie inside it.
-  const Box request = filter_box(core_.filter());
+  const Box request = relevant(core_.filter());
   const Box* in_force = nullptr;
   for (const auto& [set_at, b] : box_history_) {
     if (set_at <= k - 2) in_force = &b;

@@ -38,6 +38,9 @@ struct BoxPolicy {
   double grow_fraction = 0.25;  ///< growth margin as a fraction of R's half-width
   double keep_fraction = 0.5;   ///< keep = this * growth margin
   double shrink_ratio = 8.0;
+  /// The request is first clipped to Q grown by this fraction of Q's diameter: no UAV is
+  /// farther out (a run that far out has diverged), so the box never needs to reach beyond.
+  double region_margin_fraction = 0.5;
 };
 
 struct NodeCounters {
@@ -91,6 +94,8 @@ class AgentNode {
  private:
   void drop(int j);
   void update_box(const PositionFilter& request, std::int64_t k);
+  /// The part of a request that can hold positions: clipped to Q grown by the region margin.
+  [[nodiscard]] Box relevant(const PositionFilter& request) const;
 
   std::shared_ptr<const World> world_;
   int id_;

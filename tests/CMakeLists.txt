@@ -24,3 +24,8 @@ uavinspect_test(test_mission LIBS uavinspect_core nlohmann_json::nlohmann_json)
 uavinspect_test(test_plot LIBS uavinspect_core)
 add_dependencies(test_plot uavinspect-plot)
 target_compile_definitions(test_plot PRIVATE UAVINSPECT_PLOT_EXE="$<TARGET_FILE:uavinspect-plot>")
+
+# The distributed runtime (issue 4): only with the Fast DDS processes.
+if(UAVINSPECT_BUILD_DDS)
+  add_subdirectory(integration)
+endif()

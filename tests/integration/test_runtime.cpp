@@ -1,0 +1,492 @@
+// Integration tests of the distributed runtime: the real processes (launcher, world simulator,
+// agents) over Fast DDS on loopback. Each test uses its own DDS domain (derived from the pid and
+// the test's index, then probed), waits are bounded, and every process a test starts is killed
+// at its end. Configs are written by the tests with only the keys they change (the rest are
+// the paper's defaults), so they do not depend on the layout of config/paper-5.yaml.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "uavinspect/config.hpp"
+#include "uavinspect/results.hpp"
+#include "uavinspect/runtime/dds.hpp"
+#include "uavinspect/voronoi.hpp"
+
+namespace uavinspect {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const std::string kLauncher = UAVINSPECT_LAUNCHER_BIN;
+const std::string kWorld = UAVINSPECT_WORLD_BIN;
+const std::string kAgent = UAVINSPECT_AGENT_BIN;
+
+// The paper's scenario with a shorter time limit.
+std::string paper_yaml(double time_limit) {
+  return "simulation:\n  time_limit: " + std::to_string(time_limit) + "\n";
+}
+// A half-size stand-in (78 x 39 x 13 m, centred) with the complete law: short enough to finish.
+std::string small_complete_yaml(double time_limit) {
+  return "object:\n  scale: 0.5\n  center_in_region: true\ncontrol:\n  law: complete\n"
+         "simulation:\n  time_limit: " + std::to_string(time_limit) + "\n";
+}
+
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag) {
+    path_ = fs::temp_directory_path() / ("uavinspect-it-" + tag + "-" + std::to_string(getpid()));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    if (!::testing::Test::HasFailure()) fs::remove_all(path_);
+  }
+  [[nodiscard]] const fs::path& path() const { return path_; }
+  fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(path_ / name) << text;
+    return path_ / name;
+  }
+
+ private:
+  fs::path path_;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// A domain of its own for each test: derived from the pid and the test's index, then probed.
+int test_domain(int index) {
+  int d = 1 + static_cast<int>((static_cast<unsigned>(getpid()) * 7u + static_cast<unsigned>(index) * 53u) %
+                               static_cast<unsigned>(runtime::kMaxDomain));
+  for (int i = 0; i < runtime::kMaxDomain && !runtime::domain_free_locally(d); ++i) {
+    d = d % runtime::kMaxDomain + 1;
+  }
+  return d;
+}
+
+// Every process a test starts; the destructor kills what is left (and its process group).
+class Processes {
+ public:
+  ~Processes() {
+    for (pid_t p : pids_) {
+      if (p > 0 && kill(p, 0) == 0) {
+        kill(-p, SIGKILL);
+        kill(p, SIGKILL);
+      }
+      int st;
+      waitpid(p, &st, 0);
+    }
+  }
+  pid_t start(const std::vector<std::string>& argv, const fs::path& out) {
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      setpgid(0, 0);
+      const int fd = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, STDOUT_FILENO);
+      dup2(fd, STDERR_FILENO);
+      execv(args[0], args.data());
+      _exit(127);
+    }
+    pids_.push_back(pid);
+    return pid;
+  }
+  // Waits at most `timeout_s`; returns the waitpid status, or -1 on timeout (then kills it).
+  int wait(pid_t pid, double timeout_s) {
+    const auto t0 = Clock::now();
+    int st = 0;
+    while (std::chrono::duration<double>(Clock::now() - t0).count() < timeout_s) {
+      if (waitpid(pid, &st, WNOHANG) == pid) {
+        forget(pid);
+        return st;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    kill(-pid, SIGKILL);
+    kill(pid, SIGKILL);
+    waitpid(pid, &st, 0);
+    forget(pid);
+    return -1;
+  }
+
+ private:
+  void forget(pid_t pid) { pids_.erase(std::remove(pids_.begin(), pids_.end(), pid), pids_.end()); }
+  std::vector<pid_t> pids_;
+};
+
+int exit_code(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; }
+
+// Processes of ours still alive on `domain` (cmdline has our binary and "--domain D").
+std::vector<pid_t> runtime_processes_on(int domain) {
+  std::vector<pid_t> out;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmd = slurp(e.path() / "cmdline");
+    const std::string exe = cmd.substr(0, cmd.find('\0'));
+    std::replace(cmd.begin(), cmd.end(), '\0', ' ');
+    const std::string base = fs::path(exe).filename().string();
+    if (base != "uavinspect-agent" && base != "uavinspect-world") continue;
+    if (cmd.find("--domain " + std::to_string(domain) + " ") == std::string::npos) continue;
+    const std::string stat = slurp(e.path() / "stat");
+    const auto rp = stat.rfind(')');
+    if (rp != std::string::npos && rp + 2 < stat.size() && stat[rp + 2] == 'Z') continue;  // zombie
+    out.push_back(std::stoi(name));
+  }
+  return out;
+}
+
+pid_t find_agent(int domain, int id) {
+  for (pid_t p : runtime_processes_on(domain)) {
+    std::string cmd = slurp("/proc/" + std::to_string(p) + "/cmdline");
+    std::replace(cmd.begin(), cmd.end(), '\0', ' ');
+    if (cmd.find("uavinspect-agent") != std::string::npos &&
+        cmd.find("--id " + std::to_string(id) + " ") != std::string::npos) {
+      return p;
+    }
+  }
+  return -1;
+}
+
+// The simulated time of the launcher's latest progress line, -1 when none.
+double progress_time(const std::string& log) {
+  const auto at = log.rfind("[launcher] t = ");
+  if (at == std::string::npos) return -1.0;
+  return std::stod(log.substr(at + 15));
+}
+
+// The world's summary.json, or null.
+nlohmann::json summary(const fs::path& dir) {
+  std::ifstream f(dir / "summary.json");
+  if (!f) return nullptr;
+  return nlohmann::json::parse(f);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+std::vector<std::vector<double>> read_csv(const fs::path& p) {
+  std::ifstream f(p);
+  std::string line;
+  std::getline(f, line);  // header
+  std::vector<std::vector<double>> rows;
+  while (std::getline(f, line)) {
+    std::vector<double> row;
+    std::stringstream s(line);
+    std::string cell;
+    while (std::getline(s, cell, ',')) row.push_back(std::stod(cell));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+TEST(Runtime, LockstepRunEqualsInProcessRunAndCellsAndBitsetsAreLocal) {
+  TempDir tmp("lockstep");
+  const fs::path cfg = tmp.write("paper.yaml", paper_yaml(5.0));
+  const int domain = test_domain(1);
+  Processes procs;
+  const fs::path dist = tmp.path() / "dist";
+  const pid_t l = procs.start({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "lockstep", "--out",
+                               dist.string(), "--domain", std::to_string(domain), "--agent-debug",
+                               "--stall-window", "30"},
+                              tmp.path() / "launcher.log");
+  const int st = procs.wait(l, 400);
+  ASSERT_NE(st, -1) << "launcher timed out\n" << slurp(tmp.path() / "launcher.log");
+  // 5 s of the paper's scenario does not complete the inspection: exit code 3 (incomplete).
+  ASSERT_EQ(exit_code(st), 3) << slurp(tmp.path() / "launcher.log");
+
+  // The in-process reference from the same file.
+  const auto world = World::build(load_config(cfg));
+  MissionOptions opt;
+  opt.stall_window = 30;
+  const MissionResult ref = run_mission(world, opt);
+  const fs::path sim = tmp.path() / "sim";
+  write_results(sim, *world, ref, RunInfo{});
+  for (const char* f : {"timeseries.csv", "targets.csv", "facets.csv", "cells_t0.json", "object.off"}) {
+    EXPECT_EQ(slurp(dist / f), slurp(sim / f)) << f << " differs";
+  }
+  nlohmann::json a = summary(dist), b = summary(sim);
+  ASSERT_FALSE(a.is_null());
+  EXPECT_EQ(a["runner"], "distributed-lockstep");
+  for (auto* j : {&a, &b}) {
+    j->erase("runner");
+    j->erase("wall_time_s");
+  }
+  EXPECT_EQ(a.dump(2), b.dump(2));
+
+  // (a) every agent's cell at every step equals the cell computed from all positions of the
+  // previous step (the world's timeseries: p_j(k-1); the starts at k = 0).
+  const auto rows = read_csv(dist / "timeseries.csv");
+  const int n = world->config.uav_count;
+  auto pos = [&](std::int64_t k, int j) {
+    const auto& r = rows.at(static_cast<std::size_t>(std::max<std::int64_t>(k, 0)));
+    const std::size_t c = 3 + 9 * static_cast<std::size_t>(j);
+    return Vec3(r[c], r[c + 1], r[c + 2]);
+  };
+  std::map<std::pair<int, std::int64_t>, std::set<int>> neighbours;  // (agent, step) -> N_i
+  std::int64_t cells_checked = 0;
+  for (int i = 0; i < n; ++i) {
+    std::ifstream f(dist / "logs" / ("agent-" + std::to_string(i) + ".debug.csv"));
+    ASSERT_TRUE(f) << "no debug log of agent " << i;
+    std::string line;
+    while (std::getline(f, line)) {
+      if (line.rfind("cell,", 0) != 0) continue;
+      std::stringstream s(line);
+      std::string kind, ks, vol, ns, gx, gy, gz;
+      std::getline(s, kind, ',');
+      std::getline(s, ks, ',');
+      std::getline(s, vol, ',');
+      std::getline(s, ns, ',');
+      std::getline(s, gx, ',');
+      std::getline(s, gy, ',');
+      std::getline(s, gz, ',');
+      const std::int64_t k = std::stoll(ks);
+      std::vector<Generator> others;
+      for (int j = 0; j < n; ++j) {
+        if (j != i) others.push_back({j, pos(k - 1, j)});
+      }
+      const Vec3 self = pos(k - 1, i);
+      EXPECT_EQ(Vec3(std::stod(gx), std::stod(gy), std::stod(gz)), self) << "agent " << i << " step " << k;
+      const VoronoiCell truth = voronoi_cell(world->config.region, self, i, others);
+      EXPECT_NEAR(std::stod(vol), truth.polytope.volume(), 1e-9 * truth.polytope.volume())
+          << "agent " << i << " step " << k;
+      std::set<int> got;
+      std::stringstream nss(ns);
+      std::string id;
+      while (std::getline(nss, id, ';')) got.insert(std::stoi(id));
+      EXPECT_EQ(got, std::set<int>(truth.neighbours.begin(), truth.neighbours.end()))
+          << "agent " << i << " step " << k;
+      neighbours[{i, k}] = got;
+      ++cells_checked;
+    }
+  }
+  EXPECT_EQ(cells_checked, static_cast<std::int64_t>(n) * ref.steps);
+
+  // (b) no agent received a bitset from a non-neighbour: every received bitset's sender had the
+  // receiver in its Voronoi neighbour set of the step it was sent.
+  std::int64_t bitsets = 0;
+  for (int i = 0; i < n; ++i) {
+    std::ifstream f(dist / "logs" / ("agent-" + std::to_string(i) + ".debug.csv"));
+    std::string line;
+    while (std::getline(f, line)) {
+      if (line.rfind("bitset,", 0) != 0) continue;
+      int sender = 0, recipient = 0;
+      long long at = 0, sent = 0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "bitset,%lld,%d,%lld,%d", &at, &sender, &sent, &recipient), 4);
+      EXPECT_EQ(recipient, i) << line;
+      const auto it = neighbours.find({sender, sent});
+      ASSERT_NE(it, neighbours.end()) << line;
+      EXPECT_TRUE(it->second.count(i)) << "agent " << i << " got a bitset from non-neighbour " << sender
+                                       << " sent at step " << sent;
+      ++bitsets;
+    }
+  }
+  // Received: every bitset used (run_mission's count) plus those of the last step, never used.
+  EXPECT_GE(bitsets, ref.bitsets_delivered);
+  EXPECT_GT(ref.bitsets_delivered, 0);
+}
+
+TEST(Runtime, RealtimeRunCompletesTheInspection) {
+  TempDir tmp("realtime");
+  const fs::path cfg = tmp.write("small.yaml", small_complete_yaml(150.0));
+  const int domain = test_domain(2);
+  Processes procs;
+  const fs::path out = tmp.path() / "rt";
+  const pid_t l = procs.start({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "realtime", "--rate", "2",
+                               "--out", out.string(), "--domain", std::to_string(domain)},
+                              tmp.path() / "launcher.log");
+  const int st = procs.wait(l, 300);
+  ASSERT_NE(st, -1) << "launcher timed out\n" << slurp(tmp.path() / "launcher.log");
+  const nlohmann::json s = summary(out);
+  ASSERT_FALSE(s.is_null()) << slurp(tmp.path() / "launcher.log");
+  EXPECT_EQ(s["runner"], "distributed-realtime");
+  EXPECT_DOUBLE_EQ(s["completeness_percent"].get<double>(), 100.0) << slurp(tmp.path() / "launcher.log");
+  EXPECT_EQ(exit_code(st), 0) << slurp(tmp.path() / "launcher.log");
+}
+
+TEST(Runtime, KillNineOfOneAgentTheOthersFinishAndTheLauncherReportsIt) {
+  TempDir tmp("kill");
+  const fs::path cfg = tmp.write("small.yaml", small_complete_yaml(150.0));
+  const int domain = test_domain(3);
+  Processes procs;
+  const fs::path out = tmp.path() / "k";
+  const pid_t l = procs.start({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "realtime", "--rate", "2",
+                               "--out", out.string(), "--domain", std::to_string(domain)},
+                              tmp.path() / "launcher.log");
+  // Kill agent 2 once the mission runs (the launcher's progress line shows t > 3 s).
+  pid_t victim = -1;
+  for (int i = 0; i < 1500 && victim < 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (progress_time(slurp(tmp.path() / "launcher.log")) >= 3.0) victim = find_agent(domain, 2);
+  }
+  ASSERT_GT(victim, 0) << "the mission did not start\n" << slurp(tmp.path() / "launcher.log");
+  ASSERT_EQ(kill(victim, SIGKILL), 0);
+  const int st = procs.wait(l, 300);
+  const std::string log = slurp(tmp.path() / "launcher.log");
+  ASSERT_NE(st, -1) << "launcher timed out\n" << log;
+  EXPECT_EQ(exit_code(st), 0) << log;
+  EXPECT_NE(log.find("agent 2 exited: killed by signal 9"), std::string::npos) << log;
+  EXPECT_NE(log.find("agent 2 declared dead by the world"), std::string::npos) << log;
+  EXPECT_NE(log.find("dead agent: 2"), std::string::npos) << log;
+  const nlohmann::json s = summary(out);
+  ASSERT_FALSE(s.is_null());
+  EXPECT_DOUBLE_EQ(s["completeness_percent"].get<double>(), 100.0);
+  const nlohmann::json rt = nlohmann::json::parse(slurp(out / "runtime.json"));
+  ASSERT_EQ(rt["dead_agents"].size(), 1u);
+  EXPECT_EQ(rt["dead_agents"][0]["uav"], 2);
+  EXPECT_EQ(rt["alive_at_end"], 4);
+}
+
+TEST(Runtime, SigintToTheLauncherLeavesNoChildProcess) {
+  TempDir tmp("sigint");
+  const fs::path cfg = tmp.write("paper.yaml", paper_yaml(300.0));
+  const int domain = test_domain(4);
+  Processes procs;
+  const pid_t l = procs.start({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--out", (tmp.path() / "o").string(),
+                               "--domain", std::to_string(domain), "--kill-timeout", "3"},
+                              tmp.path() / "launcher.log");
+  bool running = false;
+  for (int i = 0; i < 1200 && !running; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    running = progress_time(slurp(tmp.path() / "launcher.log")) > 0.5;
+  }
+  ASSERT_TRUE(running) << slurp(tmp.path() / "launcher.log");
+  EXPECT_EQ(runtime_processes_on(domain).size(), 6u);
+  ASSERT_EQ(kill(l, SIGINT), 0);
+  const int st = procs.wait(l, 60);
+  ASSERT_NE(st, -1) << slurp(tmp.path() / "launcher.log");
+  EXPECT_EQ(exit_code(st), 128 + SIGINT);
+  EXPECT_TRUE(runtime_processes_on(domain).empty());
+}
+
+TEST(Runtime, BadConfigMakesEveryBinaryExitWithTheMessage) {
+  TempDir tmp("badcfg");
+  const fs::path cfg = tmp.write("bad.yaml", "control:\n  kq: 1\n");
+  const std::string want = "control.kq: value '1': expected a known key of control";
+  Processes procs;
+  const int domain = test_domain(5);
+  const std::vector<std::vector<std::string>> cmds = {
+      {kLauncher, "run", cfg.string(), "--domain", std::to_string(domain), "--out", (tmp.path() / "o").string()},
+      {kWorld, "--config", cfg.string(), "--domain", std::to_string(domain)},
+      {kAgent, "--config", cfg.string(), "--id", "0", "--domain", std::to_string(domain)}};
+  for (std::size_t c = 0; c < cmds.size(); ++c) {
+    const fs::path log = tmp.path() / ("out" + std::to_string(c) + ".log");
+    const int st = procs.wait(procs.start(cmds[c], log), 60);
+    EXPECT_EQ(exit_code(st), 2) << cmds[c][0] << "\n" << slurp(log);
+    EXPECT_NE(slurp(log).find(want), std::string::npos) << cmds[c][0] << "\n" << slurp(log);
+  }
+}
+
+TEST(Runtime, AgentIdOutsideTheTeamIsRefused) {
+  TempDir tmp("idrange");
+  const fs::path cfg = tmp.write("paper.yaml", paper_yaml(5.0));
+  Processes procs;
+  for (const char* id : {"5", "-1"}) {
+    const fs::path log = tmp.path() / (std::string("agent") + id + ".log");
+    const int st = procs.wait(procs.start({kAgent, "--config", cfg.string(), "--id", id, "--domain",
+                                           std::to_string(test_domain(6))},
+                                          log),
+                              60);
+    EXPECT_EQ(exit_code(st), 2) << slurp(log);
+    EXPECT_NE(slurp(log).find(std::string("--id: value '") + id + "': expected an integer in [0, 4]"),
+              std::string::npos)
+        << slurp(log);
+  }
+}
+
+TEST(Runtime, SecondAgentWithALiveIdIsRefused) {
+  TempDir tmp("dupid");
+  const fs::path cfg = tmp.write("paper.yaml", paper_yaml(5.0));
+  const int domain = test_domain(7);
+  Processes procs;
+  const std::string d = std::to_string(domain);
+  const pid_t first = procs.start({kAgent, "--config", cfg.string(), "--id", "1", "--domain", d,
+                                   "--startup-timeout", "60"},
+                                  tmp.path() / "first.log");
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // the first one says hello
+  const fs::path log = tmp.path() / "second.log";
+  const int st = procs.wait(procs.start({kAgent, "--config", cfg.string(), "--id", "1", "--domain", d}, log), 60);
+  EXPECT_EQ(exit_code(st), 4) << slurp(log);
+  EXPECT_NE(slurp(log).find("agent id 1 is already alive (pid " + std::to_string(first)), std::string::npos)
+      << slurp(log);
+  EXPECT_EQ(kill(first, 0), 0) << "the first agent must still run";
+}
+
+TEST(Runtime, QuadrotorDynamicsRunKeepsTheTiltLimit) {
+  TempDir tmp("quad");
+  const fs::path cfg = tmp.write("paper.yaml", paper_yaml(3.0));
+  const int domain = test_domain(8);
+  Processes procs;
+  const fs::path out = tmp.path() / "q";
+  const pid_t l = procs.start({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--out", out.string(), "--domain",
+                               std::to_string(domain), "--dynamics", "quadrotor",
+                               "--world-arg=--max-tilt-deg=30"},
+                              tmp.path() / "launcher.log");
+  const int st = procs.wait(l, 300);
+  ASSERT_NE(st, -1) << slurp(tmp.path() / "launcher.log");
+  const nlohmann::json rt = nlohmann::json::parse(slurp(out / "runtime.json"));
+  EXPECT_EQ(rt["dynamics"], "quadrotor");
+  EXPECT_LE(rt["peak_tilt_rad"].get<double>(), 30.0 * M_PI / 180.0 * 1.01);
+  EXPECT_GT(rt["peak_tilt_rad"].get<double>(), 0.0);
+  EXPECT_EQ(summary(out)["steps"], 300);
+}
+
+// The loopback-only default profile: a run inside a fresh network namespace whose only other
+// interface is a dummy one with multicast on must not send a single packet on it.
+TEST(Runtime, RunSendsNothingOnNonLoopbackInterfaces) {
+  const bool have_ip = access("/usr/sbin/ip", X_OK) == 0 || access("/sbin/ip", X_OK) == 0 ||
+                       access("/usr/bin/ip", X_OK) == 0;
+  if (geteuid() != 0 || !have_ip) {
+    GTEST_SKIP() << "needs root and iproute2 to create a network namespace";
+  }
+  TempDir tmp("netns");
+  const fs::path cfg = tmp.write("paper.yaml", paper_yaml(1.0));
+  const std::string ns = "uavit" + std::to_string(getpid());
+  auto sh = [](const std::string& c) { return std::system(c.c_str()); };
+  ASSERT_EQ(sh("ip netns add " + ns), 0);
+  struct Cleanup {
+    std::string ns;
+    ~Cleanup() { std::system(("ip netns delete " + ns + " 2>/dev/null").c_str()); }
+  } cleanup{ns};
+  ASSERT_EQ(sh("ip -n " + ns + " link set lo up"), 0);
+  ASSERT_EQ(sh("ip -n " + ns + " link add dummy0 type dummy"), 0);
+  ASSERT_EQ(sh("ip -n " + ns + " link set dummy0 multicast on up"), 0);
+  ASSERT_EQ(sh("ip -n " + ns + " addr add 10.77.0.1/24 dev dummy0"), 0);
+  auto tx = [&]() {
+    const std::string f = (tmp.path() / "tx").string();
+    sh("ip netns exec " + ns + " cat /sys/class/net/dummy0/statistics/tx_packets > " + f);
+    return std::stoll(slurp(f));
+  };
+  const long long before = tx();
+  Processes procs;
+  const pid_t l = procs.start({"/usr/bin/env", "ip", "netns", "exec", ns, kLauncher, "run", "--progress-interval", "0.2",
+                               cfg.string(), "--out", (tmp.path() / "o").string(), "--domain",
+                               std::to_string(test_domain(9))},
+                              tmp.path() / "launcher.log");
+  const int st = procs.wait(l, 300);
+  ASSERT_NE(st, -1) << slurp(tmp.path() / "launcher.log");
+  EXPECT_EQ(exit_code(st), 3) << slurp(tmp.path() / "launcher.log");  // 1 s: incomplete
+  EXPECT_EQ(tx(), before) << "packets left on dummy0";
+}
+
+}  // namespace
+}  // namespace uavinspect
