@@ -51,6 +51,7 @@ struct Summary {
   double dt = 0.0, end_time = 0.0, completeness_percent = 0.0;
   std::optional<double> mission_time;  ///< null in summary.json when nothing was inspected
   bool complete = false;
+  bool stalled = false;                ///< optional key; false when absent
 };
 
 struct Series {                       // timeseries.csv
@@ -289,6 +290,10 @@ Summary read_summary(const fs::path& dir) {
   const json& complete = key(j, file, "", "complete", "true or false");
   if (!complete.is_boolean()) bad_value(file, "complete", complete, "true or false");
   s.complete = complete.get<bool>();
+  if (j.contains("stalled")) {
+    if (!j["stalled"].is_boolean()) bad_value(file, "stalled", j["stalled"], "true or false");
+    s.stalled = j["stalled"].get<bool>();
+  }
   return s;
 }
 
@@ -690,7 +695,7 @@ std::string trajectories(const Run& r, std::size_t last) {
 
 struct Style3D {
   int rot_x = 60, rot_z = 30;  ///< gnuplot's `set view` angles [deg]
-  double scale = 1.5;          ///< zoom: Q is flat (180 x 180 x 40 m), so zoom in on it
+  double scale = 1.65;         ///< zoom: Q is flat (180 x 180 x 40 m), so zoom in on it
 };
 
 /// 3D axes over Q. gnuplot 5.4 draws polygon edges for every polygon of a plot or none
@@ -707,7 +712,7 @@ void setup_3d(std::ostringstream& gp, const Run& r, const Style3D& v, bool edges
      << "set grid x y z lc rgb '#dddddd'\n"
      << (edges ? "set pm3d depthorder border lc rgb '#6e6e6e' lw 0.5\n" : "set pm3d depthorder noborder\n")
      << "unset colorbox\n"
-     << "set key top left Left reverse samplen 2 spacing 1.1 opaque\n";
+     << "unset key\n";
 }
 
 /// Polygon edges are drawn only for meshes small enough for them to be read.
@@ -719,11 +724,26 @@ std::string box_key(const std::string& title, const std::string& rgb, double alp
          quoted(title);
 }
 
-/// The object as light translucent polygons, and its key entry.
+/// The object as light translucent polygons (its key entry: object_key).
 std::string object_clause(Figure& fig, const Run& r, double alpha = 0.25) {
   const std::string file = fig.data("object", polygons(r.mesh.vertices, r.mesh.faces));
-  return file + " with polygons fs transparent solid " + num(alpha) + " fc rgb '#bfbfbf' notitle, \\\n  " +
-         box_key("object W", "#bfbfbf", std::max(alpha, 0.5));
+  return file + " with polygons fs transparent solid " + num(alpha) + " fc rgb '#bfbfbf' notitle";
+}
+std::string object_key() { return box_key("object W", "#bfbfbf", 0.5); }
+
+/// A 3D figure is a multiplot: the plot in the left 84 %, its key on its own on the right (a
+/// key inside the plot hides the structure, one outside shrinks the plot unevenly).
+void begin_panels(std::ostringstream& gp, const std::string& title) {
+  gp << "set multiplot title " << quoted(title) << "\nset origin 0,0\nset size 0.84,0.95\n";
+}
+
+/// A key of its own in the right 15 % of a multiplot: `entries` are keyentry clauses.
+void key_panel(std::ostringstream& gp, const std::string& entries) {
+  gp << "set origin 0.84,0\nset size 0.16,0.95\n"
+     << "unset border\nunset tics\nunset grid\nunset xlabel\nunset ylabel\nunset title\n"
+     << "set xrange [0:1]\nset yrange [0:1]\n"
+     << "set key inside left center vertical Left reverse samplen 2\n"
+     << "plot 2 lc rgb 'white' notitle, \\\n  " << entries << "\n";  // y = 2: outside, draws nothing
 }
 
 std::string run_title(const Run& r) {
@@ -736,8 +756,8 @@ std::string run_title(const Run& r) {
 void fig3(const Run& r, const fs::path& out, const std::string& gnuplot) {
   Figure fig(out, "fig3_voronoi_t0", 1400, 900, r.dir.string());
   auto& gp = fig.gp();
+  begin_panels(gp, "Voronoi tessellation of Q at t = 0 (" + run_title(r) + ")");
   setup_3d(gp, r, {62, 30}, mesh_edges(r));
-  gp << "set title " << quoted("Voronoi tessellation of Q at t = 0 (" + run_title(r) + ")") << "\n";
   std::string cells, edges, uavs;
   for (std::size_t i = 0; i < r.cells.size(); ++i) {
     const Cell& c = r.cells[i];
@@ -754,22 +774,29 @@ void fig3(const Run& r, const fs::path& out, const std::string& gnuplot) {
   for (const Target& t : r.targets) targets += pt(t.q) + '\n';
   const std::string fc = fig.data("cells", cells), fe = fig.data("edges", edges),
                     fu = fig.data("uavs", uavs), ft = fig.data("targets", targets);
-  const bool key_per_uav = r.cells.size() <= 10;
   gp << "splot " << object_clause(fig, r, 0.3);
   for (std::size_t i = 0; i < r.cells.size(); ++i) {
     gp << ", \\\n  " << fc << " index " << i << " with polygons fs transparent solid 0.07 fc rgb '"
        << colour(i) << "' notitle";
-    gp << ", \\\n  " << fe << " index " << i << " with lines lw 1.3 lc rgb '" << colour(i) << "' "
-       << (key_per_uav ? "title 'cell of UAV " + std::to_string(i) + "'" : std::string("notitle"));
+    gp << ", \\\n  " << fe << " index " << i << " with lines lw 1.3 lc rgb '" << colour(i) << "' notitle";
   }
-  gp << ", \\\n  " << ft << " with points pt 6 ps 0.9 lw 1.2 lc rgb '" << kTargetColour
-     << "' title 'targets (" << r.targets.size() << ")'";
+  gp << ", \\\n  " << ft << " with points pt 6 ps 0.9 lw 1.2 lc rgb '" << kTargetColour << "' notitle";
   for (std::size_t i = 0; i < r.cells.size(); ++i) {
     gp << ", \\\n  " << fu << " every ::" << i << "::" << i << " with points pt 7 ps 2.2 lc rgb '"
        << colour(i) << "' notitle";
   }
   gp << ", \\\n  " << fu << " using 1:2:3:(sprintf('%d', $4)) with labels offset 1.6,1.0 font ',11' "
      << "notitle\n";
+  std::string keys = object_key();
+  for (std::size_t i = 0; i < r.cells.size() && r.cells.size() <= 10; ++i) {
+    keys += ", \\\n  keyentry with lines lw 1.3 lc rgb '" + colour(i) + "' title 'cell of UAV " +
+            std::to_string(i) + "'";
+  }
+  keys += ", \\\n  keyentry with points pt 7 ps 1.6 lc rgb 'black' title 'UAV (generator)'";
+  keys += ", \\\n  keyentry with points pt 6 ps 0.9 lw 1.2 lc rgb '" + std::string(kTargetColour) +
+          "' title 'targets (" + std::to_string(r.targets.size()) + ")'";
+  key_panel(gp, keys);
+  gp << "unset multiplot\n";
   render(fig, gnuplot);
 }
 
@@ -777,21 +804,23 @@ void fig3(const Run& r, const fs::path& out, const std::string& gnuplot) {
 void fig4a(const Run& r, const fs::path& out, const std::string& gnuplot) {
   Figure fig(out, "fig4a_targets_projections", 1400, 900, r.dir.string());
   auto& gp = fig.gp();
+  begin_panels(gp, "Targets q and their projections q̄ = q + d·n (" + std::to_string(r.targets.size()) +
+                       " targets)");
   setup_3d(gp, r, {62, 30}, mesh_edges(r));
-  gp << "set title " << quoted("Targets q and their projections q̄ = q + d·n (" +
-                               std::to_string(r.targets.size()) + " targets)") << "\n";
   std::string t;
   for (const Target& x : r.targets) {
     t += pt(x.q) + ' ' + pt(x.qbar) + ' ' + (x.centre ? "1" : "0") + '\n';
   }
   const std::string f = fig.data("targets", "# x y z px py pz is_facet_centre\n" + t);
   gp << "splot " << object_clause(fig, r, 0.3) << ", \\\n  " << f
-     << " using 1:2:3:($4-$1):($5-$2):($6-$3) with vectors nohead lc rgb '#9e9e9e' lw 0.7 "
-        "title 'q → q̄', \\\n  "
-     << f << " using 1:2:3 with points pt 6 ps 0.9 lw 1.2 lc rgb '" << kTargetColour
-     << "' title 'targets q', \\\n  "
-     << f << " using 4:5:6 with points pt 7 ps 0.6 lc rgb '" << kProjectionColour
-     << "' title 'projected targets q̄'\n";
+     << " using 1:2:3:($4-$1):($5-$2):($6-$3) with vectors nohead lc rgb '#9e9e9e' lw 0.7 notitle, \\\n  "
+     << f << " using 1:2:3 with points pt 6 ps 0.9 lw 1.2 lc rgb '" << kTargetColour << "' notitle, \\\n  "
+     << f << " using 4:5:6 with points pt 7 ps 0.6 lc rgb '" << kProjectionColour << "' notitle\n";
+  key_panel(gp, object_key() + ", \\\n  keyentry with points pt 6 ps 0.9 lw 1.2 lc rgb '" + kTargetColour +
+                    "' title 'targets q', \\\n  keyentry with points pt 7 ps 0.6 lc rgb '" +
+                    kProjectionColour + "' title 'projections q̄', \\\n  "
+                    "keyentry with lines lc rgb '#9e9e9e' lw 0.7 title 'q to q̄'");
+  gp << "unset multiplot\n";
   render(fig, gnuplot);
 }
 
@@ -805,13 +834,24 @@ std::string marker_blocks(const Run& r, std::size_t last) {
   return out;
 }
 
+/// Key entries for the UAVs' lines (up to 10 UAVs) and the start and end markers.
+std::string uav_keys(std::size_t n, const std::string& end_name) {
+  std::string keys;
+  for (std::size_t i = 0; i < n && n <= 10; ++i) {
+    keys += "keyentry with lines lw 2 lc rgb '" + colour(i) + "' title 'UAV " + std::to_string(i) + "', \\\n  ";
+  }
+  return keys + "keyentry with points pt 7 ps 1.6 lc rgb 'black' title 'start', \\\n  "
+                "keyentry with points pt 9 ps 1.9 lc rgb 'black' title " + quoted(end_name);
+}
+
+/// Each UAV's trajectory (traj: `index i`, columns `cols`), a ● at its first row and a ▲ at its
+/// second (marks: `index i`, columns `mcols`). Key entries: uav_keys.
 void trajectory_clauses(std::ostringstream& gp, const Run& r, const std::string& traj,
-                        const std::string& marks, bool titles, const std::string& cols = "2:3:4",
+                        const std::string& marks, const std::string& cols = "2:3:4",
                         const std::string& mcols = "1:2:3") {
-  const std::size_t n = r.series.p.size();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < r.series.p.size(); ++i) {
     gp << ", \\\n  " << traj << " index " << i << " using " << cols << " with lines lw 2 lc rgb '"
-       << colour(i) << "' " << (titles && n <= 10 ? "title 'UAV " + std::to_string(i) + "'" : "notitle");
+       << colour(i) << "' notitle";
     gp << ", \\\n  " << marks << " index " << i << " every ::0::0 using " << mcols
        << " with points pt 7 ps 1.6 lc rgb '" << colour(i) << "' notitle";
     gp << ", \\\n  " << marks << " index " << i << " every ::1::1 using " << mcols
@@ -819,15 +859,15 @@ void trajectory_clauses(std::ostringstream& gp, const Run& r, const std::string&
   }
 }
 
-// Fig. 4b: the 3D trajectories around the structure; thin lines show where each UAV's camera
+// Fig. 4b: the 3D trajectories around the structure; dashed lines show where each UAV's camera
 // pointed when it inspected a target (from the UAV at the inspection time to the target).
 void fig4b(const Run& r, const fs::path& out, const std::string& gnuplot) {
   Figure fig(out, "fig4b_trajectories", 1400, 900, r.dir.string());
   auto& gp = fig.gp();
-  setup_3d(gp, r, {62, 30}, mesh_edges(r));
   const std::size_t last = r.series.t.size() - 1;
-  gp << "set title " << quoted("UAV trajectories, 0 to " + num(std::round(r.series.t[last] * 10) / 10) +
-                               " s (● start, ▼ end; thin: line of sight at each inspection)") << "\n";
+  begin_panels(gp, "UAV trajectories, 0 to " + num(std::round(r.series.t[last] * 10) / 10) + " s (" +
+                       run_title(r) + ")");
+  setup_3d(gp, r, {62, 30}, mesh_edges(r));
   const std::string traj = fig.data("traj", trajectories(r, last));
   const std::string marks = fig.data("markers", marker_blocks(r, last));
   // Lines of sight, at most ~600 so that large meshes stay readable.
@@ -838,8 +878,8 @@ void fig4b(const Run& r, const fs::path& out, const std::string& gnuplot) {
   std::size_t seen = 0;
   for (const Target& t : r.targets) {
     if (t.by < 0 || (seen++ % stride) != 0) continue;
-    const std::size_t k = row_nearest(r.series, t.time);
-    sight[static_cast<std::size_t>(t.by)] += pt(r.series.p[static_cast<std::size_t>(t.by)][k]) + '\n' + pt(t.q) + "\n\n";
+    const auto by = static_cast<std::size_t>(t.by);
+    sight[by] += pt(r.series.p[by][row_nearest(r.series, t.time)]) + '\n' + pt(t.q) + "\n\n";
   }
   std::string s;
   for (std::size_t i = 0; i < sight.size(); ++i) {
@@ -852,59 +892,65 @@ void fig4b(const Run& r, const fs::path& out, const std::string& gnuplot) {
     gp << ", \\\n  " << fs_ << " index " << i << " with lines lw 1 dt 2 lc rgb '" << colour(i)
        << "' notitle";
   }
-  trajectory_clauses(gp, r, traj, marks, true);
+  trajectory_clauses(gp, r, traj, marks);
   gp << "\n";
+  key_panel(gp, object_key() + ", \\\n  " + uav_keys(r.series.p.size(), "end") +
+                    ", \\\n  keyentry with lines lw 1 dt 2 lc rgb 'black' title 'line of sight'");
+  gp << "unset multiplot\n";
   render(fig, gnuplot);
 }
 
 // Fig. 4d: the complete trajectories seen from above (x-y) and from the front (x-z).
 void fig4d(const Run& r, const fs::path& out, const std::string& gnuplot) {
   const double wx = r.hi[0] - r.lo[0], wy = r.hi[1] - r.lo[1], wz = r.hi[2] - r.lo[2];
-  // Heights of the two panels in proportion to the region's y and z extents.
-  const int width = 1200;
-  const double plot_w = width - 200.0;
-  const int top_h = static_cast<int>(plot_w * wy / wx) + 120;
-  const int front_h = static_cast<int>(plot_w * wz / wx) + 140;
-  Figure fig(out, "fig4d_trajectories_views", width, top_h + front_h, r.dir.string());
+  // Pixel layout: both panels share x and have equal scales on both axes (metres look the same
+  // everywhere); the top view above the front view, placed with margins at screen positions.
+  const double left = 90, right = 40, title = 50, below = 70, gap = 20;
+  const double pw = std::min(1070.0, 1300.0 * wx / wy);
+  const double top_h = pw * wy / wx, front_h = std::max(100.0, pw * wz / wx);
+  const int width = static_cast<int>(left + pw + right);
+  const int height = static_cast<int>(title + top_h + below + gap + front_h + below);
+  auto sx = [&](double px) { return num(px / width); };
+  auto sy = [&](double px_from_bottom) { return num(px_from_bottom / height); };
+  Figure fig(out, "fig4d_trajectories_views", width, height, r.dir.string());
   auto& gp = fig.gp();
   const std::size_t last = r.series.t.size() - 1;
   const std::string traj = fig.data("traj", trajectories(r, last));
   const std::string marks = fig.data("markers", marker_blocks(r, last));
   const std::string obj = fig.data("object", polygons(r.mesh.vertices, r.mesh.faces));
-  const double total = top_h + front_h;
-  gp << "set multiplot title " << quoted("Complete trajectories (" + run_title(r) + "): top and front views, ● start, ▲ end") << "\n"
-     << "set size ratio -1\nset grid lc rgb '#dddddd'\n"
+  gp << "set multiplot title " << quoted("Complete trajectories (" + run_title(r) + "): top and front views") << "\n"
+     << "set grid lc rgb '#dddddd'\n"
      << "set key inside right top samplen 2 opaque box\n"
-     << "set xrange [" << num(r.lo[0]) << ":" << num(r.hi[0]) << "]\n";
+     << "set lmargin at screen " << sx(left) << "\nset rmargin at screen " << sx(left + pw) << "\n"
+     << "set xrange [" << num(r.lo[0]) << ":" << num(r.hi[0]) << "]\nset xlabel 'x [m]'\n";
   // Top view.
-  gp << "set origin 0," << num(front_h / total) << "\nset size 1," << num(top_h / total) << "\n"
-     << "set yrange [" << num(r.lo[1]) << ":" << num(r.hi[1]) << "]\n"
-     << "set xlabel 'x [m]'\nset ylabel 'y [m]'\n"
-     << "plot " << obj << " using 1:2 with polygons fs transparent solid 0.15 noborder fc rgb '#9e9e9e' notitle, "
-     << box_key("object W", "#9e9e9e", 0.3);
-  trajectory_clauses(gp, r, traj, marks, true, "2:3", "1:2");
-  gp << "\n";
+  const double top_b = below + front_h + gap + below;
+  gp << "set bmargin at screen " << sy(top_b) << "\nset tmargin at screen " << sy(top_b + top_h) << "\n"
+     << "set yrange [" << num(r.lo[1]) << ":" << num(r.hi[1]) << "]\nset ylabel 'y [m]'\n"
+     << "plot " << obj << " using 1:2 with polygons fs transparent solid 0.15 noborder fc rgb '#9e9e9e' notitle";
+  trajectory_clauses(gp, r, traj, marks, "2:3", "1:2");
+  gp << ", \\\n  " << box_key("object W", "#9e9e9e", 0.3) << ", \\\n  " << uav_keys(r.series.p.size(), "end") << "\n";
   // Front view.
-  gp << "set origin 0,0\nset size 1," << num(front_h / total) << "\n"
-     << "set yrange [" << num(r.lo[2]) << ":" << num(r.hi[2]) << "]\n"
-     << "set ylabel 'z [m]'\n"
+  gp << "unset key\nset bmargin at screen " << sy(below) << "\nset tmargin at screen " << sy(below + front_h) << "\n"
+     << "set yrange [" << num(r.lo[2]) << ":" << num(r.hi[2]) << "]\nset ylabel 'z [m]'\n"
      << "plot " << obj << " using 1:3 with polygons fs transparent solid 0.15 noborder fc rgb '#9e9e9e' notitle";
-  trajectory_clauses(gp, r, traj, marks, false, "2:4", "1:3");
+  trajectory_clauses(gp, r, traj, marks, "2:4", "1:3");
   gp << "\nunset multiplot\n";
   render(fig, gnuplot);
 }
 
 /// Two 3D views (front-left, back-right) side by side, so that every facet is seen; each panel
-/// takes 47 % of the width (the right 6 % holds Fig. 4e's colour box).
-const std::array<Style3D, 2> kTwoViews{{{60, 30, 1.35}, {60, 210, 1.35}}};
+/// takes 41.5 % of the width, the right 16 % holds the key (Fig. 4c) or the colour box (Fig. 4e).
+const std::array<Style3D, 2> kTwoViews{{{60, 30, 1.3}, {60, 210, 1.3}}};
 
 void panel(std::ostringstream& gp, std::size_t v) {
-  gp << "set origin " << (v == 0 ? "0" : "0.47") << ",0\nset size 0.47,0.95\n";
+  gp << "set origin " << (v == 0 ? "0.01" : "0.425") << ",0\nset size 0.415,0.95\n";
 }
+
 
 // Fig. 4c: inspected and uninspected facets at time T, with the trajectories up to T.
 void fig4c(const Run& r, const fs::path& out, double T, const std::string& gnuplot) {
-  Figure fig(out, "fig4c_facets_at_T", 1800, 720, r.dir.string());
+  Figure fig(out, "fig4c_facets_at_T", 1800, 640, r.dir.string());
   auto& gp = fig.gp();
   const std::size_t last = row_at(r.series, T);
   std::string done, todo;
@@ -925,27 +971,29 @@ void fig4c(const Run& r, const fs::path& out, double T, const std::string& gnupl
   const std::string marks = fig.data("markers", marker_blocks(r, last));
   const double pct = r.facets.empty() ? 0.0 : 100.0 * static_cast<double>(count) / static_cast<double>(r.facets.size());
   char head[256];
-  std::snprintf(head, sizeof head, "t = %.1f s: %zu of %zu facets inspected (%.0f %%), trajectories up to t (● start, ▲ position at t)",
+  std::snprintf(head, sizeof head, "t = %.1f s: %zu of %zu facets inspected (%.0f %%), trajectories up to t",
                 r.series.t[last], count, r.facets.size(), pct);
   gp << "set multiplot title " << quoted(head) << "\n";
   for (std::size_t v = 0; v < kTwoViews.size(); ++v) {
     panel(gp, v);
     setup_3d(gp, r, kTwoViews[v], mesh_edges(r));
-    if (v == 1) gp << "unset key\n";
+    gp << "unset key\n";
     gp << "splot " << fd << " with polygons fs transparent solid 0.8 fc rgb '" << kInspectedColour
        << "' notitle, \\\n  " << fu << " with polygons fs transparent solid 0.8 fc rgb '"
-       << kUninspectedColour << "' notitle, \\\n  " << box_key("inspected", kInspectedColour, 0.8)
-       << ", \\\n  " << box_key("not inspected", kUninspectedColour, 0.8);
-    trajectory_clauses(gp, r, traj, marks, true);
+       << kUninspectedColour << "' notitle";
+    trajectory_clauses(gp, r, traj, marks);
     gp << "\n";
   }
+  key_panel(gp, box_key("inspected", kInspectedColour, 0.8) + ", \\\n  " +
+                    box_key("not inspected", kUninspectedColour, 0.8) + ", \\\n  " +
+                    uav_keys(r.series.p.size(), "position at t"));
   gp << "unset multiplot\n";
   render(fig, gnuplot);
 }
 
 // Fig. 4e: every facet coloured by the time it was inspected; grey: never inspected.
 void fig4e(const Run& r, const fs::path& out, const std::string& gnuplot) {
-  Figure fig(out, "fig4e_facet_times", 1800, 720, r.dir.string());
+  Figure fig(out, "fig4e_facet_times", 1800, 640, r.dir.string());
   auto& gp = fig.gp();
   // pm3d gives one palette colour per facet when each triangle is a 2x2 grid (v0 v1 / v2 v2).
   std::string timed, never;
@@ -975,7 +1023,7 @@ void fig4e(const Run& r, const fs::path& out, const std::string& gnuplot) {
   for (std::size_t v = 0; v < kTwoViews.size(); ++v) {
     panel(gp, v);
     setup_3d(gp, r, kTwoViews[v], mesh_edges(r));
-    if (v == 1) gp << "set colorbox vertical user origin 0.945,0.25 size 0.012,0.5\nset cblabel 'inspection time [s]'\n";
+    if (v == 1) gp << "set colorbox vertical user origin 0.9,0.25 size 0.012,0.5\nset cblabel 'inspection time [s]'\n";
     gp << "unset key\n"
        << "splot " << ft << " using 1:2:3:4 with pm3d notitle, \\\n  " << fn
        << " with polygons fs solid 1 fc rgb '" << kNeverColour << "' notitle\n";
@@ -1025,10 +1073,10 @@ std::string tf_text(const Run& r) {
   if (r.summary.complete && r.summary.mission_time) {
     std::snprintf(buf, sizeof buf, "t_f = %.1f s, 100 %%", *r.summary.mission_time);
   } else if (r.summary.mission_time) {
-    std::snprintf(buf, sizeof buf, "%.1f %% (last inspection at %.1f s)", r.summary.completeness_percent,
-                  *r.summary.mission_time);
+    std::snprintf(buf, sizeof buf, "%.1f %% (last inspection at %.1f s%s)", r.summary.completeness_percent,
+                  *r.summary.mission_time, r.summary.stalled ? ", stalled" : "");
   } else {
-    std::snprintf(buf, sizeof buf, "%.1f %%", r.summary.completeness_percent);
+    std::snprintf(buf, sizeof buf, "%.1f %%%s", r.summary.completeness_percent, r.summary.stalled ? ", stalled" : "");
   }
   return buf;
 }
@@ -1042,6 +1090,13 @@ void comparisons(const std::vector<Run>& runs, const fs::path& out, const std::s
     std::string d = "# " + runs[k].label + " (" + runs[k].dir.string() + "): t completeness[%] H\n";
     for (std::size_t j = 0; j < s.t.size(); j += stride) {
       d += num(s.t[j]) + ' ' + num(100.0 * s.completeness[j]) + ' ' + num(s.cost[j]) + '\n';
+    }
+    // The run stops at the step whose inspection completes it, before that step is recorded:
+    // close the completeness line with summary.json's final value at end_time_s (H unknown).
+    const Summary& sum = runs[k].summary;
+    if (sum.end_time >= s.t.back() && std::abs(sum.completeness_percent - 100.0 * s.completeness.back()) > 1e-9) {
+      d += "# final state (summary.json end_time_s, completeness_percent)\n" + num(sum.end_time) + ' ' +
+           num(sum.completeness_percent) + " NaN\n";
     }
     const std::string file = "series_run" + std::to_string(k) + ".dat";
     write_file(out / file, d);
@@ -1057,8 +1112,8 @@ void comparisons(const std::vector<Run>& runs, const fs::path& out, const std::s
        << "set grid lc rgb '#dddddd'\nset key top right Left reverse samplen 2 opaque box\n";
     if (which == 1) gp << "set yrange [0:105]\nset key bottom right\n";
     double tmax = 0;
-    for (const Run& r : runs) tmax = std::max(tmax, r.series.t.back());
-    gp << "set xrange [0:" << num(tmax) << "]\n";
+    for (const Run& r : runs) tmax = std::max({tmax, r.series.t.back(), r.summary.end_time});
+    gp << "set xrange [0:" << num(1.02 * tmax) << "]\n";
     for (std::size_t k = 0; k < runs.size(); ++k) {
       if (runs[k].summary.complete && runs[k].summary.mission_time) {
         gp << "set arrow from " << num(*runs[k].summary.mission_time) << ", graph 0 to "
