@@ -274,7 +274,10 @@ struct Region {
 // against the scales of the integrand and the foot of c lies on the edge, the weight is a delta
 // of mass pi and the integral is its value at t = 0 times the weight's integral.
 
-constexpr int kGaussNodes = 8;  // Gauss-Legendre nodes per piece
+constexpr int kGaussNodes = 10;  // Gauss-Legendre nodes per piece
+// Share of IntegrationOptions::rel_tol aimed at per Gaussian (a cell's error sums those of its
+// Gaussians; a Gaussian's mass over the cell may be an eighth of its full mass, at a corner).
+constexpr double kAnalyticShare = 1e-2;
 // sigma / (cell diameter) above which the cubature is used instead (see integrate_cell).
 constexpr double kWideGaussian = 4.0;
 
@@ -307,6 +310,71 @@ const LegendreRule& legendre_rule() {
     return r;
   }();
   return rule;
+}
+
+// erfcx(x) = exp(x^2) erfc(x) for x >= 0: piecewise Chebyshev interpolation (degree
+// kDegree on intervals of width 1/kPerUnit) up to kEnd, sampled in long double at first use;
+// beyond kEnd its asymptotic series, whose truncation error there is below 1e-17.
+class ErfcxTable {
+ public:
+  static constexpr int kDegree = 9, kPerUnit = 8, kEnd = 16;
+  ErfcxTable() {
+    constexpr int n = kDegree + 1;
+    coef_.resize(static_cast<std::size_t>(kEnd * kPerUnit) * n);
+    for (int i = 0; i < kEnd * kPerUnit; ++i) {
+      const long double a = static_cast<long double>(i) / kPerUnit, h = 1.0L / kPerUnit;
+      std::array<long double, n> f{};
+      for (int j = 0; j < n; ++j) {
+        const long double s = std::cos(kPi * (j + 0.5L) / n);  // Chebyshev node on [-1, 1]
+        const long double xx = a + 0.5L * h * (s + 1.0L);
+        f[j] = std::exp(xx * xx) * std::erfc(xx);
+      }
+      for (int k = 0; k < n; ++k) {
+        long double c = 0.0L;
+        for (int j = 0; j < n; ++j) c += f[j] * std::cos(kPi * k * (j + 0.5L) / n);
+        coef_[static_cast<std::size_t>(i) * n + k] = static_cast<double>((k == 0 ? 1.0L : 2.0L) * c / n);
+      }
+    }
+  }
+  // out[j] = erfcx(x[j]) for j < N, x[j] >= 0. The N Clenshaw recurrences run interleaved
+  // (each alone is a chain of dependent multiply-adds).
+  template <int N>
+  void operator()(const double* x, double* out) const {
+    std::array<const double*, N> c;
+    std::array<double, N> s, b1, b2;
+    for (int j = 0; j < N; ++j) {
+      const double u = std::min(x[j], static_cast<double>(kEnd)) * kPerUnit;
+      const int i = std::min(static_cast<int>(u), kEnd * kPerUnit - 1);
+      s[j] = 2.0 * (u - i) - 1.0;
+      c[j] = &coef_[static_cast<std::size_t>(i) * (kDegree + 1)];
+      b1[j] = 0.0, b2[j] = 0.0;
+    }
+    for (int k = kDegree; k >= 1; --k) {
+      for (int j = 0; j < N; ++j) {
+        const double b0 = c[j][k] + 2.0 * s[j] * b1[j] - b2[j];
+        b2[j] = b1[j], b1[j] = b0;
+      }
+    }
+    for (int j = 0; j < N; ++j) {
+      out[j] = x[j] < kEnd ? c[j][0] + s[j] * b1[j] - b2[j] : asymptotic(x[j]);
+    }
+  }
+
+ private:
+  // 1 / (x sqrt(pi)) sum_k (-1)^k (2k - 1)!! / (2 x^2)^k, to k = 8.
+  static double asymptotic(double x) {
+    const double v = 1.0 / (2.0 * x * x);
+    double sum = 1.0;
+    for (int k = 8; k >= 1; --k) sum = 1.0 - (2 * k - 1) * v * sum;
+    return sum / (x * std::sqrt(kPi));
+  }
+
+  std::vector<double> coef_;
+};
+
+const ErfcxTable& erfcx_table() {
+  static const ErfcxTable table;
+  return table;
 }
 
 // The cell as the semi-analytic method needs it: unique edges with their (up to two) faces.
@@ -402,7 +470,9 @@ struct GaussianMoments {
 
 class AnalyticIntegrator {
  public:
-  AnalyticIntegrator(const CellGeometry& g, double beta, double cutoff_sigmas)
+  // tolerance: the error aimed at for each Gaussian, relative to its mass (pi / beta)^{3/2}
+  // times exp(-beta r_min^2), r_min = its distance to the cell.
+  AnalyticIntegrator(const CellGeometry& g, double beta, double cutoff_sigmas, double tolerance)
       : g_(g),
         beta_(beta),
         sqrt_beta_(std::sqrt(beta)),
@@ -410,21 +480,42 @@ class AnalyticIntegrator {
         cutoff_(cutoff_sigmas * sigma_),
         g_inf_(std::sqrt(kPi) / (4.0 * beta * std::sqrt(beta))),
         full_mass_(std::pow(kPi / beta, 1.5)),
-        singular_(kSingular * sigma_) {
+        singular_(kSingular * sigma_),
+        tolerance_(tolerance) {
     const std::size_t nf = g.faces.size(), ne = g.edges.size();
     h_.resize(nf), theta_.resize(nf), dist2_.resize(nf), int_f_.resize(nf), int_t_.resize(nf);
     delta_.resize(ne), rho2_.resize(ne), t0_.resize(ne), seg2_.resize(ne);
+    // Pieces and cutoffs from the tolerance (kSafety covers the constants of the error models,
+    // calibrated on random polytopes against a rule with 16 nodes on pieces a third as long).
+    const double eps = tolerance / kSafety;
+    constexpr int n = kGaussNodes;
+    // Gauss-Legendre error on exp(-lambda x) over [0, 1]: ~ lambda^{2n} (n!)^4 / ((2n + 1)
+    // ((2n)!)^3). A piece spans beta dt^2 <= span0 exp(u / (2n)), u = how far (in beta r^2) its
+    // integrand lies below the Gaussian's scale, so that its error is ~ eps of that scale.
+    double log_c = 0.0;  // log((n!)^4 / ((2n + 1) ((2n)!)^3))
+    for (int k = 1; k <= n; ++k) log_c += 4.0 * std::log(static_cast<double>(k));
+    for (int k = 1; k <= 2 * n; ++k) log_c -= 3.0 * std::log(static_cast<double>(k));
+    log_c -= std::log(2.0 * n + 1.0);
+    span0_ = std::exp((std::log(eps) - log_c) / (2.0 * n));
+    // Away from t = 0 a piece [t, g t] sees the weight's poles at +-i d_e (d_e <= t) from its
+    // Bernstein ellipse of parameter rho = x + sqrt(x^2 - 1), x = (g + 1) / (g - 1); the error
+    // is ~ rho^{-2n}.
+    const double rho = std::exp(-std::log(eps) / (2.0 * n));
+    const double x = 0.5 * (rho + 1.0 / rho);
+    growth_ = std::clamp((x + 1.0) / (x - 1.0), 1.5, 8.0);
+    // The first piece [0, d_min] has rho = 4.6 against the poles; halved, 8.2.
+    split_near_ = std::pow(4.6, -2.0 * n) > eps;
+    // Integrands below exp(-k^2 / 2) of the Gaussian's scale are dropped (k <= cutoff_sigmas):
+    // over the (signed) angles of the faces' fans, at most ~ (number of faces) / 2 exp(-k^2 / 2)
+    // of the Gaussian's scale.
+    const double k2 = 2.0 * std::log(10.0 / tolerance);
+    relative_cut_ = std::min(cutoff_, std::sqrt(k2) * sigma_);
   }
 
   GaussianMoments integrate(const Vec3& c);
 
  private:
-  // Relative size of the quadrature error aimed at, against the Gaussian's scale.
-  static constexpr double kTarget = 1e-13;
-  // A piece spans beta dt^2 <= kSpan exp(u / (2 n)), u = how far (in beta r^2) its integrand
-  // is below the Gaussian's scale: the Gauss-Legendre error on exp(-lambda x) over [0, 1] is
-  // ~ lambda^{2n} (n!)^4 / ((2n + 1) ((2n)!)^3), ~ kTarget at lambda = kSpan for n = 8.
-  static constexpr double kSpan = 4.0;
+  static constexpr double kSafety = 100.0;
   // Distance to an edge of the cell, in sigma, below which c counts as on it.
   static constexpr double kSingular = 1e-9;
   // d_e against the integrand's scales below which the weight is taken as a delta.
@@ -440,7 +531,9 @@ class AnalyticIntegrator {
   double solid_angle(const CellFace& f, const Vec3& c) const;
 
   const CellGeometry& g_;
-  double beta_, sqrt_beta_, sigma_, cutoff_, g_inf_, full_mass_, singular_;
+  double beta_, sqrt_beta_, sigma_, cutoff_, g_inf_, full_mass_, singular_, tolerance_;
+  double span0_ = 0.0, growth_ = 2.0, relative_cut_ = 0.0;
+  bool split_near_ = true;
   std::vector<double> h_, theta_, dist2_, int_f_, int_t_;
   std::vector<std::array<double, 2>> delta_;
   std::vector<double> rho2_, t0_, seg2_;
@@ -451,7 +544,11 @@ class AnalyticIntegrator {
 // r^2 = rho2 + t^2, to each side's sums (lo >= 0).
 void AnalyticIntegrator::quadrature(double lo, double hi, double rho2, double r_min2,
                                     std::array<Side, 2>& sides, int count) {
+  using Nodes = Eigen::Array<double, kGaussNodes, 1>;
   const LegendreRule& rule = legendre_rule();
+  const Nodes x = Eigen::Map<const Nodes>(rule.x.data());
+  const Nodes w = Eigen::Map<const Nodes>(rule.w.data());
+  const ErfcxTable& erfcx = erfcx_table();
   double d_min = std::numeric_limits<double>::infinity();
   bool need_t = false;
   for (int k = 0; k < count; ++k) {
@@ -460,26 +557,30 @@ void AnalyticIntegrator::quadrature(double lo, double hi, double rho2, double r_
   }
   double tau = lo;
   while (tau < hi) {
-    double next = tau < d_min ? d_min : 2.0 * tau;
+    // Pieces near t = 0: [0, d_min] or [0, d_min / 2], [d_min / 2, d_min]; beyond, each is at
+    // most growth_ times longer.
+    double next = tau < d_min ? d_min : growth_ * tau;
+    if (split_near_ && tau < 0.5 * d_min) next = 0.5 * d_min;
     const double excess = std::max(0.0, beta_ * (rho2 + tau * tau - r_min2));
-    const double span = kSpan * std::exp(excess / (2.0 * kGaussNodes));
+    const double span = span0_ * std::exp(excess / (2.0 * kGaussNodes));
     next = std::min({next, std::sqrt(tau * tau + span / beta_), hi});
     const double len = next - tau;
-    for (int j = 0; j < kGaussNodes; ++j) {
-      const double t = tau + len * rule.x[j];
-      const double wt = len * rule.w[j];
-      const double r2 = rho2 + t * t;
-      const double e = std::exp(-beta_ * r2);
-      double q = 0.0;
-      if (need_t) {
-        const double r = std::sqrt(r2);
-        q = std::erfc(sqrt_beta_ * r) / r;
-      }
-      for (int k = 0; k < count; ++k) {
-        const double c = wt * sides[k].d / (sides[k].d * sides[k].d + t * t);
-        sides[k].sum_f += c * e;
-        sides[k].sum_t += c * q;
-      }
+    const Nodes t = tau + len * x;
+    const Nodes t2 = t.square();
+    const Nodes r2 = rho2 + t2;
+    const Nodes e = (-beta_ * r2).exp();  // exp(-beta r^2)
+    Nodes q = Nodes::Zero();              // erfc(sqrt(beta) r) / r = exp(-beta r^2) erfcx / r
+    if (need_t) {
+      const Nodes r = r2.sqrt();
+      const Nodes xr = sqrt_beta_ * r;
+      erfcx.operator()<kGaussNodes>(xr.data(), q.data());
+      q *= e / r;
+    }
+    for (int k = 0; k < count; ++k) {
+      const double d = sides[k].d;
+      const Nodes c = (len * d) * w / (d * d + t2);
+      sides[k].sum_f += (c * e).sum();
+      sides[k].sum_t += (c * q).sum();
     }
     nodes_ += kGaussNodes;
     tau = next;
@@ -522,7 +623,7 @@ GaussianMoments AnalyticIntegrator::integrate(const Vec3& c) {
   }
   // Deeper than the cutoff inside every face plane: the whole Gaussian. The error is the mass
   // beyond the ball of radius min_h (chi distribution with 3 degrees of freedom).
-  if (min_h >= cutoff_) {
+  if (min_h >= relative_cut_) {
     out.mass = full_mass_;
     out.second = 1.5 / beta_ * full_mass_;
     const double k = min_h / sigma_;
@@ -580,7 +681,7 @@ GaussianMoments AnalyticIntegrator::integrate(const Vec3& c) {
   }
   // Integrands below exp(-beta r_cut^2) = exp(-beta r_min^2) exp(-cutoff^2 / (2 sigma^2)) are
   // dropped: the cutoff is relative to the Gaussian's own scale over the cell.
-  const double rcut2 = r_min2 + cutoff_ * cutoff_;
+  const double rcut2 = r_min2 + relative_cut_ * relative_cut_;
   std::fill(int_f_.begin(), int_f_.end(), 0.0);
   std::fill(int_t_.begin(), int_t_.end(), 0.0);
 
@@ -657,10 +758,8 @@ GaussianMoments AnalyticIntegrator::integrate(const Vec3& c) {
   out.mass = mass;
   out.first = -surface / (2.0 * beta_);
   out.second = (3.0 * mass - offset_sum) / (2.0 * beta_);
-  // Dropped integrands are below exp(-beta rcut2) relative to exp(-beta r_min2) over a region
-  // of a few sigma^2 per face; the quadrature aims at kTarget of the Gaussian's scale.
-  out.error = full_mass_ * (std::exp(-0.5 * cutoff_ * cutoff_ / (sigma_ * sigma_)) + kTarget) *
-              std::exp(-beta_ * r_min2) * static_cast<double>(nf);
+  // The quadrature and the relative cut aim at tolerance_ of the Gaussian's scale.
+  out.error = tolerance_ * full_mass_ * std::exp(-beta_ * r_min2);
   out.nodes = nodes_;
   return out;
 }
@@ -689,7 +788,13 @@ CellIntegrals analytic_cell(const ConvexPolytope& cell, const GaussianField& fie
   if (cell.empty() || field.alpha == 0.0) return result;
   const CellGeometry geometry = prepare_cell(cell);
   if (geometry.faces.empty()) return result;
-  AnalyticIntegrator integ(geometry, field.beta, options.cutoff_sigmas);
+  // The errors scale with a Gaussian's mass (its terms cancel down to its mass over the cell),
+  // which the cell's volume bounds: small cells get a tighter tolerance.
+  const double full_mass = std::pow(kPi / field.beta, 1.5);
+  const double tolerance = std::clamp(kAnalyticShare * options.rel_tol, 1e-14, 1e-3) *
+                           std::min(1.0, cell.volume() / full_mass);
+  AnalyticIntegrator integ(geometry, field.beta, options.cutoff_sigmas,
+                           std::max(tolerance, 1e-15));
   double mass = 0.0, cost = 0.0, error = 0.0;
   Vec3 first = Vec3::Zero();
   for (std::size_t l = 0; l < field.centers.size(); ++l) {
