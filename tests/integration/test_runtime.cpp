@@ -451,7 +451,8 @@ TEST(Runtime, QuadrotorDynamicsRunKeepsTheTiltLimit) {
 }
 
 // The loopback-only default profile: a run inside a fresh network namespace whose only other
-// interface is a dummy one with multicast on must not send a single packet on it.
+// interfaces are a veth pair (broadcast and multicast capable, IPv6 off so the kernel itself
+// sends nothing) must not send a single packet on them.
 TEST(Runtime, RunSendsNothingOnNonLoopbackInterfaces) {
   const bool have_ip = access("/usr/sbin/ip", X_OK) == 0 || access("/sbin/ip", X_OK) == 0 ||
                        access("/usr/bin/ip", X_OK) == 0;
@@ -465,16 +466,26 @@ TEST(Runtime, RunSendsNothingOnNonLoopbackInterfaces) {
   ASSERT_EQ(sh("ip netns add " + ns), 0);
   struct Cleanup {
     std::string ns;
-    ~Cleanup() { std::system(("ip netns delete " + ns + " 2>/dev/null").c_str()); }
+    ~Cleanup() { (void)!std::system(("ip netns delete " + ns + " 2>/dev/null").c_str()); }
   } cleanup{ns};
+  const std::string in = "ip netns exec " + ns + " ";
+  sh(in + "sysctl -q -w net.ipv6.conf.all.disable_ipv6=1 net.ipv6.conf.default.disable_ipv6=1");
   ASSERT_EQ(sh("ip -n " + ns + " link set lo up"), 0);
-  ASSERT_EQ(sh("ip -n " + ns + " link add dummy0 type dummy"), 0);
-  ASSERT_EQ(sh("ip -n " + ns + " link set dummy0 multicast on up"), 0);
-  ASSERT_EQ(sh("ip -n " + ns + " addr add 10.77.0.1/24 dev dummy0"), 0);
+  if (sh("ip -n " + ns + " link add va type veth peer name vb") != 0) {
+    GTEST_SKIP() << "veth interfaces are not available here";
+  }
+  ASSERT_EQ(sh("ip -n " + ns + " addr add 10.77.0.1/24 dev va"), 0);
+  ASSERT_EQ(sh("ip -n " + ns + " addr add 10.77.0.2/24 dev vb"), 0);
+  ASSERT_EQ(sh("ip -n " + ns + " link set va multicast on up"), 0);
+  ASSERT_EQ(sh("ip -n " + ns + " link set vb multicast on up"), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   auto tx = [&]() {
     const std::string f = (tmp.path() / "tx").string();
-    sh("ip netns exec " + ns + " cat /sys/class/net/dummy0/statistics/tx_packets > " + f);
-    return std::stoll(slurp(f));
+    sh(in + "cat /sys/class/net/va/statistics/tx_packets /sys/class/net/vb/statistics/tx_packets > " + f);
+    std::stringstream s(slurp(f));
+    long long a = 0, b = 0;
+    s >> a >> b;
+    return a + b;
   };
   const long long before = tx();
   Processes procs;
@@ -485,7 +496,7 @@ TEST(Runtime, RunSendsNothingOnNonLoopbackInterfaces) {
   const int st = procs.wait(l, 300);
   ASSERT_NE(st, -1) << slurp(tmp.path() / "launcher.log");
   EXPECT_EQ(exit_code(st), 3) << slurp(tmp.path() / "launcher.log");  // 1 s: incomplete
-  EXPECT_EQ(tx(), before) << "packets left on dummy0";
+  EXPECT_EQ(tx(), before) << "packets left on a non-loopback interface";
 }
 
 }  // namespace
