@@ -24,7 +24,7 @@ inspection:                             # eq. (13)
   rule: radius                          # radius | paper-half-square
   r: 10.0                               # > 0 [m] (radius) or [m^2] (paper-half-square)
 control:                                # eqs. (15), (18)-(20)
-  law: complete                         # paper-literal | paper-normalised | complete
+  law: complete                         # see docs/config.md for the laws
   kp: 0.32                              # > 0
   kd: 0.86                              # > 0
   mu_o: 1000.0                          # >= 0, eq. (19)
@@ -34,9 +34,7 @@ limits:
   a_max: 10.0                           # > 0 [m/s^2]
   clearance_margin: 3.0                 # >= 0 [m] to the object's surface
   separation: 3.0                       # >= 0 [m] between two UAVs
-complete:                               # the complete law only
-  stall_speed: 0.5                      # > 0 [m/s]
-  stall_time: 2.0                       # > 0 [s]
+# complete: the complete law's parameters keep their defaults (docs/config.md)
 uavs:
   count: 5                              # 1 to 256
   start:                                # [m] inside Q, outside W (Section VI-B)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstdio>
@@ -152,6 +153,14 @@ TEST(Plot, WritesEveryFigureAsAValidPngWithItsScriptAndOverlaysSeveralRuns) {
     EXPECT_EQ(read_png(cmp / run / "fig4f_inputs.png").error, "") << run;
   }
   EXPECT_EQ(data_lines(cmp / "three" / "fig3_voronoi_t0_uavs.dat"), 3U);
+  // The legends' numbers as a table: one row per run, in order.
+  const std::string table = slurp(cmp / "runs.md");
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 4);
+  const std::size_t row3 = table.find("| 3 UAVs | 3 | paper-normalised |");
+  const std::size_t row5 = table.find("| 5 UAVs | 5 | paper-normalised |");
+  ASSERT_NE(row3, std::string::npos) << table;
+  ASSERT_NE(row5, std::string::npos) << table;
+  EXPECT_LT(row3, row5);
   // One row per step in each overlaid series (4 s at 0.05 s: 80 or 81 rows).
   EXPECT_EQ(data_lines(cmp / "series_run0.dat"), data_lines(three / "timeseries.csv") - 1);
 }

@@ -1102,6 +1102,21 @@ void comparisons(const std::vector<Run>& runs, const fs::path& out, const std::s
     write_file(out / file, d);
     files.push_back("'" + file + "'");
   }
+  // The numbers behind the legends, as a Markdown table (docs/figures.md, docs/results.md).
+  std::string table =
+      "| run | label | UAVs | law | complete | completeness [%] | t_f [s] | end [s] | stalled |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
+  for (const Run& r : runs) {
+    char row[512];
+    std::snprintf(row, sizeof row, "| %s | %s | %d | %s | %s | %.1f | %s | %.2f | %s |\n", r.dir.string().c_str(),
+                  r.label.c_str(), r.summary.uav_count, r.summary.law.c_str(), r.summary.complete ? "yes" : "no",
+                  r.summary.completeness_percent,
+                  r.summary.mission_time ? num(std::round(*r.summary.mission_time * 100) / 100).c_str() : "-",
+                  r.summary.end_time, r.summary.stalled ? "yes" : "no");
+    table += row;
+  }
+  write_file(out / "runs.md", table);
+  std::cout << (out / "runs.md").string() << "\n";
   std::string sources;
   for (const Run& r : runs) sources += (sources.empty() ? "" : " ") + r.dir.string();
   for (int which = 0; which < 2; ++which) {
