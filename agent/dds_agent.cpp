@@ -215,8 +215,8 @@ void AgentApp::pump() {
       if (info.valid_data) mission_phase_ = s.phase();
     }
   }
-  for (const auto& h : d.pos_ev.take_lost()) {
-    auto it = d.pos_writer_sender.find(h);
+  for (const auto& loss : d.pos_ev.take_lost()) {
+    auto it = d.pos_writer_sender.find(loss.writer);
     if (it != d.pos_writer_sender.end()) node_->on_peer_lost(it->second);
   }
   if (states.empty()) return;

@@ -6,6 +6,9 @@
   `--qos FILE` to load an edited copy instead, and `--profile NAME` to select a participant
   profile by name.
 
+  Writer liveliness: AUTOMATIC, 1 s lease, asserted every 200 ms (a 400 ms lease declared live
+  agents dead on a loaded 2-core machine).
+
   Participant profiles:
     uavinspect_loopback   (default) DDS traffic never leaves the host: no builtin transports,
                           shared memory plus UDPv4 whitelisted to 127.0.0.1, discovery by unicast
@@ -43,10 +46,11 @@
         </userTransports>
         <builtin>
           <discovery_config>
-            <!-- A participant killed with SIGKILL is removed after at most 1 s, which unmatches
-                 its readers, so reliable writers stop waiting for their acknowledgements. -->
-            <leaseDuration><sec>1</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <!-- A participant killed with SIGKILL is removed after at most 3 s, which unmatches
+                 its readers, so reliable writers stop waiting for their acknowledgements. Shorter
+                 leases (1 s) lost live participants on a 2-core machine under load. -->
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
           <metatrafficUnicastLocatorList>
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
@@ -86,8 +90,8 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
-          <announcement_period><sec>0</sec><nanosec>100000000</nanosec></announcement_period>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -109,7 +113,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -119,7 +123,7 @@
       </times>
     </data_reader>
 
-    <!-- uavinspect/command: agent -> world. The agent's liveliness (400 ms lease) is how the
+    <!-- uavinspect/command: agent -> world. The agent's liveliness (1 s lease) is how the
          world learns that an agent died. -->
     <data_writer profile_name="uavinspect_command_writer">
       <topic>
@@ -134,8 +138,8 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
-          <announcement_period><sec>0</sec><nanosec>100000000</nanosec></announcement_period>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -157,7 +161,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -183,8 +187,8 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
-          <announcement_period><sec>0</sec><nanosec>100000000</nanosec></announcement_period>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -206,7 +210,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -231,8 +235,8 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
-          <announcement_period><sec>0</sec><nanosec>100000000</nanosec></announcement_period>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -254,7 +258,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -275,8 +279,8 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
-          <announcement_period><sec>0</sec><nanosec>100000000</nanosec></announcement_period>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -296,7 +300,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -312,8 +316,8 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
-          <announcement_period><sec>0</sec><nanosec>100000000</nanosec></announcement_period>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -327,7 +331,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>0</sec><nanosec>400000000</nanosec></lease_duration>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>

@@ -133,10 +133,10 @@ void WorldApp::pump() {
 
 void WorldApp::process_losses() {
   Dds& d = *dds_;
-  std::vector<dds::InstanceHandle_t> lost = d.cmd_ev.take_lost();
+  std::vector<runtime::ReaderEvents::Loss> lost = d.cmd_ev.take_lost();
   for (const auto& h : d.hello_ev.take_lost()) lost.push_back(h);
-  for (const auto& h : lost) {
-    auto it = d.writer_uav.find(h);
+  for (const auto& loss : lost) {
+    auto it = d.writer_uav.find(loss.writer);
     if (it == d.writer_uav.end()) continue;
     const int uav = it->second;
     if (!d.started) {
@@ -145,9 +145,11 @@ void WorldApp::process_losses() {
       continue;
     }
     if (core_->alive(uav)) {
-      core_->declare_dead(uav, "liveliness lost");
-      std::fprintf(stderr, "uavinspect-world: agent %d declared dead at step %lld (t = %.2f s): "
-                   "liveliness lost\n", uav, static_cast<long long>(core_->step()), core_->time());
+      const char* why = loss.unmatched ? "its writer left (process ended or participant lease expired)"
+                                       : "liveliness lost";
+      core_->declare_dead(uav, why);
+      std::fprintf(stderr, "uavinspect-world: agent %d declared dead at step %lld (t = %.2f s): %s\n",
+                   uav, static_cast<long long>(core_->step()), core_->time(), why);
       publish_status(Phase::kRunning, "agent " + std::to_string(uav) + " dead", true);
     }
   }

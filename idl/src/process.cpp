@@ -63,7 +63,7 @@ void ReaderEvents::on_subscription_matched(dds::DataReader*, const dds::Subscrip
   if (s.current_count_change < 0) {  // a writer went away (its participant left or was lost)
     try {
       std::lock_guard<std::mutex> lock(m_);
-      lost_.push_back(s.last_publication_handle);
+      lost_.push_back({s.last_publication_handle, true});
     } catch (...) {
       // Never throw out of a listener.
     }
@@ -75,7 +75,7 @@ void ReaderEvents::on_liveliness_changed(dds::DataReader*, const dds::Liveliness
   if (s.not_alive_count_change > 0) {
     try {
       std::lock_guard<std::mutex> lock(m_);
-      lost_.push_back(s.last_publication_handle);
+      lost_.push_back({s.last_publication_handle, false});
     } catch (...) {
       // Never throw out of a listener; a lost event only delays the drop to the world's mask.
     }
@@ -83,9 +83,9 @@ void ReaderEvents::on_liveliness_changed(dds::DataReader*, const dds::Liveliness
   wake_.notify();
 }
 
-std::vector<dds::InstanceHandle_t> ReaderEvents::take_lost() {
+std::vector<ReaderEvents::Loss> ReaderEvents::take_lost() {
   std::lock_guard<std::mutex> lock(m_);
-  std::vector<dds::InstanceHandle_t> out;
+  std::vector<Loss> out;
   out.swap(lost_);
   return out;
 }

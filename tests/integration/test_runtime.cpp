@@ -329,7 +329,7 @@ TEST(Runtime, KillNineOfOneAgentTheOthersFinishAndTheLauncherReportsIt) {
   const int domain = test_domain(3);
   Processes procs;
   const fs::path out = tmp.path() / "k";
-  const pid_t l = procs.start({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "realtime", "--rate", "2",
+  const pid_t l = procs.start({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "realtime", "--rate", "1.5",
                                "--out", out.string(), "--domain", std::to_string(domain)},
                               tmp.path() / "launcher.log");
   // Kill agent 2 once the mission runs (the launcher's progress line shows t > 3 s).

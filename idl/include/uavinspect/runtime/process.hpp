@@ -58,13 +58,17 @@ class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus&) override;
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                              const eprosima::fastdds::dds::LivelinessChangedStatus& s) override;
-  /// Handles whose liveliness was lost since the last call.
-  std::vector<eprosima::fastdds::dds::InstanceHandle_t> take_lost();
+  struct Loss {
+    eprosima::fastdds::dds::InstanceHandle_t writer;
+    bool unmatched = false;  ///< the writer went away (left, or its participant's lease expired)
+  };
+  /// Writers lost since the last call.
+  std::vector<Loss> take_lost();
 
  private:
   Wakeup& wake_;
   std::mutex m_;
-  std::vector<eprosima::fastdds::dds::InstanceHandle_t> lost_;
+  std::vector<Loss> lost_;
 };
 
 /// Writers' publication-matched events only wake the main loop.
