@@ -23,10 +23,12 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "uavinspect/types.hpp"
@@ -114,35 +116,37 @@ std::string read_text(const fs::path& file, const std::string& what) {
   return s.str();
 }
 
-/// Lines of a text file written by write_results: it must end with a newline (a file cut short
-/// usually does not, and its last number could otherwise be silently shortened).
-std::vector<std::string> read_lines(const fs::path& file, const std::string& what) {
-  const std::string text = read_text(file, what);
+/// Lines of `text`, the content of `file` written by write_results, as views into it (CR of CRLF
+/// dropped). The file must end with a newline: a file cut short usually does not, and its last
+/// number could otherwise be silently shortened.
+std::vector<std::string_view> split_lines(const std::string& text, const fs::path& file,
+                                          const std::string& what) {
   if (text.empty()) throw InputError(file.string() + ": empty file: expected " + what);
   if (text.back() != '\n') {
     throw InputError(file.string() + ": last line '" + shorten(text.substr(text.rfind('\n') + 1)) +
                      "' has no end of line: expected a complete file that ends with a newline "
                      "(truncated?)");
   }
-  std::vector<std::string> lines;
+  std::vector<std::string_view> lines;
+  const std::string_view all(text);
   std::size_t start = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    std::string line = text.substr(start, end - start);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    lines.push_back(std::move(line));
+  while (start < all.size()) {
+    const std::size_t end = all.find('\n', start);
+    std::string_view line = all.substr(start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    lines.push_back(line);
     start = end + 1;
   }
   return lines;
 }
 
-std::vector<std::string> split(const std::string& line, char sep) {
-  std::vector<std::string> out;
+std::vector<std::string_view> split(std::string_view line, char sep) {
+  std::vector<std::string_view> out;
   std::size_t start = 0;
   while (true) {
     const std::size_t end = line.find(sep, start);
-    out.push_back(line.substr(start, end == std::string::npos ? std::string::npos : end - start));
-    if (end == std::string::npos) break;
+    out.push_back(line.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start));
+    if (end == std::string_view::npos) break;
     start = end + 1;
   }
   return out;
@@ -154,35 +158,39 @@ std::string join(const std::vector<std::string>& v, const std::string& sep) {
   return out;
 }
 
-/// A CSV file of write_results: an exact header, then rows with as many fields.
+/// A CSV file of write_results: an exact header, then rows with as many fields. The fields are
+/// views into `text` (held by pointer, so that moving a Csv keeps them valid).
 struct Csv {
   fs::path file;
+  std::shared_ptr<const std::string> text;
   std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;  // data rows; rows[k] is line k + 2
+  std::vector<std::vector<std::string_view>> rows;  // data rows; rows[k] is line k + 2
 
+  [[nodiscard]] std::string field(std::size_t row, std::size_t col) const {
+    return std::string(rows[row][col]);
+  }
   [[nodiscard]] std::string where(std::size_t row, std::size_t col) const {
     return file.string() + ": line " + std::to_string(row + 2) + ", column " + header[col];
   }
   [[nodiscard]] double number(std::size_t row, std::size_t col) const {
-    const std::string& s = rows[row][col];
+    const std::string_view s = rows[row][col];
     double x = 0.0;
     const char* b = s.data();
     const char* e = b + s.size();
     const auto [ptr, ec] = std::from_chars(b, e, x);
     if (s.empty() || ec != std::errc() || ptr != e) {
-      throw InputError(where(row, col) + ": value '" + shorten(s) + "': expected a number");
+      throw InputError(where(row, col) + ": value '" + shorten(field(row, col)) + "': expected a number");
     }
     return x;
   }
-  long integer(std::size_t row, std::size_t col, long lo, long hi,
-                             const std::string& range) const {
-    const std::string& s = rows[row][col];
+  long integer(std::size_t row, std::size_t col, long lo, long hi, const std::string& range) const {
+    const std::string_view s = rows[row][col];
     long x = 0;
     const char* b = s.data();
     const char* e = b + s.size();
     const auto [ptr, ec] = std::from_chars(b, e, x);
     if (s.empty() || ec != std::errc() || ptr != e || x < lo || x > hi) {
-      throw InputError(where(row, col) + ": value '" + shorten(s) + "': expected " + range);
+      throw InputError(where(row, col) + ": value '" + shorten(field(row, col)) + "': expected " + range);
     }
     return x;
   }
@@ -190,8 +198,9 @@ struct Csv {
 
 Csv read_csv(const fs::path& file, const std::vector<std::string>& header, const std::string& what) {
   const std::string expect = what + " with the header '" + shorten(join(header, ","), 120) + "'";
-  const std::vector<std::string> lines = read_lines(file, expect);
-  Csv csv{file, split(lines[0], ','), {}};
+  Csv csv{file, std::make_shared<const std::string>(read_text(file, expect)), {}, {}};
+  const std::vector<std::string_view> lines = split_lines(*csv.text, file, expect);
+  for (std::string_view h : split(lines[0], ',')) csv.header.emplace_back(h);
   for (std::size_t c = 0; c < std::max(csv.header.size(), header.size()); ++c) {
     const std::string got = c < csv.header.size() ? csv.header[c] : "(nothing)";
     const std::string want = c < header.size() ? header[c] : "(end of line)";
@@ -200,11 +209,12 @@ Csv read_csv(const fs::path& file, const std::vector<std::string>& header, const
                        ": value '" + shorten(got) + "': expected '" + want + "' (" + expect + ")");
     }
   }
+  csv.rows.reserve(lines.size() - 1);
   for (std::size_t k = 1; k < lines.size(); ++k) {
-    std::vector<std::string> fields = split(lines[k], ',');
+    std::vector<std::string_view> fields = split(lines[k], ',');
     if (fields.size() != header.size()) {
       throw InputError(file.string() + ": line " + std::to_string(k + 1) + ": value '" +
-                       shorten(lines[k]) + "': expected " + std::to_string(header.size()) +
+                       shorten(std::string(lines[k])) + "': expected " + std::to_string(header.size()) +
                        " comma-separated fields, got " + std::to_string(fields.size()) +
                        " (truncated or corrupt file?)");
     }
@@ -318,7 +328,7 @@ Series read_series(const fs::path& dir, int n) {
   for (std::size_t k = 0; k < csv.rows.size(); ++k) {
     const double t = csv.number(k, 0);
     if (!std::isfinite(t) || (!s.t.empty() && !(t > s.t.back()))) {
-      throw InputError(csv.where(k, 0) + ": value '" + csv.rows[k][0] +
+      throw InputError(csv.where(k, 0) + ": value '" + csv.field(k, 0) +
                        "': expected a finite time greater than the previous row's");
     }
     s.t.push_back(t);
@@ -349,7 +359,7 @@ std::vector<Target> read_targets(const fs::path& dir, const Summary& sum) {
     csv.integer(k, 0, static_cast<long>(k), static_cast<long>(k),
                 "the row number " + std::to_string(k) + " (ids in order from 0)");
     Target t;
-    const std::string& kind = csv.rows[k][1];
+    const std::string kind = csv.field(k, 1);
     if (kind != "vertex" && kind != "centre") {
       throw InputError(csv.where(k, 1) + ": value '" + shorten(kind) + "': expected vertex or centre");
     }
@@ -362,7 +372,7 @@ std::vector<Target> read_targets(const fs::path& dir, const Summary& sum) {
                                         "-1 (never) or a UAV id in [0, " +
                                             std::to_string(sum.uav_count - 1) + "]"));
     if (!std::isfinite(t.time) || (t.time < 0) != (t.by < 0)) {
-      throw InputError(csv.where(k, 11) + ": value '" + csv.rows[k][11] +
+      throw InputError(csv.where(k, 11) + ": value '" + csv.field(k, 11) +
                        "': expected a time >= 0 with an inspector, or -1 with inspected_by -1");
     }
     out.push_back(t);
@@ -383,7 +393,7 @@ std::vector<Facet> read_facets(const fs::path& dir, std::size_t target_count) {
     for (std::size_t c = 0; c < 4; ++c) f.ids[c] = static_cast<std::size_t>(csv.integer(k, c + 1, 0, hi, range));
     f.time = csv.number(k, 5);
     if (!std::isfinite(f.time) || (f.time < 0 && f.time != -1.0)) {
-      throw InputError(csv.where(k, 5) + ": value '" + csv.rows[k][5] +
+      throw InputError(csv.where(k, 5) + ": value '" + csv.field(k, 5) +
                        "': expected a time >= 0 or -1 (not inspected)");
     }
     out.push_back(f);
