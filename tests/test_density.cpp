@@ -1,6 +1,8 @@
 // Tests of the Gaussian density (eq. (12)) and its cell integrals (eqs. (9), (11)) against
-// analytic answers (erf products over boxes) and an independent semi-analytic reference for a box
-// cut by a plane (exact 1-D integral along x, composite Gauss-Legendre over y, z).
+// analytic answers (erf products over boxes, also rotated), an independent semi-analytic
+// reference for a box cut by a plane (exact 1-D integral along x, composite Gauss-Legendre over
+// y, z), additivity over partitions (Voronoi cells, cuts through a Gaussian's centre), and the
+// two methods (semi-analytic, adaptive cubature) against each other.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,11 +10,14 @@
 #include <cmath>
 #include <iostream>
 #include <numbers>
+#include <random>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "uavinspect/density.hpp"
+#include "uavinspect/voronoi.hpp"
 
 namespace uavinspect {
 namespace {
@@ -545,6 +550,359 @@ TEST(IntegrateCell, TenThousandGaussiansMatchErfProducts) {
   const Vec3 p(75, 100, 20);
   const CellIntegrals r = integrate_cell(make_box_polytope(cell), f, p);
   expect_close(r, box_reference(cell, f, p), cell.diameter(), "10^4 Gaussians, one cell");
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// The semi-analytic method (IntegrationMethod::kAnalytic, the default without an exclusion).
+
+IntegrationOptions analytic(double rel_tol = 1e-12) {
+  IntegrationOptions o;
+  o.method = IntegrationMethod::kAnalytic;
+  o.rel_tol = rel_tol;
+  return o;
+}
+
+// Adaptive cubature at a tight tolerance, as the reference for general polytopes.
+IntegrationOptions tight_cubature() {
+  IntegrationOptions o;
+  o.method = IntegrationMethod::kCubature;
+  o.rel_tol = 1e-7;
+  o.abs_tol = 1e-16;
+  o.max_depth = 12;
+  o.max_points = 400'000'000;
+  return o;
+}
+
+// One Gaussian of unit weight.
+GaussianField single(const Vec3& c, double beta) {
+  GaussianField f;
+  f.centers = {c};
+  f.weights = {1.0};
+  f.beta = beta;
+  return f;
+}
+
+// Centres on the box's faces, edges and vertices, just inside and outside them, with their foot
+// points on edges and vertices of other faces, and far away.
+std::vector<Vec3> boundary_centres(const Box& b, double beta) {
+  const double sigma = 1.0 / std::sqrt(2.0 * beta);
+  const Vec3 m = b.center(), lo = b.lo, hi = b.hi;
+  return {m,
+          Vec3(m.x(), m.y(), lo.z()),            // on a face
+          Vec3(m.x(), lo.y(), lo.z()),           // on an edge
+          lo,                                    // on a vertex
+          hi,
+          Vec3(m.x(), m.y(), hi.z() + 1e-12),    // just outside a face
+          Vec3(m.x(), m.y(), hi.z() - 1e-12),    // just inside
+          Vec3(hi.x() + 1e-10, m.y(), lo.z()),   // just outside, next to an edge
+          Vec3(hi.x() + 10.0, lo.y(), m.z()),    // foot point on an edge of the face x = hi
+          Vec3(hi.x() + 7.0, hi.y() + 3.0, hi.z()),  // on a face plane, outside
+          Vec3(lo.x() - 4.0, lo.y() - 4.0, lo.z() - 4.0),  // foot points on vertices
+          Vec3(lo.x() + 0.5, m.y(), m.z()),      // near a face
+          Vec3(hi.x() - 1.0, hi.y() - 0.7, m.z()),  // near an edge
+          Vec3(lo.x() + 2.0, lo.y() + 1.0, hi.z() - 1.5),  // near a vertex
+          Vec3(m.x(), hi.y() + 6.0 * sigma, m.z())};  // far outside (cutoff 7.5 sigma)
+}
+
+TEST(AnalyticCell, BoxWithGaussiansOnFacesEdgesAndVerticesMatchesErfProducts) {
+  for (double beta : {0.0075, 0.05}) {
+    for (const Vec3& c : boundary_centres(kBox, beta)) {
+      const GaussianField f = single(c, beta);
+      const Vec3 p(10, 40, 5);
+      const Reference ref = box_reference(kBox, f, p);
+      const CellIntegrals r = integrate_cell(make_box_polytope(kBox), f, p, analytic());
+      const double em = std::abs(r.mass - ref.mass) / ref.mass;
+      const double ec = (r.centroid(Vec3::Zero()) - ref.first / ref.mass).norm() / kBox.diameter();
+      const double eh = std::abs(r.cost - ref.cost) / ref.cost;
+      EXPECT_LT(em, 1e-10) << "beta " << beta << " c " << c.transpose();
+      EXPECT_LT(ec, 1e-10) << "beta " << beta << " c " << c.transpose();
+      EXPECT_LT(eh, 1e-10) << "beta " << beta << " c " << c.transpose();
+    }
+    GaussianField f = mixed_field();
+    f.beta = beta;
+    const Vec3 p = kBox.center();
+    expect_close(integrate_cell(make_box_polytope(kBox), f, p, analytic()),
+                 box_reference(kBox, f, p), kBox.diameter(), "analytic, box, mixed", 1e-10, 1e-10);
+  }
+  // Nearly zero mass (~6e-13 of one Gaussian): the cut is relative to each Gaussian's scale.
+  const GaussianField far = far_field();
+  expect_close(integrate_cell(make_box_polytope(kBox), far, kBox.center(), analytic()),
+               box_reference(kBox, far, kBox.center()), kBox.diameter(),
+               "analytic, box, Gaussians ~60 m outside", 1e-9, 1e-9);
+}
+
+// The box turned by `rot` about the origin: the same polytope in oblique position.
+ConvexPolytope rotated_box(const Box& b, const Eigen::Matrix3d& rot) {
+  ConvexPolytope p = make_box_polytope(b);
+  for (Vec3& v : p.vertices) v = rot * v;
+  for (PolytopeFace& f : p.faces) f.plane.normal = rot * f.plane.normal;  // offsets unchanged
+  return p;
+}
+
+TEST(AnalyticCell, RotatedBoxMatchesErfProductsInTheBoxFrame) {
+  // Oblique faces: centres put on faces, edges and vertices only up to rounding, so edge
+  // distances d_e ~ 1e-15 m and h_F ~ 1e-15 m take the delta and singular paths.
+  const Eigen::Matrix3d rot =
+      (Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()) *
+       Eigen::AngleAxisd(-0.3, Vec3::UnitX())).toRotationMatrix();
+  const ConvexPolytope cell = rotated_box(kBox, rot);
+  for (double beta : {0.0075, 0.05}) {
+    for (const Vec3& c : boundary_centres(kBox, beta)) {
+      const Vec3 p(10, 40, 5);
+      const GaussianField box_frame = single(c, beta);
+      const GaussianField turned = single(rot * c, beta);
+      const Reference ref = box_reference(kBox, box_frame, p);
+      const CellIntegrals r = integrate_cell(cell, turned, rot * p, analytic());
+      EXPECT_LT(std::abs(r.mass - ref.mass) / ref.mass, 1e-9) << "c " << c.transpose();
+      EXPECT_LT((rot.transpose() * r.first_moment - ref.first).norm() / (ref.mass * kBox.diameter()),
+                1e-9) << "c " << c.transpose();
+      EXPECT_LT(std::abs(r.cost - ref.cost) / ref.cost, 1e-9) << "c " << c.transpose();
+    }
+  }
+}
+
+// The box cut by `cuts` random planes through points of its middle part (kept non-empty).
+ConvexPolytope random_polytope(const Box& b, int cuts, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  ConvexPolytope p = make_box_polytope(b);
+  for (int k = 0; k < cuts; ++k) {
+    const Vec3 n = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
+    const Vec3 x = b.lo + (b.hi - b.lo).cwiseProduct(
+                              Vec3(0.25 + 0.5 * u(rng), 0.25 + 0.5 * u(rng), 0.25 + 0.5 * u(rng)));
+    ConvexPolytope q = clip(p, HalfSpace{n, n.dot(x)}, k);
+    if (!q.empty()) p = std::move(q);
+  }
+  return p;
+}
+
+TEST(AnalyticCell, MatchesTheCubatureOnRandomPolytopes) {
+  // 50 polytopes (a 70 x 60 x 40 m box cut by 1 to 6 random planes), each with Gaussians at
+  // random places in and around it and on one of its vertices, edges and faces, and near a face.
+  std::mt19937_64 rng(20240611);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Box box{Vec3(0, 0, 0), Vec3(70, 60, 40)};
+  double worst_m = 0.0, worst_c = 0.0, worst_h = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    const ConvexPolytope cell = random_polytope(box, 1 + k % 6, rng);
+    ASSERT_FALSE(cell.empty());
+    const PolytopeFace& face = cell.faces[k % cell.faces.size()];
+    const Vec3 a = cell.vertices[face.vertices[0]], b = cell.vertices[face.vertices[1]];
+    const Vec3 c = cell.vertices[face.vertices[2]];
+    GaussianField f;
+    f.beta = k % 2 == 0 ? 0.0075 : 0.05;
+    for (int g = 0; g < 3; ++g) {
+      f.centers.emplace_back(-15 + 100 * u(rng), -15 + 90 * u(rng), -15 + 70 * u(rng));
+    }
+    f.centers.push_back(a);                                    // on a vertex
+    f.centers.push_back(0.5 * (a + b));                        // on an edge
+    f.centers.push_back((a + b + c) / 3.0);                    // on a face
+    f.centers.push_back((a + b + c) / 3.0 - 2.0 * face.plane.normal);  // near a face, inside
+    f.weights.assign(f.centers.size(), 1.0);
+    const Vec3 p = box.lo + (box.hi - box.lo).cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
+    const CellIntegrals fast = integrate_cell(cell, f, p, analytic());
+    const CellIntegrals ref = integrate_cell(cell, f, p, tight_cubature());
+    const double em = std::abs(fast.mass - ref.mass) / ref.mass;
+    const double ec =
+        (fast.centroid(Vec3::Zero()) - ref.centroid(Vec3::Zero())).norm() / cell.diameter();
+    const double eh = std::abs(fast.cost - ref.cost) / ref.cost;
+    EXPECT_LT(em, 1e-7) << "polytope " << k;
+    EXPECT_LT(ec, 1e-7) << "polytope " << k;
+    EXPECT_LT(eh, 1e-7) << "polytope " << k;
+    worst_m = std::max(worst_m, em), worst_c = std::max(worst_c, ec), worst_h = std::max(worst_h, eh);
+  }
+  std::cout << "[density] analytic vs cubature (rel_tol 1e-7), 50 random polytopes: worst rel dM "
+            << worst_m << ", |dC|/diam " << worst_c << ", rel dH " << worst_h << "\n";
+}
+
+TEST(AnalyticCell, VoronoiCellsOfRandomGeneratorsAddUpToTheBox) {
+  // The cells of 12 random generators partition the paper's region; their integrals add up to
+  // the box's erf products. Gaussians in and around the region, and on bisectors (the midpoint of
+  // two generators is on the face the two cells may share, where h_F = 0 on both sides).
+  const Box q;  // 180 x 180 x 40 m
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Generator> gens;
+  for (int i = 0; i < 12; ++i) {
+    gens.push_back({i, q.lo + q.size().cwiseProduct(Vec3(u(rng), u(rng), u(rng)))});
+  }
+  for (double beta : {0.0075, 0.05}) {
+    GaussianField f;
+    f.beta = beta;
+    for (int l = 0; l < 40; ++l) {
+      f.centers.push_back(Vec3(-20, -20, -10) + Vec3(220, 220, 60).cwiseProduct(
+                                                    Vec3(u(rng), u(rng), u(rng))));
+    }
+    for (int i = 0; i + 1 < 12; ++i) {
+      f.centers.push_back(0.5 * (gens[i].position + gens[i + 1].position));
+    }
+    f.weights.assign(f.centers.size(), 1.0);
+    f.weights[3] = 0.5, f.weights[7] = 0.0;
+    const Vec3 p(60, 100, 20);
+    const Reference box = box_reference(q, f, p);
+    for (double rel_tol : {1e-12, 1e-5}) {
+      double mass = 0.0, cost = 0.0;
+      Vec3 first = Vec3::Zero();
+      for (int i = 0; i < 12; ++i) {
+        std::vector<Generator> others;
+        for (int j = 0; j < 12; ++j) {
+          if (j != i) others.push_back(gens[j]);
+        }
+        const VoronoiCell cell = voronoi_cell(q, gens[i].position, i, others);
+        const CellIntegrals r = integrate_cell(cell.polytope, f, p, analytic(rel_tol));
+        mass += r.mass, first += r.first_moment, cost += r.cost;
+      }
+      const double em = std::abs(mass - box.mass) / box.mass;
+      const double ec = (first - box.first).norm() / (box.mass * q.diameter());
+      const double eh = std::abs(cost - box.cost) / box.cost;
+      std::cout << "[density] 12 Voronoi cells vs box, beta " << beta << ", rel_tol " << rel_tol
+                << ": rel dM " << em << ", |dF|/(M diam) " << ec << ", rel dH " << eh << "\n";
+      const double tol = rel_tol < 1e-9 ? 1e-9 : rel_tol;
+      EXPECT_LT(em, tol);
+      EXPECT_LT(ec, tol);
+      EXPECT_LT(eh, tol);
+    }
+  }
+}
+
+TEST(AnalyticCell, CentresOnObliqueEdgesAndVerticesOfACutBox) {
+  // A plane through c cuts the box in two: c then lies on an edge of both halves (c on a box
+  // face; dihedral angles not pi/2), on a vertex of both (c a box vertex), or inside a face of
+  // both (c inside the box). The halves add up to the box's erf products.
+  const Box b = kBox;
+  struct Case {
+    Vec3 c, n;
+  };
+  const std::vector<Case> cases = {
+      {Vec3(30, 25, 0), Vec3(0.6, 0.0, 0.8)},       // on the face z = 0: an edge of both halves
+      {Vec3(60, 20, 12), Vec3(1.0, 0.7, -0.4)},     // on the face x = 60
+      {Vec3(0, 0, 0), Vec3(1.0, -0.8, 0.5)},        // a box vertex
+      {Vec3(60, 50, 30), Vec3(-0.3, 1.0, -0.6)},    // another
+      {Vec3(30, 0, 0), Vec3(0.5, 0.5, -0.7)},       // on a box edge
+      {Vec3(25, 20, 12), Vec3(0.3, -0.5, 0.81)}};   // inside: a face of both halves
+  for (double beta : {0.0075, 0.05}) {
+    for (const Case& k : cases) {
+      const Vec3 n = k.n.normalized();
+      const HalfSpace h{n, n.dot(k.c)};
+      const ConvexPolytope lower = clip(make_box_polytope(b), h, 0);
+      const ConvexPolytope upper = clip(make_box_polytope(b), HalfSpace{-n, -h.offset}, 1);
+      ASSERT_FALSE(lower.empty());
+      ASSERT_FALSE(upper.empty());
+      const GaussianField f = single(k.c, beta);
+      const Vec3 p(20, 35, 8);
+      const Reference ref = box_reference(b, f, p);
+      const CellIntegrals a = integrate_cell(lower, f, p, analytic());
+      const CellIntegrals c = integrate_cell(upper, f, p, analytic());
+      EXPECT_LT(std::abs(a.mass + c.mass - ref.mass) / ref.mass, 1e-9) << k.c.transpose();
+      EXPECT_LT((a.first_moment + c.first_moment - ref.first).norm() / (ref.mass * b.diameter()),
+                1e-9) << k.c.transpose();
+      EXPECT_LT(std::abs(a.cost + c.cost - ref.cost) / ref.cost, 1e-9) << k.c.transpose();
+      // Each half against the cubature.
+      const CellIntegrals ca = integrate_cell(lower, f, p, tight_cubature());
+      EXPECT_LT(std::abs(a.mass - ca.mass) / ca.mass, 1e-7) << k.c.transpose();
+      EXPECT_LT((a.centroid(Vec3::Zero()) - ca.centroid(Vec3::Zero())).norm() / b.diameter(), 1e-7)
+          << k.c.transpose();
+    }
+  }
+}
+
+TEST(AnalyticCell, TinyEdgesAndThinFacesAreHarmless) {
+  // A corner cut 1e-6 m deep leaves a triangle with edges of 1.2e-6 m; an edge cut 2e-9 m deep
+  // leaves a face 4e-9 m wide (a contact clip() keeps; at 1e-9 m it would be a sliver). Either
+  // changes the box's integrals by less than its volume times the density's maximum, < 1e-15.
+  const Box b = kBox;
+  const Vec3 n = Vec3(1, 1, 1).normalized();
+  const ConvexPolytope corner = clip(make_box_polytope(b), HalfSpace{n, n.dot(b.hi) - 1e-6}, 0);
+  const Vec3 m = Vec3(1, 0, 1).normalized();
+  const ConvexPolytope edge = clip(make_box_polytope(b), HalfSpace{m, m.dot(b.hi) - 2e-9}, 1);
+  ASSERT_EQ(corner.faces.size(), 7u);
+  ASSERT_EQ(edge.faces.size(), 7u);
+  double thinnest = 1e9;
+  for (std::size_t k = 0; k < edge.faces.size(); ++k) {
+    thinnest = std::min(thinnest, edge.face_area(k));
+  }
+  EXPECT_LT(thinnest, 1e-6);  // 50 m x 4e-9 m
+  for (double beta : {0.0075, 0.05}) {
+    for (const Vec3& c : {Vec3(59, 49, 29), Vec3(60, 50, 30), Vec3(60, 25, 30), Vec3(59.9, 10, 29.9),
+                          Vec3(62, 25, 32), Vec3(30, 25, 15)}) {
+      const GaussianField f = single(c, beta);
+      const Vec3 p(20, 20, 20);
+      const Reference full = box_reference(b, f, p);
+      for (const ConvexPolytope* cell : {&corner, &edge}) {
+        const CellIntegrals r = integrate_cell(*cell, f, p, analytic());
+        EXPECT_LT(std::abs(r.mass - full.mass), 1e-10 * full.mass + 1e-15) << c.transpose();
+        EXPECT_LT((r.first_moment - full.first).norm(),
+                  1e-10 * full.mass * b.diameter() + 1e-13) << c.transpose();
+        EXPECT_LT(std::abs(r.cost - full.cost), 1e-10 * full.cost + 1e-12) << c.transpose();
+      }
+    }
+  }
+}
+
+TEST(AnalyticCell, MeetsTheRequestedToleranceAndItsErrorEstimate) {
+  // rel_tol drives the analytic quadrature too: the error stays below it (and below the
+  // estimate), and the node count falls as it loosens.
+  const GaussianField f = mixed_field();
+  const Vec3 p(10, 40, 5);
+  const Reference ref = box_reference(kBox, f, p);
+  std::size_t previous = 0;
+  for (double rel_tol : {1e-12, 1e-8, 1e-5, 1e-3}) {
+    const CellIntegrals r = integrate_cell(make_box_polytope(kBox), f, p, analytic(rel_tol));
+    const double em = std::abs(r.mass - ref.mass) / ref.mass;
+    std::cout << "[density] analytic, rel_tol " << rel_tol << ": rel err M " << em
+              << ", est " << r.error_estimate / ref.mass << ", nodes " << r.points << "\n";
+    EXPECT_LT(em, rel_tol);
+    EXPECT_LT((r.centroid(Vec3::Zero()) - ref.first / ref.mass).norm(), rel_tol * kBox.diameter());
+    EXPECT_LT(std::abs(r.cost - ref.cost) / ref.cost, rel_tol);
+    EXPECT_LE(std::abs(r.mass - ref.mass), r.error_estimate + 1e-13 * ref.mass);
+    if (previous != 0) {
+      EXPECT_LT(r.points, previous);
+    }
+    previous = r.points;
+  }
+}
+
+TEST(AnalyticCell, IsTheDefaultWithoutExclusionAndRejectsOne) {
+  const GaussianField f = mixed_field();
+  const ConvexPolytope cell = make_box_polytope(kBox);
+  IntegrationOptions o = analytic(1e-5);
+  const CellIntegrals forced = integrate_cell(cell, f, Vec3::Zero(), o);
+  o.method = IntegrationMethod::kAuto;
+  const CellIntegrals automatic = integrate_cell(cell, f, Vec3::Zero(), o);
+  EXPECT_EQ(forced.mass, automatic.mass);
+  EXPECT_EQ(forced.points, automatic.points);
+  const ExclusionFn none = [](const std::vector<Vec3>&, std::vector<char>&) {};
+  o.method = IntegrationMethod::kAnalytic;
+  o.exclude = &none;
+  try {
+    integrate_cell(cell, f, Vec3::Zero(), o);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("IntegrationOptions.method = kAnalytic"),
+              std::string::npos);
+  }
+  // kAuto with an exclusion is the cubature, which with an exclusion that excludes nothing
+  // agrees with the analytic value to its tolerance.
+  o.method = IntegrationMethod::kAuto;
+  const CellIntegrals cubature = integrate_cell(cell, f, Vec3::Zero(), o);
+  EXPECT_NEAR(cubature.mass / forced.mass, 1.0, 1e-4);
+}
+
+TEST(AnalyticTetrahedra, TetrahedraOfABoxAndOfACutBoxMatchTheReferences) {
+  // integrate_tetrahedra with kAnalytic integrates every tetrahedron as a polytope.
+  const GaussianField f = mixed_field();
+  const Vec3 p(10, 40, 5);
+  expect_close(integrate_tetrahedra(box_tetrahedra(kBox), f, p, analytic()),
+               box_reference(kBox, f, p), kBox.diameter(), "analytic, 6 box tetrahedra", 1e-10,
+               1e-10);
+  const Vec3 n = Vec3(1.0, 0.4, -0.3).normalized();
+  const double offset = n.dot(Vec3(30, 20, 12));
+  std::vector<Tetrahedron> a;
+  for (const auto& t : box_tetrahedra(kBox)) clip_tetrahedron(t, n, offset, a);
+  // The reference's own error (composite Gauss-Legendre across the kink of the cut) is ~1e-7.
+  expect_close(integrate_tetrahedra(a, f, p, analytic()),
+               halfbox_reference(kBox, n, offset, 1.0, f, p, 100), diameter_of(a),
+               "analytic, half box tetrahedra", 1e-6, 1e-6);
 }
 
 }  // namespace

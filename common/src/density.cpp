@@ -267,12 +267,16 @@ struct Region {
 // change of beta t^2, larger for pieces whose integrand is small against the Gaussian's scale.
 //
 // Special cases. sgn(0) = +1 and c is inside when every h_F >= 0: this is the limit from inside,
-// and M_c is continuous. When c is within kSingular of an edge of the cell, the faces through
-// it have h_F ~ 0 and the split into Omega_F and T_F is singular; then the exact
-// M_c = sum over the other faces of (G_inf Omega_F - T_F) is used (the faces with |h_F| below
-// kSingular contribute O(|h_F| sqrt(beta)) there and are dropped). When d_e is negligible
-// against the scales of the integrand and the foot of c lies on the edge, the weight is a delta
-// of mass pi and the integral is its value at t = 0 times the weight's integral.
+// and M_c is continuous. When c is near an edge of the cell (within kSingular sigma), the split
+// of the faces through it into G_inf Omega_F - T_F is ill-conditioned (each term depends on the
+// direction from the edge to c, known only to rounding); then the exact
+//   M_c = sum_F R_F,  R_F = h_F int_F G / r^3 dA = G_inf Omega_F - T_F,
+// is used with R_F = h_F J_F computed directly for the faces with |h_F| <= kSingular sigma:
+//   J_F = G_inf sum_e sgn(delta_e) int [E(|h|) - E(r)] d_e / (d_e^2 + t^2) dt,
+// E(s) = erf(sqrt(beta) s) / s (the polar integral of G / r^3 is G_inf [E(|h|) - E(r)]), whose
+// integrand vanishes at the foot point and is smooth. When d_e is negligible against the
+// scales of the integrand and the foot of c lies on the edge, the weight is a delta of mass pi
+// and the integral is its value at t = 0 times the weight's integral.
 
 constexpr int kGaussNodes = 10;  // Gauss-Legendre nodes per piece
 // Share of IntegrationOptions::rel_tol aimed at per Gaussian (a cell's error sums those of its
@@ -379,7 +383,7 @@ const ErfcxTable& erfcx_table() {
 
 // The cell as the semi-analytic method needs it: unique edges with their (up to two) faces.
 struct CellEdge {
-  Vec3 a;       // start vertex (in the loop of face[0])
+  Vec3 a, b;    // start and end vertex (in the loop of face[0])
   Vec3 u;       // unit direction
   double length = 0.0;
   int faces = 0;               // 1 or 2
@@ -443,6 +447,7 @@ CellGeometry prepare_cell(const ConvexPolytope& p) {
       } else {
         CellEdge e;
         e.a = p.vertices[from];
+        e.b = p.vertices[to];
         e.u = u;
         e.length = len;
         e.faces = 1;
@@ -484,7 +489,7 @@ class AnalyticIntegrator {
         tolerance_(tolerance) {
     const std::size_t nf = g.faces.size(), ne = g.edges.size();
     h_.resize(nf), theta_.resize(nf), dist2_.resize(nf), int_f_.resize(nf), int_t_.resize(nf);
-    delta_.resize(ne), rho2_.resize(ne), t0_.resize(ne), seg2_.resize(ne);
+    delta_.resize(ne), rho2_.resize(ne), ta_.resize(ne), tb_.resize(ne), seg2_.resize(ne);
     // Pieces and cutoffs from the tolerance (kSafety covers the constants of the error models,
     // calibrated on random polytopes against a rule with 16 nodes on pieces a third as long).
     const double eps = tolerance / kSafety;
@@ -516,10 +521,16 @@ class AnalyticIntegrator {
 
  private:
   static constexpr double kSafety = 100.0;
-  // Distance to an edge of the cell, in sigma, below which c counts as on it.
-  static constexpr double kSingular = 1e-9;
-  // d_e against the integrand's scales below which the weight is taken as a delta.
-  static constexpr double kDelta = 1e-9;
+  // In-plane distance from the polygon's edge lines, in sigma, beyond which the foot point is
+  // clearly inside or outside the polygon.
+  static constexpr double kClear = 1e-6;
+  // Distance to an edge of the cell, in sigma, below which c counts as near it: there the
+  // rounding of the faces' terms, ~1e-14 m / distance of their size, would exceed ~1e-10 of the
+  // mass.
+  static constexpr double kSingular = 1e-4;
+  // d_e against the integrand's scales below which the weight is taken as a delta (the error of
+  // that is ~ d_e / scale of the edge's integral).
+  static constexpr double kDelta = 1e-12;
 
   struct Side {
     int face;
@@ -528,6 +539,8 @@ class AnalyticIntegrator {
   };
   void quadrature(double lo, double hi, double rho2, double r_min2, std::array<Side, 2>& sides,
                   int count);
+  double near_face(std::size_t f);
+  double near_quadrature(double lo, double hi, double rho2, double habs, double d);
   double solid_angle(const CellFace& f, const Vec3& c) const;
 
   const CellGeometry& g_;
@@ -536,7 +549,7 @@ class AnalyticIntegrator {
   bool split_near_ = true;
   std::vector<double> h_, theta_, dist2_, int_f_, int_t_;
   std::vector<std::array<double, 2>> delta_;
-  std::vector<double> rho2_, t0_, seg2_;
+  std::vector<double> rho2_, ta_, tb_, seg2_;
   std::size_t nodes_ = 0;
 };
 
@@ -587,6 +600,54 @@ void AnalyticIntegrator::quadrature(double lo, double hi, double rho2, double r_
   }
 }
 
+// J_F of face f (see the top of this section), over the whole face: E(r) decays only like 1/r.
+double AnalyticIntegrator::near_face(std::size_t f) {
+  const double habs = std::abs(h_[f]);
+  double sum = 0.0;
+  for (const auto& [e, side] : g_.faces[f].edges) {
+    const double dl = delta_[e][side];
+    if (dl == 0.0) continue;
+    const double d = std::abs(dl), ta = ta_[e], tb = tb_[e], rho2 = rho2_[e];
+    double part = 0.0;
+    if (ta < 0.0 && tb > 0.0) {
+      part = near_quadrature(0.0, -ta, rho2, habs, d) + near_quadrature(0.0, tb, rho2, habs, d);
+    } else {
+      part = near_quadrature(std::min(std::abs(ta), std::abs(tb)),
+                             std::max(std::abs(ta), std::abs(tb)), rho2, habs, d);
+    }
+    sum += dl > 0.0 ? part : -part;
+  }
+  return g_inf_ * sum;
+}
+
+// int over [lo, hi] of [E(|h|) - E(sqrt(rho2 + t^2))] d / (d^2 + t^2) dt, lo >= 0.
+double AnalyticIntegrator::near_quadrature(double lo, double hi, double rho2, double habs,
+                                           double d) {
+  auto e_of = [&](double r) {
+    const double x = sqrt_beta_ * r;
+    return x > 1e-8 ? std::erf(x) / r : sqrt_beta_ * 2.0 / std::sqrt(kPi) * (1.0 - x * x / 3.0);
+  };
+  const double eh = e_of(habs);
+  const double rho = std::sqrt(rho2);
+  if (!(hi > lo)) return 0.0;
+  if (lo == 0.0 && d < kDelta * std::min(rho, sigma_)) return (eh - e_of(rho)) * std::atan2(hi, d);
+  const LegendreRule& rule = legendre_rule();
+  double sum = 0.0, tau = lo;
+  while (tau < hi) {
+    double next = tau < d ? d : growth_ * tau;
+    if (split_near_ && tau < 0.5 * d) next = 0.5 * d;
+    next = std::min(next, hi);
+    const double len = next - tau;
+    for (int j = 0; j < kGaussNodes; ++j) {
+      const double t = tau + len * rule.x[j];
+      sum += len * rule.w[j] * d / (d * d + t * t) * (eh - e_of(std::sqrt(rho2 + t * t)));
+    }
+    nodes_ += kGaussNodes;
+    tau = next;
+  }
+  return sum;
+}
+
 // Signed solid angle of face f seen from c (> 0 when c is on the inner side): fan of triangles,
 // each by tan(Omega / 2) = a . (b x c) / (|a||b||c| + (a.b)|c| + (a.c)|b| + (b.c)|a|).
 double AnalyticIntegrator::solid_angle(const CellFace& f, const Vec3& c) const {
@@ -632,46 +693,55 @@ GaussianMoments AnalyticIntegrator::integrate(const Vec3& c) {
     return out;
   }
 
-  // Edge geometry: foot of c on the edge line at t = 0, the edge spans [t0, t0 + length].
+  // Edge geometry: foot of c on the edge line at t = 0, the edge spans [ta, tb] (each end from
+  // its own vertex, so that an end near the foot keeps its relative precision).
   bool singular = false;
   for (std::size_t e = 0; e < ne; ++e) {
     const CellEdge& edge = g_.edges[e];
     const Vec3 ca = c - edge.a;
     const double s = ca.dot(edge.u);
-    t0_[e] = -s;
+    ta_[e] = -s;
+    tb_[e] = (edge.b - c).dot(edge.u);
     rho2_[e] = (ca - s * edge.u).squaredNorm();
-    const double t1 = t0_[e] + edge.length;
-    const double along = t0_[e] > 0.0 ? t0_[e] : (t1 < 0.0 ? t1 : 0.0);
+    const double along = ta_[e] > 0.0 ? ta_[e] : (tb_[e] < 0.0 ? tb_[e] : 0.0);
     seg2_[e] = rho2_[e] + along * along;
     singular = singular || seg2_[e] <= singular_ * singular_;
     for (int k = 0; k < edge.faces; ++k) delta_[e][k] = ca.dot(edge.inward[k]);
   }
-  // Per face: the angle the polygon subtends at the foot point, and the squared distance from c.
+  // Per face: the angle Theta_F the polygon subtends at the foot point, and the squared distance
+  // from c. Theta_F is 2 pi or 0 when the foot point is clearly inside or outside; near the
+  // polygon's boundary it is the sum of the edges' signed angles, from the same numbers as the
+  // weights' integrals, so that rounding in the edges' geometry cancels between the two.
   double r_min2 = std::numeric_limits<double>::infinity();
+  const double clear = kClear * sigma_;
   for (std::size_t f = 0; f < nf; ++f) {
-    bool all_inside = true, any_outside = false;
+    bool all_inside = true, any_outside = false, outside = false;
     double d2 = std::numeric_limits<double>::infinity();
     for (const auto& [e, side] : g_.faces[f].edges) {
       const double dl = delta_[e][side];
-      any_outside = any_outside || dl < 0.0;
-      all_inside = all_inside && dl > 0.0;
+      outside = outside || dl < 0.0;
+      any_outside = any_outside || dl < -clear;
+      all_inside = all_inside && dl > clear;
       d2 = std::min(d2, seg2_[e]);
     }
     if (all_inside) {
       theta_[f] = 2.0 * kPi;
     } else if (any_outside) {
       theta_[f] = 0.0;
-    } else {  // the foot point on the polygon's boundary: the interior angle there
+    } else {
       double sum = 0.0;
       for (const auto& [e, side] : g_.faces[f].edges) {
-        const double d = delta_[e][side];
-        if (d <= 0.0) continue;
-        const double ta = t0_[e], tb = t0_[e] + g_.edges[e].length;
-        sum += std::atan2(d * (tb - ta), d * d + ta * tb);
+        const double dl = delta_[e][side], d = std::abs(dl);
+        if (dl == 0.0) continue;
+        const double ta = ta_[e], tb = tb_[e];
+        const double angle = ta < 0.0 && tb > 0.0
+                                 ? std::atan2(-ta, d) + std::atan2(tb, d)
+                                 : std::abs(std::atan2(std::abs(tb), d) - std::atan2(std::abs(ta), d));
+        sum += dl > 0.0 ? angle : -angle;
       }
       theta_[f] = sum;
     }
-    dist2_[f] = any_outside ? d2 : h_[f] * h_[f];
+    dist2_[f] = outside ? d2 : h_[f] * h_[f];
     r_min2 = std::min(r_min2, dist2_[f]);
   }
   if (inside || singular) r_min2 = 0.0;
@@ -699,7 +769,7 @@ GaussianMoments AnalyticIntegrator::integrate(const Vec3& c) {
     }
     if (count == 0) continue;
     const double tcut = std::sqrt(rcut2 - rho2);
-    const double ta = t0_[e], tb = t0_[e] + edge.length;
+    const double ta = ta_[e], tb = tb_[e];
     // The ranges of |t|: two halves when the foot of c lies on the edge.
     std::array<std::pair<double, double>, 2> ranges;
     int nranges = 0;
@@ -745,7 +815,7 @@ GaussianMoments AnalyticIntegrator::integrate(const Vec3& c) {
   for (std::size_t f = 0; f < nf; ++f) {
     const double h = h_[f];
     const bool near_plane = std::abs(h) <= singular_;
-    if (singular && !near_plane) mass += g_inf_ * solid_angle(g_.faces[f], c);
+    if (singular) mass += near_plane ? h * near_face(f) : g_inf_ * solid_angle(g_.faces[f], c);
     if (h * h >= rcut2) continue;
     const double sgn = h >= 0.0 ? 1.0 : -1.0;
     const double t_face =
