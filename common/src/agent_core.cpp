@@ -98,7 +98,10 @@ AgentOutput AgentCore::step(const AgentInput& in) {
   d.cell = voronoi_cell(c.region, generator_, id_, others_);
   d.needed_radius =
       d.cell.polytope.empty() ? 0.0 : 2.0 * d.cell.polytope.max_distance_from(generator_);
-  d.radius_sufficient = d.needed_radius <= filter_.half_width;
+  // Sufficient when the box in force held every generator within needed_radius of ours: either
+  // it reaches that far around the generator (the box was centred on it), or it covers all of Q.
+  const bool covers_region = filter_.passes(c.region.lo) && filter_.passes(c.region.hi);
+  d.radius_sufficient = covers_region || d.needed_radius <= filter_.half_width;
 
   // Line 5: M_V and C_V of eq. (11) under the current inspection status (b_l of eq. (12)).
   for (std::size_t l = 0; l < field_.weights.size(); ++l) field_.weights[l] = bits_.weight(l);
