@@ -42,9 +42,20 @@ Moments1D gauss_moments(double a, double b, double beta) {
   const double sb = std::sqrt(beta);
   const double j0 = 0.5 * std::sqrt(kPi / beta) * erf_diff(sb * a, sb * b);
   const double ea = std::exp(-beta * a * a), eb = std::exp(-beta * b * b);
-  const double j1 = (ea - eb) / (2.0 * beta);
-  // int u^2 e^{-beta u^2} = [-u e^{-beta u^2} / (2 beta)]_a^b + J0 / (2 beta)
-  const double j2 = (a * ea - b * eb) / (2.0 * beta) + j0 / (2.0 * beta);
+  const double j1 = beta * std::max(a * a, b * b) < 1.0
+                       ? (std::expm1(-beta * a * a) - std::expm1(-beta * b * b)) / (2.0 * beta)
+                       : (ea - eb) / (2.0 * beta);
+  // int u^2 e^{-beta u^2} = [-u e^{-beta u^2} / (2 beta)]_a^b + J0 / (2 beta); for a Gaussian wide
+  // against [a, b] the two terms cancel, and the Taylor series of e^{-beta u^2} is used.
+  double j2 = (a * ea - b * eb) / (2.0 * beta) + j0 / (2.0 * beta);
+  if (beta * std::max(a * a, b * b) < 0.1) {
+    j2 = 0.0;
+    double coef = 1.0;  // (-beta)^k / k!
+    for (int k = 0; k < 25; ++k) {
+      j2 += coef * (std::pow(b, 2 * k + 3) - std::pow(a, 2 * k + 3)) / (2 * k + 3);
+      coef *= -beta / (k + 1);
+    }
+  }
   return {j0, j1, j2};
 }
 
@@ -859,6 +870,26 @@ TEST(AnalyticCell, MeetsTheRequestedToleranceAndItsErrorEstimate) {
       EXPECT_LT(r.points, previous);
     }
     previous = r.points;
+  }
+}
+
+TEST(AnalyticCell, GaussiansWiderThanTheCellStayAccurate) {
+  // sigma up to 10^4 cell diameters: the analytic terms cancel in rounding as (sigma / D)^3.5,
+  // and past the limit set by rel_tol the cubature takes over.
+  const double diameter = kBox.diameter();
+  for (double ratio : {1.0, 10.0, 100.0, 1e4}) {
+    for (double rel_tol : {1e-3, 1e-8}) {
+      const double sigma = ratio * diameter;
+      GaussianField f = mixed_field();
+      f.beta = 1.0 / (2.0 * sigma * sigma);
+      const Vec3 p(10, 40, 5);
+      const Reference ref = box_reference(kBox, f, p);
+      const CellIntegrals r = integrate_cell(make_box_polytope(kBox), f, p, analytic(rel_tol));
+      EXPECT_LT(std::abs(r.mass - ref.mass) / ref.mass, rel_tol) << ratio;
+      EXPECT_LT((r.centroid(Vec3::Zero()) - ref.first / ref.mass).norm(), rel_tol * diameter)
+          << ratio;
+      EXPECT_LT(std::abs(r.cost - ref.cost) / ref.cost, rel_tol) << ratio;
+    }
   }
 }
 

@@ -282,8 +282,17 @@ constexpr int kGaussNodes = 10;  // Gauss-Legendre nodes per piece
 // Share of IntegrationOptions::rel_tol aimed at per Gaussian (a cell's error sums those of its
 // Gaussians; a Gaussian's mass over the cell may be an eighth of its full mass, at a corner).
 constexpr double kAnalyticShare = 1e-2;
-// sigma / (cell diameter) above which the cubature is used instead (see integrate_cell).
-constexpr double kWideGaussian = 4.0;
+// Gaussians much wider than the cell: the analytic terms (~ sigma^3 each) cancel down to the
+// cell's mass (~ D^3); rounding then costs ~1e-13 (sigma / D)^3.5 relatively on the mass and first
+// moment (measured: 4e-12 at sigma / D = 4, 1e-9 at 16, 1e-6 at 100), and another (sigma / D)^2
+// on the second moment, whose formula divides by 2 beta (measured: 3e-8 at 10, 4e-5 at 30). The
+// cubature is used where ~3e-13 (sigma / D)^5.5 exceeds the analytic share of rel_tol (and
+// sigma > D): the density is nearly polynomial over the cell there and the cubature is cheap.
+bool wide_gaussians(double beta, double diameter, double rel_tol) {
+  const double sigma = 1.0 / std::sqrt(2.0 * beta);
+  const double limit = std::max(1.0, std::pow(kAnalyticShare * rel_tol / 3e-13, 1.0 / 5.5));
+  return sigma > limit * diameter;
+}
 
 struct LegendreRule {
   std::array<double, kGaussNodes> x{}, w{};  // on [0, 1]
@@ -950,7 +959,7 @@ CellIntegrals integrate_tetrahedra(const std::vector<Tetrahedron>& tetrahedra,
     double d = 0.0;
     for (const Vec3& a : t)
       for (const Vec3& b : t) d = std::max(d, (a - b).norm());
-    wide = wide || (tet_volume(t) > 0.0 && 1.0 / std::sqrt(2.0 * field.beta) > kWideGaussian * d);
+    wide = wide || (tet_volume(t) > 0.0 && wide_gaussians(field.beta, d, options.rel_tol));
   }
   if (options.method == IntegrationMethod::kAnalytic && !wide) {
     for (const Tetrahedron& t : tetrahedra) {
@@ -1153,11 +1162,7 @@ CellIntegrals integrate_cell(const ConvexPolytope& cell, const GaussianField& fi
                              const IntegrationOptions& options) {
   validate(field, options);
   if (cell.empty()) return {};
-  // Gaussians much wider than the cell: the analytic terms (~ sigma^3 each) cancel down to the
-  // cell's mass (~ D^3), losing ~1e-14 (sigma / D)^3 relatively (and (sigma / D)^4 on the first
-  // moment); the density is nearly polynomial over the cell there and the cubature is cheap.
-  const double sigma = 1.0 / std::sqrt(2.0 * field.beta);
-  const bool wide = sigma > kWideGaussian * cell.diameter();
+  const bool wide = wide_gaussians(field.beta, cell.diameter(), options.rel_tol);
   const bool analytic = !wide && (options.method == IntegrationMethod::kAnalytic ||
                                   (options.method == IntegrationMethod::kAuto &&
                                    options.exclude == nullptr));

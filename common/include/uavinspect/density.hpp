@@ -1,7 +1,21 @@
 #pragma once
 /// @file density.hpp The Gaussian density of eq. (12) and its integrals over a cell, eqs. (9), (11).
 ///
-/// Method: globally adaptive cubature on the cell's tetrahedra. Each tetrahedron is integrated
+/// Two methods (IntegrationOptions::method):
+///
+/// Semi-analytic (the default without an exclusion). Per Gaussian, the divergence theorem turns
+/// the cell integrals of exp(-beta |q - c|^2), (q - c) exp(..) and |q - c|^2 exp(..) into
+/// integrals over the faces; in polar coordinates about the foot point of c on each face plane
+/// the radial integrals are closed-form (erfc), leaving 1-D integrals along the edges whose
+/// integrands decay like exp(-beta r^2). These are done by Gauss-Legendre quadrature on pieces
+/// sized from rel_tol; an edge's two faces share the nodes. Gaussians far outside the cell are
+/// skipped, those deep inside contribute their closed-form totals. Cost: O(Gaussians near the
+/// cell's boundary x edges within reach), ~0.2-0.8 ms for a Voronoi cell of the paper's scenario
+/// with its 132 Gaussians. The derivation and the special cases (centres on faces, edges,
+/// vertices) are in density.cpp.
+///
+/// Adaptive cubature (the reference, and the only method honouring an exclusion): globally
+/// adaptive cubature on the cell's tetrahedra. Each tetrahedron is integrated
 /// with a symmetric degree-5 rule (tetrahedron_rule()) and with the same rule on its 8
 /// midpoint-subdivision children; the difference is the error estimate and the children's sum is
 /// the value. The region with the largest error is split until the summed error is below
@@ -47,13 +61,14 @@ using ExclusionFn = std::function<void(const std::vector<Vec3>& points, std::vec
 enum class IntegrationMethod {
   /// kAnalytic when nothing is excluded (IntegrationOptions::exclude == nullptr), else kCubature.
   kAuto,
-  /// Semi-analytic, per Gaussian: the divergence theorem reduces the cell integral to face
-  /// integrals and these, in polar coordinates about the Gaussian centre's foot point, to 1-D
-  /// integrals along the edges with closed-form radial parts (see density.cpp). Fixed accuracy
-  /// (~1e-12 of each Gaussian's mass over the cell, plus the cutoff); rel_tol, abs_tol,
-  /// max_depth and max_points do not apply. Cannot exclude space: with exclude set,
-  /// integrate_cell throws InputError. For Gaussians much wider than the cell (sigma > 4 times
-  /// its diameter) its terms cancel badly and the cubature is used instead.
+  /// Semi-analytic, per Gaussian (see the file comment). Each Gaussian's integrals aim at
+  /// rel_tol / 100 of its mass scale, (pi / beta)^{3/2} exp(-beta d^2) (d: its distance to the
+  /// cell; scaled down by volume / (pi / beta)^{3/2} for cells smaller than a Gaussian), so the
+  /// cell's relative error stays well below rel_tol; rel_tol is clamped to [1e-12, 0.1] for
+  /// this (measured errors: ~1e-14 at 1e-12, ~1e-8 at 1e-3). abs_tol, max_depth and max_points
+  /// do not apply. Cannot exclude space: with exclude set, integrate_cell throws InputError.
+  /// For Gaussians much wider than the cell (sigma > max(1, (rel_tol / 3e-11)^{2/11}) times its
+  /// diameter, e.g. 23 at rel_tol 1e-3) its terms cancel in rounding and the cubature is used.
   kAnalytic,
   /// Globally adaptive tetrahedral cubature (the reference; the only one honouring exclude).
   kCubature,
@@ -61,21 +76,23 @@ enum class IntegrationMethod {
 
 struct IntegrationOptions {
   IntegrationMethod method = IntegrationMethod::kAuto;
-  double rel_tol = 1e-5;  ///< target relative error on the mass and first moment
-  double abs_tol = 1e-12; ///< absolute floor on the mass error [1 * m^3]
-  /// Maximum recursive subdivisions of a tetrahedron: the finest tetrahedra evaluated have edges
-  /// 2^-max_depth of the cell's own tetrahedra. Must be in [1, 12].
+  /// Target relative error on the mass and first moment (both methods; see kAnalytic).
+  double rel_tol = 1e-5;
+  double abs_tol = 1e-12; ///< cubature: absolute floor on the mass error [1 * m^3]
+  /// Cubature: maximum recursive subdivisions of a tetrahedron: the finest tetrahedra evaluated
+  /// have edges 2^-max_depth of the cell's own tetrahedra. Must be in [1, 12].
   int max_depth = 6;
   /// Gaussians farther than this many standard deviations (sigma = 1/sqrt(2 beta)) from the
   /// cell's bounding sphere (cubature) or from the cell itself (analytic) are ignored
   /// (exp(-beta d^2) < 1e-12 at the default). This is an absolute cut: a cell whose mass comes
   /// only from Gaussians near this distance loses accuracy. The analytic method also drops,
-  /// per Gaussian, integrands below exp(-cutoff_sigmas^2 / 2) times their largest value on the
-  /// cell, which is relative and costs no accuracy on nearly empty cells.
+  /// per Gaussian, integrands below min(exp(-cutoff_sigmas^2 / 2), tolerance / 10) times their
+  /// largest value on the cell, which is relative and costs no accuracy on nearly empty cells.
   double cutoff_sigmas = 7.5;
   const ExclusionFn* exclude = nullptr;  ///< nullptr: integrate over the whole cell (Q, the paper)
-  /// Budget of quadrature points per cell; refinement stops (with the best estimate so far) when
-  /// the next split would exceed it. Bounds the work when exclude makes the tolerance unreachable.
+  /// Cubature: budget of quadrature points per cell; refinement stops (with the best estimate so
+  /// far) when the next split would exceed it. Bounds the work when exclude makes the tolerance
+  /// unreachable.
   std::size_t max_points = 2'000'000;
 };
 
@@ -84,10 +101,13 @@ struct CellIntegrals {
   double mass = 0.0;                       ///< M_V = int phi, eq. (11)
   Vec3 first_moment = Vec3::Zero();        ///< int q phi dq
   double cost = 0.0;                       ///< int 1/2 |q - p|^2 phi dq, the cell's term of eq. (9)
-  /// Estimated error, in mass units: the sum over the final regions of
+  /// Estimated error, in mass units. Cubature: the sum over the final regions of
   /// max(|dM|, |d int (q - c) phi| / R, |dH| / (D^2 / 2)) (d: children minus parent, times 1/8,
   /// or times 1 with an exclusion), with c, R the centre and radius of the cell's bounding sphere
-  /// and D the largest distance from p to the cell.
+  /// and D the largest distance from p to the cell. Analytic: the sum over the Gaussians of
+  /// alpha |b_l| times the error aimed at (see kAnalytic), or the bound on a skipped Gaussian's
+  /// mass (half-space beyond its distance) or on what a whole one leaves outside (the mass
+  /// beyond the ball of its depth); an a-priori figure, ~100 times the measured errors.
   double error_estimate = 0.0;
   /// Cubature: quadrature points at which phi was evaluated. Analytic: 1-D quadrature nodes
   /// along edges, each for one Gaussian.
