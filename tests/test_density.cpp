@@ -43,8 +43,8 @@ Moments1D gauss_moments(double a, double b, double beta) {
   const double j0 = 0.5 * std::sqrt(kPi / beta) * erf_diff(sb * a, sb * b);
   const double ea = std::exp(-beta * a * a), eb = std::exp(-beta * b * b);
   const double j1 = beta * std::max(a * a, b * b) < 1.0
-                       ? (std::expm1(-beta * a * a) - std::expm1(-beta * b * b)) / (2.0 * beta)
-                       : (ea - eb) / (2.0 * beta);
+                        ? (std::expm1(-beta * a * a) - std::expm1(-beta * b * b)) / (2.0 * beta)
+                        : (ea - eb) / (2.0 * beta);
   // int u^2 e^{-beta u^2} = [-u e^{-beta u^2} / (2 beta)]_a^b + J0 / (2 beta); for a Gaussian wide
   // against [a, b] the two terms cancel, and the Taylor series of e^{-beta u^2} is used.
   double j2 = (a * ea - b * eb) / (2.0 * beta) + j0 / (2.0 * beta);
@@ -563,7 +563,6 @@ TEST(IntegrateCell, TenThousandGaussiansMatchErfProducts) {
   expect_close(r, box_reference(cell, f, p), cell.diameter(), "10^4 Gaussians, one cell");
 }
 
-
 // ---------------------------------------------------------------------------------------------
 // The semi-analytic method (IntegrationMethod::kAnalytic, the default without an exclusion).
 
@@ -600,20 +599,20 @@ std::vector<Vec3> boundary_centres(const Box& b, double beta) {
   const double sigma = 1.0 / std::sqrt(2.0 * beta);
   const Vec3 m = b.center(), lo = b.lo, hi = b.hi;
   return {m,
-          Vec3(m.x(), m.y(), lo.z()),            // on a face
-          Vec3(m.x(), lo.y(), lo.z()),           // on an edge
-          lo,                                    // on a vertex
+          Vec3(m.x(), m.y(), lo.z()),   // on a face
+          Vec3(m.x(), lo.y(), lo.z()),  // on an edge
+          lo,                           // on a vertex
           hi,
-          Vec3(m.x(), m.y(), hi.z() + 1e-12),    // just outside a face
-          Vec3(m.x(), m.y(), hi.z() - 1e-12),    // just inside
-          Vec3(hi.x() + 1e-10, m.y(), lo.z()),   // just outside, next to an edge
-          Vec3(hi.x() + 10.0, lo.y(), m.z()),    // foot point on an edge of the face x = hi
+          Vec3(m.x(), m.y(), hi.z() + 1e-12),        // just outside a face
+          Vec3(m.x(), m.y(), hi.z() - 1e-12),        // just inside
+          Vec3(hi.x() + 1e-10, m.y(), lo.z()),       // just outside, next to an edge
+          Vec3(hi.x() + 10.0, lo.y(), m.z()),        // foot point on an edge of the face x = hi
           Vec3(hi.x() + 7.0, hi.y() + 3.0, hi.z()),  // on a face plane, outside
           Vec3(lo.x() - 4.0, lo.y() - 4.0, lo.z() - 4.0),  // foot points on vertices
-          Vec3(lo.x() + 0.5, m.y(), m.z()),      // near a face
-          Vec3(hi.x() - 1.0, hi.y() - 0.7, m.z()),  // near an edge
+          Vec3(lo.x() + 0.5, m.y(), m.z()),                // near a face
+          Vec3(hi.x() - 1.0, hi.y() - 0.7, m.z()),         // near an edge
           Vec3(lo.x() + 2.0, lo.y() + 1.0, hi.z() - 1.5),  // near a vertex
-          Vec3(m.x(), hi.y() + 6.0 * sigma, m.z())};  // far outside (cutoff 7.5 sigma)
+          Vec3(m.x(), hi.y() + 6.0 * sigma, m.z())};       // far outside (cutoff 7.5 sigma)
 }
 
 TEST(AnalyticCell, BoxWithGaussiansOnFacesEdgesAndVerticesMatchesErfProducts) {
@@ -655,8 +654,8 @@ TEST(AnalyticCell, RotatedBoxMatchesErfProductsInTheBoxFrame) {
   // Oblique faces: centres put on faces, edges and vertices only up to rounding, so edge
   // distances d_e ~ 1e-15 m and h_F ~ 1e-15 m take the delta and singular paths.
   const Eigen::Matrix3d rot =
-      (Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()) *
-       Eigen::AngleAxisd(-0.3, Vec3::UnitX())).toRotationMatrix();
+      (Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()) * Eigen::AngleAxisd(-0.3, Vec3::UnitX()))
+          .toRotationMatrix();
   const ConvexPolytope cell = rotated_box(kBox, rot);
   for (double beta : {0.0075, 0.05}) {
     for (const Vec3& c : boundary_centres(kBox, beta)) {
@@ -666,8 +665,10 @@ TEST(AnalyticCell, RotatedBoxMatchesErfProductsInTheBoxFrame) {
       const Reference ref = box_reference(kBox, box_frame, p);
       const CellIntegrals r = integrate_cell(cell, turned, rot * p, analytic());
       EXPECT_LT(std::abs(r.mass - ref.mass) / ref.mass, 1e-9) << "c " << c.transpose();
-      EXPECT_LT((rot.transpose() * r.first_moment - ref.first).norm() / (ref.mass * kBox.diameter()),
-                1e-9) << "c " << c.transpose();
+      EXPECT_LT(
+          (rot.transpose() * r.first_moment - ref.first).norm() / (ref.mass * kBox.diameter()),
+          1e-9)
+          << "c " << c.transpose();
       EXPECT_LT(std::abs(r.cost - ref.cost) / ref.cost, 1e-9) << "c " << c.transpose();
     }
   }
@@ -679,8 +680,9 @@ ConvexPolytope random_polytope(const Box& b, int cuts, std::mt19937_64& rng) {
   ConvexPolytope p = make_box_polytope(b);
   for (int k = 0; k < cuts; ++k) {
     const Vec3 n = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
-    const Vec3 x = b.lo + (b.hi - b.lo).cwiseProduct(
-                              Vec3(0.25 + 0.5 * u(rng), 0.25 + 0.5 * u(rng), 0.25 + 0.5 * u(rng)));
+    const Vec3 x = b.lo + (b.hi - b.lo)
+                              .cwiseProduct(Vec3(0.25 + 0.5 * u(rng), 0.25 + 0.5 * u(rng),
+                                                 0.25 + 0.5 * u(rng)));
     ConvexPolytope q = clip(p, HalfSpace{n, n.dot(x)}, k);
     if (!q.empty()) p = std::move(q);
   }
@@ -705,9 +707,9 @@ TEST(AnalyticCell, MatchesTheCubatureOnRandomPolytopes) {
     for (int g = 0; g < 3; ++g) {
       f.centers.emplace_back(-15 + 100 * u(rng), -15 + 90 * u(rng), -15 + 70 * u(rng));
     }
-    f.centers.push_back(a);                                    // on a vertex
-    f.centers.push_back(0.5 * (a + b));                        // on an edge
-    f.centers.push_back((a + b + c) / 3.0);                    // on a face
+    f.centers.push_back(a);                                            // on a vertex
+    f.centers.push_back(0.5 * (a + b));                                // on an edge
+    f.centers.push_back((a + b + c) / 3.0);                            // on a face
     f.centers.push_back((a + b + c) / 3.0 - 2.0 * face.plane.normal);  // near a face, inside
     f.weights.assign(f.centers.size(), 1.0);
     const Vec3 p = box.lo + (box.hi - box.lo).cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
@@ -720,7 +722,8 @@ TEST(AnalyticCell, MatchesTheCubatureOnRandomPolytopes) {
     EXPECT_LT(em, 1e-7) << "polytope " << k;
     EXPECT_LT(ec, 1e-7) << "polytope " << k;
     EXPECT_LT(eh, 1e-7) << "polytope " << k;
-    worst_m = std::max(worst_m, em), worst_c = std::max(worst_c, ec), worst_h = std::max(worst_h, eh);
+    worst_m = std::max(worst_m, em), worst_c = std::max(worst_c, ec),
+    worst_h = std::max(worst_h, eh);
   }
   std::cout << "[density] analytic vs cubature (rel_tol 1e-7), 50 random polytopes: worst rel dM "
             << worst_m << ", |dC|/diam " << worst_c << ", rel dH " << worst_h << "\n";
@@ -741,8 +744,8 @@ TEST(AnalyticCell, VoronoiCellsOfRandomGeneratorsAddUpToTheBox) {
     GaussianField f;
     f.beta = beta;
     for (int l = 0; l < 40; ++l) {
-      f.centers.push_back(Vec3(-20, -20, -10) + Vec3(220, 220, 60).cwiseProduct(
-                                                    Vec3(u(rng), u(rng), u(rng))));
+      f.centers.push_back(Vec3(-20, -20, -10) +
+                          Vec3(220, 220, 60).cwiseProduct(Vec3(u(rng), u(rng), u(rng))));
     }
     for (int i = 0; i + 1 < 12; ++i) {
       f.centers.push_back(0.5 * (gens[i].position + gens[i + 1].position));
@@ -785,12 +788,12 @@ TEST(AnalyticCell, CentresOnObliqueEdgesAndVerticesOfACutBox) {
     Vec3 c, n;
   };
   const std::vector<Case> cases = {
-      {Vec3(30, 25, 0), Vec3(0.6, 0.0, 0.8)},       // on the face z = 0: an edge of both halves
-      {Vec3(60, 20, 12), Vec3(1.0, 0.7, -0.4)},     // on the face x = 60
-      {Vec3(0, 0, 0), Vec3(1.0, -0.8, 0.5)},        // a box vertex
-      {Vec3(60, 50, 30), Vec3(-0.3, 1.0, -0.6)},    // another
-      {Vec3(30, 0, 0), Vec3(0.5, 0.5, -0.7)},       // on a box edge
-      {Vec3(25, 20, 12), Vec3(0.3, -0.5, 0.81)}};   // inside: a face of both halves
+      {Vec3(30, 25, 0), Vec3(0.6, 0.0, 0.8)},      // on the face z = 0: an edge of both halves
+      {Vec3(60, 20, 12), Vec3(1.0, 0.7, -0.4)},    // on the face x = 60
+      {Vec3(0, 0, 0), Vec3(1.0, -0.8, 0.5)},       // a box vertex
+      {Vec3(60, 50, 30), Vec3(-0.3, 1.0, -0.6)},   // another
+      {Vec3(30, 0, 0), Vec3(0.5, 0.5, -0.7)},      // on a box edge
+      {Vec3(25, 20, 12), Vec3(0.3, -0.5, 0.81)}};  // inside: a face of both halves
   for (double beta : {0.0075, 0.05}) {
     for (const Case& k : cases) {
       const Vec3 n = k.n.normalized();
@@ -806,7 +809,8 @@ TEST(AnalyticCell, CentresOnObliqueEdgesAndVerticesOfACutBox) {
       const CellIntegrals c = integrate_cell(upper, f, p, analytic());
       EXPECT_LT(std::abs(a.mass + c.mass - ref.mass) / ref.mass, 1e-9) << k.c.transpose();
       EXPECT_LT((a.first_moment + c.first_moment - ref.first).norm() / (ref.mass * b.diameter()),
-                1e-9) << k.c.transpose();
+                1e-9)
+          << k.c.transpose();
       EXPECT_LT(std::abs(a.cost + c.cost - ref.cost) / ref.cost, 1e-9) << k.c.transpose();
       // Each half against the cubature.
       const CellIntegrals ca = integrate_cell(lower, f, p, tight_cubature());
@@ -834,16 +838,16 @@ TEST(AnalyticCell, TinyEdgesAndThinFacesAreHarmless) {
   }
   EXPECT_LT(thinnest, 1e-6);  // 50 m x 4e-9 m
   for (double beta : {0.0075, 0.05}) {
-    for (const Vec3& c : {Vec3(59, 49, 29), Vec3(60, 50, 30), Vec3(60, 25, 30), Vec3(59.9, 10, 29.9),
-                          Vec3(62, 25, 32), Vec3(30, 25, 15)}) {
+    for (const Vec3& c : {Vec3(59, 49, 29), Vec3(60, 50, 30), Vec3(60, 25, 30),
+                          Vec3(59.9, 10, 29.9), Vec3(62, 25, 32), Vec3(30, 25, 15)}) {
       const GaussianField f = single(c, beta);
       const Vec3 p(20, 20, 20);
       const Reference full = box_reference(b, f, p);
       for (const ConvexPolytope* cell : {&corner, &edge}) {
         const CellIntegrals r = integrate_cell(*cell, f, p, analytic());
         EXPECT_LT(std::abs(r.mass - full.mass), 1e-10 * full.mass + 1e-15) << c.transpose();
-        EXPECT_LT((r.first_moment - full.first).norm(),
-                  1e-10 * full.mass * b.diameter() + 1e-13) << c.transpose();
+        EXPECT_LT((r.first_moment - full.first).norm(), 1e-10 * full.mass * b.diameter() + 1e-13)
+            << c.transpose();
         EXPECT_LT(std::abs(r.cost - full.cost), 1e-10 * full.cost + 1e-12) << c.transpose();
       }
     }
@@ -860,8 +864,8 @@ TEST(AnalyticCell, MeetsTheRequestedToleranceAndItsErrorEstimate) {
   for (double rel_tol : {1e-12, 1e-8, 1e-5, 1e-3}) {
     const CellIntegrals r = integrate_cell(make_box_polytope(kBox), f, p, analytic(rel_tol));
     const double em = std::abs(r.mass - ref.mass) / ref.mass;
-    std::cout << "[density] analytic, rel_tol " << rel_tol << ": rel err M " << em
-              << ", est " << r.error_estimate / ref.mass << ", nodes " << r.points << "\n";
+    std::cout << "[density] analytic, rel_tol " << rel_tol << ": rel err M " << em << ", est "
+              << r.error_estimate / ref.mass << ", nodes " << r.points << "\n";
     EXPECT_LT(em, rel_tol);
     EXPECT_LT((r.centroid(Vec3::Zero()) - ref.first / ref.mass).norm(), rel_tol * kBox.diameter());
     EXPECT_LT(std::abs(r.cost - ref.cost) / ref.cost, rel_tol);

@@ -230,7 +230,6 @@ struct Region {
   bool live = true;
 };
 
-
 // =============================================================================================
 // Semi-analytic integration (the default when nothing is excluded).
 //
@@ -263,8 +262,9 @@ struct Region {
 // below a cutoff, and nowhere when c is far from the edge line. The integrand depends on the
 // face only through the weight d_e / (d_e^2 + t^2), so an edge's two faces share the nodes.
 // Quadrature: Gauss-Legendre on pieces of the t range. A piece starts no nearer than its own
-// length to the poles t = +-i d_e (pieces double in length from min d_e) and spans a bounded
-// change of beta t^2, larger for pieces whose integrand is small against the Gaussian's scale.
+// length to the poles t = +-i d_e (pieces grow geometrically from min d_e) and spans a bounded
+// change of beta t^2, larger for pieces whose integrand is small against the Gaussian's scale;
+// the ratios and spans follow from the tolerance through the Gauss-Legendre error bounds.
 //
 // Special cases. sgn(0) = +1 and c is inside when every h_F >= 0: this is the limit from inside,
 // and M_c is continuous. When c is near an edge of the cell (within kSingular sigma), the split
@@ -345,7 +345,8 @@ class ErfcxTable {
       for (int k = 0; k < n; ++k) {
         long double c = 0.0L;
         for (int j = 0; j < n; ++j) c += f[j] * std::cos(kPi * k * (j + 0.5L) / n);
-        coef_[static_cast<std::size_t>(i) * n + k] = static_cast<double>((k == 0 ? 1.0L : 2.0L) * c / n);
+        coef_[static_cast<std::size_t>(i) * n + k] =
+            static_cast<double>((k == 0 ? 1.0L : 2.0L) * c / n);
       }
     }
   }
@@ -392,13 +393,13 @@ const ErfcxTable& erfcx_table() {
 
 // The cell as the semi-analytic method needs it: unique edges with their (up to two) faces.
 struct CellEdge {
-  Vec3 a, b;    // start and end vertex (in the loop of face[0])
-  Vec3 u;       // unit direction
+  Vec3 a, b;  // start and end vertex (in the loop of face[0])
+  Vec3 u;     // unit direction
   double length = 0.0;
-  int faces = 0;               // 1 or 2
-  std::array<int, 2> face{};   // indices into CellGeometry::faces
+  int faces = 0;                                           // 1 or 2
+  std::array<int, 2> face{};                               // indices into CellGeometry::faces
   std::array<Vec3, 2> inward{Vec3::Zero(), Vec3::Zero()};  // per face: in-plane unit normal to
-                                                          // the edge, pointing into the face
+                                                           // the edge, pointing into the face
 };
 struct CellFace {
   Vec3 n;
@@ -423,9 +424,11 @@ CellGeometry prepare_cell(const ConvexPolytope& p) {
     // Distinct consecutive vertices; orientation checked against the plane normal.
     std::vector<int> idx;
     for (int v : pf.vertices) {
-      if (idx.empty() || (p.vertices[v] - p.vertices[idx.back()]).norm() > min_edge) idx.push_back(v);
+      if (idx.empty() || (p.vertices[v] - p.vertices[idx.back()]).norm() > min_edge)
+        idx.push_back(v);
     }
-    while (idx.size() > 1 && (p.vertices[idx.front()] - p.vertices[idx.back()]).norm() <= min_edge) {
+    while (idx.size() > 1 &&
+           (p.vertices[idx.front()] - p.vertices[idx.back()]).norm() <= min_edge) {
       idx.pop_back();
     }
     if (idx.size() < 3) continue;  // no area
@@ -478,8 +481,8 @@ struct GaussianMoments {
   double mass = 0.0;
   Vec3 first = Vec3::Zero();
   double second = 0.0;
-  double error = 0.0;      // estimated error in mass units
-  std::size_t nodes = 0;   // quadrature nodes used
+  double error = 0.0;     // estimated error in mass units
+  std::size_t nodes = 0;  // quadrature nodes used
 };
 
 class AnalyticIntegrator {
@@ -697,8 +700,8 @@ GaussianMoments AnalyticIntegrator::integrate(const Vec3& c) {
     out.mass = full_mass_;
     out.second = 1.5 / beta_ * full_mass_;
     const double k = min_h / sigma_;
-    out.error = full_mass_ * (std::erfc(k / std::sqrt(2.0)) +
-                              std::sqrt(2.0 / kPi) * k * std::exp(-0.5 * k * k));
+    out.error = full_mass_ *
+                (std::erfc(k / std::sqrt(2.0)) + std::sqrt(2.0 / kPi) * k * std::exp(-0.5 * k * k));
     return out;
   }
 
@@ -743,9 +746,10 @@ GaussianMoments AnalyticIntegrator::integrate(const Vec3& c) {
         const double dl = delta_[e][side], d = std::abs(dl);
         if (dl == 0.0) continue;
         const double ta = ta_[e], tb = tb_[e];
-        const double angle = ta < 0.0 && tb > 0.0
-                                 ? std::atan2(-ta, d) + std::atan2(tb, d)
-                                 : std::abs(std::atan2(std::abs(tb), d) - std::atan2(std::abs(ta), d));
+        const double angle =
+            ta < 0.0 && tb > 0.0
+                ? std::atan2(-ta, d) + std::atan2(tb, d)
+                : std::abs(std::atan2(std::abs(tb), d) - std::atan2(std::abs(ta), d));
         sum += dl > 0.0 ? angle : -angle;
       }
       theta_[f] = sum;
@@ -848,8 +852,9 @@ ConvexPolytope tetrahedron_polytope(Tetrahedron t) {
   if ((t[1] - t[0]).dot((t[2] - t[0]).cross(t[3] - t[0])) < 0.0) std::swap(t[1], t[2]);
   ConvexPolytope p;
   p.vertices.assign(t.begin(), t.end());
-  for (const std::array<int, 3>& loop : {std::array<int, 3>{0, 2, 1}, std::array<int, 3>{0, 1, 3},
-                                          std::array<int, 3>{0, 3, 2}, std::array<int, 3>{1, 2, 3}}) {
+  for (const std::array<int, 3>& loop :
+       {std::array<int, 3>{0, 2, 1}, std::array<int, 3>{0, 1, 3}, std::array<int, 3>{0, 3, 2},
+        std::array<int, 3>{1, 2, 3}}) {
     PolytopeFace f;
     f.vertices.assign(loop.begin(), loop.end());
     const Vec3 n = (t[loop[1]] - t[loop[0]]).cross(t[loop[2]] - t[loop[0]]).normalized();
@@ -872,8 +877,7 @@ CellIntegrals analytic_cell(const ConvexPolytope& cell, const GaussianField& fie
   const double full_mass = std::pow(kPi / field.beta, 1.5);
   const double tolerance = std::clamp(kAnalyticShare * options.rel_tol, 1e-14, 1e-3) *
                            std::min(1.0, cell.volume() / full_mass);
-  AnalyticIntegrator integ(geometry, field.beta, options.cutoff_sigmas,
-                           std::max(tolerance, 1e-15));
+  AnalyticIntegrator integ(geometry, field.beta, options.cutoff_sigmas, std::max(tolerance, 1e-15));
   double mass = 0.0, cost = 0.0, error = 0.0;
   Vec3 first = Vec3::Zero();
   for (std::size_t l = 0; l < field.centers.size(); ++l) {
@@ -893,9 +897,9 @@ CellIntegrals analytic_cell(const ConvexPolytope& cell, const GaussianField& fie
     error += std::abs(w) * m.error;
   }
   const double a = field.alpha;
-  result.mass = a * mass;              // eq. (11)
+  result.mass = a * mass;  // eq. (11)
   result.first_moment = a * first;
-  result.cost = a * cost;              // the cell's term of eq. (9)
+  result.cost = a * cost;  // the cell's term of eq. (9)
   result.error_estimate = std::abs(a) * error;
   result.kernel_evaluations = result.points;
   return result;
