@@ -145,6 +145,8 @@ bool AgentApp::wait_ready() {
   while (!stop_.load()) {
     pump();
     if (node_->last_step() >= 0 || mission_phase_ >= 2) return true;  // the world started
+    // Discovery can take longer than the id check under load: keep checking until ready.
+    if (!id_is_free(refused_by_)) return false;
     const bool world = runtime::matched_count(d.state_r) >= 1 &&
                        runtime::matched_count(d.cmd_w) >= 1;
     if (world) world_seen_ = true;
@@ -334,6 +336,13 @@ int AgentApp::run_checked() {
 
   // 3. Ready when matched with the world and every peer.
   if (!wait_ready()) {
+    if (!refused_by_.empty()) {
+      std::fprintf(stderr,
+                   "uavinspect-agent: error: agent id %d is already alive (%s) on domain %d; "
+                   "refusing to start a second one\n",
+                   id, refused_by_.c_str(), opt_.transport.domain);
+      return kExitRefused;
+    }
     std::fprintf(stderr, "uavinspect-agent %d: error: no world simulator on domain %d after %.0f s\n",
                  id, opt_.transport.domain, opt_.startup_timeout);
     return kExitWorldLost;

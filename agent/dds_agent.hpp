@@ -66,6 +66,7 @@ class AgentApp {
   std::int64_t sent_samples_ = 0, sent_bytes_ = 0;
   int mission_phase_ = -1;
   bool world_seen_ = false;
+  std::string refused_by_;  ///< set when another live agent holds this id
 };
 
 }  // namespace uavinspect::agent
