@@ -501,3 +501,68 @@ TEST(Runtime, RunSendsNothingOnNonLoopbackInterfaces) {
 
 }  // namespace
 }  // namespace uavinspect
+
+namespace uavinspect {
+namespace {
+
+// The opt-in multi-host profile, tested only inside network namespaces this test creates: the
+// world in one namespace, the agents in another, joined by a veth pair (two "hosts" on
+// 10.78.0.0/24 with multicast discovery). The run must start, keep every agent and end at its
+// time limit.
+TEST(Runtime, MultihostProfileRunsAcrossTwoNetworkNamespaces) {
+  const bool have_ip = access("/usr/sbin/ip", X_OK) == 0 || access("/sbin/ip", X_OK) == 0 ||
+                       access("/usr/bin/ip", X_OK) == 0;
+  if (geteuid() != 0 || !have_ip) GTEST_SKIP() << "needs root and iproute2";
+  TempDir tmp("multihost");
+  const fs::path cfg = tmp.write("paper.yaml", paper_yaml(1.0));
+  const std::string a = "uavmha" + std::to_string(getpid()), b = "uavmhb" + std::to_string(getpid());
+  auto sh = [](const std::string& c) { return std::system(c.c_str()); };
+  if (sh("ip netns add " + a) != 0) GTEST_SKIP() << "cannot create a network namespace here";
+  struct Cleanup {
+    std::vector<std::string> ns;
+    ~Cleanup() {
+      for (const auto& n : ns) (void)!std::system(("ip netns delete " + n + " 2>/dev/null").c_str());
+    }
+  } cleanup{{a, b}};
+  ASSERT_EQ(sh("ip netns add " + b), 0);
+  for (const auto& n : {a, b}) {
+    sh("ip netns exec " + n + " sysctl -q -w net.ipv6.conf.all.disable_ipv6=1");
+    ASSERT_EQ(sh("ip -n " + n + " link set lo up"), 0);
+  }
+  if (sh("ip -n " + a + " link add va type veth peer name vb netns " + b) != 0) {
+    GTEST_SKIP() << "veth interfaces are not available here";
+  }
+  ASSERT_EQ(sh("ip -n " + a + " addr add 10.78.0.1/24 dev va"), 0);
+  ASSERT_EQ(sh("ip -n " + b + " addr add 10.78.0.2/24 dev vb"), 0);
+  ASSERT_EQ(sh("ip -n " + a + " link set va multicast on up"), 0);
+  ASSERT_EQ(sh("ip -n " + b + " link set vb multicast on up"), 0);
+  ASSERT_EQ(sh("ip -n " + a + " route add 224.0.0.0/4 dev va"), 0);
+  ASSERT_EQ(sh("ip -n " + b + " route add 224.0.0.0/4 dev vb"), 0);
+  const std::string d = std::to_string(test_domain(10));
+  Processes procs;
+  const fs::path out = tmp.path() / "o";
+  const pid_t w = procs.start({"/usr/bin/env", "ip", "netns", "exec", a, kWorld, "--config", cfg.string(),
+                               "--domain", d, "--profile", "uavinspect_multihost", "--out", out.string(),
+                               "--startup-timeout", "60"},
+                              tmp.path() / "world.log");
+  std::vector<pid_t> agents;
+  for (int i = 0; i < 5; ++i) {
+    agents.push_back(procs.start({"/usr/bin/env", "ip", "netns", "exec", b, kAgent, "--config", cfg.string(),
+                                  "--domain", d, "--profile", "uavinspect_multihost", "--id",
+                                  std::to_string(i), "--startup-timeout", "60"},
+                                 tmp.path() / ("agent" + std::to_string(i) + ".log")));
+  }
+  const int st = procs.wait(w, 200);
+  ASSERT_NE(st, -1) << slurp(tmp.path() / "world.log");
+  EXPECT_EQ(exit_code(st), 3) << slurp(tmp.path() / "world.log");  // 1 s: the time limit
+  for (int i = 0; i < 5; ++i) {
+    const fs::path log = tmp.path() / ("agent" + std::to_string(i) + ".log");
+    EXPECT_EQ(exit_code(procs.wait(agents[static_cast<std::size_t>(i)], 30)), 0) << slurp(log);
+  }
+  const nlohmann::json rt = nlohmann::json::parse(slurp(out / "runtime.json"));
+  EXPECT_EQ(rt["alive_at_end"], 5);
+  EXPECT_EQ(summary(out)["steps"], 100);
+}
+
+}  // namespace
+}  // namespace uavinspect
