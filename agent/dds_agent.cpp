@@ -27,7 +27,8 @@ eprosima::fastrtps::Duration_t duration(double s) {
 }  // namespace
 
 struct AgentApp::Dds {
-  runtime::Wakeup wake;
+  explicit Dds(runtime::Wakeup& w) : wake(w) {}
+  runtime::Wakeup& wake;  ///< owned by the app: stop() may notify it from the signal thread
   runtime::ReaderEvents state_ev{wake}, pos_ev{wake}, bits_ev{wake}, status_ev{wake}, hello_ev{wake};
   runtime::WriterEvents writer_ev{wake};
   std::unique_ptr<runtime::Participant> p;  // after the listeners: destroyed before them
@@ -86,11 +87,11 @@ AgentApp::~AgentApp() = default;
 
 void AgentApp::stop() {
   stop_.store(true);
-  if (dds_) dds_->wake.notify();
+  wake_.notify();
 }
 
 int AgentApp::run() {
-  dds_ = std::make_unique<Dds>();
+  dds_ = std::make_unique<Dds>(wake_);
   const int rc = run_checked();
   if (dds_->hello_w != nullptr) publish_hello(runtime::AgentPhase::kStopping, 0);
   dds_.reset();  // delete_contained_entities(), then delete_participant()

@@ -57,6 +57,7 @@ class AgentApp {
   AgentOptions opt_;
   std::shared_ptr<const World> world_;
   std::unique_ptr<AgentNode> node_;
+  runtime::Wakeup wake_;
   std::unique_ptr<Dds> dds_;
   std::atomic<bool> stop_{false};
   std::ofstream debug_;

@@ -3,6 +3,7 @@
 // Its only inputs are its measured state (from the world simulator) and its Voronoi neighbours'
 // positions and bitsets; its outputs are its command, position and bitset.
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <cstdio>
 
 #include "dds_agent.hpp"
@@ -25,12 +26,16 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::unique_ptr<agent::AgentApp> a;
-  runtime::SignalWatcher signals([&a](int) {
-    if (a) a->stop();
+  std::atomic<agent::AgentApp*> running{nullptr};  // what the signal thread may stop
+  runtime::SignalWatcher signals([&running](int) {
+    if (auto* p = running.load()) p->stop();
   });
   try {
     a = std::make_unique<agent::AgentApp>(o);
+    running.store(a.get());
+    if (signals.received() != 0) a->stop();  // a signal during start-up
     const int rc = a->run();
+    running.store(nullptr);
     if (signals.received() != 0) return 128 + signals.received();
     return rc;
   } catch (const InputError& e) {

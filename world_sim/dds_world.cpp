@@ -26,7 +26,8 @@ double seconds_since(Clock::time_point t0) {
 }  // namespace
 
 struct WorldApp::Dds {
-  runtime::Wakeup wake;
+  explicit Dds(runtime::Wakeup& w) : wake(w) {}
+  runtime::Wakeup& wake;  ///< owned by the app: stop() may notify it from the signal thread
   runtime::ReaderEvents cmd_ev{wake}, hello_ev{wake};
   runtime::WriterEvents writer_ev{wake};
   std::unique_ptr<runtime::Participant> p;
@@ -60,11 +61,11 @@ WorldApp::~WorldApp() = default;
 
 void WorldApp::stop() {
   stop_.store(true);
-  if (dds_) dds_->wake.notify();
+  wake_.notify();
 }
 
 int WorldApp::run() {
-  dds_ = std::make_unique<Dds>();
+  dds_ = std::make_unique<Dds>(wake_);
   int rc = kExitInternal;
   try {
     rc = run_checked();

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "uavinspect/runtime/dds.hpp"
+#include "uavinspect/runtime/process.hpp"
 #include "world_core.hpp"
 
 namespace uavinspect::worldsim {
@@ -50,6 +51,7 @@ class WorldApp {
   WorldAppOptions opt_;
   std::shared_ptr<const World> world_;
   std::unique_ptr<WorldCore> core_;
+  runtime::Wakeup wake_;
   std::unique_ptr<Dds> dds_;
   std::atomic<bool> stop_{false};
 };

@@ -3,6 +3,7 @@
 // Integrates every UAV, publishes each one's measured state, evaluates ground-truth inspection,
 // ends the mission at 100 % or the time limit and writes the results directory.
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -48,12 +49,16 @@ int main(int argc, char** argv) {
   o.world.quadrotor.max_tilt = tilt_deg * M_PI / 180.0;
 
   std::unique_ptr<worldsim::WorldApp> w;
-  runtime::SignalWatcher signals([&w](int) {
-    if (w) w->stop();
+  std::atomic<worldsim::WorldApp*> running{nullptr};  // what the signal thread may stop
+  runtime::SignalWatcher signals([&running](int) {
+    if (auto* p = running.load()) p->stop();
   });
   try {
     w = std::make_unique<worldsim::WorldApp>(o);
+    running.store(w.get());
+    if (signals.received() != 0) w->stop();  // a signal during start-up
     const int rc = w->run();
+    running.store(nullptr);
     if (signals.received() != 0) return 128 + signals.received();
     return rc;
   } catch (const InputError& e) {
