@@ -34,9 +34,9 @@ enum class Mode { kLockstep, kRealtime };
 /// core's request) comes closer than `keep` to B's boundary, or when B is more than
 /// `shrink_ratio` times R's volume (hysteresis: B stays put while the request moves inside it).
 struct BoxPolicy {
-  double grow_min = 10.0;       ///< [m] smallest growth margin
-  double grow_fraction = 0.25;  ///< growth margin as a fraction of R's half-width
-  double keep_fraction = 0.5;   ///< keep = this * growth margin
+  double grow_min = 20.0;       ///< [m] smallest growth margin
+  double grow_fraction = 0.5;   ///< growth margin as a fraction of R's half-width
+  double keep_fraction = 0.75;  ///< keep = this * growth margin
   double shrink_ratio = 8.0;
   /// The request is first clipped to Q grown by this fraction of Q's diameter: no UAV is
   /// farther out (a run that far out has diverged), so the box never needs to reach beyond.

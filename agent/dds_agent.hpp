@@ -19,7 +19,8 @@ struct AgentOptions {
   int agents = 0;                      ///< > 0 overrides uavs.count
   runtime::TransportOptions transport;
   double startup_timeout = 60.0;       ///< [s] wall: waiting for the world and the peers
-  double ack_timeout = 0.5;            ///< [s] wall: lock-step wait for acknowledgements
+  double ack_timeout = 5.0;            ///< [s] wall: lock-step wait for acknowledgements (a
+                                       ///< dead reader is unmatched within the 3 s lease)
   double id_check_time = 1.0;          ///< [s] wall: discovery time before the id is judged free
   double world_lost_timeout = 3.0;     ///< [s] wall: without the world before giving up
   std::string debug_log;               ///< empty: none
