@@ -184,7 +184,10 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state) {
   generator_of_step_ = state.s.p;
 
   const Box before = box_;
-  update_box(r.out.filter, k);
+  // Lock-step keeps the first box (all of Q and its margin): a filter change reaches the writers
+  // asynchronously, and a jump of the adaptive radius within one step could outrun it, which
+  // breaks the bit-identity with run_mission(). Real time follows the request (hysteresis).
+  if (mode_ == Mode::kRealtime) update_box(r.out.filter, k);
   if (!box_contains(box_, before) || !box_contains(before, box_)) r.new_box = box_;
   return r;
 }

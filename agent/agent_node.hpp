@@ -10,6 +10,8 @@
 ///    run_mission() (the world publishes state k only after every step k-1 command, and every
 ///    agent had its step k-1 samples acknowledged before it sent that command).
 ///  - real-time: the newest position of each sender and every bitset not given before.
+/// The transport's box: in lock-step the first one (all of Q grown by a margin) for the whole run,
+/// so no filter change can race a write; in real time it follows the core's request.
 /// In both, the positions are then cut to the box the core asked for at the previous step
 /// (AgentCore::filter()), exactly as run_mission() delivers them; the transport's box is a
 /// superset with a margin, so a change of the core's request needs no filter change on most
