@@ -20,7 +20,7 @@ inspection:                             # eq. (13)
   rule: radius                          # radius | paper-half-square
   r: 10.0                               # > 0 [m] (radius) or [m^2] (paper-half-square)
 control:                                # eqs. (15), (18)-(20)
-  law: paper-normalised                 # paper-literal | paper-normalised | complete | greedy | centralised-tour
+  law: complete                         # paper-literal | paper-normalised | complete | greedy | centralised-tour
   kp: 0.32                              # > 0
   kd: 0.86                              # > 0
   mu_o: 1000.0                          # >= 0, eq. (19)
@@ -35,8 +35,8 @@ complete:                               # complete law and its baselines
   stall_time: 2.0                       # > 0 [s] ... without progress this long
   plan_buffer: 2.0                      # >= 0 [m] paths: margin + this
   guard_buffer: 0.5                     # >= 0 [m] safety filter floor
-  brake_fraction: 0.5                   # (0, 1] of a_max for braking
-  claim_weight: 0.5                     # [0, 1] empty-cell goal choice
+  brake_fraction: 0.8                   # (0, 1] of a_max for braking
+  claim_weight: 0.5                     # [0, 10] empty-cell goal choice
   replan_period: 0.5                    # > 0 [s]
 uavs:
   count: 5                              # 1 to 256

@@ -156,8 +156,8 @@ TEST(Plot, WritesEveryFigureAsAValidPngWithItsScriptAndOverlaysSeveralRuns) {
   // The legends' numbers as a table: one row per run, in order.
   const std::string table = slurp(cmp / "runs.md");
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 4);
-  const std::size_t row3 = table.find("| 3 UAVs | 3 | paper-normalised |");
-  const std::size_t row5 = table.find("| 5 UAVs | 5 | paper-normalised |");
+  const std::size_t row3 = table.find("| 3 UAVs | 3 | complete |");
+  const std::size_t row5 = table.find("| 5 UAVs | 5 | complete |");
   ASSERT_NE(row3, std::string::npos) << table;
   ASSERT_NE(row5, std::string::npos) << table;
   EXPECT_LT(row3, row5);

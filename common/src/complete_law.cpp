@@ -13,24 +13,46 @@ namespace uavinspect {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Own-cell targets (nearest by flight time) ordered into the cell tour at each re-choice.
+constexpr std::size_t kCellTour = 32;
+/// Fraction of a_max the safety filter's braking envelopes assume.
+constexpr double kGuardBrake = 0.5;
+/// [m] spacing of the inside() probes ahead of the UAV.
+constexpr double kInsideProbe = 0.5;
+/// [m] the next-step check wants at least this much beyond the clearance margin.
+constexpr double kGuardSlack = 0.05;
+/// An idle UAV leaves a target to an owner closer than this fraction of its own distance.
+constexpr double kLeaveToOwner = 0.5;
 
 /// Solves the equality-constrained projection v = desired + A^T lambda, A v = b for the rows in
 /// `rows` (1 to 3). Returns false when the normals are (nearly) dependent.
 bool solve_active(const Vec3& desired, std::span<const VelocityConstraint> cs,
                   const int* rows, int m, Vec3& v) {
-  Eigen::Matrix3d g = Eigen::Matrix3d::Identity();
-  Vec3 rhs = Vec3::Zero();
-  for (int a = 0; a < m; ++a) {
-    const VelocityConstraint& ca = cs[static_cast<std::size_t>(rows[a])];
-    rhs[a] = ca.bound - ca.normal.dot(desired);
-    for (int b = 0; b < m; ++b) g(a, b) = ca.normal.dot(cs[static_cast<std::size_t>(rows[b])].normal);
+  const auto& c0 = cs[static_cast<std::size_t>(rows[0])];
+  if (m == 1) {
+    v = desired + (c0.bound - c0.normal.dot(desired)) * c0.normal;
+    return true;
   }
-  const Eigen::MatrixXd gm = g.topLeftCorner(m, m);
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(gm);
-  if (lu.rank() < m) return false;
-  const Eigen::VectorXd lambda = lu.solve(rhs.head(m));
-  v = desired;
-  for (int a = 0; a < m; ++a) v += lambda[a] * cs[static_cast<std::size_t>(rows[a])].normal;
+  const auto& c1 = cs[static_cast<std::size_t>(rows[1])];
+  if (m == 2) {
+    Eigen::Matrix2d g;
+    g << 1.0, c0.normal.dot(c1.normal), c0.normal.dot(c1.normal), 1.0;
+    const double det = g.determinant();
+    if (std::abs(det) < 1e-9) return false;
+    const Eigen::Vector2d rhs(c0.bound - c0.normal.dot(desired), c1.bound - c1.normal.dot(desired));
+    const Eigen::Vector2d lambda = g.inverse() * rhs;
+    v = desired + lambda[0] * c0.normal + lambda[1] * c1.normal;
+    return true;
+  }
+  const auto& c2 = cs[static_cast<std::size_t>(rows[2])];
+  Eigen::Matrix3d a;
+  a.row(0) = c0.normal.transpose();
+  a.row(1) = c1.normal.transpose();
+  a.row(2) = c2.normal.transpose();
+  const double det = a.determinant();
+  if (std::abs(det) < 1e-6) return false;
+  // Three independent planes in 3D meet in one point.
+  v = a.inverse() * Vec3(c0.bound, c1.bound, c2.bound);
   return true;
 }
 
@@ -100,6 +122,10 @@ RoutingOptions routing_options(const ScenarioConfig& c, double inspection_distan
   o.clearance = c.clearance_margin + c.plan_buffer;
   o.region_inset = 1.5;
   o.viewpoint_reach = 0.8 * inspection_distance;
+  o.viewpoint_reach_max = 0.95 * inspection_distance;
+  // Fallback viewpoints just above the safety filter's floor, so that it does not push the UAV
+  // off them.
+  o.min_clearance = std::min(o.clearance, c.clearance_margin + c.guard_buffer + 0.3);
   return o;
 }
 
@@ -270,31 +296,65 @@ void CompleteLaw::choose_goal(const AgentInput& in, const AgentDiagnostics& d,
       return sp.dist[l] / c.v_max + (c.v_max * dir - v).norm() / c.a_max;
     };
     std::vector<int> own;
+    bool any_path = false;
     for (std::size_t l = 0; l < nt; ++l) {
       if (open(l) && std::isfinite(sp.dist[l]) && d.cell.polytope.contains(g.viewpoint(l), 1e-6))
         own.push_back(static_cast<int>(l));
     }
     double best = kInf;
     if (!own.empty()) {
-      for (const int l : own) {
-        const double s = flight_time(static_cast<std::size_t>(l));
-        if (s < best) {
-          best = s;
-          goal_ = l;
+      // Order the own cell's targets (the kCellTour nearest by flight time) as an open path from
+      // here: nearest neighbour + 2-opt + Or-opt on routing-graph distances. The first target of
+      // that path is the goal; the second shapes the speed through it.
+      std::vector<std::pair<double, int>> ranked;
+      ranked.reserve(own.size());
+      for (const int l : own) ranked.emplace_back(flight_time(static_cast<std::size_t>(l)), l);
+      const std::size_t m = std::min<std::size_t>(ranked.size(), kCellTour);
+      std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(m), ranked.end());
+      std::vector<int> cand(m);
+      std::vector<double> start(m);
+      for (std::size_t k = 0; k < m; ++k) {
+        cand[k] = ranked[k].second;
+        start[k] = ranked[k].first * c.v_max;  // flight time back to metres
+      }
+      std::vector<float> table(m * m, 0.0F);
+      for (std::size_t a = 0; a < m; ++a) {
+        const std::vector<double> da = g.distances_to(cand[a], cand);
+        for (std::size_t b = 0; b < m; ++b)
+          table[a * m + b] = static_cast<float>(std::isfinite(da[b]) ? da[b] : 1e7);
+      }
+      const std::vector<int> order = order_open_path(table, start, 20);
+      goal_ = cand[static_cast<std::size_t>(order[0])];
+      if (order.size() > 1) next_ = cand[static_cast<std::size_t>(order[1])];
+      // Hysteresis: keep the previous goal while visiting it first costs little more.
+      const auto it = std::find(cand.begin(), cand.end(), previous);
+      if (previous >= 0 && previous != goal_ && it != cand.end()) {
+        const auto pk = static_cast<std::size_t>(it - cand.begin());
+        const auto path_cost = [&](const std::vector<int>& ord) {
+          double cost = start[static_cast<std::size_t>(ord[0])];
+          for (std::size_t k = 1; k < ord.size(); ++k)
+            cost += table[static_cast<std::size_t>(ord[k - 1]) * m + static_cast<std::size_t>(ord[k])];
+          return cost;
+        };
+        std::vector<int> alt{static_cast<int>(pk)};
+        for (const int o : order)
+          if (o != static_cast<int>(pk)) alt.push_back(o);
+        if (path_cost(alt) <= path_cost(order) + c.v_max * c.replan_period) {
+          goal_ = previous;
+          next_ = alt.size() > 1 ? cand[static_cast<std::size_t>(alt[1])] : -1;
         }
       }
-      // Hysteresis: keep the previous goal while it is in the cell and nearly as good.
-      if (previous >= 0 && previous != goal_ &&
-          std::find(own.begin(), own.end(), previous) != own.end() &&
-          flight_time(static_cast<std::size_t>(previous)) <= best + c.replan_period) {
-        goal_ = previous;
-      }
     } else {
+      // Nothing in the own cell: help where this UAV can claim a target soonest relative to its
+      // owner (the nearest other UAV known), but leave a target to an owner at least twice as
+      // close (it will be there first; crowding round the last targets only blocks everyone).
       for (std::size_t l = 0; l < nt; ++l) {
         if (!open(l) || !std::isfinite(sp.dist[l])) continue;
+        any_path = true;
         double owner = kInf;
         for (const auto& [j, nb] : neighbours_) owner = std::min(owner, (nb.p - g.viewpoint(l)).norm());
         if (!std::isfinite(owner)) owner = 0.0;
+        if (owner > 0.0 && owner < kLeaveToOwner * (g.viewpoint(l) - p).norm()) continue;
         const double s = flight_time(l) - c.claim_weight * owner / c.v_max;
         if (s < best) {
           best = s;
@@ -302,18 +362,17 @@ void CompleteLaw::choose_goal(const AgentInput& in, const AgentDiagnostics& d,
         }
       }
     }
-    // The target expected after this one (for the speed through the goal): the nearest open
-    // own-cell target to the goal.
-    if (goal_ >= 0) {
-      double bn = kInf;
-      for (const int l : own) {
-        if (l == goal_) continue;
-        const double dist = (g.viewpoint(static_cast<std::size_t>(l)) -
-                             g.viewpoint(static_cast<std::size_t>(goal_)))
-                                .squaredNorm();
-        if (dist < bn) {
-          bn = dist;
-          next_ = l;
+    if (goal_ < 0 && !any_path && own.empty()) {
+      // Open targets remain but none is connected to here in the graph (the UAV was pushed into
+      // a pocket the graph does not reach): fly straight at the nearest one; the safety filter
+      // keeps the flight clear, and the stuck rule moves on if it cannot get there.
+      double bd = kInf;
+      for (std::size_t l = 0; l < nt; ++l) {
+        if (!open(l)) continue;
+        const double dist = (g.viewpoint(l) - p).squaredNorm();
+        if (dist < bd) {
+          bd = dist;
+          goal_ = static_cast<int>(l);
         }
       }
     }
@@ -332,6 +391,42 @@ void CompleteLaw::choose_goal(const AgentInput& in, const AgentDiagnostics& d,
     }
   }
   if (goal_ >= 0 && waypoints_.empty()) waypoints_.push_back(g.viewpoint(static_cast<std::size_t>(goal_)));
+  if (law_ == LawVariant::kGreedy && goal_ >= 0) {
+    // The tracker's speed through the goal needs the target expected next: the nearest open
+    // own-cell target to the goal (the greedy rule applied from there).
+    double bn = kInf;
+    for (std::size_t l = 0; l < nt; ++l) {
+      if (static_cast<int>(l) == goal_ || !open(l) || !d.cell.polytope.contains(g.viewpoint(l), 1e-6))
+        continue;
+      const double dist = (g.viewpoint(l) - g.viewpoint(static_cast<std::size_t>(goal_))).squaredNorm();
+      if (dist < bn) {
+        bn = dist;
+        next_ = static_cast<int>(l);
+      }
+    }
+  }
+  // Corner cut: the target counts once the UAV is within the inspection distance of its
+  // projected point, so the path need not touch the viewpoint. Aim at the point of a ball around
+  // the viewpoint (radius 0.7 of the inspection distance left over) nearest to the straight line
+  // from the previous waypoint to the next target, when that point is clear.
+  if (goal_ >= 0 && next_ >= 0) {
+    const auto gl = static_cast<std::size_t>(goal_);
+    const Vec3 w = g.viewpoint(gl);
+    const double rho = 0.7 * std::max(0.0, world_.inspection_radius - (w - world_.projected[gl]).norm());
+    const Vec3 prev = waypoints_.size() >= 2 ? waypoints_[waypoints_.size() - 2] : p;
+    const Vec3 h = g.viewpoint(static_cast<std::size_t>(next_));
+    const Vec3 seg = h - prev;
+    const double len2 = seg.squaredNorm();
+    const double s = len2 > 1e-12 ? std::clamp((w - prev).dot(seg) / len2, 0.0, 1.0) : 0.0;
+    const Vec3 m = prev + s * seg;
+    const Vec3 off = m - w;
+    const Vec3 a = off.norm() <= rho ? m : Vec3(w + off * (rho / off.norm()));
+    if (rho > 0 && g.sight_clear(prev, a, g.options().clearance) &&
+        g.sight_clear(a, h, 0.5 * g.options().clearance) &&
+        c.region.contains(a, -g.options().region_inset)) {
+      waypoints_.back() = a;
+    }
+  }
   if (goal_ != previous) {
     progress_best_ = kInf;
     progress_time_ = in.t;
@@ -377,8 +472,7 @@ Vec3 CompleteLaw::track(const Vec3& p, const Vec3& v) {
   // viewpoint is reached: brake for the point that much earlier than the viewpoint.
   const double slack =
       0.8 * std::max(0.0, world_.inspection_radius -
-                              (g.viewpoint(static_cast<std::size_t>(goal_)) -
-                               world_.projected[static_cast<std::size_t>(goal_)]).norm());
+                              (goal_pt - world_.projected[static_cast<std::size_t>(goal_)]).norm());
   const double room = std::max(0.0, remaining - slack);
   const double decel = c.brake_fraction * c.a_max;
   double speed = std::min(c.v_max, std::sqrt(v_end * v_end + 2.0 * decel * room));
@@ -396,15 +490,20 @@ std::vector<VelocityConstraint> CompleteLaw::constraints(const AgentInput& in,
   const ScenarioConfig& c = world_.config;
   const Vec3& p = in.measured.p;
   const Vec3& v = in.measured.v;
-  const double decel = c.brake_fraction * c.a_max;
+  // The envelopes brake with half of a_max: two orthogonal constraints braking at once need
+  // a_max / sqrt(2), three a_max * sqrt(3) / 2, so the filter never asks for more than a_max.
+  const double decel = kGuardBrake * c.a_max;
   const double speed = v.norm();
   // Approach speeds this fast or faster can never bind below v_max: leave such constraints out.
   const double never = -(c.v_max + 1.0);
   std::vector<VelocityConstraint> out;
   const auto add = [&](const Vec3& n, double bound, bool hard) {
     if (bound <= never) return;
-    for (const auto& e : out) {
-      if (e.hard == hard && e.normal.dot(n) > 0.995 && std::abs(e.bound - bound) < 0.05) return;
+    for (auto& e : out) {
+      if (e.hard == hard && e.normal.dot(n) > 0.9999) {  // the same plane: keep the stricter
+        e.bound = std::max(e.bound, bound);
+        return;
+      }
     }
     out.push_back({n, bound, hard});
   };
@@ -437,6 +536,16 @@ std::vector<VelocityConstraint> CompleteLaw::constraints(const AgentInput& in,
       dist = -dist;
     }
     add(n, -approach_limit(dist - floor_s - step_travel, decel), true);
+  }
+
+  // Open meshes (scans with openings): the inside of W is not enclosed by triangles, so the
+  // closest-point constraints do not see an opening; probe inside() ahead along the current and
+  // the desired velocity and brake for the first inside point.
+  if (!world_.surface->inside(p)) {
+    for (const Vec3& dir : {v, v_des}) {
+      VelocityConstraint k;
+      if (inside_constraint(p, dir, speed, k)) add(k.normal, k.bound, true);
+    }
   }
 
   // Q's faces (positions inside Q, with a 0.5 m buffer).
@@ -473,14 +582,37 @@ std::vector<VelocityConstraint> CompleteLaw::constraints(const AgentInput& in,
     VelocityConstraint k{n, n.dot(v) - share * g0, false, share};
     if (k.bound > never) out.push_back(k);
   }
-  // Keep the tightest 14 (by slack at the desired velocity); the QP enumerates subsets of 3.
-  if (out.size() > 14) {
-    std::stable_sort(out.begin(), out.end(), [&](const VelocityConstraint& a, const VelocityConstraint& b) {
-      return a.normal.dot(v_des) - a.bound < b.normal.dot(v_des) - b.bound;
-    });
-    out.resize(14);
-  }
+  // Every hard constraint is kept; of the UAV ones, the six tightest at the current velocity
+  // (the QP enumerates subsets of three, so its cost grows with the cube of the count).
+  const auto first_soft = std::stable_partition(out.begin(), out.end(),
+                                                [](const VelocityConstraint& k) { return k.hard; });
+  const auto slack = [&](const VelocityConstraint& k) { return k.normal.dot(v) - k.bound; };
+  std::stable_sort(first_soft, out.end(), [&](const VelocityConstraint& a, const VelocityConstraint& b) {
+    return slack(a) < slack(b);
+  });
+  const auto n_hard = static_cast<std::size_t>(first_soft - out.begin());
+  if (out.size() > n_hard + 6) out.resize(n_hard + 6);
   return out;
+}
+
+bool CompleteLaw::inside_constraint(const Vec3& p, const Vec3& dir, double speed,
+                                    VelocityConstraint& out) const {
+  const ScenarioConfig& c = world_.config;
+  const double s = dir.norm();
+  if (s < 1e-6) return false;
+  const Vec3 u = dir / s;
+  const double decel = kGuardBrake * c.a_max;
+  const double v_ref = std::max(s, speed);
+  const double horizon = v_ref * v_ref / (2.0 * decel) + 2.0 + v_ref * c.dt + c.guard_buffer;
+  for (double x = kInsideProbe; x <= horizon + 1e-9; x += kInsideProbe) {
+    if (!world_.surface->inside(p + x * u)) continue;
+    const double step_travel = speed * c.dt + 0.5 * c.a_max * c.dt * c.dt;
+    out.normal = -u;
+    out.bound = -approach_limit(x - kInsideProbe - c.guard_buffer - step_travel, decel);
+    out.hard = true;
+    return true;
+  }
+  return false;
 }
 
 Vec3 CompleteLaw::command(const AgentInput& in, AgentDiagnostics& d, const InspectionBits& bits,
@@ -531,7 +663,16 @@ Vec3 CompleteLaw::command(const AgentInput& in, AgentDiagnostics& d, const Inspe
     }
   }
   bool feasible = true;
-  const Vec3 v_cmd = project_velocity(v_des, cs, c.v_max, &feasible);
+  Vec3 v_cmd = project_velocity(v_des, cs, c.v_max, &feasible);
+  // The filtered velocity may point elsewhere than v and v_des: probe it too (a few rounds).
+  if (!world_.surface->inside(p)) {
+    for (int round = 0; round < 3; ++round) {
+      VelocityConstraint k;
+      if (!inside_constraint(p, v_cmd, v.norm(), k) || k.normal.dot(v_cmd) >= k.bound - 1e-9) break;
+      cs.push_back(k);
+      v_cmd = project_velocity(v_des, cs, c.v_max, &feasible);
+    }
+  }
   if (!feasible) ++infeasible_;
   // PD tracking (eq. (15) with the position error shaped by the speed profile): the velocity
   // error removed in one step, within |u| <= a_max. When the whole change is not possible in one
@@ -555,8 +696,39 @@ Vec3 CompleteLaw::command(const AgentInput& in, AgentDiagnostics& d, const Inspe
       v_next = v_safe + sl * e;
     }
   }
+  // Last line of defence, exact for the double integrator (6) the world integrates: the position
+  // this command leads to at the next step must be inside Q, outside W and clear of the surface
+  // by the margin. If it is not, try the smallest safe change, full braking, and a push away from
+  // the closest surface point, in that order; with none safe, the best of them.
+  const auto command_for = [&](const Vec3& vn) {
+    return limit_command((vn - v) / c.dt, v, c.v_max, c.a_max, c.dt);
+  };
+  const auto margin_at = [&](const Vec3& uu) {
+    const Vec3 x = p + c.dt * v + (0.5 * c.dt * c.dt) * uu;
+    if (!c.region.contains(x)) return -1.0;
+    const double dist = world_.surface->distance(x);
+    return (world_.surface->inside(x) ? -dist : dist) - c.clearance_margin;
+  };
+  Vec3 u = command_for(v_next);
+  double best_margin = margin_at(u);
+  if (best_margin < kGuardSlack) {
+    const Vec3 away = p - world_.surface->closest_point(p);
+    std::vector<Vec3> options{project_velocity(v, cs, c.v_max)};
+    const double speed = v.norm();
+    options.push_back(speed > reach ? Vec3(v * (1.0 - reach / speed)) : Vec3::Zero());
+    if (away.norm() > 1e-9) options.push_back(v + away.normalized() * reach);
+    for (const Vec3& vn : options) {
+      const Vec3 uu = command_for(vn);
+      const double m = margin_at(uu);
+      if (m > best_margin) {
+        best_margin = m;
+        u = uu;
+      }
+      if (m >= kGuardSlack) break;
+    }
+    ++guard_steps_;
+  }
   const Vec3 u_track = (v_des - v) / c.dt;
-  const Vec3 u = limit_command((v_next - v) / c.dt, v, c.v_max, c.a_max, c.dt);
   d.attraction = limit_command(u_track, v, c.v_max, c.a_max, c.dt);
   d.repulsion = u - d.attraction;
   return u;

@@ -255,7 +255,7 @@ class Parser {
       real(s, "plan_buffer", kNonNegative, c.plan_buffer);
       real(s, "guard_buffer", kNonNegative, c.guard_buffer);
       real(s, "brake_fraction", Range{0.0, 1.0, true, false}, c.brake_fraction);
-      real(s, "claim_weight", Range{0.0, 1.0, false, false}, c.claim_weight);
+      real(s, "claim_weight", Range{0.0, 10.0, false, false}, c.claim_weight);
       real(s, "replan_period", kPositive, c.replan_period);
     }
     if (const auto* n = top.find("simulation")) {
@@ -601,7 +601,7 @@ std::string to_yaml(const ScenarioConfig& c) {
   line(os, "  plan_buffer: " + fmt_real(c.plan_buffer), ">= 0 [m] paths: margin + this");
   line(os, "  guard_buffer: " + fmt_real(c.guard_buffer), ">= 0 [m] safety filter floor");
   line(os, "  brake_fraction: " + fmt_real(c.brake_fraction), "(0, 1] of a_max for braking");
-  line(os, "  claim_weight: " + fmt_real(c.claim_weight), "[0, 1] empty-cell goal choice");
+  line(os, "  claim_weight: " + fmt_real(c.claim_weight), "[0, 10] empty-cell goal choice");
   line(os, "  replan_period: " + fmt_real(c.replan_period), "> 0 [s]");
   line(os, "uavs:");
   line(os, "  count: " + std::to_string(c.uav_count), "1 to 256");

@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 #include <string>
 
 namespace uavinspect {
@@ -295,6 +296,39 @@ std::vector<int> match_under(const std::vector<std::vector<double>>& cost, doubl
 }
 
 }  // namespace
+
+std::vector<int> order_open_path(std::span<const float> dist, std::span<const double> start,
+                                 int rounds) {
+  Table t;
+  t.n = start.size();
+  if (dist.size() != t.n * t.n) {
+    throw std::invalid_argument("order_open_path: dist has " + std::to_string(dist.size()) +
+                                " entries, expected " + std::to_string(t.n * t.n));
+  }
+  t.d.assign(dist.begin(), dist.end());
+  t.s.emplace_back(start.begin(), start.end());
+  std::vector<int> r;
+  std::vector<char> used(t.n, 0);
+  // Nearest neighbour from the start.
+  int last = -1;
+  for (std::size_t k = 0; k < t.n; ++k) {
+    int best = -1;
+    double bd = std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b < t.n; ++b) {
+      if (used[b]) continue;
+      const double x = last < 0 ? t.start(0, static_cast<int>(b)) : t(last, static_cast<int>(b));
+      if (x < bd) {
+        bd = x;
+        best = static_cast<int>(b);
+      }
+    }
+    used[static_cast<std::size_t>(best)] = 1;
+    r.push_back(best);
+    last = best;
+  }
+  improve_route(t, 0, r, rounds);
+  return r;
+}
 
 TourPlan plan_centralised_tours(const RoutingGraph& g, std::span<const Vec3> starts,
                                 const TourOptions& opt) {

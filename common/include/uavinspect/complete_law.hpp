@@ -75,6 +75,8 @@ class CompleteLaw {
   [[nodiscard]] int goal() const { return goal_; }
   /// Safety-filter steps whose constraint set had no solution (best effort was applied).
   [[nodiscard]] std::size_t infeasible_steps() const { return infeasible_; }
+  /// Steps at which the next-step check overrode the filtered command.
+  [[nodiscard]] std::size_t guard_steps() const { return guard_steps_; }
 
  private:
   struct Neighbour {
@@ -88,6 +90,9 @@ class CompleteLaw {
   [[nodiscard]] Vec3 track(const Vec3& p, const Vec3& v);
   [[nodiscard]] std::vector<VelocityConstraint> constraints(const AgentInput& in,
                                                             const Vec3& v_des) const;
+  /// Braking constraint for the first inside-W point along `dir` within the braking horizon.
+  bool inside_constraint(const Vec3& p, const Vec3& dir, double speed,
+                         VelocityConstraint& out) const;
 
   const World& world_;
   int id_;
@@ -107,6 +112,7 @@ class CompleteLaw {
   std::map<int, Neighbour> neighbours_;
   double t_ = 0.0;
   std::size_t infeasible_ = 0;
+  std::size_t guard_steps_ = 0;
 };
 
 /// Limits a command to what the vehicle can do: |u| <= a_max, and no acceleration that would

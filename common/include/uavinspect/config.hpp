@@ -56,7 +56,7 @@ struct ScenarioConfig {
   double kp = 0.32, kd = 0.86;     ///< eq. (15)
   double mu_o = 1000.0;            ///< eq. (19)
   double d_o = 12.0;               ///< eqs. (19)-(20) [m]
-  LawVariant law = LawVariant::kPaperNormalised;
+  LawVariant law = LawVariant::kComplete;
   bool exclude_object_from_density = false;  ///< integrate over Q - W instead of Q (7c)
   int uav_count = 5;
   StartConfig start;
@@ -73,7 +73,7 @@ struct ScenarioConfig {
   double stall_time = 2.0;         ///< [s] ... without 1 m of progress to its goal for this long gives the goal up
   double plan_buffer = 2.0;        ///< [m] routing paths keep clearance_margin + this from the surface
   double guard_buffer = 0.5;       ///< [m] safety-filter floor above clearance_margin and separation
-  double brake_fraction = 0.5;     ///< fraction of a_max the tracker and the safety filter brake with
+  double brake_fraction = 0.8;     ///< fraction of a_max the tracker's speed profile brakes with
   double claim_weight = 0.5;       ///< empty own cell: weight of the owner's distance in the goal choice
   double replan_period = 0.5;      ///< [s] goal re-choice period (and goal hysteresis)
 };

@@ -28,6 +28,13 @@ struct TourPlan {
   std::size_t skipped_unreachable = 0;  ///< targets without a feasible viewpoint (not routed)
 };
 
+/// Orders m points for one vehicle as an open path from a fixed start with a free end: nearest
+/// neighbour, then 2-opt and Or-opt (at most `rounds` passes each). `dist` is the m x m
+/// row-major table of leg costs, `start` the cost from the start to each point. Returns the
+/// visiting order (indices 0..m-1). Used by the complete law to order its own cell's targets.
+std::vector<int> order_open_path(std::span<const float> dist, std::span<const double> start,
+                                 int rounds);
+
 /// Plans the routes for UAVs starting at `starts`. Throws InputError when more than
 /// options.max_targets targets are reachable or `starts` is empty.
 TourPlan plan_centralised_tours(const RoutingGraph& graph, std::span<const Vec3> starts,
