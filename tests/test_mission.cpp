@@ -142,5 +142,44 @@ TEST(Mission, GroundTruthInspectionTimesAreWithinTheRun) {
   EXPECT_GT(inspected, 0U);
 }
 
+TEST(Mission, LastSeriesRowIsTheStepThatCompletedTheMission) {
+  ScenarioConfig c = default_scenario();  // the complete law
+  c.dt = 0.05;
+  const auto world = World::build(c);
+  const MissionResult r = run_mission(world);
+  ASSERT_TRUE(r.complete);
+  ASSERT_FALSE(r.series.empty());
+  EXPECT_DOUBLE_EQ(r.series.back().t, r.end_time);
+  EXPECT_DOUBLE_EQ(r.series.back().completeness, 1.0);
+  EXPECT_LT(r.series[r.series.size() - 2].completeness, 1.0);
+  // The stand-in has a safe viewpoint for every target.
+  EXPECT_EQ(r.reachable_targets, 132);
+  EXPECT_EQ(r.reachable_inspected, 132);
+}
+
+TEST(Mission, RunStopsOnceEveryReachableTargetIsInspected) {
+  // Q's ceiling 2 m above the stand-in's roof (z = 26 m): no point inside Q keeps the routing
+  // clearance (at least 3.8 m) from the roof, so the roof's targets cannot be inspected safely;
+  // everything else can. The run must end stall_window after the last reachable target instead
+  // of flying on until the time limit.
+  ScenarioConfig c = default_scenario();
+  c.dt = 0.05;
+  c.region.hi.z() = 28.0;
+  c.time_limit = 300.0;
+  const auto world = World::build(c);
+  ASSERT_TRUE(world->routing);
+  MissionOptions opt;
+  opt.stall_window = 10.0;
+  const MissionResult r = run_mission(world, opt);
+  EXPECT_FALSE(r.complete);
+  EXPECT_TRUE(r.stalled);
+  EXPECT_GT(r.reachable_targets, 0);
+  EXPECT_LT(r.reachable_targets, 132);
+  EXPECT_EQ(r.reachable_inspected, r.reachable_targets);
+  EXPECT_LT(r.end_time, c.time_limit);
+  EXPECT_NEAR(r.end_time, r.mission_time + opt.stall_window, c.dt + 1e-9);
+  EXPECT_FALSE(r.safety.any_violation());
+}
+
 }  // namespace
 }  // namespace uavinspect

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <string>
 
 #include "uavinspect/results.hpp"
 
@@ -39,11 +40,16 @@ int main(int argc, char** argv) {
     RunInfo info;
     info.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_results(out_dir, *world, r, info);
+    std::string reachable;
+    if (r.reachable_targets >= 0 && r.reachable_targets < static_cast<std::int64_t>(r.target_time.size())) {
+      reachable = " (" + std::to_string(r.reachable_inspected) + " of the " +
+                  std::to_string(r.reachable_targets) + " reachable targets)";
+    }
     std::fprintf(stderr,
-                 "uavinspect-sim: %.1f %% inspected, mission time %s s, end %.2f s%s%s; "
+                 "uavinspect-sim: %.1f %% inspected%s, mission time %s s, end %.2f s%s%s; "
                  "min clearance %.2f m, min separation %.2f m, peak |u| %.3g, peak |v| %.3g; "
                  "wall %.2f s -> %s\n",
-                 100.0 * r.completeness,
+                 100.0 * r.completeness, reachable.c_str(),
                  r.mission_time >= 0 ? std::to_string(r.mission_time).c_str() : "-", r.end_time,
                  r.stalled ? " (stalled)" : "", r.diverged ? " (diverged)" : "",
                  r.safety.min_clearance, r.safety.min_separation, r.safety.peak_accel,

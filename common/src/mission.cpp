@@ -120,8 +120,8 @@ bool MissionRecorder::after_integration(const std::vector<Vec3>& p_next,
   if (diverged) {
     r_.diverged = true;
   }
-  const bool settled = opt_.stall_window > 0 && t_next - last_new_ >= opt_.stall_window &&
-                       max_speed < opt_.stall_stop_speed;
+  const bool quiet = opt_.stall_window > 0 && t_next - last_new_ >= opt_.stall_window;
+  const bool settled = quiet && (max_speed < opt_.stall_stop_speed || reachable_done());
   if (diverged || settled) {
     r_.steps = k_ + 1;
     r_.end_time = t_next;
@@ -130,7 +130,34 @@ bool MissionRecorder::after_integration(const std::vector<Vec3>& p_next,
   return false;
 }
 
+bool MissionRecorder::reachable_done() const {
+  if (!world_->routing) return false;
+  for (std::size_t l = 0; l < world_->targets.size(); ++l) {
+    if (world_->routing->reachable(l) && !truth_.inspected(l)) return false;
+  }
+  return true;
+}
+
 MissionResult MissionRecorder::finish() {
+  // The step that ended the run (completion, stall, time limit) has no agent answer; its row
+  // repeats the last inputs (they act until the end: zero-order hold).
+  if (opt_.record_series && !r_.series.empty() && r_.series.back().t < r_.end_time - 1e-9) {
+    StepRecord last = r_.series.back();
+    last.t = r_.end_time;
+    last.completeness = truth_.fraction();
+    last.p = pos_;
+    last.v = vel_;
+    r_.series.push_back(std::move(last));
+  }
+  if (world_->routing) {
+    r_.reachable_targets = 0;
+    r_.reachable_inspected = 0;
+    for (std::size_t l = 0; l < world_->targets.size(); ++l) {
+      if (!world_->routing->reachable(l)) continue;
+      ++r_.reachable_targets;
+      if (truth_.inspected(l)) ++r_.reachable_inspected;
+    }
+  }
   r_.completeness = truth_.fraction();
   r_.complete = truth_.complete();
   r_.mission_time = -1.0;

@@ -53,6 +53,16 @@ std::string summary_json(const World& world, const MissionResult& r, const RunIn
   j["complete"] = r.complete;
   j["mission_time_s"] = r.mission_time >= 0 ? json(r.mission_time) : json(nullptr);
   j["stalled"] = r.stalled;
+  if (r.reachable_targets >= 0) {
+    j["reachable_targets"] = r.reachable_targets;
+    j["reachable_completeness_percent"] =
+        r.reachable_targets > 0 ? 100.0 * static_cast<double>(r.reachable_inspected) /
+                                      static_cast<double>(r.reachable_targets)
+                                : 100.0;
+  } else {
+    j["reachable_targets"] = nullptr;
+    j["reachable_completeness_percent"] = nullptr;
+  }
   j["diverged"] = r.diverged;
   j["peak_u_mps2"] = s.peak_accel;
   j["peak_v_mps"] = s.peak_speed;

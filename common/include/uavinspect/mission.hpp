@@ -16,7 +16,9 @@ namespace uavinspect {
 
 struct MissionOptions {
   /// Stop early when nothing new was inspected for this long and every UAV is slower than
-  /// stall_stop_speed (the law has settled). 0 disables.
+  /// stall_stop_speed (the law has settled), or every reachable target (a safe viewpoint in the
+  /// routing graph, goal-seeking laws only) is inspected and nothing new came for this long.
+  /// 0 disables.
   double stall_window = 30.0;       ///< [s]
   double stall_stop_speed = 0.05;   ///< [m/s]
   bool record_series = true;        ///< one row per step in MissionResult::series
@@ -60,6 +62,10 @@ struct MissionResult {
   double completeness = 0.0;     ///< fraction at the end
   double mission_time = -1.0;    ///< [s] time of the last new inspection (t_f); -1 when none
   bool stalled = false;          ///< incomplete, and nothing new inspected in the last stall_window
+  /// Targets with a safe viewpoint in the routing graph (World::routing); -1 when the law builds
+  /// none (paper laws). The rest cannot be inspected without breaking clearance or leaving Q.
+  std::int64_t reachable_targets = -1;
+  std::int64_t reachable_inspected = 0;  ///< of those, inspected at the end (ground truth)
   bool diverged = false;         ///< a state became non-finite or left Q by more than |Q|
   std::vector<double> target_time;  ///< [s] ground-truth first inspection time; -1 never
   std::vector<int> target_by;       ///< UAV that first inspected it; -1 never
@@ -97,6 +103,8 @@ class MissionRecorder {
   [[nodiscard]] const std::string& abort_reason() const { return aborted_; }
   MissionResult finish();
   MissionResult& result() { return r_; }
+  /// Every reachable target inspected (false without a routing graph).
+  [[nodiscard]] bool reachable_done() const;
 
  private:
   std::shared_ptr<const World> world_;
