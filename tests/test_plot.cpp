@@ -250,6 +250,12 @@ TEST(Plot, CorruptResultsAreClearErrorsNamingTheFile) {
   const std::string targets = slurp(good / "targets.csv");
   corrupt("targets.csv", targets.substr(0, targets.rfind('\n', targets.size() - 2) + 1),
           {"131 target rows: expected 132"});
+  // The last field of the first row (the reachable flag) made 2.
+  std::string bad_flag = targets;
+  const std::size_t row1_end = bad_flag.find('\n', bad_flag.find('\n') + 1);
+  bad_flag.replace(bad_flag.rfind(',', row1_end) + 1, row1_end - bad_flag.rfind(',', row1_end) - 1, "2");
+  corrupt("targets.csv", bad_flag,
+          {"line 2, column reachable: value '2'", "1 (reachable), 0 (not) or -1 (not known)"});
   corrupt("cells_t0.json", "[]\n", {"expected the 5 Voronoi cells at t = 0"});
   corrupt("object.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", {"vertex 2: expected 3 numbers"});
 }

@@ -66,6 +66,7 @@ struct Target {                       // targets.csv
   P3 q{}, n{}, qbar{};
   double time = -1.0;                 // [s], -1 never inspected
   int by = -1;
+  int reachable = -1;                 // 1 / 0: a safe viewpoint exists or not; -1 not known
 };
 
 struct Facet {                        // facets.csv
@@ -347,7 +348,7 @@ Series read_series(const fs::path& dir, int n) {
 std::vector<Target> read_targets(const fs::path& dir, const Summary& sum) {
   const Csv csv = read_csv(dir / "targets.csv",
                            {"id", "kind", "x", "y", "z", "nx", "ny", "nz", "px", "py", "pz",
-                            "inspected_time", "inspected_by"},
+                            "inspected_time", "inspected_by", "reachable"},
                            "one row per target");
   if (csv.rows.size() != sum.targets) {
     throw InputError(csv.file.string() + ": " + std::to_string(csv.rows.size()) +
@@ -371,6 +372,7 @@ std::vector<Target> read_targets(const fs::path& dir, const Summary& sum) {
     t.by = static_cast<int>(csv.integer(k, 12, -1, sum.uav_count - 1,
                                         "-1 (never) or a UAV id in [0, " +
                                             std::to_string(sum.uav_count - 1) + "]"));
+    t.reachable = static_cast<int>(csv.integer(k, 13, -1, 1, "1 (reachable), 0 (not) or -1 (not known)"));
     if (!std::isfinite(t.time) || (t.time < 0) != (t.by < 0)) {
       throw InputError(csv.where(k, 11) + ": value '" + csv.field(k, 11) +
                        "': expected a time >= 0 with an inspector, or -1 with inspected_by -1");
@@ -536,6 +538,7 @@ const std::vector<std::string> kColours{"#1f77b4", "#ff7f0e", "#2ca02c", "#d6272
                                         "#8c6d31", "#843c39", "#5254a3", "#ad494a"};
 const char* kTargetColour = "#7b2fbe";
 const char* kProjectionColour = "#e6550d";
+const char* kUnreachableColour = "#111111";
 const char* kInspectedColour = "#74c476";
 const char* kUninspectedColour = "#fb6a4a";
 const char* kNeverColour = "#bdbdbd";
@@ -818,18 +821,33 @@ void fig4a(const Run& r, const fs::path& out, const std::string& gnuplot) {
                        " targets)");
   setup_3d(gp, r, {62, 30}, mesh_edges(r));
   std::string t;
+  std::size_t unreachable = 0;
   for (const Target& x : r.targets) {
-    t += pt(x.q) + ' ' + pt(x.qbar) + ' ' + (x.centre ? "1" : "0") + '\n';
+    t += pt(x.q) + ' ' + pt(x.qbar) + ' ' + (x.centre ? "1" : "0") + ' ' +
+         (x.reachable == 0 ? "0" : "1") + '\n';
+    if (x.reachable == 0) ++unreachable;
   }
-  const std::string f = fig.data("targets", "# x y z px py pz is_facet_centre\n" + t);
+  const std::string f =
+      fig.data("targets", "# x y z px py pz is_facet_centre reachable_or_not_known\n" + t);
   gp << "splot " << object_clause(fig, r, 0.3) << ", \\\n  " << f
      << " using 1:2:3:($4-$1):($5-$2):($6-$3) with vectors nohead lc rgb '#9e9e9e' lw 0.7 notitle, \\\n  "
      << f << " using 1:2:3 with points pt 6 ps 0.9 lw 1.2 lc rgb '" << kTargetColour << "' notitle, \\\n  "
-     << f << " using 4:5:6 with points pt 7 ps 0.6 lc rgb '" << kProjectionColour << "' notitle\n";
-  key_panel(gp, object_key() + ", \\\n  keyentry with points pt 6 ps 0.9 lw 1.2 lc rgb '" + kTargetColour +
-                    "' title 'targets q', \\\n  keyentry with points pt 7 ps 0.6 lc rgb '" +
-                    kProjectionColour + "' title 'projections q̄', \\\n  "
-                    "keyentry with lines lc rgb '#9e9e9e' lw 0.7 title 'q to q̄'");
+     << f << " using 4:5:($8 > 0 ? $6 : NaN) with points pt 7 ps 0.6 lc rgb '" << kProjectionColour
+     << "' notitle";
+  if (unreachable > 0) {
+    gp << ", \\\n  " << f << " using 4:5:($8 > 0 ? NaN : $6) with points pt 2 ps 0.9 lw 1.5 lc rgb '"
+       << kUnreachableColour << "' notitle";
+  }
+  gp << '\n';
+  std::string keys = object_key() + ", \\\n  keyentry with points pt 6 ps 0.9 lw 1.2 lc rgb '" +
+                     kTargetColour + "' title 'targets q', \\\n  keyentry with points pt 7 ps 0.6 lc rgb '" +
+                     kProjectionColour + "' title 'projections q̄', \\\n  "
+                     "keyentry with lines lc rgb '#9e9e9e' lw 0.7 title 'q to q̄'";
+  if (unreachable > 0) {
+    keys += ", \\\n  keyentry with points pt 2 ps 0.9 lw 1.5 lc rgb '" + std::string(kUnreachableColour) +
+            "' title " + quoted("q̄ with no safe viewpoint (" + std::to_string(unreachable) + ")");
+  }
+  key_panel(gp, keys);
   gp << "unset multiplot\n";
   render(fig, gnuplot);
 }

@@ -119,7 +119,7 @@ void write_results(const std::filesystem::path& dir, const World& world, const M
   write_atomically(dir / "timeseries.csv", ts.str());
 
   std::ostringstream tg;
-  tg << "id,kind,x,y,z,nx,ny,nz,px,py,pz,inspected_time,inspected_by\n";
+  tg << "id,kind,x,y,z,nx,ny,nz,px,py,pz,inspected_time,inspected_by,reachable\n";
   const TargetSet& T = world.targets;
   for (std::size_t l = 0; l < T.size(); ++l) {
     const Vec3& q = T.points[l];
@@ -128,7 +128,8 @@ void write_results(const std::filesystem::path& dir, const World& world, const M
     tg << l << ',' << (l < T.vertex_count ? "vertex" : "centre") << ',' << fmt(q.x()) << ','
        << fmt(q.y()) << ',' << fmt(q.z()) << ',' << fmt(nn.x()) << ',' << fmt(nn.y()) << ','
        << fmt(nn.z()) << ',' << fmt(pp.x()) << ',' << fmt(pp.y()) << ',' << fmt(pp.z()) << ','
-       << fmt(r.target_time[l]) << ',' << r.target_by[l] << '\n';
+       << fmt(r.target_time[l]) << ',' << r.target_by[l] << ','
+       << (world.routing ? (world.routing->reachable(l) ? 1 : 0) : -1) << '\n';
   }
   write_atomically(dir / "targets.csv", tg.str());
 
