@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 
 namespace uavinspect::agent {
 
@@ -21,6 +22,14 @@ Box grown(const Box& b, double m) {
   return Box{b.lo - d, b.hi + d};
 }
 
+Box intersection(const Box& a, const Box& b) {
+  return Box{a.lo.cwiseMax(b.lo), a.hi.cwiseMin(b.hi)};  // lo > hi somewhere: empty
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// The reader's first box is in its creation QoS: every writer filters with it from the match on.
+constexpr std::int64_t kCreation = std::numeric_limits<std::int64_t>::min() / 2;
+
 std::string fmt17(double x) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", x);
@@ -39,7 +48,8 @@ PositionMsg AgentNode::announce() {
   const PositionFilter& f = core_.filter();
   const double half = f.half_width;
   box_ = grown(relevant(f), std::max(policy_.grow_min, policy_.grow_fraction * half));
-  box_history_.assign(1, {-2, box_});
+  box_history_.assign(1, BoxEntry{kCreation, -kInf, box_});
+  published_[m.step] = m;
   announced_ = true;
   return m;
 }
@@ -94,13 +104,91 @@ void AgentNode::update_box(const PositionFilter& request, std::int64_t k) {
   const bool too_big = box_.volume() > policy_.shrink_ratio * grown(r, margin).volume();
   if (near_edge || too_big) {
     box_ = grown(r, margin);
-    box_history_.emplace_back(k, box_);
+    box_history_.push_back(BoxEntry{k, kInf, box_});
     ++counters_.box_changes;
-    while (box_history_.size() > 8) box_history_.erase(box_history_.begin());
   }
 }
 
-std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state) {
+std::size_t AgentNode::settled_index(std::int64_t k) const {
+  // Every step k-1 position was written after this node's step k-2 had been called.
+  const auto w = step_wall_.find(k - 2);
+  const double written_after = w == step_wall_.end() ? -kInf : w->second;
+  std::size_t s = 0;
+  for (std::size_t i = 0; i < box_history_.size(); ++i) {
+    const BoxEntry& e = box_history_[i];
+    if (e.set_at == kCreation ||
+        (e.set_at <= k - 1 - policy_.settle_steps && e.stamp + policy_.settle_wall_s <= written_after)) {
+      s = i;
+    }
+  }
+  return s;
+}
+
+Box AgentNode::certain_box(std::int64_t k) const {
+  // The writers apply the newest parameters they received, in order; every box from the newest
+  // surely received one on may be the one a writer applied (or, when it filtered with an older
+  // one, the one this reader re-evaluated with on arrival).
+  const std::size_t s = settled_index(k);
+  Box c = box_history_[s].box;
+  for (std::size_t i = s + 1; i < box_history_.size(); ++i) {
+    if (box_history_[i].set_at <= k - 1) c = intersection(c, box_history_[i].box);
+  }
+  return c;
+}
+
+const runtime::PositionQueryMsg* AgentNode::pending_query() const {
+  return pending_ ? &pending_->query : nullptr;
+}
+
+void AgentNode::on_reply(const runtime::PositionReplyMsg& r) {
+  if (!pending_ || r.recipient != id_ || r.step != pending_->query.step) return;
+  if (!pending_->awaited.count(r.sender) || pending_->replies.count(r.sender)) return;
+  if (r.inside && (r.position.sender != r.sender || r.position.step != r.step)) return;
+  ++counters_.replies_received;
+  if (r.inside) ++counters_.reply_positions;
+  pending_->replies.emplace(r.sender, r);
+}
+
+bool AgentNode::replies_complete() const {
+  return !pending_ || pending_->replies.size() == pending_->awaited.size();
+}
+
+std::vector<int> AgentNode::awaited() const {
+  std::vector<int> out;
+  if (!pending_) return out;
+  for (int j : pending_->awaited) {
+    if (!pending_->replies.count(j)) out.push_back(j);
+  }
+  return out;
+}
+
+void AgentNode::abandon_query() {
+  if (!pending_ || pending_->abandoned) return;
+  pending_->abandoned = true;
+  ++counters_.query_timeouts;
+}
+
+std::optional<runtime::PositionReplyMsg> AgentNode::answer(const runtime::PositionQueryMsg& q) {
+  if (q.sender == id_ || q.sender < 0 || q.sender >= world_->config.uav_count) return std::nullopt;
+  const auto it = published_.find(q.step);
+  if (it == published_.end()) return std::nullopt;
+  runtime::PositionReplyMsg r;
+  r.sender = id_;
+  r.recipient = q.sender;
+  r.step = q.step;
+  r.inside = q.filter.passes(it->second.position);
+  if (r.inside) {
+    r.position = it->second;
+  } else {
+    r.position.sender = id_;
+    r.position.step = q.step;
+    r.position.position = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
+  ++counters_.replies_sent;
+  return r;
+}
+
+std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state, double wall_s) {
   if (!announced_) announce();
   if (state.step <= last_step_) {
     ++counters_.stale_states;
@@ -108,36 +196,78 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state) {
   }
   const std::int64_t k = state.step;
   mode_ = state.mode == runtime::ClockMode::kRealtime ? Mode::kRealtime : Mode::kLockstep;
+  if (pending_ && pending_->query.step != k - 1) pending_.reset();  // a newer state overtook it
+  if (step_wall_.emplace(k, wall_s).second) {
+    for (BoxEntry& e : box_history_) {
+      if (e.stamp == kInf) e.stamp = wall_s;  // set at the end of an earlier step
+    }
+    while (step_wall_.size() > 4) step_wall_.erase(step_wall_.begin());
+  }
 
   // The world's view of who is alive (lock-step: the only source, so drops are simultaneous).
   for (std::size_t j = 0; j < state.alive.size(); ++j) {
     if (state.alive[j] == 0) drop(static_cast<int>(j));
   }
 
-  // The box in force when the positions used now were written (step k-1): the newest one set
-  // at step k-2 or before; the core's request must lie inside it.
-  const Box request = relevant(core_.filter());
-  const Box* in_force = nullptr;
-  for (const auto& [set_at, b] : box_history_) {
-    if (set_at <= k - 2) in_force = &b;
+  // The step k-1 positions are those inside the box in force at their writers; the core's
+  // request must lie inside every box that may have been in force then.
+  const PositionFilter filter = core_.filter();
+  const bool covered = box_contains(certain_box(k), relevant(filter));
+  box_history_.erase(box_history_.begin(),
+                     box_history_.begin() + static_cast<std::ptrdiff_t>(settled_index(k)));
+  if (!covered && mode_ == Mode::kLockstep) {
+    if (!pending_) {
+      Pending p;
+      p.query.sender = id_;
+      p.query.step = k - 1;
+      p.query.filter = filter;
+      for (int j = 0; j < world_->config.uav_count; ++j) {
+        if (j != id_ && !dropped_.count(j)) p.awaited.insert(j);
+      }
+      pending_ = std::move(p);
+      ++counters_.queries;
+      ++counters_.box_uncovered;
+      if (!replies_complete()) return std::nullopt;  // ask first (no peer alive: nothing to ask)
+    } else if (!replies_complete() && !pending_->abandoned) {
+      return std::nullopt;
+    }
+  } else if (!covered) {
+    ++counters_.box_uncovered;
   }
-  if (in_force == nullptr || !box_contains(*in_force, request)) ++counters_.box_uncovered;
+  const bool answered = pending_.has_value();
+  if (answered && !replies_complete()) ++counters_.unverified_steps;
+  if (answered && debug_) {
+    *debug_ << "query," << k << ',' << pending_->replies.size() << ',' << pending_->awaited.size()
+            << '\n';
+  }
 
   AgentInput in;
   in.step = k;
   in.t = state.t;
   in.measured = state.s;
-  for (auto& [sender, per] : positions_) {
-    if (dropped_.count(sender)) continue;
+  for (int j = 0; j < world_->config.uav_count; ++j) {
+    if (j == id_ || dropped_.count(j)) continue;
     const PositionMsg* m = nullptr;
-    if (mode_ == Mode::kLockstep) {
-      auto it = per.find(k - 1);
-      if (it != per.end()) m = &it->second;
-    } else if (!per.empty()) {
-      m = &per.rbegin()->second;
+    if (answered) {
+      const auto rep = pending_->replies.find(j);
+      if (rep != pending_->replies.end()) {
+        // The peer's own record decides; a sample the reader holds for it can only agree.
+        if (rep->second.inside) in.positions.push_back(rep->second.position);
+        continue;
+      }
     }
-    if (m != nullptr && core_.filter().passes(m->position)) in.positions.push_back(*m);
+    const auto per = positions_.find(j);
+    if (per != positions_.end()) {
+      if (mode_ == Mode::kLockstep) {
+        auto it = per->second.find(k - 1);
+        if (it != per->second.end()) m = &it->second;
+      } else if (!per->second.empty()) {
+        m = &per->second.rbegin()->second;
+      }
+    }
+    if (m != nullptr && filter.passes(m->position)) in.positions.push_back(*m);
   }
+  pending_.reset();
   for (auto& [sender, per] : bitsets_) {
     if (dropped_.count(sender)) continue;
     if (mode_ == Mode::kLockstep) {
@@ -183,11 +313,13 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state) {
   }
   generator_of_step_ = state.s.p;
 
+  published_[k] = r.out.position;
+  while (published_.size() > 8) published_.erase(published_.begin());
+
+  // Both modes follow the request (hysteresis); in lock-step a box that may not have reached
+  // every writer yet is covered by the query above, never guessed.
   const Box before = box_;
-  // Lock-step keeps the first box (all of Q and its margin): a filter change reaches the writers
-  // asynchronously, and a jump of the adaptive radius within one step could outrun it, which
-  // breaks the bit-identity with run_mission(). Real time follows the request (hysteresis).
-  if (mode_ == Mode::kRealtime) update_box(r.out.filter, k);
+  update_box(r.out.filter, k);
   if (!box_contains(box_, before) || !box_contains(before, box_)) r.new_box = box_;
   return r;
 }

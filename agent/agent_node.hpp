@@ -10,12 +10,16 @@
 ///    run_mission() (the world publishes state k only after every step k-1 command, and every
 ///    agent had its step k-1 samples acknowledged before it sent that command).
 ///  - real-time: the newest position of each sender and every bitset not given before.
-/// The transport's box: in lock-step the first one (all of Q grown by a margin) for the whole run,
-/// so no filter change can race a write; in real time it follows the core's request.
-/// In both, the positions are then cut to the box the core asked for at the previous step
-/// (AgentCore::filter()), exactly as run_mission() delivers them; the transport's box is a
-/// superset with a margin, so a change of the core's request needs no filter change on most
-/// steps (filter changes reach the writers asynchronously).
+/// The transport's box follows the core's request in both modes (hysteresis, BoxPolicy). A box
+/// change reaches the writers asynchronously, so in lock-step the node steps on the transport's
+/// positions only when the core's request lies inside the box *certainly* in force at every
+/// writer when the step k-1 positions were written: the intersection of every box that might
+/// still have been in force then (certain_box()). Otherwise (a jump of the adaptive radius, a
+/// neighbour's death) it does not guess: step() returns nothing and pending_query() holds a
+/// PositionQuery for the step k-1 positions inside the request; every live peer answers from its
+/// own record (answer()), the adapter passes the replies to on_reply() and calls step() again.
+/// In both cases the positions are then cut to the box the core asked for at the previous step
+/// (AgentCore::filter()), exactly as run_mission() delivers them.
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -43,13 +47,26 @@ struct BoxPolicy {
   /// The request is first clipped to Q grown by this fraction of Q's diameter: no UAV is
   /// farther out (a run that far out has diverged), so the box never needs to reach beyond.
   double region_margin_fraction = 0.5;
+  /// Lock-step: a box set at step m counts as applied at every writer for the positions of step
+  /// k-1 only when m <= k-1-settle_steps and at least settle_wall_s of wall time lies between the
+  /// first call of step(m+1) (after the box was set) and the first call of step(k-2) (before any
+  /// step k-1 position was written). Until then every box set since is a candidate too.
+  int settle_steps = 2;
+  double settle_wall_s = 2.0;  ///< [s] wall; parameter changes travel through discovery
 };
 
 struct NodeCounters {
   std::int64_t steps = 0;
   std::int64_t box_changes = 0;        ///< set_expression_parameters calls asked for
-  std::int64_t box_uncovered = 0;      ///< steps whose core request was not inside the box set
-                                       ///< at least one step before the positions were written
+  std::int64_t box_uncovered = 0;      ///< steps whose core request was not inside the box
+                                       ///< certainly in force (lock-step: each one is a query)
+  std::int64_t queries = 0;            ///< position queries asked (lock-step)
+  std::int64_t replies_received = 0;   ///< replies to this node's queries
+  std::int64_t reply_positions = 0;    ///< of those, replies carrying a position (inside)
+  std::int64_t replies_sent = 0;       ///< answers to peers' queries
+  std::int64_t query_timeouts = 0;     ///< queries abandoned before every live peer answered
+  std::int64_t unverified_steps = 0;   ///< steps taken with the request outside the certain box
+                                       ///< and without every reply: the cell may be wrong
   std::int64_t radius_misses = 0;      ///< steps whose filter did not cover the adaptive radius
   std::int64_t positions_received = 0, bitsets_received = 0;
   std::int64_t positions_used = 0, bitsets_used = 0, bitset_words_used = 0;
@@ -81,9 +98,31 @@ class AgentNode {
   /// one of the last state stepped (lock-step before the first).
   void on_peer_lost(int sender);
 
-  /// One step on the measured state `state` (its clock mode selects the inputs). Returns nothing
-  /// for a state older than (or equal to) the last one stepped.
-  std::optional<StepResult> step(const runtime::StateMsg& state);
+  /// One step on the measured state `state` (its clock mode selects the inputs); `wall_s` is the
+  /// wall clock [s] (any origin, non-decreasing) used only to judge which boxes are in force.
+  /// Returns nothing for a state older than (or equal to) the last one stepped, and in lock-step
+  /// while a position query for this state is pending (pending_query()); call again with the
+  /// same state once replies_complete() or after abandon_query().
+  std::optional<StepResult> step(const runtime::StateMsg& state, double wall_s);
+
+  /// The query to publish (lock-step), or nullptr: set by step() when the core's request is not
+  /// inside certain_box(); cleared by the step that consumes the replies.
+  [[nodiscard]] const runtime::PositionQueryMsg* pending_query() const;
+  /// A reply taken from the reader; kept when it answers the pending query.
+  void on_reply(const runtime::PositionReplyMsg& r);
+  /// True when every peer alive at the pending query's state answered (or nothing is pending).
+  [[nodiscard]] bool replies_complete() const;
+  /// The peers that have not answered the pending query yet.
+  [[nodiscard]] std::vector<int> awaited() const;
+  /// Gives up waiting (the adapter's timeout): the next step() uses what it has and counts an
+  /// unverified step.
+  void abandon_query();
+  /// The answer to a peer's query from this node's record of what it published at q.step
+  /// (the announcement is step -1); nothing for its own query or a step no longer recorded.
+  std::optional<runtime::PositionReplyMsg> answer(const runtime::PositionQueryMsg& q);
+  /// The box certainly in force at every writer for the positions of step k-1, given the boxes
+  /// set so far (the intersection of the candidates; see BoxPolicy::settle_*).
+  [[nodiscard]] Box certain_box(std::int64_t k) const;
 
   [[nodiscard]] int id() const { return id_; }
   [[nodiscard]] const NodeCounters& counters() const { return counters_; }
@@ -96,6 +135,8 @@ class AgentNode {
  private:
   void drop(int j);
   void update_box(const PositionFilter& request, std::int64_t k);
+  /// Index in box_history_ of the newest box surely applied for the positions of step k-1.
+  [[nodiscard]] std::size_t settled_index(std::int64_t k) const;
   /// The part of a request that can hold positions: clipped to Q grown by the region margin.
   [[nodiscard]] Box relevant(const PositionFilter& request) const;
 
@@ -105,7 +146,21 @@ class AgentNode {
   BoxPolicy policy_;
   AgentCore core_;
   Box box_;
-  std::vector<std::pair<std::int64_t, Box>> box_history_;  ///< (step set at, box), newest last
+  struct BoxEntry {
+    std::int64_t set_at;  ///< step at whose end the box was set (the first box: before step 0)
+    double stamp;         ///< [s] wall at the first step() call after it was set (+inf: not yet)
+    Box box;
+  };
+  std::vector<BoxEntry> box_history_;  ///< newest last; pruned below the newest settled one
+  std::map<std::int64_t, double> step_wall_;  ///< step -> wall [s] of its first step() call
+  std::map<std::int64_t, PositionMsg> published_;  ///< own positions by step (the last few)
+  struct Pending {
+    runtime::PositionQueryMsg query;
+    std::set<int> awaited;                           ///< peers alive at the query's state
+    std::map<int, runtime::PositionReplyMsg> replies;  ///< responder -> reply
+    bool abandoned = false;
+  };
+  std::optional<Pending> pending_;
   std::map<int, std::map<std::int64_t, PositionMsg>> positions_;  ///< sender -> step -> sample
   std::map<int, std::map<std::int64_t, BitsetMsg>> bitsets_;      ///< sender -> step -> sample
   std::set<int> dropped_;

@@ -29,18 +29,23 @@ eprosima::fastrtps::Duration_t duration(double s) {
 struct AgentApp::Dds {
   explicit Dds(runtime::Wakeup& w) : wake(w) {}
   runtime::Wakeup& wake;  ///< owned by the app: stop() may notify it from the signal thread
-  runtime::ReaderEvents state_ev{wake}, pos_ev{wake}, bits_ev{wake}, status_ev{wake}, hello_ev{wake};
+  runtime::ReaderEvents state_ev{wake}, pos_ev{wake}, bits_ev{wake}, status_ev{wake}, hello_ev{wake},
+      query_ev{wake}, reply_ev{wake};
   runtime::WriterEvents writer_ev{wake};
   std::unique_ptr<runtime::Participant> p;  // after the listeners: destroyed before them
   dds::DataWriter* hello_w = nullptr;
   dds::DataWriter* pos_w = nullptr;
   dds::DataWriter* bits_w = nullptr;
   dds::DataWriter* cmd_w = nullptr;
+  dds::DataWriter* query_w = nullptr;
+  dds::DataWriter* reply_w = nullptr;
   dds::DataReader* hello_r = nullptr;
   dds::DataReader* state_r = nullptr;
   dds::DataReader* pos_r = nullptr;
   dds::DataReader* bits_r = nullptr;
   dds::DataReader* status_r = nullptr;
+  dds::DataReader* query_r = nullptr;
+  dds::DataReader* reply_r = nullptr;
   dds::ContentFilteredTopic* pos_cft = nullptr;
   std::map<dds::InstanceHandle_t, int> pos_writer_sender;
   struct Hello {
@@ -53,12 +58,16 @@ struct AgentApp::Dds {
   msgs::PositionSamplePubSubType pos_type;
   msgs::BitsetSamplePubSubType bits_type;
   msgs::CommandPubSubType cmd_type;
+  msgs::PositionQueryPubSubType query_type;
+  msgs::PositionReplyPubSubType reply_type;
   std::function<std::uint32_t()> size_of(eprosima::fastdds::dds::TopicDataType& t, void* data) {
     return t.getSerializedSizeProvider(data);
   }
   std::function<std::uint32_t()> pos_size(void* p) { return size_of(pos_type, p); }
   std::function<std::uint32_t()> bits_size(void* p) { return size_of(bits_type, p); }
   std::function<std::uint32_t()> cmd_size(void* p) { return size_of(cmd_type, p); }
+  std::function<std::uint32_t()> query_size(void* p) { return size_of(query_type, p); }
+  std::function<std::uint32_t()> reply_size(void* p) { return size_of(reply_type, p); }
 };
 
 AgentApp::AgentApp(AgentOptions options) : opt_(std::move(options)) {
@@ -154,7 +163,9 @@ bool AgentApp::wait_ready() {
     // Own writer and reader of a topic match each other: N matched = every peer and itself.
     const std::size_t all =
         std::min({runtime::matched_count(d.pos_r), runtime::matched_count(d.pos_w),
-                  runtime::matched_count(d.bits_r), runtime::matched_count(d.bits_w)});
+                  runtime::matched_count(d.bits_r), runtime::matched_count(d.bits_w),
+                  runtime::matched_count(d.query_r), runtime::matched_count(d.query_w),
+                  runtime::matched_count(d.reply_r), runtime::matched_count(d.reply_w)});
     const std::size_t matched = all > 0 ? all - 1 : 0;
     std::size_t announced = 0;  // peers whose announcement arrived (not this agent's own)
     for (const auto& [handle, sender] : d.pos_writer_sender) {
@@ -183,18 +194,8 @@ bool AgentApp::wait_ready() {
   return true;
 }
 
-void AgentApp::pump() {
+void AgentApp::take_exchange() {
   Dds& d = *dds_;
-  std::vector<runtime::StateMsg> states;
-  {
-    msgs::MeasuredState s;
-    dds::SampleInfo info;
-    while (d.state_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && s.uav() == opt_.id) states.push_back(runtime::from_wire(s));
-    }
-  }
-  // Positions and bitsets after the states: everything of step k-1 was acknowledged before the
-  // world wrote state k, so it is in the reader caches now.
   {
     msgs::PositionSample s;
     dds::SampleInfo info;
@@ -212,6 +213,28 @@ void AgentApp::pump() {
     }
   }
   {
+    // Peers' queries are answered at once, also while this agent waits for its own replies.
+    msgs::PositionQuery s;
+    dds::SampleInfo info;
+    while (d.query_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (auto a = node_->answer(runtime::from_wire(s))) {
+        a->stamp_ns = runtime::wall_ns();
+        msgs::PositionReply w = runtime::to_wire(*a);
+        d.reply_w->write(&w);
+        sent_samples_ += 1;
+        sent_bytes_ += d.reply_size(&w)();
+      }
+    }
+  }
+  {
+    msgs::PositionReply s;
+    dds::SampleInfo info;
+    while (d.reply_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) node_->on_reply(runtime::from_wire(s));
+    }
+  }
+  {
     msgs::MissionStatus s;
     dds::SampleInfo info;
     while (d.status_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
@@ -222,6 +245,21 @@ void AgentApp::pump() {
     auto it = d.pos_writer_sender.find(loss.writer);
     if (it != d.pos_writer_sender.end()) node_->on_peer_lost(it->second);
   }
+}
+
+void AgentApp::pump() {
+  Dds& d = *dds_;
+  std::vector<runtime::StateMsg> states;
+  {
+    msgs::MeasuredState s;
+    dds::SampleInfo info;
+    while (d.state_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data && s.uav() == opt_.id) states.push_back(runtime::from_wire(s));
+    }
+  }
+  // Positions and bitsets after the states: everything of step k-1 was acknowledged before the
+  // world wrote state k, so it is in the reader caches now.
+  take_exchange();
   if (states.empty()) return;
   if (states.back().mode == runtime::ClockMode::kRealtime) {
     step_on(states.back());  // real time: the newest state only
@@ -232,8 +270,36 @@ void AgentApp::pump() {
 
 void AgentApp::step_on(const runtime::StateMsg& state) {
   Dds& d = *dds_;
-  const auto c0 = Clock::now();
-  auto r = node_->step(state);
+  auto wall = [] { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); };
+  auto c0 = Clock::now();
+  auto r = node_->step(state, wall());
+  if (!r && node_->pending_query() != nullptr) {
+    // Lock-step, request outside the box certainly in force: ask every live peer for its step
+    // k-1 position inside the request, wait (bounded) for every answer, then step.
+    const auto q0 = Clock::now();
+    runtime::PositionQueryMsg q = *node_->pending_query();
+    q.stamp_ns = runtime::wall_ns();
+    msgs::PositionQuery w = runtime::to_wire(q);
+    d.query_w->write(&w);
+    sent_samples_ += 1;
+    sent_bytes_ += d.query_size(&w)();
+    std::uint64_t seen = 0;
+    while (!node_->replies_complete() && !stop_.load() && seconds_since(q0) < opt_.ack_timeout) {
+      take_exchange();
+      if (node_->replies_complete()) break;
+      d.wake.wait(seen, std::chrono::milliseconds(5));
+    }
+    if (!node_->replies_complete()) {
+      std::string missing;
+      for (int j : node_->awaited()) missing += " " + std::to_string(j);
+      std::fprintf(stderr, "uavinspect-agent %d: step %lld: no position reply from%s within %.1f s\n",
+                   opt_.id, static_cast<long long>(state.step), missing.c_str(), opt_.ack_timeout);
+      node_->abandon_query();
+    }
+    query_s_ += seconds_since(q0);
+    c0 = Clock::now();
+    r = node_->step(state, wall());
+  }
   if (!r) return;
   const auto c1 = Clock::now();
   compute_s_ += std::chrono::duration<double>(c1 - c0).count();
@@ -332,6 +398,16 @@ int AgentApp::run_checked() {
   d.bits_r = d.p->reader(bits_t, "uavinspect_bitset_reader", &d.bits_ev);
   d.bits_w = d.p->writer(d.p->topic(runtime::topic::kBitset), "uavinspect_bitset_writer",
                          &d.writer_ev, static_cast<std::size_t>(n));
+  d.query_r = d.p->reader(d.p->topic(runtime::topic::kPositionQuery),
+                          "uavinspect_position_query_reader", &d.query_ev);
+  d.query_w = d.p->writer(d.p->topic(runtime::topic::kPositionQuery),
+                          "uavinspect_position_query_writer", &d.writer_ev);
+  auto* reply_t = d.p->filtered("uavinspect/position_reply/" + sid,
+                                d.p->topic(runtime::topic::kPositionReply), "recipient = %0", {sid});
+  d.reply_r = d.p->reader(reply_t, "uavinspect_position_reply_reader", &d.reply_ev);
+  d.reply_w = d.p->writer(d.p->topic(runtime::topic::kPositionReply),
+                          "uavinspect_position_reply_writer", &d.writer_ev,
+                          static_cast<std::size_t>(n));
   msgs::PositionSample a = runtime::to_wire(announcement, runtime::wall_ns());
   d.pos_w->write(&a);
 
@@ -375,10 +451,12 @@ int AgentApp::run_checked() {
   const NodeCounters& c = node_->counters();
   std::fprintf(stderr,
                "uavinspect-agent %d: wall %.3f s stepping (%.3f ms per step: core %.3f ms, "
-               "waiting for acknowledgements %.3f ms); sent %lld samples, %lld bytes\n",
+               "waiting for acknowledgements %.3f ms, for position replies %.3f ms); sent %lld "
+               "samples, %lld bytes\n",
                id, seconds_since(run0), 1e3 * seconds_since(run0) / std::max<double>(1, c.steps),
                1e3 * compute_s_ / std::max<double>(1, c.steps),
-               1e3 * ack_s_ / std::max<double>(1, c.steps), static_cast<long long>(sent_samples_),
+               1e3 * ack_s_ / std::max<double>(1, c.steps),
+               1e3 * query_s_ / std::max<double>(1, c.steps), static_cast<long long>(sent_samples_),
                static_cast<long long>(sent_bytes_));
   std::fprintf(stderr,
                "uavinspect-agent %d: %lld steps; positions received %lld, used %lld; bitsets "
@@ -389,6 +467,12 @@ int AgentApp::run_checked() {
                static_cast<long long>(c.bitsets_used), static_cast<long long>(c.box_changes),
                static_cast<long long>(c.box_uncovered), static_cast<long long>(c.radius_misses),
                static_cast<long long>(ack_timeouts_), node_->dropped().size());
+  std::fprintf(stderr,
+               "uavinspect-agent %d: position queries %lld, replies received %lld (with a position "
+               "%lld), replies sent %lld, query timeouts %lld, unverified steps %lld\n",
+               id, static_cast<long long>(c.queries), static_cast<long long>(c.replies_received),
+               static_cast<long long>(c.reply_positions), static_cast<long long>(c.replies_sent),
+               static_cast<long long>(c.query_timeouts), static_cast<long long>(c.unverified_steps));
   return kExitOk;
 }
 

@@ -20,7 +20,8 @@ struct AgentOptions {
   runtime::TransportOptions transport;
   double startup_timeout = 60.0;       ///< [s] wall: waiting for the world and the peers
   double ack_timeout = 5.0;            ///< [s] wall: lock-step wait for acknowledgements (a
-                                       ///< dead reader is unmatched within the 3 s lease)
+                                       ///< dead reader is unmatched within the 3 s lease), and
+                                       ///< for the replies to a position query
   double id_check_time = 1.0;          ///< [s] wall: discovery time before the id is judged free
   double world_lost_timeout = 3.0;     ///< [s] wall: without the world before giving up
   std::string debug_log;               ///< empty: none
@@ -53,6 +54,8 @@ class AgentApp {
   void publish_hello(runtime::AgentPhase phase, std::uint32_t peers);
   bool wait_ready();
   void pump();
+  /// Takes positions, bitsets, queries (answered at once), replies and the mission status.
+  void take_exchange();
   void step_on(const runtime::StateMsg& s);
 
   AgentOptions opt_;
@@ -65,6 +68,7 @@ class AgentApp {
   std::int64_t start_ns_ = 0;
   std::int64_t ack_timeouts_ = 0;
   double compute_s_ = 0.0, ack_s_ = 0.0;  ///< [s] wall in AgentNode::step / acknowledgements
+  double query_s_ = 0.0;                  ///< [s] wall waiting for position replies
   std::int64_t sent_samples_ = 0, sent_bytes_ = 0;
   int mission_phase_ = -1;
   bool world_seen_ = false;

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   app.add_option("--debug-log", o.debug_log, "write each step's cell and every received bitset to this CSV file");
   app.add_option("--startup-timeout", o.startup_timeout, "wait this long for the world and the peers [s]")
       ->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--ack-timeout", o.ack_timeout, "lock-step wait for acknowledgements [s]")
+  app.add_option("--ack-timeout", o.ack_timeout, "lock-step wait for acknowledgements and for position replies [s]")
       ->capture_default_str()->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 

@@ -268,6 +268,103 @@
       </times>
     </data_reader>
 
+    <!-- uavinspect/position_query: agent -> every agent, lock-step only and rare (a request
+         outside the box certainly in force at the position writers). Volatile: a query is about
+         the current step only. -->
+    <data_writer profile_name="uavinspect_position_query_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>4</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>4</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="uavinspect_position_query_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1030</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>0</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+
+    <!-- uavinspect/position_reply: agent -> the requester only (static filter recipient = %0).
+         Keyed by (sender, recipient). -->
+    <data_writer profile_name="uavinspect_position_reply_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>520</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>2</max_samples_per_instance><allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="uavinspect_position_reply_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1030</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>0</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+
     <!-- uavinspect/agent: hello and readiness; TRANSIENT_LOCAL so a late agent sees who is
          already alive. -->
     <data_writer profile_name="uavinspect_agent_status_writer">

@@ -1,5 +1,7 @@
 #include "uavinspect/runtime/convert.hpp"
 
+#include <limits>
+
 namespace uavinspect::runtime {
 
 msgs::PositionSample to_wire(const PositionMsg& m, std::int64_t stamp_ns) {
@@ -42,6 +44,54 @@ BitsetMsg from_wire(const msgs::BitsetSample& s) {
   m.count = s.count();
   m.version = s.version();
   m.recipients = {s.recipient()};
+  return m;
+}
+
+msgs::PositionQuery to_wire(const PositionQueryMsg& m) {
+  msgs::PositionQuery s;
+  s.sender(m.sender);
+  s.step(m.step);
+  s.cx(m.filter.centre.x());
+  s.cy(m.filter.centre.y());
+  s.cz(m.filter.centre.z());
+  s.half_width(m.filter.half_width);
+  s.stamp_ns(m.stamp_ns);
+  return s;
+}
+
+PositionQueryMsg from_wire(const msgs::PositionQuery& s) {
+  PositionQueryMsg m;
+  m.sender = s.sender();
+  m.step = s.step();
+  m.filter.centre = Vec3(s.cx(), s.cy(), s.cz());
+  m.filter.half_width = s.half_width();
+  m.stamp_ns = s.stamp_ns();
+  return m;
+}
+
+msgs::PositionReply to_wire(const PositionReplyMsg& m) {
+  msgs::PositionReply s;
+  s.sender(m.sender);
+  s.recipient(m.recipient);
+  s.step(m.step);
+  s.inside(m.inside);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  s.t(m.inside ? m.position.t : nan);
+  s.px(m.inside ? m.position.position.x() : nan);
+  s.py(m.inside ? m.position.position.y() : nan);
+  s.pz(m.inside ? m.position.position.z() : nan);
+  s.stamp_ns(m.stamp_ns);
+  return s;
+}
+
+PositionReplyMsg from_wire(const msgs::PositionReply& s) {
+  PositionReplyMsg m;
+  m.sender = s.sender();
+  m.recipient = s.recipient();
+  m.step = s.step();
+  m.inside = s.inside();
+  m.position = PositionMsg{s.sender(), s.step(), s.t(), Vec3(s.px(), s.py(), s.pz())};
+  m.stamp_ns = s.stamp_ns();
   return m;
 }
 

@@ -101,6 +101,8 @@ Participant::Participant(const TransportOptions& o, const std::string& name) {
         {topic::kCommand, dds::TypeSupport(new msgs::CommandPubSubType())},
         {topic::kPosition, dds::TypeSupport(new msgs::PositionSamplePubSubType())},
         {topic::kBitset, dds::TypeSupport(new msgs::BitsetSamplePubSubType())},
+        {topic::kPositionQuery, dds::TypeSupport(new msgs::PositionQueryPubSubType())},
+        {topic::kPositionReply, dds::TypeSupport(new msgs::PositionReplyPubSubType())},
         {topic::kClock, dds::TypeSupport(new msgs::ClockPubSubType())},
         {topic::kStatus, dds::TypeSupport(new msgs::MissionStatusPubSubType())},
         {topic::kAgent, dds::TypeSupport(new msgs::AgentStatusPubSubType())},

@@ -11,11 +11,13 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -199,10 +201,50 @@ std::vector<std::vector<double>> read_csv(const fs::path& p) {
   return rows;
 }
 
-TEST(Runtime, LockstepRunEqualsInProcessRunAndCellsAndBitsetsAreLocal) {
-  TempDir tmp("lockstep");
-  const fs::path cfg = tmp.write("paper.yaml", paper_yaml(5.0));
-  const int domain = test_domain(1);
+// An agent's end-of-run counters (its exit lines in DIR/logs/agent-I.log).
+struct AgentFigures {
+  std::int64_t steps = -1, positions_received = -1, box_changes = -1, ack_timeouts = -1;
+  std::int64_t queries = -1, query_timeouts = -1, unverified_steps = -1;
+};
+
+AgentFigures agent_figures(const fs::path& log) {
+  const std::string text = slurp(log);
+  AgentFigures f;
+  auto grab = [&](const std::string& pattern, std::int64_t& v) {
+    std::smatch m;
+    if (std::regex_search(text, m, std::regex(pattern))) v = std::stoll(m[1].str());
+  };
+  grab(R"((\d+) steps; positions received)", f.steps);
+  grab(R"(positions received (\d+))", f.positions_received);
+  grab(R"(box changes (\d+))", f.box_changes);
+  grab(R"(ack timeouts (\d+))", f.ack_timeouts);
+  grab(R"(position queries (\d+))", f.queries);
+  grab(R"(query timeouts (\d+))", f.query_timeouts);
+  grab(R"(unverified steps (\d+))", f.unverified_steps);
+  return f;
+}
+
+struct LockstepRun {
+  MissionResult ref;
+  std::vector<AgentFigures> agents;
+  double wall_s = 0.0;
+  int n = 0;
+  // Positions received per agent per step (the announcements included).
+  [[nodiscard]] double received_per_step() const {
+    std::int64_t sum = 0;
+    for (const auto& a : agents) sum += a.positions_received;
+    return static_cast<double>(sum) / static_cast<double>(n * ref.steps);
+  }
+};
+
+// A lock-step distributed run of `yaml` for `tag`, compared with the in-process run of the same
+// file: byte-identical results, (a) every agent's cell at every step equal to the cell computed
+// from all positions, (b) no bitset from a non-neighbour, and no step taken on an unverified box.
+void check_lockstep_run(const std::string& tag, const std::string& yaml, int domain_index,
+                        LockstepRun& run) {
+  TempDir tmp(tag);
+  const fs::path cfg = tmp.write(tag + ".yaml", yaml);
+  const int domain = test_domain(domain_index);
   Processes procs;
   const fs::path dist = tmp.path() / "dist";
   const pid_t l = procs.start({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "lockstep", "--out",
@@ -211,14 +253,15 @@ TEST(Runtime, LockstepRunEqualsInProcessRunAndCellsAndBitsetsAreLocal) {
                               tmp.path() / "launcher.log");
   const int st = procs.wait(l, 400);
   ASSERT_NE(st, -1) << "launcher timed out\n" << slurp(tmp.path() / "launcher.log");
-  // 5 s of the paper's scenario does not complete the inspection: exit code 3 (incomplete).
+  // 5 s do not complete the inspection: exit code 3 (incomplete).
   ASSERT_EQ(exit_code(st), 3) << slurp(tmp.path() / "launcher.log");
 
   // The in-process reference from the same file.
   const auto world = World::build(load_config(cfg));
   MissionOptions opt;
   opt.stall_window = 30;
-  const MissionResult ref = run_mission(world, opt);
+  run.ref = run_mission(world, opt);
+  const MissionResult& ref = run.ref;
   const fs::path sim = tmp.path() / "sim";
   write_results(sim, *world, ref, RunInfo{});
   for (const char* f : {"timeseries.csv", "targets.csv", "facets.csv", "cells_t0.json", "object.off"}) {
@@ -303,6 +346,66 @@ TEST(Runtime, LockstepRunEqualsInProcessRunAndCellsAndBitsetsAreLocal) {
   // Received: every bitset used (run_mission's count) plus those of the last step, never used.
   EXPECT_GE(bitsets, ref.bitsets_delivered);
   EXPECT_GT(ref.bitsets_delivered, 0);
+
+  // No step on a position box that may not have been in force without asking (a query), and
+  // every query answered by every live peer.
+  run.n = n;
+  const nlohmann::json rt = nlohmann::json::parse(slurp(dist / "runtime.json"));
+  run.wall_s = rt["wall_seconds"].get<double>();
+  for (int i = 0; i < n; ++i) {
+    const AgentFigures f = agent_figures(dist / "logs" / ("agent-" + std::to_string(i) + ".log"));
+    EXPECT_EQ(f.steps, ref.steps) << "agent " << i;
+    EXPECT_EQ(f.unverified_steps, 0) << "agent " << i;
+    EXPECT_EQ(f.query_timeouts, 0) << "agent " << i;
+    EXPECT_GE(f.box_changes, 0) << "agent " << i;
+    EXPECT_GE(f.queries, 0) << "agent " << i;
+    run.agents.push_back(f);
+  }
+  std::int64_t queries = 0, changes = 0;
+  for (const auto& f : run.agents) {
+    queries += f.queries;
+    changes += f.box_changes;
+  }
+  std::printf("%s: %d agents, %lld steps, wall %.1f s; positions received per agent per step %.3f "
+              "(in process: %.3f delivered), box changes %lld, queries %lld\n",
+              tag.c_str(), n, static_cast<long long>(ref.steps), run.wall_s,
+              run.received_per_step(),
+              static_cast<double>(ref.positions_delivered) / static_cast<double>(n * ref.steps),
+              static_cast<long long>(changes), static_cast<long long>(queries));
+}
+
+std::int64_t total_box_changes(const LockstepRun& run) {
+  std::int64_t c = 0;
+  for (const auto& f : run.agents) c += f.box_changes;
+  return c;
+}
+
+TEST(Runtime, LockstepRunEqualsInProcessRunAndCellsAndBitsetsAreLocal) {
+  LockstepRun run;
+  check_lockstep_run("lockstep", paper_yaml(5.0), 1, run);
+  if (HasFatalFailure()) return;
+  // The boxes follow the requests in lock-step too. With five UAVs in the paper's region every
+  // request holds every other UAV (run_mission delivers 4 of 4 per step), so the narrowed box
+  // still receives about N-1; the corridor test below shows the reduction.
+  EXPECT_GT(total_box_changes(run), 0);
+  EXPECT_LE(run.received_per_step(), run.n - 1 + 0.01);
+}
+
+// Six UAVs 150 m apart in a 1200 m corridor: each agent's adaptive radius reaches only its nearer
+// neighbours, and in lock-step the agents receive well below N-1 positions per step while the run
+// stays byte-identical to the in-process one.
+TEST(Runtime, LockstepCorridorRunNarrowsPositionsAndEqualsInProcessRun) {
+  LockstepRun run;
+  check_lockstep_run("corridor",
+                     "region:\n  min: [0, 0, 0]\n  max: [1200, 80, 40]\nobject:\n  scale: 0.5\n"
+                     "  center_in_region: true\nuavs:\n  count: 6\n  start:\n"
+                     "    - [100, 40, 20]\n    - [250, 40, 20]\n    - [400, 40, 20]\n"
+                     "    - [800, 40, 20]\n    - [950, 40, 20]\n    - [1100, 40, 20]\n"
+                     "simulation:\n  time_limit: 5.0\n",
+                     11, run);
+  if (HasFatalFailure()) return;
+  EXPECT_GT(total_box_changes(run), 0);
+  EXPECT_LT(run.received_per_step(), 0.7 * (run.n - 1));
 }
 
 TEST(Runtime, RealtimeRunCompletesTheInspection) {

@@ -19,6 +19,11 @@ msgs::BitsetSample to_wire(const BitsetMsg& m, int recipient, std::size_t target
 /// The core's view of a received bitset; `recipients` holds only the sample's recipient.
 BitsetMsg from_wire(const msgs::BitsetSample& s);
 
+msgs::PositionQuery to_wire(const PositionQueryMsg& m);
+PositionQueryMsg from_wire(const msgs::PositionQuery& s);
+msgs::PositionReply to_wire(const PositionReplyMsg& m);
+PositionReplyMsg from_wire(const msgs::PositionReply& s);
+
 msgs::MeasuredState to_wire(const StateMsg& m);
 StateMsg from_wire(const msgs::MeasuredState& s);
 

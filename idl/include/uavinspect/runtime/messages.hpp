@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "uavinspect/agent_core.hpp"
 #include "uavinspect/dynamics.hpp"
 
 namespace uavinspect::runtime {
@@ -49,6 +50,26 @@ struct CommandMsg {
   double cell_volume = 0.0;     ///< [m^3]
   bool radius_sufficient = true;
   std::uint32_t positions_used = 0, bitsets_used = 0, bitset_words_used = 0;
+  std::int64_t stamp_ns = 0;
+};
+
+/// Topic uavinspect/position_query: `sender` asks every live peer for its position of `step`
+/// (lock-step, when the box certainly in force at the writers did not cover its request).
+struct PositionQueryMsg {
+  int sender = 0;               ///< the requester
+  std::int64_t step = -1;       ///< step of the positions asked for (-1: the announcements)
+  PositionFilter filter;        ///< the requester's AgentCore::filter(): centre +- half_width [m]
+  std::int64_t stamp_ns = 0;
+};
+
+/// Topic uavinspect/position_reply: `sender`'s answer to `recipient`'s query. The position
+/// travels only when it passes the query's filter; otherwise only inside = false does.
+struct PositionReplyMsg {
+  int sender = 0;               ///< the responder
+  int recipient = 0;            ///< the requester
+  std::int64_t step = -1;
+  bool inside = false;
+  PositionMsg position;         ///< meaningful only when inside (sender, step, t, p)
   std::int64_t stamp_ns = 0;
 };
 
