@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 
 namespace uavinspect::agent {
@@ -110,9 +111,10 @@ void AgentNode::update_box(const PositionFilter& request, std::int64_t k) {
 }
 
 std::size_t AgentNode::settled_index(std::int64_t k) const {
-  // Every step k-1 position was written after this node's step k-2 had been called.
-  const auto w = step_wall_.find(k - 2);
-  const double written_after = w == step_wall_.end() ? -kInf : w->second;
+  // Every step k-1 position was written after this node's step k-2 had been called (real time
+  // may skip steps: the newest recorded step before it is an earlier, so safe, bound).
+  const auto w = step_wall_.upper_bound(k - 2);
+  const double written_after = w == step_wall_.begin() ? -kInf : std::prev(w)->second;
   std::size_t s = 0;
   for (std::size_t i = 0; i < box_history_.size(); ++i) {
     const BoxEntry& e = box_history_[i];
