@@ -214,7 +214,8 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state, double
   // The step k-1 positions are those inside the box in force at their writers; the core's
   // request must lie inside every box that may have been in force then.
   const PositionFilter filter = core_.filter();
-  const bool covered = box_contains(certain_box(k), relevant(filter));
+  const Box certain = certain_box(k);
+  const bool covered = box_contains(certain, relevant(filter));
   box_history_.erase(box_history_.begin(),
                      box_history_.begin() + static_cast<std::ptrdiff_t>(settled_index(k)));
   if (!covered && mode_ == Mode::kLockstep) {
@@ -250,15 +251,22 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state, double
   for (int j = 0; j < world_->config.uav_count; ++j) {
     if (j == id_ || dropped_.count(j)) continue;
     const PositionMsg* m = nullptr;
+    const auto per = positions_.find(j);
     if (answered) {
       const auto rep = pending_->replies.find(j);
       if (rep != pending_->replies.end()) {
-        // The peer's own record decides; a sample the reader holds for it can only agree.
-        if (rep->second.inside) in.positions.push_back(rep->second.position);
+        // The peer's own record decides. A replied position inside the certain box must have
+        // come through the reader as well; if not, a box took longer than settle_wall_s to reach
+        // that writer, and steps without a query may have missed positions too.
+        const runtime::PositionReplyMsg& a = rep->second;
+        if (a.inside && certain.contains(a.position.position) &&
+            (per == positions_.end() || !per->second.count(k - 1))) {
+          ++counters_.certain_box_misses;
+        }
+        if (a.inside) in.positions.push_back(a.position);
         continue;
       }
     }
-    const auto per = positions_.find(j);
     if (per != positions_.end()) {
       if (mode_ == Mode::kLockstep) {
         auto it = per->second.find(k - 1);

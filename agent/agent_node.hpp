@@ -67,6 +67,8 @@ struct NodeCounters {
   std::int64_t query_timeouts = 0;     ///< queries abandoned before every live peer answered
   std::int64_t unverified_steps = 0;   ///< steps taken with the request outside the certain box
                                        ///< and without every reply: the cell may be wrong
+  std::int64_t certain_box_misses = 0; ///< replied positions inside the certain box that the
+                                       ///< reader had not received: the settle assumption failed
   std::int64_t radius_misses = 0;      ///< steps whose filter did not cover the adaptive radius
   std::int64_t positions_received = 0, bitsets_received = 0;
   std::int64_t positions_used = 0, bitsets_used = 0, bitset_words_used = 0;

@@ -469,10 +469,12 @@ int AgentApp::run_checked() {
                static_cast<long long>(ack_timeouts_), node_->dropped().size());
   std::fprintf(stderr,
                "uavinspect-agent %d: position queries %lld, replies received %lld (with a position "
-               "%lld), replies sent %lld, query timeouts %lld, unverified steps %lld\n",
+               "%lld), replies sent %lld, query timeouts %lld, unverified steps %lld, certain-box "
+               "misses %lld\n",
                id, static_cast<long long>(c.queries), static_cast<long long>(c.replies_received),
                static_cast<long long>(c.reply_positions), static_cast<long long>(c.replies_sent),
-               static_cast<long long>(c.query_timeouts), static_cast<long long>(c.unverified_steps));
+               static_cast<long long>(c.query_timeouts), static_cast<long long>(c.unverified_steps),
+               static_cast<long long>(c.certain_box_misses));
   return kExitOk;
 }
 

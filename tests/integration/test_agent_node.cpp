@@ -138,6 +138,7 @@ BusFigures check_bus_run(const std::shared_ptr<const World>& world, int lag, dou
   for (const auto& c : run.counters) {
     EXPECT_EQ(c.unverified_steps, 0);
     EXPECT_EQ(c.query_timeouts, 0);
+    EXPECT_EQ(c.certain_box_misses, 0);
     EXPECT_EQ(c.box_uncovered, c.queries);
     received += c.positions_received;
     f.box_changes += c.box_changes;
@@ -324,6 +325,7 @@ TEST(AgentNode, LockstepQueriesWhenTheRequestLeavesTheCertainBoxAndStepsOnTheRep
   EXPECT_EQ(c.reply_positions, 5);
   EXPECT_EQ(c.query_timeouts, 0);
   EXPECT_EQ(c.unverified_steps, 0);
+  EXPECT_EQ(c.certain_box_misses, 0);  // peer 2 lay outside b0: its absence was expected
 
   // Answers from the node's own record: its step 1 position was st(1).p = start + (2, 0, 0).
   runtime::PositionQueryMsg ask;

@@ -204,7 +204,7 @@ std::vector<std::vector<double>> read_csv(const fs::path& p) {
 // An agent's end-of-run counters (its exit lines in DIR/logs/agent-I.log).
 struct AgentFigures {
   std::int64_t steps = -1, positions_received = -1, box_changes = -1, ack_timeouts = -1;
-  std::int64_t queries = -1, query_timeouts = -1, unverified_steps = -1;
+  std::int64_t queries = -1, query_timeouts = -1, unverified_steps = -1, certain_box_misses = -1;
 };
 
 AgentFigures agent_figures(const fs::path& log) {
@@ -221,6 +221,7 @@ AgentFigures agent_figures(const fs::path& log) {
   grab(R"(position queries (\d+))", f.queries);
   grab(R"(query timeouts (\d+))", f.query_timeouts);
   grab(R"(unverified steps (\d+))", f.unverified_steps);
+  grab(R"(certain-box misses (\d+))", f.certain_box_misses);
   return f;
 }
 
@@ -357,6 +358,7 @@ void check_lockstep_run(const std::string& tag, const std::string& yaml, int dom
     EXPECT_EQ(f.steps, ref.steps) << "agent " << i;
     EXPECT_EQ(f.unverified_steps, 0) << "agent " << i;
     EXPECT_EQ(f.query_timeouts, 0) << "agent " << i;
+    EXPECT_EQ(f.certain_box_misses, 0) << "agent " << i;
     EXPECT_GE(f.box_changes, 0) << "agent " << i;
     EXPECT_GE(f.queries, 0) << "agent " << i;
     run.agents.push_back(f);
