@@ -845,7 +845,7 @@ void fig4a(const Run& r, const fs::path& out, const std::string& gnuplot) {
                      "keyentry with lines lc rgb '#9e9e9e' lw 0.7 title 'q to q̄'";
   if (unreachable > 0) {
     keys += ", \\\n  keyentry with points pt 2 ps 0.9 lw 1.5 lc rgb '" + std::string(kUnreachableColour) +
-            "' title " + quoted("q̄ with no safe viewpoint (" + std::to_string(unreachable) + ")");
+            "' title " + quoted("unreachable: " + std::to_string(unreachable));
   }
   key_panel(gp, keys);
   gp << "unset multiplot\n";
