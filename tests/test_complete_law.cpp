@@ -354,6 +354,29 @@ TEST(CompleteLaw, UavStartedNextToTheSurfaceAndDriftingAtItMovesAwayWithoutConta
   EXPECT_GT(last, 5.0);
 }
 
+TEST(CompleteLaw, UavPushedTowardsQsFaceByAFollowerBrakesForTheFaceFirst) {
+  // Ten UAVs from seeded random starts (the experiment matrix's stand-in, N = 10, seed 1): at
+  // 16 s UAV 4 runs along the stand-in's x = 168 m face towards Q's x = 180 m face at 12 m/s with
+  // a follower behind it. When the step spent its a_max budget on the follower's constraint,
+  // the UAV left Q by 0.21 m (and by 1.4 m in the greedy run with 16 UAVs).
+  ScenarioConfig c = default_scenario();
+  c.dt = 0.01;
+  c.time_limit = 20.0;
+  c.uav_count = 10;
+  c.start.positions.clear();
+  c.start.random = true;
+  c.start.seed = 1;
+  c.start.min_separation = 5.0;
+  const auto world = World::build(c);
+  const MissionResult r = run_mission(world, quiet());
+  const Worst w = worst_over(*world, r);
+  EXPECT_FALSE(w.outside_q);
+  EXPECT_EQ(r.safety.region_violations, 0);
+  EXPECT_FALSE(r.safety.any_violation());
+  EXPECT_GE(w.clearance, c.clearance_margin);
+  EXPECT_GE(w.separation, c.separation);
+}
+
 TEST(Baselines, GreedyAndCentralisedTourFinishTheStandinWithoutViolation) {
   for (const LawVariant law : {LawVariant::kGreedy, LawVariant::kCentralisedTour}) {
     const auto world = World::build(standin(law, 100.0));

@@ -678,11 +678,20 @@ Vec3 CompleteLaw::command(const AgentInput& in, AgentDiagnostics& d, const Inspe
   // error removed in one step, within |u| <= a_max. When the whole change is not possible in one
   // step, the safe part comes first: v_safe is the smallest change that satisfies the
   // constraints, and the step goes from it towards v_cmd as far as a_max allows (both are in the
-  // convex constraint set, so every point between them is too).
+  // convex constraint set, so every point between them is too). When the current velocity breaks
+  // a hard constraint (the surface's or Q's braking envelope), v_safe restores the hard ones
+  // alone: the whole step goes to braking for the wall, none to the softer inter-UAV terms. (A
+  // follower's constraint once kept a UAV at 12 m/s towards Q's face while its budget went
+  // sideways, and it left Q by 1.4 m.)
   const double reach = c.a_max * c.dt;
   Vec3 v_next = v_cmd;
   if ((v_cmd - v).norm() > reach) {
-    const Vec3 v_safe = project_velocity(v, cs, c.v_max);
+    std::vector<VelocityConstraint> hard;
+    for (const auto& k : cs) {
+      if (k.hard) hard.push_back(k);
+    }
+    const bool breaks_hard = worst_violation(v, hard) > 1e-9;
+    const Vec3 v_safe = project_velocity(v, breaks_hard ? hard : cs, c.v_max);
     const Vec3 to_safe = v_safe - v;
     if (to_safe.norm() >= reach) {
       v_next = v + to_safe * (reach / to_safe.norm());
