@@ -72,6 +72,7 @@ struct AgentApp::Dds {
 
 AgentApp::AgentApp(AgentOptions options) : opt_(std::move(options)) {
   start_ns_ = runtime::wall_ns();
+  who_ = "uavinspect-agent " + std::to_string(opt_.id);
   const ScenarioConfig cfg = runtime::load_runtime_config(opt_.config_file, opt_.agents);
   if (opt_.id < 0 || opt_.id >= cfg.uav_count) {
     throw InputError("--id: value '" + std::to_string(opt_.id) + "': expected an integer in [0, " +
@@ -107,6 +108,13 @@ int AgentApp::run() {
   return rc;
 }
 
+void AgentApp::put(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what) {
+  if (!runtime::write_sample(w, sample, who_.c_str(), what, std::chrono::duration<double>(opt_.ack_timeout),
+                             write_refusals_)) {
+    ++lost_writes_;
+  }
+}
+
 void AgentApp::publish_hello(runtime::AgentPhase phase, std::uint32_t peers) {
   runtime::AgentHello h;
   h.sender = opt_.id;
@@ -117,7 +125,7 @@ void AgentApp::publish_hello(runtime::AgentPhase phase, std::uint32_t peers) {
   h.peers_matched = peers;
   h.stamp_ns = runtime::wall_ns();
   msgs::AgentStatus s = runtime::to_wire(h);
-  dds_->hello_w->write(&s);
+  put(dds_->hello_w, &s, "agent status");
 }
 
 bool AgentApp::id_is_free(std::string& who) {
@@ -221,7 +229,7 @@ void AgentApp::take_exchange() {
       if (auto a = node_->answer(runtime::from_wire(s))) {
         a->stamp_ns = runtime::wall_ns();
         msgs::PositionReply w = runtime::to_wire(*a);
-        d.reply_w->write(&w);
+        put(d.reply_w, &w, "position reply");
         sent_samples_ += 1;
         sent_bytes_ += d.reply_size(&w)();
       }
@@ -280,7 +288,7 @@ void AgentApp::step_on(const runtime::StateMsg& state) {
     runtime::PositionQueryMsg q = *node_->pending_query();
     q.stamp_ns = runtime::wall_ns();
     msgs::PositionQuery w = runtime::to_wire(q);
-    d.query_w->write(&w);
+    put(d.query_w, &w, "position query");
     sent_samples_ += 1;
     sent_bytes_ += d.query_size(&w)();
     std::uint64_t seen = 0;
@@ -311,14 +319,14 @@ void AgentApp::step_on(const runtime::StateMsg& state) {
   }
   const std::int64_t stamp = runtime::wall_ns();
   msgs::PositionSample ps = runtime::to_wire(r->out.position, stamp);
-  d.pos_w->write(&ps);
+  put(d.pos_w, &ps, "position");
   sent_samples_ += 1;
   sent_bytes_ += d.pos_size(&ps)();
   if (r->out.bitset) {
     for (int rec : r->out.bitset->recipients) {
       msgs::BitsetSample bs =
           runtime::to_wire(*r->out.bitset, rec, world_->targets.size(), stamp);
-      d.bits_w->write(&bs);
+      put(d.bits_w, &bs, "bitset");
       sent_samples_ += 1;
       sent_bytes_ += d.bits_size(&bs)();
     }
@@ -336,7 +344,7 @@ void AgentApp::step_on(const runtime::StateMsg& state) {
   }
   r->command.stamp_ns = runtime::wall_ns();
   msgs::Command c = runtime::to_wire(r->command);
-  d.cmd_w->write(&c);
+  put(d.cmd_w, &c, "command");
   sent_samples_ += 1;
   sent_bytes_ += d.cmd_size(&c)();
 }
@@ -409,7 +417,7 @@ int AgentApp::run_checked() {
                           "uavinspect_position_reply_writer", &d.writer_ev,
                           static_cast<std::size_t>(n));
   msgs::PositionSample a = runtime::to_wire(announcement, runtime::wall_ns());
-  d.pos_w->write(&a);
+  put(d.pos_w, &a, "announcement");
 
   // 3. Ready when matched with the world and every peer.
   if (!wait_ready()) {
@@ -461,12 +469,13 @@ int AgentApp::run_checked() {
   std::fprintf(stderr,
                "uavinspect-agent %d: %lld steps; positions received %lld, used %lld; bitsets "
                "received %lld, used %lld; box changes %lld, box uncovered %lld, radius misses "
-               "%lld, ack timeouts %lld, dropped peers %zu\n",
+               "%lld, ack timeouts %lld, write refusals %lld, lost writes %lld, dropped peers %zu\n",
                id, static_cast<long long>(c.steps), static_cast<long long>(c.positions_received),
                static_cast<long long>(c.positions_used), static_cast<long long>(c.bitsets_received),
                static_cast<long long>(c.bitsets_used), static_cast<long long>(c.box_changes),
                static_cast<long long>(c.box_uncovered), static_cast<long long>(c.radius_misses),
-               static_cast<long long>(ack_timeouts_), node_->dropped().size());
+               static_cast<long long>(ack_timeouts_), static_cast<long long>(write_refusals_),
+               static_cast<long long>(lost_writes_), node_->dropped().size());
   std::fprintf(stderr,
                "uavinspect-agent %d: position queries %lld, replies received %lld (with a position "
                "%lld), replies sent %lld, query timeouts %lld, unverified steps %lld, certain-box "

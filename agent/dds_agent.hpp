@@ -52,6 +52,8 @@ class AgentApp {
   int run_checked();
   bool id_is_free(std::string& who);
   void publish_hello(runtime::AgentPhase phase, std::uint32_t peers);
+  /// Writes a sample through runtime::write_sample (retried while refused, for ack_timeout).
+  void put(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what);
   bool wait_ready();
   void pump();
   /// Takes positions, bitsets, queries (answered at once), replies and the mission status.
@@ -67,6 +69,9 @@ class AgentApp {
   std::ofstream debug_;
   std::int64_t start_ns_ = 0;
   std::int64_t ack_timeouts_ = 0;
+  std::int64_t write_refusals_ = 0;  ///< writes Fast DDS refused and that were retried
+  std::int64_t lost_writes_ = 0;     ///< writes still refused after ack_timeout: sample lost
+  std::string who_;                  ///< "uavinspect-agent I", the prefix of messages
   double compute_s_ = 0.0, ack_s_ = 0.0;  ///< [s] wall in AgentNode::step / acknowledgements
   double query_s_ = 0.0;                  ///< [s] wall waiting for position replies
   std::int64_t sent_samples_ = 0, sent_bytes_ = 0;

@@ -85,7 +85,7 @@ void WorldApp::publish_status(Phase phase, const std::string& message, bool forc
   s.wall_elapsed = d.started ? seconds_since(d.t0) : 0.0;
   s.stamp_ns = runtime::wall_ns();
   msgs::MissionStatus w = runtime::to_wire(s);
-  d.status_w->write(&w);
+  put(d.status_w, &w, "mission status");
   msgs::Clock c;
   c.sender(runtime::kWorldSender);
   c.step(core_->step());
@@ -95,7 +95,14 @@ void WorldApp::publish_status(Phase phase, const std::string& message, bool forc
   c.rate(opt_.rate);
   c.wall_elapsed(s.wall_elapsed);
   c.stamp_ns(s.stamp_ns);
-  d.clock_w->write(&c);
+  put(d.clock_w, &c, "clock");
+}
+
+void WorldApp::put(dds::DataWriter* w, void* sample, const char* what) {
+  if (!runtime::write_sample(w, sample, "uavinspect-world", what,
+                             std::chrono::duration<double>(0.5 * opt_.step_timeout), write_refusals_)) {
+    ++lost_writes_;
+  }
 }
 
 void WorldApp::pump() {
@@ -162,7 +169,7 @@ void WorldApp::publish_states() {
   for (runtime::StateMsg& s : core_->states()) {
     s.stamp_ns = stamp;
     msgs::MeasuredState w = runtime::to_wire(s);
-    d.state_w->write(&w);
+    put(d.state_w, &w, "measured state");
   }
 }
 
@@ -304,10 +311,12 @@ int WorldApp::run_checked() {
   d.status_w->wait_for_acknowledgments({1, 0});
   std::fprintf(stderr,
                "uavinspect-world: %s: %.1f %% inspected, mission time %.2f s, end %.2f s, %lld "
-               "steps, wall %.2f s (%.3f wall s per simulated s), %d of %d agents alive -> %s\n",
+               "steps, wall %.2f s (%.3f wall s per simulated s), %d of %d agents alive, write "
+               "refusals %lld, lost writes %lld -> %s\n",
                message.c_str(), 100.0 * r.completeness, r.mission_time, r.end_time,
                static_cast<long long>(r.steps), wall, r.end_time > 0 ? wall / r.end_time : 0.0,
-               core_->alive_count(), n, opt_.out_dir.c_str());
+               core_->alive_count(), n, static_cast<long long>(write_refusals_),
+               static_cast<long long>(lost_writes_), opt_.out_dir.c_str());
   if (!error.empty()) return kExitInternal;
   if (core_->alive_count() == 0) return kExitNoAgents;
   return r.complete ? kExitComplete : kExitIncomplete;

@@ -47,6 +47,9 @@ class WorldApp {
   void publish_states();
   void publish_status(runtime::Phase phase, const std::string& message, bool force);
   void process_losses();
+  /// Writes a sample through runtime::write_sample (retried while refused, for half the step
+  /// timeout); a sample still refused is counted as lost.
+  void put(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what);
 
   WorldAppOptions opt_;
   std::shared_ptr<const World> world_;
@@ -54,6 +57,8 @@ class WorldApp {
   runtime::Wakeup wake_;
   std::unique_ptr<Dds> dds_;
   std::atomic<bool> stop_{false};
+  std::int64_t write_refusals_ = 0;  ///< writes Fast DDS refused and that were retried
+  std::int64_t lost_writes_ = 0;     ///< writes still refused after the retry time
 };
 
 }  // namespace uavinspect::worldsim

@@ -5,6 +5,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <algorithm>
+#include <cstdio>
 
 namespace uavinspect::runtime {
 
@@ -104,6 +105,32 @@ std::size_t matched_count(dds::DataWriter* w) {
   dds::PublicationMatchedStatus st;
   w->get_publication_matched_status(st);
   return static_cast<std::size_t>(std::max(0, st.current_count));
+}
+
+bool write_sample(dds::DataWriter* w, void* sample, const char* who, const char* what,
+                  std::chrono::duration<double> timeout, std::int64_t& refused) {
+  using eprosima::fastrtps::types::ReturnCode_t;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::int64_t here = 0;
+  for (;;) {
+    const ReturnCode_t rc = w->write(sample, dds::HANDLE_NIL);
+    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (rc == ReturnCode_t::RETCODE_OK) {
+      if (here > 0) {
+        std::fprintf(stderr, "%s: write of %s accepted after %lld refusals in %.3f s\n", who, what,
+                     static_cast<long long>(here), waited);
+      }
+      return true;
+    }
+    ++refused;
+    ++here;
+    if (here == 1 || waited >= timeout.count()) {
+      std::fprintf(stderr, "%s: write of %s refused (return code %d after %.3f s), %s\n", who, what,
+                   static_cast<int>(rc()), waited, waited < timeout.count() ? "retrying" : "giving up");
+    }
+    if (waited >= timeout.count()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(here < 10 ? 1 : 10));
+  }
 }
 
 }  // namespace uavinspect::runtime

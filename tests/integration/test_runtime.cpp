@@ -25,6 +25,8 @@
 #include "uavinspect/config.hpp"
 #include "uavinspect/results.hpp"
 #include "uavinspect/runtime/dds.hpp"
+#include "uavinspect/runtime/process.hpp"
+#include "uavinspect_msgs.h"
 #include "uavinspect/voronoi.hpp"
 
 namespace uavinspect {
@@ -205,6 +207,7 @@ std::vector<std::vector<double>> read_csv(const fs::path& p) {
 struct AgentFigures {
   std::int64_t steps = -1, positions_received = -1, box_changes = -1, ack_timeouts = -1;
   std::int64_t queries = -1, query_timeouts = -1, unverified_steps = -1, certain_box_misses = -1;
+  std::int64_t write_refusals = -1, lost_writes = -1;
 };
 
 AgentFigures agent_figures(const fs::path& log) {
@@ -218,6 +221,8 @@ AgentFigures agent_figures(const fs::path& log) {
   grab(R"(positions received (\d+))", f.positions_received);
   grab(R"(box changes (\d+))", f.box_changes);
   grab(R"(ack timeouts (\d+))", f.ack_timeouts);
+  grab(R"(write refusals (\d+))", f.write_refusals);
+  grab(R"(lost writes (\d+))", f.lost_writes);
   grab(R"(position queries (\d+))", f.queries);
   grab(R"(query timeouts (\d+))", f.query_timeouts);
   grab(R"(unverified steps (\d+))", f.unverified_steps);
@@ -357,23 +362,28 @@ void check_lockstep_run(const std::string& tag, const std::string& yaml, int dom
     const AgentFigures f = agent_figures(dist / "logs" / ("agent-" + std::to_string(i) + ".log"));
     EXPECT_EQ(f.steps, ref.steps) << "agent " << i;
     EXPECT_EQ(f.unverified_steps, 0) << "agent " << i;
+    EXPECT_EQ(f.ack_timeouts, 0) << "agent " << i;
+    EXPECT_EQ(f.lost_writes, 0) << "agent " << i;
+    EXPECT_GE(f.write_refusals, 0) << "agent " << i;
     EXPECT_EQ(f.query_timeouts, 0) << "agent " << i;
     EXPECT_EQ(f.certain_box_misses, 0) << "agent " << i;
     EXPECT_GE(f.box_changes, 0) << "agent " << i;
     EXPECT_GE(f.queries, 0) << "agent " << i;
     run.agents.push_back(f);
   }
-  std::int64_t queries = 0, changes = 0;
+  std::int64_t queries = 0, changes = 0, refusals = 0;
   for (const auto& f : run.agents) {
     queries += f.queries;
     changes += f.box_changes;
+    refusals += f.write_refusals;
   }
   std::printf("%s: %d agents, %lld steps, wall %.1f s; positions received per agent per step %.3f "
-              "(in process: %.3f delivered), box changes %lld, queries %lld\n",
+              "(in process: %.3f delivered), box changes %lld, queries %lld, write refusals %lld\n",
               tag.c_str(), n, static_cast<long long>(ref.steps), run.wall_s,
               run.received_per_step(),
               static_cast<double>(ref.positions_delivered) / static_cast<double>(n * ref.steps),
-              static_cast<long long>(changes), static_cast<long long>(queries));
+              static_cast<long long>(changes), static_cast<long long>(queries),
+              static_cast<long long>(refusals));
 }
 
 std::int64_t total_box_changes(const LockstepRun& run) {
@@ -558,6 +568,36 @@ TEST(Runtime, QuadrotorDynamicsRunKeepsTheTiltLimit) {
 // The loopback-only default profile: a run inside a fresh network namespace whose only other
 // interfaces are a veth pair (broadcast and multicast capable, IPv6 off so the kernel itself
 // sends nothing) must not send a single packet on them.
+// A write Fast DDS refuses is retried and counted, never silently dropped: a writer that is not
+// enabled refuses every write (RETCODE_NOT_ENABLED), so write_sample gives up after its timeout
+// with the refusals counted; once enabled, the same call succeeds at once.
+TEST(Runtime, RefusedWriteIsRetriedCountedAndReported) {
+  runtime::TransportOptions t;
+  t.domain = test_domain(12);
+  runtime::load_qos(t);
+  runtime::Participant p(t, "uavinspect-test-write");
+  namespace dds = eprosima::fastdds::dds;
+  dds::PublisherQos pq;
+  pq.entity_factory().autoenable_created_entities = false;
+  dds::Publisher* pub = p.get()->create_publisher(pq);
+  ASSERT_NE(pub, nullptr);
+  dds::DataWriter* w = pub->create_datawriter(p.topic(runtime::topic::kClock), dds::DATAWRITER_QOS_DEFAULT);
+  ASSERT_NE(w, nullptr);
+  msgs::Clock c;
+  c.step(7);
+  std::int64_t refused = 0;
+  const auto t0 = Clock::now();
+  EXPECT_FALSE(runtime::write_sample(w, &c, "test", "clock", std::chrono::duration<double>(0.05), refused));
+  const double waited = std::chrono::duration<double>(Clock::now() - t0).count();
+  EXPECT_GE(refused, 2);        // retried, not given up at the first refusal
+  EXPECT_GE(waited, 0.05);      // for the whole timeout
+  EXPECT_LT(waited, 5.0);       // and not much longer (a loose bound: this is no timing test)
+  ASSERT_EQ(w->enable(), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  const std::int64_t before = refused;
+  EXPECT_TRUE(runtime::write_sample(w, &c, "test", "clock", std::chrono::duration<double>(1.0), refused));
+  EXPECT_EQ(refused, before);
+}
+
 TEST(Runtime, RunSendsNothingOnNonLoopbackInterfaces) {
   const bool have_ip = access("/usr/sbin/ip", X_OK) == 0 || access("/sbin/ip", X_OK) == 0 ||
                        access("/usr/bin/ip", X_OK) == 0;
