@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -584,6 +585,50 @@ TEST(SurfaceDistanceTest, ClosedBoxMatchesAnalyticDistanceAndContainment) {
   EXPECT_TRUE(sd.inside(Vec3(1, 1, 1)));
   EXPECT_FALSE(sd.inside(Vec3(0, 0, -1)));
   EXPECT_FALSE(sd.inside(Vec3(4, 3, -1)));
+}
+
+// A reconstruction has holes away from the ground. A unit box lifted to z in [1, 2] with its
+// bottom face missing, plus a closed tetrahedron on the ground far away (so the holes are not on
+// the ground): an upward ray from below the box enters through the hole and crosses the lid
+// once, so ray parity would call the point below the box inside. The winding number (the
+// analytic value from the solid angle of a unit square seen on its axis from distance d,
+// 4 asin(1 / (1 + 4 d^2))) calls it outside and the box's centre inside.
+TEST(SurfaceDistanceTest, MeshWithAHoleUsesTheWindingNumberNotTheRayParity) {
+  SurfaceMesh m = box_mesh(Vec3(0, 0, 1), Vec3(1, 1, 2));
+  // Drop the bottom quad (both of its triangles have every vertex at z = 1).
+  std::vector<std::array<int, 3>> kept;
+  for (const auto& f : m.faces) {
+    bool bottom = true;
+    for (int v : f) bottom = bottom && m.vertices[static_cast<std::size_t>(v)].z() == 1.0;
+    if (!bottom) kept.push_back(f);
+  }
+  ASSERT_EQ(kept.size(), 10u);
+  m.faces = kept;
+  const SurfaceMesh tet = tetrahedron();
+  const int base = static_cast<int>(m.vertices.size());
+  for (const Vec3& v : tet.vertices) m.vertices.push_back(v + Vec3(20, 20, -7.75));  // base at z = 0
+  for (auto f : tet.faces) m.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+  ASSERT_EQ(inside_rule_of(m), InsideRule::kWindingNumber);
+  const SurfaceDistance sd(m);
+  EXPECT_EQ(sd.rule(), InsideRule::kWindingNumber);
+  auto square_seen_from = [](double d) { return 4.0 * std::asin(1.0 / (1.0 + 4.0 * d * d)); };
+  // Below the hole, 0.5 m under it: the five faces subtend what the hole does, w = -Omega / 4 pi.
+  const Vec3 below(0.5, 0.5, 0.5);
+  EXPECT_NEAR(std::abs(sd.winding(below)), square_seen_from(0.5) / (4 * std::numbers::pi), 1e-3);
+  EXPECT_FALSE(sd.inside(below));
+  // The centre: w = 1 - (hole seen from 0.5 m) / 4 pi = 5/6.
+  const Vec3 centre(0.5, 0.5, 1.5);
+  EXPECT_NEAR(std::abs(sd.winding(centre)), 1.0 - square_seen_from(0.5) / (4 * std::numbers::pi), 1e-3);
+  EXPECT_TRUE(sd.inside(centre));
+  EXPECT_FALSE(sd.inside(Vec3(0.5, 0.5, 3.0)));  // above the lid
+  EXPECT_FALSE(sd.inside(Vec3(3.0, 0.5, 1.5)));  // beside the box
+}
+
+// The stand-in's kind of open mesh (open only along the ground) keeps the ray parity with the
+// ground closing it, and a closed mesh keeps the plain parity.
+TEST(SurfaceDistanceTest, InsideRuleFollowsWhereTheMeshIsOpen) {
+  EXPECT_EQ(inside_rule_of(box_mesh(Vec3(0, 0, 0), Vec3(4, 3, 2))), InsideRule::kRayParity);
+  EXPECT_EQ(inside_rule_of(make_paper_standin(Box{})), InsideRule::kGroundParity);
 }
 
 TEST(SurfaceDistanceTest, RejectsAnEmptyMeshAndIsMovable) {

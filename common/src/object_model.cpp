@@ -81,6 +81,34 @@ bool SurfaceMesh::is_closed() const {
   return true;
 }
 
+InsideRule inside_rule_of(const SurfaceMesh& mesh) {
+  if (mesh.faces.empty() || mesh.is_closed()) return InsideRule::kRayParity;
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(3 * mesh.faces.size());
+  for (const auto& f : mesh.faces) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = f[static_cast<std::size_t>(k)];
+      const int b = f[static_cast<std::size_t>((k + 1) % 3)];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  const Box b = mesh.bounding_box();
+  const double tol = 1e-9 * std::max(1.0, b.diameter());
+  auto on_ground = [&](int v) {
+    return std::abs(mesh.vertices[static_cast<std::size_t>(v)].z() - b.lo.z()) <= tol;
+  };
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i != 2 && !(on_ground(edges[i].first) && on_ground(edges[i].second))) {
+      return InsideRule::kWindingNumber;
+    }
+    i = j;
+  }
+  return InsideRule::kGroundParity;
+}
+
 double SurfaceMesh::signed_volume() const {
   check_face_indices(*this, "SurfaceMesh::signed_volume");
   if (vertices.empty()) return 0.0;

@@ -100,7 +100,21 @@ TargetSet make_targets(const SurfaceMesh& mesh);
 /// Throws InputError if targets.normals and targets.points differ in size.
 std::vector<Vec3> project_targets(const TargetSet& targets, double offset);
 
-/// Distance queries to the real surface (CGAL AABB tree), and inside tests for closed meshes.
+/// How SurfaceDistance::inside() decides (docs/algorithm.md, "Inside the object").
+enum class InsideRule {
+  kRayParity,      ///< closed mesh: parity of an upward ray's crossings
+  kGroundParity,   ///< open only along the ground z = min z (the stand-in): the same parity,
+                   ///< the ground closing the volume; below it is outside
+  kWindingNumber,  ///< holes away from the ground (a scan's reconstruction): |generalised
+                   ///< winding number| >= 1/2; below the ground or outside the bounding box
+                   ///< is outside
+};
+/// The rule for a mesh: kRayParity when closed (every edge in two faces), kGroundParity when
+/// every boundary edge lies on the plane z = min z (within 1e-9 of the mesh's size), otherwise
+/// kWindingNumber.
+InsideRule inside_rule_of(const SurfaceMesh& mesh);
+
+/// Distance queries to the real surface (CGAL AABB tree), and inside tests.
 class SurfaceDistance {
  public:
   /// Builds the AABB tree (with accelerated distance queries) over a copy of the mesh's faces.
@@ -115,7 +129,13 @@ class SurfaceDistance {
   [[nodiscard]] Vec3 closest_point(const Vec3& x) const;
   /// For a closed mesh: inside the solid. For an open mesh standing on the ground (the stand-in):
   /// inside the volume bounded by the mesh and the plane z = min z (ray cast upward, odd count).
+  /// For a mesh with holes elsewhere: |winding(x)| >= 1/2 (see InsideRule).
   [[nodiscard]] bool inside(const Vec3& x) const;
+  /// The rule inside() uses for this mesh.
+  [[nodiscard]] InsideRule rule() const;
+  /// The generalised winding number of the mesh at x (1 inside, 0 outside a closed, outward
+  /// oriented mesh; O(faces)).
+  [[nodiscard]] double winding(const Vec3& x) const;
 
  private:
   struct Impl;
