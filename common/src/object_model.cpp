@@ -60,14 +60,17 @@ double SurfaceMesh::area() const {
   return sum;
 }
 
-bool SurfaceMesh::is_closed() const {
-  if (faces.empty()) return false;
+namespace {
+// Calls f(a, b, uses) once per undirected edge {a, b} (a < b) with the number of faces using
+// it; stops early when f returns false. Returns false when it stopped early.
+template <class F>
+bool for_each_edge(const SurfaceMesh& mesh, F&& f) {
   std::vector<std::pair<int, int>> edges;
-  edges.reserve(3 * faces.size());
-  for (const auto& f : faces) {
+  edges.reserve(3 * mesh.faces.size());
+  for (const auto& face : mesh.faces) {
     for (int k = 0; k < 3; ++k) {
-      const int a = f[static_cast<std::size_t>(k)];
-      const int b = f[static_cast<std::size_t>((k + 1) % 3)];
+      const int a = face[static_cast<std::size_t>(k)];
+      const int b = face[static_cast<std::size_t>((k + 1) % 3)];
       edges.emplace_back(std::min(a, b), std::max(a, b));
     }
   }
@@ -75,38 +78,30 @@ bool SurfaceMesh::is_closed() const {
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i;
     while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if (j - i != 2) return false;
+    if (!f(edges[i].first, edges[i].second, j - i)) return false;
     i = j;
   }
   return true;
 }
+}  // namespace
+
+bool SurfaceMesh::is_closed() const {
+  if (faces.empty()) return false;
+  return for_each_edge(*this, [](int, int, std::size_t uses) { return uses == 2; });
+}
 
 InsideRule inside_rule_of(const SurfaceMesh& mesh) {
   if (mesh.faces.empty() || mesh.is_closed()) return InsideRule::kRayParity;
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(3 * mesh.faces.size());
-  for (const auto& f : mesh.faces) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = f[static_cast<std::size_t>(k)];
-      const int b = f[static_cast<std::size_t>((k + 1) % 3)];
-      edges.emplace_back(std::min(a, b), std::max(a, b));
-    }
-  }
-  std::sort(edges.begin(), edges.end());
   const Box b = mesh.bounding_box();
   const double tol = 1e-9 * std::max(1.0, b.diameter());
   auto on_ground = [&](int v) {
     return std::abs(mesh.vertices[static_cast<std::size_t>(v)].z() - b.lo.z()) <= tol;
   };
-  for (std::size_t i = 0; i < edges.size();) {
-    std::size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if (j - i != 2 && !(on_ground(edges[i].first) && on_ground(edges[i].second))) {
-      return InsideRule::kWindingNumber;
-    }
-    i = j;
-  }
-  return InsideRule::kGroundParity;
+  // Every edge not shared by exactly two faces lies on the ground: the ground closes the mesh.
+  const bool open_on_ground_only = for_each_edge(mesh, [&](int a, int c, std::size_t uses) {
+    return uses == 2 || (on_ground(a) && on_ground(c));
+  });
+  return open_on_ground_only ? InsideRule::kGroundParity : InsideRule::kWindingNumber;
 }
 
 double SurfaceMesh::signed_volume() const {
