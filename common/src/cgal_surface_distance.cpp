@@ -141,7 +141,7 @@ bool SurfaceDistance::inside(const Vec3& x) const {
     // A mesh with holes away from the ground (a reconstruction): a ray through a hole flips the
     // parity, the winding number only changes near the hole. Below the ground and outside the
     // bounding box is outside.
-    if (x.z() < impl_->zmin || !impl_->bounds.contains(x, 0.0)) return false;
+    if (!impl_->bounds.contains(x, 0.0)) return false;
     return std::abs(winding_number(impl_->triangles, x)) >= 0.5;
   }
   // An open mesh standing on the ground bounds a volume together with the plane z = zmin;

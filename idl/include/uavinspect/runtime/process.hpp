@@ -88,9 +88,9 @@ class WriterEvents : public eprosima::fastdds::dds::DataWriterListener {
 std::size_t matched_count(eprosima::fastdds::dds::DataReader* r);
 std::size_t matched_count(eprosima::fastdds::dds::DataWriter* w);
 
-/// Writes `sample` and retries while Fast DDS refuses it, for at most `timeout`. A write is
-/// refused (RETCODE_TIMEOUT) when the writer's mutex or history stays busy for longer than the
-/// reliability max_blocking_time, which a loaded machine does: a write whose result is ignored
+/// Writes `sample` and retries while Fast DDS refuses it, for at most `timeout`. Fast DDS 2.9
+/// refused writes here with RETCODE_TIMEOUT within 2 ms (well inside max_blocking_time) on a
+/// loaded machine; the cause inside Fast DDS was not traced. A write whose result is ignored
 /// then silently loses the sample (seen here: one step's position never reached any reader, and
 /// a lock-step run left the in-process one). Each refusal is counted in `refused` and printed
 /// to stderr: the first refusal, then the outcome (accepted after n refusals, or giving up).
