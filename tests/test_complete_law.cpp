@@ -301,6 +301,68 @@ TEST(CompleteLaw, PaperLawSettlesInACentroidalConfigurationWithTargetsLeftComple
   EXPECT_GE(worst_over(*complete, rc).clearance, complete->config.clearance_margin);
 }
 
+// Two 20 x 10 x 20 m blocks with a 9 m slot between them: a point in the slot is at most 4.5 m
+// from the surface, below the routing graph's 5 m planning clearance, so the targets on the
+// slot's walls have fallback viewpoints (RoutingOptions::min_clearance) whose edges keep only
+// that lower clearance.
+ScenarioConfig slot_world(LawVariant law) {
+  const fs::path dir = fs::path(UAVINSPECT_BINARY_DIR) / "test-complete-law";
+  fs::create_directories(dir);
+  const fs::path off = dir / "slot.off";
+  {
+    std::ofstream o(off);
+    o << "OFF\n16 24 0\n";
+    for (const double y0 : {20.0, 39.0})
+      for (int k = 0; k < 8; ++k)
+        o << 20 + 20 * (k & 1) << ' ' << y0 + 10 * ((k >> 1) & 1) << ' ' << 20 * ((k >> 2) & 1) << '\n';
+    const int f[12][3] = {{4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4}, {2, 6, 3}, {3, 6, 7},
+                          {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}, {0, 2, 1}, {1, 2, 3}};
+    for (const int b : {0, 8})
+      for (const auto& t : f) o << "3 " << b + t[0] << ' ' << b + t[1] << ' ' << b + t[2] << '\n';
+  }
+  ScenarioConfig c = tiny_cube(law);
+  c.region = Box{{0, 0, 0}, {60, 70, 30}};
+  c.object.file = off;
+  c.start.positions = {Vec3(5, 5, 25)};
+  c.time_limit = 200.0;
+  return c;
+}
+
+TEST(CompleteLaw, TargetsWhoseViewpointsKeepOnlyTheFallbackClearanceAreReached) {
+  // The tracker's line of sight must ask for the clearance the graph's edges keep. When it asked
+  // for the planning clearance everywhere, a UAV circled the lattice node before such a
+  // viewpoint until the stall rule gave the target up (building scan, target 190).
+  for (const LawVariant law : {LawVariant::kComplete, LawVariant::kGreedy}) {
+    const auto world = World::build(slot_world(law));
+    const RoutingGraph& g = *world->routing;
+    std::size_t in_slot = 0;
+    for (std::size_t l = 0; l < g.target_count(); ++l) {
+      const Vec3& x = g.viewpoint(l);
+      if (g.reachable(l) && g.node_clearance(static_cast<int>(l)) < g.options().clearance &&
+          x.y() > 30 && x.y() < 39 && x.x() > 20 && x.x() < 40 && x.z() < 20) {
+        ++in_slot;
+      }
+    }
+    ASSERT_GE(in_slot, 4u) << "the world must have fallback viewpoints inside the slot";
+    MissionOptions opt = quiet();
+    opt.stall_window = 20.0;
+    const MissionResult r = run_mission(world, opt);
+    std::size_t reachable = 0, done = 0;
+    for (std::size_t l = 0; l < g.target_count(); ++l) {
+      if (!g.reachable(l)) continue;
+      ++reachable;
+      if (r.target_time[l] >= 0) ++done;
+    }
+    EXPECT_EQ(done, reachable) << to_string(law);
+    // Without waiting on the stall rule: the tracker that asked for the planning clearance took
+    // 86 s (complete) and 159 s (greedy) of simulated time here, the fixed one 46 s and 47 s.
+    EXPECT_LT(r.mission_time, 60.0) << to_string(law);
+    EXPECT_EQ(r.reachable_inspected, r.reachable_targets) << to_string(law);
+    EXPECT_FALSE(r.safety.any_violation()) << to_string(law);
+    EXPECT_GE(worst_over(*world, r).clearance, world->config.clearance_margin) << to_string(law);
+  }
+}
+
 TEST(CompleteLaw, LimitsAreNeverExceededWithTightLimitsAndSevenUavs) {
   ScenarioConfig c = standin(LawVariant::kComplete, 25.0);
   c.uav_count = 7;

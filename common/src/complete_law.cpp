@@ -23,6 +23,8 @@ constexpr double kInsideProbe = 0.5;
 constexpr double kGuardSlack = 0.05;
 /// An idle UAV leaves a target to an owner closer than this fraction of its own distance.
 constexpr double kLeaveToOwner = 0.5;
+/// [m] a waypoint this close is passed even when the next one is not yet in clear sight.
+constexpr double kWaypointReached = 1.0;
 
 /// Solves the equality-constrained projection v = desired + A^T lambda, A v = b for the rows in
 /// `rows` (1 to 3). Returns false when the normals are (nearly) dependent.
@@ -376,21 +378,21 @@ void CompleteLaw::choose_goal(const AgentInput& in, const AgentDiagnostics& d,
         }
       }
     }
-    waypoints_.clear();
+    clear_waypoints();
     if (goal_ >= 0) {
       const GraphPath path = sp.path_to(goal_);
-      for (const int x : path.nodes) waypoints_.push_back(g.node(x));
+      for (const int x : path.nodes) push_waypoint(x);
     }
   }
   if (law_ != LawVariant::kComplete) {
-    waypoints_.clear();
+    clear_waypoints();
     if (goal_ >= 0) {
       const ShortestPaths sp = g.from_point(p);
       const GraphPath path = sp.path_to(goal_);
-      for (const int x : path.nodes) waypoints_.push_back(g.node(x));
+      for (const int x : path.nodes) push_waypoint(x);
     }
   }
-  if (goal_ >= 0 && waypoints_.empty()) waypoints_.push_back(g.viewpoint(static_cast<std::size_t>(goal_)));
+  if (goal_ >= 0 && waypoints_.empty()) push_waypoint(goal_);
   if (law_ == LawVariant::kGreedy && goal_ >= 0) {
     // The tracker's speed through the goal needs the target expected next: the nearest open
     // own-cell target to the goal (the greedy rule applied from there).
@@ -434,6 +436,19 @@ void CompleteLaw::choose_goal(const AgentInput& in, const AgentDiagnostics& d,
   next_replan_ = in.t + c.replan_period;
 }
 
+void CompleteLaw::clear_waypoints() {
+  waypoints_.clear();
+  waypoint_clear_.clear();
+}
+
+void CompleteLaw::push_waypoint(int node) {
+  const RoutingGraph& g = *graph_;
+  const double kept = g.node_clearance(node);
+  waypoints_.push_back(g.node(node));
+  // The edge check's own tolerance (routing.cpp) below a fallback node's clearance.
+  waypoint_clear_.push_back(kept < g.options().clearance ? kept - 0.05 : g.options().clearance);
+}
+
 Vec3 CompleteLaw::track(const Vec3& p, const Vec3& v) {
   const ScenarioConfig& c = world_.config;
   const RoutingGraph& g = *graph_;
@@ -441,16 +456,27 @@ Vec3 CompleteLaw::track(const Vec3& p, const Vec3& v) {
     return Vec3::Zero();
   }
   // String pulling: aim at the farthest of the next few waypoints in clear sight; drop the ones
-  // before it.
+  // before it. The sight line keeps the clearance of the graph's edges up to that waypoint: an
+  // edge to a fallback viewpoint was built with less than options().clearance (routing.cpp), and
+  // asking for more kept a UAV circling the lattice node before such a viewpoint until the stall
+  // rule gave the target up (building target 190). A waypoint the UAV has reached is passed.
   const double sight = std::min(g.options().clearance, 0.9 * world_.surface->distance(p));
   std::size_t aim = 0;
-  for (std::size_t k = std::min<std::size_t>(waypoints_.size(), 4); k-- > 1;) {
-    if (g.sight_clear(p, waypoints_[k], sight)) {
+  const std::size_t look = std::min<std::size_t>(waypoints_.size(), 4);
+  for (std::size_t k = look; k-- > 1;) {
+    double need = sight;
+    for (std::size_t j = 0; j <= k; ++j) need = std::min(need, waypoint_clear_[j]);
+    if (g.sight_clear(p, waypoints_[k], need)) {
       aim = k;
       break;
     }
   }
-  if (aim > 0) waypoints_.erase(waypoints_.begin(), waypoints_.begin() + static_cast<std::ptrdiff_t>(aim));
+  if (aim == 0 && waypoints_.size() > 1 && (waypoints_.front() - p).norm() < kWaypointReached) aim = 1;
+  if (aim > 0) {
+    waypoints_.erase(waypoints_.begin(), waypoints_.begin() + static_cast<std::ptrdiff_t>(aim));
+    waypoint_clear_.erase(waypoint_clear_.begin(),
+                          waypoint_clear_.begin() + static_cast<std::ptrdiff_t>(aim));
+  }
   const Vec3 carrot = waypoints_.front();
   double remaining = (carrot - p).norm();
   for (std::size_t k = 1; k < waypoints_.size(); ++k) remaining += (waypoints_[k] - waypoints_[k - 1]).norm();

@@ -88,6 +88,8 @@ class CompleteLaw {
   void update_neighbours(const AgentInput& in);
   void choose_goal(const AgentInput& in, const AgentDiagnostics& d, const InspectionBits& bits);
   [[nodiscard]] Vec3 track(const Vec3& p, const Vec3& v);
+  void clear_waypoints();
+  void push_waypoint(int node);
   [[nodiscard]] std::vector<VelocityConstraint> constraints(const AgentInput& in,
                                                             const Vec3& v_des) const;
   /// Braking constraint for the first inside-W point along `dir` within the braking horizon.
@@ -104,6 +106,9 @@ class CompleteLaw {
   int goal_ = -1;
   int next_ = -1;                 ///< expected target after the goal (speed at the goal)
   std::vector<Vec3> waypoints_;   ///< path to the goal's viewpoint
+  /// [m] per waypoint, the clearance the routing graph kept on the edge into it (lower for a
+  /// fallback viewpoint, RoutingGraph::node_clearance); the tracker's line-of-sight test uses it.
+  std::vector<double> waypoint_clear_;
   double next_replan_ = -1.0;     ///< [s]
   double progress_ = 0.0;         ///< [m] remaining path length to the goal
   double progress_best_ = 1e300;  ///< [m] shortest remaining path length seen for this goal
