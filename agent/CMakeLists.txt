@@ -7,4 +7,4 @@ target_link_libraries(uavinspect_agent_node PUBLIC uavinspect_core PRIVATE uavin
 
 add_executable(uavinspect-agent main.cpp dds_agent.cpp)
 target_link_libraries(uavinspect-agent PRIVATE uavinspect_agent_node uavinspect_dds CLI11::CLI11
-  Threads::Threads uavinspect_warnings)
+  nlohmann_json::nlohmann_json Threads::Threads uavinspect_warnings)

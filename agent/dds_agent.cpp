@@ -1,5 +1,7 @@
 #include "dds_agent.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -452,6 +454,7 @@ int AgentApp::run_checked() {
     } else if (seconds_since(world_missing_since) > opt_.world_lost_timeout) {
       std::fprintf(stderr, "uavinspect-agent %d: error: the world simulator disappeared at step %lld\n",
                    id, static_cast<long long>(node_->last_step()));
+      write_stats("world lost");
       return kExitWorldLost;
     }
     d.wake.wait(seen, std::chrono::milliseconds(20));
@@ -484,7 +487,40 @@ int AgentApp::run_checked() {
                static_cast<long long>(c.reply_positions), static_cast<long long>(c.replies_sent),
                static_cast<long long>(c.query_timeouts), static_cast<long long>(c.unverified_steps),
                static_cast<long long>(c.certain_box_misses));
+  write_stats(stop_.load() ? "stopped" : "mission ended");
   return kExitOk;
+}
+
+void AgentApp::write_stats(const char* outcome) const {
+  if (opt_.stats_file.empty()) return;
+  const NodeCounters& c = node_->counters();
+  const nlohmann::json j = {
+      {"id", opt_.id},
+      {"outcome", outcome},
+      {"steps", c.steps},
+      {"positions_received", c.positions_received},
+      {"positions_used", c.positions_used},
+      {"bitsets_received", c.bitsets_received},
+      {"bitsets_used", c.bitsets_used},
+      {"box_changes", c.box_changes},
+      {"queries", c.queries},
+      {"query_timeouts", c.query_timeouts},
+      {"unverified_steps", c.unverified_steps},
+      {"certain_box_misses", c.certain_box_misses},
+      {"radius_misses", c.radius_misses},
+      {"ack_timeouts", ack_timeouts_},
+      {"write_refusals", write_refusals_},
+      {"lost_writes", lost_writes_},
+      {"dropped_peers", node_->dropped().size()},
+      {"sent_samples", sent_samples_},
+      {"sent_bytes", sent_bytes_},
+  };
+  std::ofstream f(opt_.stats_file);
+  f << j.dump(2) << "\n";
+  if (!f) {
+    std::fprintf(stderr, "uavinspect-agent %d: warning: --stats: cannot write '%s'\n", opt_.id,
+                 opt_.stats_file.c_str());
+  }
 }
 
 }  // namespace uavinspect::agent

@@ -25,6 +25,9 @@ struct AgentOptions {
   double id_check_time = 1.0;          ///< [s] wall: discovery time before the id is judged free
   double world_lost_timeout = 3.0;     ///< [s] wall: without the world before giving up
   std::string debug_log;               ///< empty: none
+  /// Empty: none. Else the end-of-run counters as one JSON object (the launcher merges them into
+  /// runtime.json, docs/runtime.md), written when the agent stops stepping for any reason.
+  std::string stats_file;
 };
 
 /// Exit codes of uavinspect-agent.
@@ -59,6 +62,8 @@ class AgentApp {
   /// Takes positions, bitsets, queries (answered at once), replies and the mission status.
   void take_exchange();
   void step_on(const runtime::StateMsg& s);
+  /// Writes opt_.stats_file (when set); `outcome` says why the agent stopped.
+  void write_stats(const char* outcome) const;
 
   AgentOptions opt_;
   std::shared_ptr<const World> world_;

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   app.add_option("--qos", o.transport.qos_file, "Fast DDS XML profile file (default: the compiled-in config/qos.xml)");
   app.add_option("--profile", o.transport.profile, "participant profile")->capture_default_str();
   app.add_option("--debug-log", o.debug_log, "write each step's cell and every received bitset to this CSV file");
+  app.add_option("--stats", o.stats_file, "write the end-of-run counters to this JSON file (the launcher merges them into runtime.json)");
   app.add_option("--startup-timeout", o.startup_timeout, "wait this long for the world and the peers [s]")
       ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--ack-timeout", o.ack_timeout, "lock-step wait for acknowledgements and for position replies [s]")

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "report.hpp"
 #include "supervisor.hpp"
 #include "uavinspect/runtime/convert.hpp"
 #include "uavinspect/runtime/dds.hpp"
@@ -105,6 +106,7 @@ int run(const Options& o) {
   fs::create_directories(logs, ec);
   if (ec) throw InputError("--out: value '" + o.out + "': expected a writable directory (" + ec.message() + ")");
   fs::remove(out / "summary.json", ec);
+  const auto stats_file = [&](int i) { return logs / ("agent-" + std::to_string(i) + ".stats.json"); };
 
   runtime::TransportOptions t;
   t.domain = domain;
@@ -149,6 +151,9 @@ int run(const Options& o) {
     a.push_back(std::to_string(i));
     a.push_back("--startup-timeout");
     a.push_back(fmt("%.17g", o.startup_timeout));
+    fs::remove(stats_file(i), ec);  // a stale file must not stand in for a crashed agent
+    a.push_back("--stats");
+    a.push_back(stats_file(i).string());
     if (o.agent_debug) {
       a.push_back("--debug-log");
       a.push_back((logs / ("agent-" + std::to_string(i) + ".debug.csv")).string());
@@ -266,11 +271,35 @@ int run(const Options& o) {
   std::ifstream rf(out / "runtime.json");
   if (rf) {
     try {
-      const nlohmann::json j = nlohmann::json::parse(rf);
+      nlohmann::json j = nlohmann::json::parse(rf);
+      rf.close();
       for (const auto& d : j.at("dead_agents")) {
         progress.line("[launcher] dead agent: " + std::to_string(d.at("uav").get<int>()) + " at t = " +
                       fmt("%.2f", d.at("t_s").get<double>()) + " s (" + d.at("reason").get<std::string>() + ")");
       }
+      // Every agent's end-of-run counters, and whether any message was lost (report.hpp).
+      std::vector<nlohmann::json> agents;
+      for (int i = 0; i < n; ++i) {
+        nlohmann::json a;  // null: no file
+        std::ifstream af(stats_file(i));
+        if (af) {
+          try {
+            a = nlohmann::json::parse(af);
+          } catch (const std::exception& e) {
+            progress.line("[launcher] " + stats_file(i).string() + ": unreadable (" + e.what() + ")");
+          }
+        }
+        agents.push_back(std::move(a));
+      }
+      j = launcher::merge_agent_stats(std::move(j), agents);
+      if (!j["messages_complete"].get<bool>()) {
+        progress.line(std::string("[launcher] warning: messages were lost") +
+                      (o.mode == "lockstep" ? "; this lock-step run may differ from uavinspect-sim's:" : ":"));
+        for (const auto& line : j["message_problems"]) progress.line("[launcher]   " + line.get<std::string>());
+      }
+      std::ofstream wf(out / "runtime.json");
+      wf << j.dump(2) << "\n";
+      if (!wf) progress.line("[launcher] cannot rewrite " + (out / "runtime.json").string());
     } catch (const std::exception& e) {
       progress.line(std::string("[launcher] cannot read runtime.json: ") + e.what());
     }

@@ -29,5 +29,7 @@ target_compile_definitions(test_plot PRIVATE UAVINSPECT_PLOT_EXE="$<TARGET_FILE:
 
 # The distributed runtime (issue 4): only with the Fast DDS processes.
 if(UAVINSPECT_BUILD_DDS)
+  # What the launcher adds to runtime.json (no DDS in the library itself).
+  uavinspect_test(test_launcher_report LIBS uavinspect_launcher_report)
   add_subdirectory(integration)
 endif()

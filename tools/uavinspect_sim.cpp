@@ -45,14 +45,19 @@ int main(int argc, char** argv) {
       reachable = " (" + std::to_string(r.reachable_inspected) + " of the " +
                   std::to_string(r.reachable_targets) + " reachable targets)";
     }
+    // One UAV has no pair: its separation is "-", as in summary.json (null).
+    char separation[32] = "-";
+    if (world->starts.size() > 1) {
+      std::snprintf(separation, sizeof separation, "%.2f m", r.safety.min_separation);
+    }
     std::fprintf(stderr,
                  "uavinspect-sim: %.1f %% inspected%s, mission time %s s, end %.2f s%s%s; "
-                 "min clearance %.2f m, min separation %.2f m, peak |u| %.3g, peak |v| %.3g; "
+                 "min clearance %.2f m, min separation %s, peak |u| %.3g, peak |v| %.3g; "
                  "wall %.2f s -> %s\n",
                  100.0 * r.completeness, reachable.c_str(),
                  r.mission_time >= 0 ? std::to_string(r.mission_time).c_str() : "-", r.end_time,
                  r.stalled ? " (stalled)" : "", r.diverged ? " (diverged)" : "",
-                 r.safety.min_clearance, r.safety.min_separation, r.safety.peak_accel,
+                 r.safety.min_clearance, separation, r.safety.peak_accel,
                  r.safety.peak_speed, info.wall_seconds, out_dir.c_str());
     return r.complete ? 0 : 3;
   } catch (const InputError& e) {

@@ -297,6 +297,8 @@ int WorldApp::run_checked() {
     }
     j["dead_agents"] = deaths;
     j["alive_at_end"] = core_->alive_count();
+    j["world_write_refusals"] = write_refusals_;
+    j["world_lost_writes"] = lost_writes_;
     std::ofstream f(opt_.out_dir / "runtime.json");
     f << j.dump(2) << "\n";
   }

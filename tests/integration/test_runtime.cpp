@@ -358,6 +358,10 @@ void check_lockstep_run(const std::string& tag, const std::string& yaml, int dom
   run.n = n;
   const nlohmann::json rt = nlohmann::json::parse(slurp(dist / "runtime.json"));
   run.wall_s = rt["wall_seconds"].get<double>();
+  // The launcher's verdict (launcher/report.hpp) agrees with the counters checked below.
+  EXPECT_TRUE(rt["messages_complete"].get<bool>()) << rt["message_problems"].dump();
+  ASSERT_EQ(rt["agents"].size(), static_cast<std::size_t>(n));
+  EXPECT_EQ(rt["world_lost_writes"], 0);
   for (int i = 0; i < n; ++i) {
     const AgentFigures f = agent_figures(dist / "logs" / ("agent-" + std::to_string(i) + ".log"));
     EXPECT_EQ(f.steps, ref.steps) << "agent " << i;
@@ -469,6 +473,14 @@ TEST(Runtime, KillNineOfOneAgentTheOthersFinishAndTheLauncherReportsIt) {
   ASSERT_EQ(rt["dead_agents"].size(), 1u);
   EXPECT_EQ(rt["dead_agents"][0]["uav"], 2);
   EXPECT_EQ(rt["alive_at_end"], 4);
+  // The killed agent wrote no counters; the launcher says so and keeps the survivors' counters.
+  EXPECT_FALSE(rt["messages_complete"].get<bool>());
+  ASSERT_EQ(rt["agents"].size(), 5u);
+  EXPECT_TRUE(rt["agents"][2].is_null());
+  EXPECT_EQ(rt["agents"][0]["id"], 0);
+  const std::string problems = rt["message_problems"].dump();
+  EXPECT_NE(problems.find("agent 2: wrote no end-of-run counters"), std::string::npos) << problems;
+  EXPECT_NE(log.find("warning: messages were lost"), std::string::npos) << log;
 }
 
 TEST(Runtime, SigintToTheLauncherLeavesNoChildProcess) {

@@ -1,0 +1,26 @@
+#pragma once
+/// @file report.hpp What the launcher adds to the world simulator's runtime.json after a run:
+/// each agent's end-of-run counters (uavinspect-agent --stats) and whether every message of the
+/// run arrived (docs/runtime.md, "runtime.json"). No DDS here, so it is tested on its own.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace uavinspect::launcher {
+
+/// Returns `runtime` (the world's runtime.json object) with
+///  - "agents": agents[i] for each agent i, null for one that wrote no counters (killed or
+///    crashed before the end);
+///  - "messages_complete": true when no message of the run was lost or stepped without:
+///    every agent wrote its counters, and no agent and not the world gave up a write
+///    (lost_writes), no acknowledgement wait of an agent timed out (ack_timeouts), no position
+///    query was abandoned (query_timeouts) and no step was taken on a position box that was not
+///    certainly in force (unverified_steps, certain_box_misses). A lock-step run with it true
+///    equals the in-process run of the same config (tests/integration/test_runtime.cpp);
+///  - "message_problems": one line per counter that broke it, naming the agent.
+/// A counter missing from an agent's object counts as a problem (the file is not what the agent
+/// writes).
+nlohmann::json merge_agent_stats(nlohmann::json runtime, const std::vector<nlohmann::json>& agents);
+
+}  // namespace uavinspect::launcher
