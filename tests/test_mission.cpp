@@ -1,6 +1,7 @@
 // The in-process mission runner: determinism, neighbour-only exchange, exact cells, results.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -107,7 +108,8 @@ TEST(Mission, ResultsDirectoryHasEveryFileAndTheSummaryFields) {
   const auto j = nlohmann::json::parse(slurp(dir / "summary.json"));
   for (const char* key : {"completeness_percent", "mission_time_s", "stalled", "peak_u_mps2",
                           "peak_v_mps", "min_surface_distance_m", "min_uav_separation_m",
-                          "path_length_m", "wall_time_s", "entered_object"}) {
+                          "path_length_m", "wall_time_s", "entered_object", "reachable_targets",
+                          "reachable_mission_time_s"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["path_length_m"].size(), 5U);
@@ -155,6 +157,7 @@ TEST(Mission, LastSeriesRowIsTheStepThatCompletedTheMission) {
   // The stand-in has a safe viewpoint for every target.
   EXPECT_EQ(r.reachable_targets, 132);
   EXPECT_EQ(r.reachable_inspected, 132);
+  EXPECT_DOUBLE_EQ(r.reachable_mission_time, r.mission_time);
 }
 
 TEST(Mission, RunStopsOnceEveryReachableTargetIsInspected) {
@@ -176,6 +179,14 @@ TEST(Mission, RunStopsOnceEveryReachableTargetIsInspected) {
   EXPECT_GT(r.reachable_targets, 0);
   EXPECT_LT(r.reachable_targets, 132);
   EXPECT_EQ(r.reachable_inspected, r.reachable_targets);
+  // The time every reachable target was done: the latest of their first inspections.
+  double last_reachable = -1.0;
+  for (std::size_t l = 0; l < r.target_time.size(); ++l) {
+    if (world->routing->reachable(l)) last_reachable = std::max(last_reachable, r.target_time[l]);
+  }
+  EXPECT_GT(last_reachable, 0.0);
+  EXPECT_DOUBLE_EQ(r.reachable_mission_time, last_reachable);
+  EXPECT_LE(r.reachable_mission_time, r.mission_time);
   EXPECT_LT(r.end_time, c.time_limit);
   EXPECT_NEAR(r.end_time, r.mission_time + opt.stall_window, c.dt + 1e-9);
   EXPECT_FALSE(r.safety.any_violation());

@@ -157,6 +157,12 @@ MissionResult MissionRecorder::finish() {
       ++r_.reachable_targets;
       if (truth_.inspected(l)) ++r_.reachable_inspected;
     }
+    if (r_.reachable_inspected == r_.reachable_targets) {
+      r_.reachable_mission_time = 0.0;
+      for (std::size_t l = 0; l < world_->targets.size(); ++l) {
+        if (world_->routing->reachable(l)) r_.reachable_mission_time = std::max(r_.reachable_mission_time, r_.target_time[l]);
+      }
+    }
   }
   r_.completeness = truth_.fraction();
   r_.complete = truth_.complete();

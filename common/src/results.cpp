@@ -59,9 +59,12 @@ std::string summary_json(const World& world, const MissionResult& r, const RunIn
         r.reachable_targets > 0 ? 100.0 * static_cast<double>(r.reachable_inspected) /
                                       static_cast<double>(r.reachable_targets)
                                 : 100.0;
+    j["reachable_mission_time_s"] =
+        r.reachable_mission_time >= 0 ? json(r.reachable_mission_time) : json(nullptr);
   } else {
     j["reachable_targets"] = nullptr;
     j["reachable_completeness_percent"] = nullptr;
+    j["reachable_mission_time_s"] = nullptr;
   }
   j["diverged"] = r.diverged;
   j["peak_u_mps2"] = s.peak_accel;

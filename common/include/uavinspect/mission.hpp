@@ -66,6 +66,10 @@ struct MissionResult {
   /// none (paper laws). The rest cannot be inspected without breaking clearance or leaving Q.
   std::int64_t reachable_targets = -1;
   std::int64_t reachable_inspected = 0;  ///< of those, inspected at the end (ground truth)
+  /// [s] when the last reachable target was first inspected (every reachable one was); -1
+  /// otherwise. mission_time can be later: a UAV may pass within reach of an "unreachable"
+  /// target's projection by chance after the reachable ones are done.
+  double reachable_mission_time = -1.0;
   bool diverged = false;         ///< a state became non-finite or left Q by more than |Q|
   std::vector<double> target_time;  ///< [s] ground-truth first inspection time; -1 never
   std::vector<int> target_by;       ///< UAV that first inspected it; -1 never
