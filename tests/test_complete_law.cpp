@@ -253,12 +253,17 @@ TEST(CompleteLaw, FinishesTheStandinFromThePapersFiveStartsWithinBoundAndWithout
   EXPECT_FALSE(w.outside_q);
 }
 
+/// A file in this suite's scratch directory (created when first needed).
+fs::path scratch_file(const char* name) {
+  const fs::path dir = fs::path(UAVINSPECT_BINARY_DIR) / "test-complete-law";
+  fs::create_directories(dir);
+  return dir / name;
+}
+
 /// A tiny world: a 20 m cube standing on the ground (no bottom face, like the stand-in) in a
 /// 60 x 60 x 30 m region, one UAV in a corner.
 ScenarioConfig tiny_cube(LawVariant law) {
-  const fs::path dir = fs::path(UAVINSPECT_BINARY_DIR) / "test-complete-law";
-  fs::create_directories(dir);
-  const fs::path off = dir / "cube.off";
+  const fs::path off = scratch_file("cube.off");
   {
     std::ofstream o(off);
     o << "OFF\n8 10 0\n";
@@ -306,9 +311,7 @@ TEST(CompleteLaw, PaperLawSettlesInACentroidalConfigurationWithTargetsLeftComple
 // slot's walls have fallback viewpoints (RoutingOptions::min_clearance) whose edges keep only
 // that lower clearance.
 ScenarioConfig slot_world(LawVariant law) {
-  const fs::path dir = fs::path(UAVINSPECT_BINARY_DIR) / "test-complete-law";
-  fs::create_directories(dir);
-  const fs::path off = dir / "slot.off";
+  const fs::path off = scratch_file("slot.off");
   {
     std::ofstream o(off);
     o << "OFF\n16 24 0\n";
