@@ -35,6 +35,7 @@ add_library(uavinspect_core STATIC
   src/world.cpp
   src/agent_core.cpp
   src/complete_law.cpp
+  src/velocity_filter.cpp
   src/routing.cpp
   src/tour.cpp
   src/mission.cpp

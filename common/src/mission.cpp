@@ -150,19 +150,16 @@ MissionResult MissionRecorder::finish() {
     r_.series.push_back(std::move(last));
   }
   if (world_->routing) {
+    double last_reachable = 0.0;
     r_.reachable_targets = 0;
     r_.reachable_inspected = 0;
     for (std::size_t l = 0; l < world_->targets.size(); ++l) {
       if (!world_->routing->reachable(l)) continue;
       ++r_.reachable_targets;
       if (truth_.inspected(l)) ++r_.reachable_inspected;
+      last_reachable = std::max(last_reachable, r_.target_time[l]);
     }
-    if (r_.reachable_inspected == r_.reachable_targets) {
-      r_.reachable_mission_time = 0.0;
-      for (std::size_t l = 0; l < world_->targets.size(); ++l) {
-        if (world_->routing->reachable(l)) r_.reachable_mission_time = std::max(r_.reachable_mission_time, r_.target_time[l]);
-      }
-    }
+    r_.reachable_mission_time = r_.reachable_inspected == r_.reachable_targets ? last_reachable : -1.0;
   }
   r_.completeness = truth_.fraction();
   r_.complete = truth_.complete();
