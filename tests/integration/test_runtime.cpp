@@ -17,7 +17,6 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -203,30 +202,28 @@ std::vector<std::vector<double>> read_csv(const fs::path& p) {
   return rows;
 }
 
-// An agent's end-of-run counters (its exit lines in DIR/logs/agent-I.log).
+// An agent's end-of-run counters: the file it writes with --stats (the launcher passes
+// DIR/logs/agent-I.stats.json); -1 for a counter the file lacks.
 struct AgentFigures {
   std::int64_t steps = -1, positions_received = -1, box_changes = -1, ack_timeouts = -1;
   std::int64_t queries = -1, query_timeouts = -1, unverified_steps = -1, certain_box_misses = -1;
   std::int64_t write_refusals = -1, lost_writes = -1;
 };
 
-AgentFigures agent_figures(const fs::path& log) {
-  const std::string text = slurp(log);
+AgentFigures agent_figures(const fs::path& stats) {
+  const nlohmann::json j = nlohmann::json::parse(slurp(stats));
+  const auto get = [&](const char* key) { return j.value(key, std::int64_t{-1}); };
   AgentFigures f;
-  auto grab = [&](const std::string& pattern, std::int64_t& v) {
-    std::smatch m;
-    if (std::regex_search(text, m, std::regex(pattern))) v = std::stoll(m[1].str());
-  };
-  grab(R"((\d+) steps; positions received)", f.steps);
-  grab(R"(positions received (\d+))", f.positions_received);
-  grab(R"(box changes (\d+))", f.box_changes);
-  grab(R"(ack timeouts (\d+))", f.ack_timeouts);
-  grab(R"(write refusals (\d+))", f.write_refusals);
-  grab(R"(lost writes (\d+))", f.lost_writes);
-  grab(R"(position queries (\d+))", f.queries);
-  grab(R"(query timeouts (\d+))", f.query_timeouts);
-  grab(R"(unverified steps (\d+))", f.unverified_steps);
-  grab(R"(certain-box misses (\d+))", f.certain_box_misses);
+  f.steps = get("steps");
+  f.positions_received = get("positions_received");
+  f.box_changes = get("box_changes");
+  f.ack_timeouts = get("ack_timeouts");
+  f.write_refusals = get("write_refusals");
+  f.lost_writes = get("lost_writes");
+  f.queries = get("queries");
+  f.query_timeouts = get("query_timeouts");
+  f.unverified_steps = get("unverified_steps");
+  f.certain_box_misses = get("certain_box_misses");
   return f;
 }
 
@@ -363,7 +360,7 @@ void check_lockstep_run(const std::string& tag, const std::string& yaml, int dom
   ASSERT_EQ(rt["agents"].size(), static_cast<std::size_t>(n));
   EXPECT_EQ(rt["world_lost_writes"], 0);
   for (int i = 0; i < n; ++i) {
-    const AgentFigures f = agent_figures(dist / "logs" / ("agent-" + std::to_string(i) + ".log"));
+    const AgentFigures f = agent_figures(dist / "logs" / ("agent-" + std::to_string(i) + ".stats.json"));
     EXPECT_EQ(f.steps, ref.steps) << "agent " << i;
     EXPECT_EQ(f.unverified_steps, 0) << "agent " << i;
     EXPECT_EQ(f.ack_timeouts, 0) << "agent " << i;
