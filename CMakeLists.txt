@@ -34,16 +34,19 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
+# The pure core first, then the transport over Fast DDS, then the processes (their DDS-free node
+# libraries build without Fast DDS), the tools, the tests. docs/architecture.md has the picture.
 add_subdirectory(common)
-add_subdirectory(tools)
 if(UAVINSPECT_BUILD_DDS)
   find_package(fastcdr REQUIRED)
   find_package(fastrtps 2.9 REQUIRED)
   add_subdirectory(idl)
-  add_subdirectory(agent)
-  add_subdirectory(world_sim)
-  add_subdirectory(launcher)
+  add_subdirectory(dds)
 endif()
+add_subdirectory(agent)
+add_subdirectory(world_sim)
+add_subdirectory(launcher)
+add_subdirectory(tools)
 
 if(UAVINSPECT_BUILD_TESTS)
   enable_testing()

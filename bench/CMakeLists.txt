@@ -1,2 +1,2 @@
 add_executable(bench_agent_step bench_agent_step.cpp)
-target_link_libraries(bench_agent_step PRIVATE uavinspect_core benchmark::benchmark uavinspect_warnings)
+target_link_libraries(bench_agent_step PRIVATE uavinspect_agent benchmark::benchmark uavinspect_warnings)

@@ -1,7 +1,7 @@
 // One agent's control step (cell, M_V, C_V, control) at the paper's 132 targets and at 10^4.
 #include <benchmark/benchmark.h>
 
-#include "uavinspect/agent_core.hpp"
+#include "uavinspect/agent/agent_core.hpp"
 
 namespace uavinspect {
 namespace {
@@ -29,8 +29,8 @@ SurfaceMesh grid_box(const Box& b, int nx, int ny, int nz) {
   return m;
 }
 
-std::shared_ptr<World> make_world(bool large) {
-  auto w = std::make_shared<World>();
+std::shared_ptr<Scenario> make_world(bool large) {
+  auto w = std::make_shared<Scenario>();
   w->config = default_scenario();
   w->config.law = LawVariant::kPaperNormalised;
   const Box& q = w->config.region;

@@ -1,48 +1,57 @@
-# The pure core. No DDS include anywhere below this folder. Split into small libraries so that a
-# change to one part does not rebuild the CGAL translation units (35-55 s each).
+# The pure core: one folder and one library per component, each with its own
+# include/uavinspect/<component>/ and linking only the components below it, so that an include
+# of a component above fails to compile (and tests/architecture checks the order by text too).
+# No DDS include anywhere below this folder. CGAL only in object/src/cgal_*.cpp.
+# The order, lowest first (docs/architecture.md):
+#   base < geometry < density < object < config < paper < planning < scenario < agent
+#        < transport < mission
 
-# Geometry and density: Eigen only.
-add_library(uavinspect_geometry STATIC
-  src/polytope.cpp
-  src/voronoi.cpp
-  src/density.cpp
-)
-target_include_directories(uavinspect_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(uavinspect_geometry PUBLIC Eigen3::Eigen PRIVATE uavinspect_warnings)
+# uavinspect_component(NAME [SOURCES ...] [DEPS ...] [PRIVATE_DEPS ...])
+# Defines uavinspect_NAME from common/NAME/src/SOURCES with common/NAME/include as its public
+# include folder; DEPS are public (their headers appear in this component's), PRIVATE_DEPS not.
+function(uavinspect_component name)
+  cmake_parse_arguments(C "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  set(target uavinspect_${name})
+  if(C_SOURCES)
+    list(TRANSFORM C_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/${name}/src/)
+    add_library(${target} STATIC ${C_SOURCES})
+    target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${name}/include)
+    target_link_libraries(${target} PUBLIC ${C_DEPS} PRIVATE ${C_PRIVATE_DEPS} uavinspect_warnings)
+  else()
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/${name}/include)
+    target_link_libraries(${target} INTERFACE ${C_DEPS})
+  endif()
+endfunction()
 
-# Object model. CGAL is confined to the three cgal_*.cpp files; object_model.hpp is CGAL-free.
-add_library(uavinspect_object STATIC
-  src/object_model.cpp
-  src/cgal_mesh_io.cpp
-  src/cgal_reconstruction.cpp
-  src/cgal_surface_distance.cpp
-)
-target_include_directories(uavinspect_object PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(uavinspect_object PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL uavinspect_warnings)
-
-# Config: yaml-cpp.
-add_library(uavinspect_config STATIC
-  src/config.cpp
-)
-target_include_directories(uavinspect_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(uavinspect_config PUBLIC Eigen3::Eigen uavinspect_object PRIVATE yaml-cpp uavinspect_warnings)
-
-# Inspection, control, dynamics, the per-agent step and the in-process mission runner.
-add_library(uavinspect_core STATIC
-  src/inspection.cpp
-  src/control.cpp
-  src/dynamics.cpp
-  src/world.cpp
-  src/agent_core.cpp
-  src/complete_law.cpp
-  src/velocity_filter.cpp
-  src/routing.cpp
-  src/tour.cpp
-  src/mission.cpp
-  src/results.cpp
-  src/quadrotor.cpp
-)
-target_include_directories(uavinspect_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(uavinspect_core
-  PUBLIC uavinspect_geometry uavinspect_object uavinspect_config
-  PRIVATE nlohmann_json::nlohmann_json uavinspect_warnings)
+# Vec3, InputError, the law and inspection-rule enums.
+uavinspect_component(base DEPS Eigen3::Eigen)
+# Box, convex polytopes and their clipping, Voronoi cells (eq. (8)).
+uavinspect_component(geometry SOURCES polytope.cpp voronoi.cpp DEPS uavinspect_base)
+# The density (12) and the cell integrals (11).
+uavinspect_component(density SOURCES density.cpp DEPS uavinspect_geometry)
+# The object model: meshes, point clouds, targets, surface distance. CGAL stays in the three
+# cgal_*.cpp files behind the CGAL-free object_model.hpp.
+uavinspect_component(object
+  SOURCES object_model.cpp cgal_mesh_io.cpp cgal_reconstruction.cpp cgal_surface_distance.cpp
+  DEPS uavinspect_geometry PRIVATE_DEPS CGAL::CGAL)
+# The scenario schema: strict YAML in, YAML out.
+uavinspect_component(config SOURCES config.cpp config_writer.cpp text.cpp
+  DEPS uavinspect_geometry PRIVATE_DEPS yaml-cpp)
+# The paper's pieces: inspection (13), the paper laws (15), (18)-(20), dynamics (1)-(6).
+uavinspect_component(paper SOURCES inspection.cpp control.cpp dynamics.cpp quadrotor.cpp
+  DEPS uavinspect_base)
+# The goal-seeking laws: routing graph, tours, the velocity safety filter, the complete law.
+uavinspect_component(planning SOURCES routing.cpp tour.cpp velocity_filter.cpp complete_law.cpp
+  DEPS uavinspect_paper uavinspect_config uavinspect_object)
+# A scenario built from a config: the object, targets, projections, starts, routing graph.
+uavinspect_component(scenario SOURCES scenario.cpp load_object.cpp start_positions.cpp
+  DEPS uavinspect_planning)
+# The per-agent step of Algorithm 1 and its messages.
+uavinspect_component(agent SOURCES agent_core.cpp
+  DEPS uavinspect_scenario uavinspect_density)
+# What agents and the world send and receive, and the in-memory bus.
+uavinspect_component(transport DEPS uavinspect_agent)
+# The in-process mission runner, ground truth, results files.
+uavinspect_component(mission SOURCES mission.cpp results.cpp
+  DEPS uavinspect_transport PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -1,8 +1,6 @@
-# idl: the topics of the distributed runtime as a contract (docs/topics.md).
-# fastddsgen runs at build time; its output goes to ONE static library, uavinspect_msgs.
-# uavinspect_dds is the thin shared layer every runtime process uses: the QoS profiles
-# (config/qos.xml, embedded), participant creation, topic names and conversions between the
-# generated types and the core's structs.
+# idl: the topics of the distributed runtime as a contract (docs/topics.md), and nothing else.
+# fastddsgen runs at build time; its output goes to ONE static library, uavinspect_msgs. The
+# Fast DDS transport built on it is dds/.
 
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
@@ -32,18 +30,3 @@ add_library(uavinspect_msgs STATIC ${GEN_SOURCES})
 target_include_directories(uavinspect_msgs SYSTEM PUBLIC ${GEN_DIR})
 target_link_libraries(uavinspect_msgs PUBLIC fastrtps fastcdr)
 set_target_properties(uavinspect_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
-# The QoS profile file is compiled in, so the loopback-only default is always in force.
-set(QOS_XML ${PROJECT_SOURCE_DIR}/config/qos.xml)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${QOS_XML})
-file(READ ${QOS_XML} UAVINSPECT_QOS_XML)
-configure_file(src/embedded_qos.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_qos.cpp @ONLY)
-
-add_library(uavinspect_dds STATIC
-  src/runtime.cpp
-  src/convert.cpp
-  src/type_objects.cpp
-  src/process.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/embedded_qos.cpp)
-target_include_directories(uavinspect_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(uavinspect_dds PUBLIC uavinspect_msgs uavinspect_core PRIVATE uavinspect_warnings)

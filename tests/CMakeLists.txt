@@ -1,10 +1,16 @@
 include(GoogleTest)
 
-# One executable per area; each links only the library it tests so that editing one area does not
-# relink the others.
-function(uavinspect_test name)
+# The tests mirror the tree: tests/<component>/test_*.cpp for each component of common/ (see
+# common/CMakeLists.txt for the order), tests/nodes for the DDS-free process logic, tests/launcher,
+# tests/tools, tests/integration for the real processes over DDS. Each executable links only the
+# library it tests, so that editing one area does not relink the others; tests/support holds the
+# helpers they share.
+
+# uavinspect_test(FOLDER NAME LIBS ...): tests/FOLDER/NAME.cpp as the executable NAME.
+function(uavinspect_test folder name)
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
-  add_executable(${name} ${name}.cpp)
+  add_executable(${name} ${folder}/${name}.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main uavinspect_warnings)
   target_compile_definitions(${name} PRIVATE
     UAVINSPECT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -12,24 +18,30 @@ function(uavinspect_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-uavinspect_test(test_polytope_voronoi LIBS uavinspect_geometry)
-uavinspect_test(test_density LIBS uavinspect_geometry)
-uavinspect_test(test_object_model LIBS uavinspect_object)
-uavinspect_test(test_surface_distance LIBS uavinspect_object)
-uavinspect_test(test_config LIBS uavinspect_config)
-uavinspect_test(test_inspection LIBS uavinspect_core)
-uavinspect_test(test_control LIBS uavinspect_core)
-uavinspect_test(test_dynamics LIBS uavinspect_core)
-uavinspect_test(test_mission LIBS uavinspect_core nlohmann_json::nlohmann_json)
-uavinspect_test(test_complete_law LIBS uavinspect_core)
+uavinspect_test(geometry test_polytope_voronoi LIBS uavinspect_geometry)
+uavinspect_test(density test_density LIBS uavinspect_density)
+uavinspect_test(object test_object_model LIBS uavinspect_object)
+uavinspect_test(object test_surface_distance LIBS uavinspect_object)
+uavinspect_test(config test_config LIBS uavinspect_config)
+uavinspect_test(scenario test_scenario LIBS uavinspect_scenario)
+uavinspect_test(paper test_inspection LIBS uavinspect_paper)
+uavinspect_test(paper test_control LIBS uavinspect_paper)
+uavinspect_test(paper test_dynamics LIBS uavinspect_paper)
+uavinspect_test(paper test_quadrotor LIBS uavinspect_paper)
+uavinspect_test(planning test_velocity_filter LIBS uavinspect_planning)
+uavinspect_test(planning test_routing LIBS uavinspect_scenario)
+uavinspect_test(planning test_complete_law LIBS uavinspect_mission)
+uavinspect_test(mission test_mission LIBS uavinspect_mission nlohmann_json::nlohmann_json)
+# The process logic without DDS: AgentNode and WorldCore over the in-memory bus.
+uavinspect_test(nodes test_agent_node LIBS uavinspect_agent_node uavinspect_world_core)
+# What the launcher adds to runtime.json (no DDS in the library itself).
+uavinspect_test(launcher test_launcher_report LIBS uavinspect_launcher_report)
 # Runs the built uavinspect-plot (and gnuplot) on small results directories it makes with the core.
-uavinspect_test(test_plot LIBS uavinspect_core)
+uavinspect_test(tools test_plot LIBS uavinspect_mission)
 add_dependencies(test_plot uavinspect-plot)
 target_compile_definitions(test_plot PRIVATE UAVINSPECT_PLOT_EXE="$<TARGET_FILE:uavinspect-plot>")
 
-# The distributed runtime (issue 4): only with the Fast DDS processes.
+# The distributed runtime over real DDS: only with the Fast DDS processes.
 if(UAVINSPECT_BUILD_DDS)
-  # What the launcher adds to runtime.json (no DDS in the library itself).
-  uavinspect_test(test_launcher_report LIBS uavinspect_launcher_report)
   add_subdirectory(integration)
 endif()

@@ -31,7 +31,7 @@
 #include <string_view>
 #include <vector>
 
-#include "uavinspect/types.hpp"
+#include "uavinspect/base/types.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <iostream>
 #include <string>
 
-#include "uavinspect/results.hpp"
+#include "uavinspect/mission/results.hpp"
 
 int main(int argc, char** argv) {
   using namespace uavinspect;
@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   }
   try {
     const ScenarioConfig cfg = config_file.empty() ? default_scenario() : load_config(config_file);
-    const auto world = World::build(cfg);
+    const auto world = Scenario::build(cfg);
     std::fprintf(stderr, "uavinspect-sim: %s, %d UAVs, %zu targets, law %s, rule %s, dt %.4g s\n",
                  cfg.source.c_str(), cfg.uav_count, world->targets.size(), to_string(cfg.law),
                  to_string(cfg.inspection_rule), cfg.dt);

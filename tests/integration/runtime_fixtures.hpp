@@ -19,7 +19,7 @@
 #include <thread>
 #include <vector>
 
-#include "uavinspect/runtime/dds.hpp"
+#include "uavinspect/dds/participant.hpp"
 
 namespace uavinspect::it {
 

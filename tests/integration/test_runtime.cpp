@@ -21,13 +21,13 @@
 #include <sstream>
 #include <thread>
 
-#include "uavinspect/config.hpp"
-#include "uavinspect/results.hpp"
-#include "uavinspect/runtime/dds.hpp"
-#include "uavinspect/runtime/process.hpp"
+#include "uavinspect/config/config.hpp"
+#include "uavinspect/mission/results.hpp"
+#include "uavinspect/dds/participant.hpp"
+#include "uavinspect/dds/process.hpp"
 #include "uavinspect_msgs.h"
 #include "runtime_fixtures.hpp"
-#include "uavinspect/voronoi.hpp"
+#include "uavinspect/geometry/voronoi.hpp"
 
 namespace uavinspect {
 namespace {
@@ -69,7 +69,7 @@ void check_lockstep_run(const std::string& tag, const std::string& yaml, int dom
   ASSERT_EQ(exit_code(st), 3) << slurp(tmp.path() / "launcher.log");
 
   // The in-process reference from the same file.
-  const auto world = World::build(load_config(cfg));
+  const auto world = Scenario::build(load_config(cfg));
   MissionOptions opt;
   opt.stall_window = 30;
   run.ref = run_mission(world, opt);

@@ -1,0 +1,337 @@
+#include "uavinspect/agent_node/agent_node.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <iterator>
+#include <limits>
+
+namespace uavinspect::agent {
+
+Box filter_box(const PositionFilter& f) {
+  const Vec3 h = Vec3::Constant(f.half_width);
+  return Box{f.centre - h, f.centre + h};
+}
+
+bool box_contains(const Box& outer, const Box& inner) {
+  return (inner.lo.array() >= outer.lo.array()).all() && (inner.hi.array() <= outer.hi.array()).all();
+}
+
+namespace {
+
+Box grown(const Box& b, double m) {
+  const Vec3 d = Vec3::Constant(m);
+  return Box{b.lo - d, b.hi + d};
+}
+
+Box intersection(const Box& a, const Box& b) {
+  return Box{a.lo.cwiseMax(b.lo), a.hi.cwiseMin(b.hi)};  // lo > hi somewhere: empty
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// The reader's first box is in its creation QoS: every writer filters with it from the match on.
+constexpr std::int64_t kCreation = std::numeric_limits<std::int64_t>::min() / 2;
+
+std::string fmt17(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+}  // namespace
+
+AgentNode::AgentNode(std::shared_ptr<const Scenario> world, int id, BoxPolicy policy)
+    : world_(world), id_(id), policy_(policy), core_(std::move(world), id) {}
+
+PositionMsg AgentNode::announce() {
+  KinematicState s;
+  s.p = world_->starts[static_cast<std::size_t>(id_)];
+  const PositionMsg m = core_.announce(s);
+  const PositionFilter& f = core_.filter();
+  const double half = f.half_width;
+  box_ = grown(relevant(f), std::max(policy_.grow_min, policy_.grow_fraction * half));
+  box_history_.assign(1, BoxEntry{kCreation, -kInf, box_});
+  published_[m.step] = m;
+  announced_ = true;
+  return m;
+}
+
+void AgentNode::on_position(const PositionMsg& m) {
+  if (m.sender == id_ || m.sender < 0 || m.sender >= world_->config.uav_count) return;
+  ++counters_.positions_received;
+  auto& per = positions_[m.sender];
+  per[m.step] = m;
+  // Keep the few newest steps: lock-step needs k-1 while k may already have arrived.
+  while (per.size() > 4) per.erase(per.begin());
+}
+
+void AgentNode::on_bitset(const BitsetMsg& m, int recipient) {
+  if (m.sender == id_ || m.sender < 0 || m.sender >= world_->config.uav_count) return;
+  ++counters_.bitsets_received;
+  if (debug_) {
+    *debug_ << "bitset," << last_step_ << ',' << m.sender << ',' << m.step << ',' << recipient
+            << '\n';
+  }
+  if (recipient != id_) return;  // the filter should make this impossible; never use it
+  auto& per = bitsets_[m.sender];
+  per[m.step] = m;
+  while (per.size() > 4) per.erase(per.begin());
+}
+
+void AgentNode::drop(int j) {
+  if (j == id_ || !dropped_.insert(j).second) return;
+  core_.drop_neighbour(j);
+  positions_.erase(j);
+  bitsets_.erase(j);
+}
+
+void AgentNode::on_peer_lost(int sender) {
+  if (mode_ == Mode::kRealtime) drop(sender);
+}
+
+Box AgentNode::relevant(const PositionFilter& request) const {
+  const Box& q = world_->config.region;
+  const Box limit = grown(q, policy_.region_margin_fraction * q.diameter());
+  const Box r = filter_box(request);
+  Box c{r.lo.cwiseMax(limit.lo), r.hi.cwiseMin(limit.hi)};
+  c.hi = c.hi.cwiseMax(c.lo);  // empty intersections collapse to a point
+  return c;
+}
+
+void AgentNode::update_box(const PositionFilter& request, std::int64_t k) {
+  const Box r = relevant(request);
+  const double margin = std::max(policy_.grow_min, policy_.grow_fraction * request.half_width);
+  const double keep = policy_.keep_fraction * margin;
+  const bool near_edge = !box_contains(grown(box_, -keep), r);
+  const bool too_big = box_.volume() > policy_.shrink_ratio * grown(r, margin).volume();
+  if (near_edge || too_big) {
+    box_ = grown(r, margin);
+    box_history_.push_back(BoxEntry{k, kInf, box_});
+    ++counters_.box_changes;
+  }
+}
+
+std::size_t AgentNode::settled_index(std::int64_t k) const {
+  // Every step k-1 position was written after this node's step k-2 had been called (real time
+  // may skip steps: the newest recorded step before it is an earlier, so safe, bound).
+  const auto w = step_wall_.upper_bound(k - 2);
+  const double written_after = w == step_wall_.begin() ? -kInf : std::prev(w)->second;
+  std::size_t s = 0;
+  for (std::size_t i = 0; i < box_history_.size(); ++i) {
+    const BoxEntry& e = box_history_[i];
+    if (e.set_at == kCreation ||
+        (e.set_at <= k - 1 - policy_.settle_steps && e.stamp + policy_.settle_wall_s <= written_after)) {
+      s = i;
+    }
+  }
+  return s;
+}
+
+Box AgentNode::certain_box(std::int64_t k) const {
+  // The writers apply the newest parameters they received, in order; every box from the newest
+  // surely received one on may be the one a writer applied (or, when it filtered with an older
+  // one, the one this reader re-evaluated with on arrival).
+  const std::size_t s = settled_index(k);
+  Box c = box_history_[s].box;
+  for (std::size_t i = s + 1; i < box_history_.size(); ++i) {
+    if (box_history_[i].set_at <= k - 1) c = intersection(c, box_history_[i].box);
+  }
+  return c;
+}
+
+const runtime::PositionQueryMsg* AgentNode::pending_query() const {
+  return pending_ ? &pending_->query : nullptr;
+}
+
+void AgentNode::on_reply(const runtime::PositionReplyMsg& r) {
+  if (!pending_ || r.recipient != id_ || r.step != pending_->query.step) return;
+  if (!pending_->awaited.count(r.sender) || pending_->replies.count(r.sender)) return;
+  if (r.inside && (r.position.sender != r.sender || r.position.step != r.step)) return;
+  ++counters_.replies_received;
+  if (r.inside) ++counters_.reply_positions;
+  pending_->replies.emplace(r.sender, r);
+}
+
+bool AgentNode::replies_complete() const {
+  return !pending_ || pending_->replies.size() == pending_->awaited.size();
+}
+
+std::vector<int> AgentNode::awaited() const {
+  std::vector<int> out;
+  if (!pending_) return out;
+  for (int j : pending_->awaited) {
+    if (!pending_->replies.count(j)) out.push_back(j);
+  }
+  return out;
+}
+
+void AgentNode::abandon_query() {
+  if (!pending_ || pending_->abandoned) return;
+  pending_->abandoned = true;
+  ++counters_.query_timeouts;
+}
+
+std::optional<runtime::PositionReplyMsg> AgentNode::answer(const runtime::PositionQueryMsg& q) {
+  if (q.sender == id_ || q.sender < 0 || q.sender >= world_->config.uav_count) return std::nullopt;
+  const auto it = published_.find(q.step);
+  if (it == published_.end()) return std::nullopt;
+  runtime::PositionReplyMsg r;
+  r.sender = id_;
+  r.recipient = q.sender;
+  r.step = q.step;
+  r.inside = q.filter.passes(it->second.position);
+  if (r.inside) {
+    r.position = it->second;
+  } else {
+    r.position.sender = id_;
+    r.position.step = q.step;
+    r.position.position = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
+  ++counters_.replies_sent;
+  return r;
+}
+
+std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state, double wall_s) {
+  if (!announced_) announce();
+  if (state.step <= last_step_) {
+    ++counters_.stale_states;
+    return std::nullopt;
+  }
+  const std::int64_t k = state.step;
+  mode_ = state.mode == runtime::ClockMode::kRealtime ? Mode::kRealtime : Mode::kLockstep;
+  if (pending_ && pending_->query.step != k - 1) pending_.reset();  // a newer state overtook it
+  if (step_wall_.emplace(k, wall_s).second) {
+    for (BoxEntry& e : box_history_) {
+      if (e.stamp == kInf) e.stamp = wall_s;  // set at the end of an earlier step
+    }
+    while (step_wall_.size() > 4) step_wall_.erase(step_wall_.begin());
+  }
+
+  // The world's view of who is alive (lock-step: the only source, so drops are simultaneous).
+  for (std::size_t j = 0; j < state.alive.size(); ++j) {
+    if (state.alive[j] == 0) drop(static_cast<int>(j));
+  }
+
+  // The step k-1 positions are those inside the box in force at their writers; the core's
+  // request must lie inside every box that may have been in force then.
+  const PositionFilter filter = core_.filter();
+  const Box certain = certain_box(k);
+  const bool covered = box_contains(certain, relevant(filter));
+  box_history_.erase(box_history_.begin(),
+                     box_history_.begin() + static_cast<std::ptrdiff_t>(settled_index(k)));
+  if (!covered && mode_ == Mode::kLockstep) {
+    if (!pending_) {
+      Pending p;
+      p.query.sender = id_;
+      p.query.step = k - 1;
+      p.query.filter = filter;
+      for (int j = 0; j < world_->config.uav_count; ++j) {
+        if (j != id_ && !dropped_.count(j)) p.awaited.insert(j);
+      }
+      pending_ = std::move(p);
+      ++counters_.queries;
+      ++counters_.box_uncovered;
+      if (!replies_complete()) return std::nullopt;  // ask first (no peer alive: nothing to ask)
+    } else if (!replies_complete() && !pending_->abandoned) {
+      return std::nullopt;
+    }
+  } else if (!covered) {
+    ++counters_.box_uncovered;
+  }
+  const bool answered = pending_.has_value();
+  if (answered && !replies_complete()) ++counters_.unverified_steps;
+  if (answered && debug_) {
+    *debug_ << "query," << k << ',' << pending_->replies.size() << ',' << pending_->awaited.size()
+            << '\n';
+  }
+
+  AgentInput in;
+  in.step = k;
+  in.t = state.t;
+  in.measured = state.s;
+  for (int j = 0; j < world_->config.uav_count; ++j) {
+    if (j == id_ || dropped_.count(j)) continue;
+    const PositionMsg* m = nullptr;
+    const auto per = positions_.find(j);
+    if (answered) {
+      const auto rep = pending_->replies.find(j);
+      if (rep != pending_->replies.end()) {
+        // The peer's own record decides. A replied position inside the certain box must have
+        // come through the reader as well; if not, a box took longer than settle_wall_s to reach
+        // that writer, and steps without a query may have missed positions too.
+        const runtime::PositionReplyMsg& a = rep->second;
+        if (a.inside && certain.contains(a.position.position) &&
+            (per == positions_.end() || !per->second.count(k - 1))) {
+          ++counters_.certain_box_misses;
+        }
+        if (a.inside) in.positions.push_back(a.position);
+        continue;
+      }
+    }
+    if (per != positions_.end()) {
+      if (mode_ == Mode::kLockstep) {
+        auto it = per->second.find(k - 1);
+        if (it != per->second.end()) m = &it->second;
+      } else if (!per->second.empty()) {
+        m = &per->second.rbegin()->second;
+      }
+    }
+    if (m != nullptr && filter.passes(m->position)) in.positions.push_back(*m);
+  }
+  pending_.reset();
+  for (auto& [sender, per] : bitsets_) {
+    if (dropped_.count(sender)) continue;
+    if (mode_ == Mode::kLockstep) {
+      auto it = per.find(k - 1);
+      if (it != per.end()) in.bitsets.push_back(it->second);
+    } else {
+      for (auto& [s, b] : per) in.bitsets.push_back(b);
+      per.clear();
+    }
+  }
+  std::uint32_t words = 0;
+  for (const BitsetMsg& b : in.bitsets) words += static_cast<std::uint32_t>(b.words.size());
+
+  StepResult r;
+  r.out = core_.step(in);
+  last_step_ = k;
+  ++counters_.steps;
+  if (!r.out.diag.radius_sufficient) ++counters_.radius_misses;
+  counters_.positions_used += static_cast<std::int64_t>(in.positions.size());
+  counters_.bitsets_used += static_cast<std::int64_t>(in.bitsets.size());
+  counters_.bitset_words_used += words;
+
+  runtime::CommandMsg& c = r.command;
+  c.sender = id_;
+  c.step = k;
+  c.t = state.t;
+  c.u = r.out.u;
+  c.cell_cost = r.out.diag.integrals.cost;
+  c.cell_volume = r.out.diag.cell.polytope.empty() ? 0.0 : r.out.diag.cell.polytope.volume();
+  c.radius_sufficient = r.out.diag.radius_sufficient;
+  c.positions_used = static_cast<std::uint32_t>(in.positions.size());
+  c.bitsets_used = static_cast<std::uint32_t>(in.bitsets.size());
+  c.bitset_words_used = words;
+
+  if (debug_) {
+    *debug_ << "cell," << k << ',' << fmt17(c.cell_volume) << ',';
+    for (std::size_t n = 0; n < r.out.diag.cell.neighbours.size(); ++n) {
+      *debug_ << (n ? ";" : "") << r.out.diag.cell.neighbours[n];
+    }
+    // The generator of this step's cell: the own position published at step k-1.
+    const Vec3 g = k == 0 ? world_->starts[static_cast<std::size_t>(id_)] : generator_of_step_;
+    *debug_ << ',' << fmt17(g.x()) << ',' << fmt17(g.y()) << ',' << fmt17(g.z()) << '\n';
+  }
+  generator_of_step_ = state.s.p;
+
+  published_[k] = r.out.position;
+  while (published_.size() > 8) published_.erase(published_.begin());
+
+  // Both modes follow the request (hysteresis); in lock-step a box that may not have reached
+  // every writer yet is covered by the query above, never guessed.
+  const Box before = box_;
+  update_box(r.out.filter, k);
+  if (!box_contains(box_, before) || !box_contains(before, box_)) r.new_box = box_;
+  return r;
+}
+
+}  // namespace uavinspect::agent

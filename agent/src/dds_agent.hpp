@@ -1,0 +1,88 @@
+#pragma once
+/// @file dds_agent.hpp The agent process's DDS adapter: creates the entities in order, checks
+/// that its id is free, waits for the world and its peers, then feeds AgentNode with samples and
+/// publishes what it returns. docs/runtime.md describes the life cycle.
+#include <atomic>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "uavinspect/agent_node/agent_node.hpp"
+#include "uavinspect/dds/participant.hpp"
+#include "uavinspect/dds/process.hpp"
+
+namespace uavinspect::agent {
+
+struct AgentOptions {
+  std::string config_file;
+  int id = -1;
+  int agents = 0;                      ///< > 0 overrides uavs.count
+  runtime::TransportOptions transport;
+  double startup_timeout = 60.0;       ///< [s] wall: waiting for the world and the peers
+  double ack_timeout = 5.0;            ///< [s] wall: lock-step wait for acknowledgements (a
+                                       ///< dead reader is unmatched within the 3 s lease), and
+                                       ///< for the replies to a position query
+  double id_check_time = 1.0;          ///< [s] wall: discovery time before the id is judged free
+  double world_lost_timeout = 3.0;     ///< [s] wall: without the world before giving up
+  std::string debug_log;               ///< empty: none
+  /// Empty: none. Else the end-of-run counters as one JSON object (the launcher merges them into
+  /// runtime.json, docs/runtime.md), written when the agent stops stepping for any reason.
+  std::string stats_file;
+};
+
+/// Exit codes of uavinspect-agent.
+enum ExitCode : int {
+  kExitOk = 0,          ///< the world ended the mission
+  kExitInternal = 1,
+  kExitInput = 2,       ///< bad config or command line
+  kExitRefused = 4,     ///< id outside 0..N-1 or already alive
+  kExitWorldLost = 5,   ///< no world within startup_timeout, or the world disappeared
+};
+
+class AgentApp {
+ public:
+  /// Loads the config and builds the world (InputError on bad input, naming file and key).
+  explicit AgentApp(AgentOptions options);
+  ~AgentApp();
+  /// Creates the DDS entities and runs until the world ends the mission, stop() is called or
+  /// the world is lost. Returns an ExitCode.
+  int run();
+  /// Thread-safe; returns from run() soon.
+  void stop();
+
+ private:
+  struct Dds;
+  int run_checked();
+  bool id_is_free(std::string& who);
+  void publish_hello(runtime::AgentPhase phase, std::uint32_t peers);
+  /// Writes a sample through runtime::write_sample (retried while refused, for ack_timeout).
+  void put(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what);
+  bool wait_ready();
+  void pump();
+  /// Takes positions, bitsets, queries (answered at once), replies and the mission status.
+  void take_exchange();
+  void step_on(const runtime::StateMsg& s);
+  /// Writes opt_.stats_file (when set); `outcome` says why the agent stopped.
+  void write_stats(const char* outcome) const;
+
+  AgentOptions opt_;
+  std::shared_ptr<const Scenario> world_;
+  std::unique_ptr<AgentNode> node_;
+  runtime::Wakeup wake_;
+  std::unique_ptr<Dds> dds_;
+  std::atomic<bool> stop_{false};
+  std::ofstream debug_;
+  std::int64_t start_ns_ = 0;
+  std::int64_t ack_timeouts_ = 0;
+  std::int64_t write_refusals_ = 0;  ///< writes Fast DDS refused and that were retried
+  std::int64_t lost_writes_ = 0;     ///< writes still refused after ack_timeout: sample lost
+  std::string who_;                  ///< "uavinspect-agent I", the prefix of messages
+  double compute_s_ = 0.0, ack_s_ = 0.0;  ///< [s] wall in AgentNode::step / acknowledgements
+  double query_s_ = 0.0;                  ///< [s] wall waiting for position replies
+  std::int64_t sent_samples_ = 0, sent_bytes_ = 0;
+  int mission_phase_ = -1;
+  bool world_seen_ = false;
+  std::string refused_by_;  ///< set when another live agent holds this id
+};
+
+}  // namespace uavinspect::agent

@@ -1,0 +1,133 @@
+#pragma once
+/// @file agent_core.hpp The per-agent step of Algorithm 1: what one UAV computes each control
+/// step from its own measured state and its neighbours' messages. The same class runs inside the
+/// in-process mission runner and inside the agent process (behind a DDS adapter), so an
+/// in-process run is the exact reference for a distributed one.
+///
+/// Message timing (docs/architecture.md): messages an agent receives at step k were sent at
+/// step k-1. Every agent builds its cell at step k from the positions published at step k-1
+/// (its own included), so the team's cells at a step are one consistent Voronoi partition;
+/// the control then uses the fresh measured state of step k.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "uavinspect/density/density.hpp"
+#include "uavinspect/planning/complete_law.hpp"
+#include "uavinspect/paper/dynamics.hpp"
+#include "uavinspect/paper/inspection.hpp"
+#include "uavinspect/geometry/voronoi.hpp"
+#include "uavinspect/scenario/scenario.hpp"
+
+namespace uavinspect {
+
+/// A UAV's shared position (topic "position"): sender id, the step it was measured at, position.
+struct PositionMsg {
+  int sender = 0;
+  std::int64_t step = -1;  ///< -1: the announcement before step 0
+  double t = 0.0;          ///< [s] simulated time of the measurement
+  Vec3 position = Vec3::Zero();  ///< [m] earth frame
+};
+
+/// A UAV's inspection-status set (topic "bitset"), addressed to its Voronoi neighbours.
+struct BitsetMsg {
+  int sender = 0;
+  std::int64_t step = 0;
+  double t = 0.0;
+  std::vector<std::uint64_t> words;  ///< bit l = target l inspected
+  std::uint32_t count = 0;           ///< inspected targets (check against words)
+  std::uint32_t version = 0;         ///< increases whenever the sender's set changes
+  std::vector<int> recipients;       ///< the sender's Voronoi neighbours when it was sent
+};
+
+struct AgentInput {
+  std::int64_t step = 0;
+  double t = 0.0;                      ///< [s] simulated time of the measurement
+  KinematicState measured;             ///< own measured state at step `step`
+  std::vector<PositionMsg> positions;  ///< what the position filter let through (sent at step-1)
+  std::vector<BitsetMsg> bitsets;      ///< bitsets addressed to this agent (sent at step-1)
+};
+
+/// What the agent asks of the transport for the next step: positions inside the axis-aligned box
+/// centre +- half_width (a superset of the ball of radius R of Cortes et al.'s adaptive-radius
+/// rule), and bitsets addressed to its id.
+struct PositionFilter {
+  Vec3 centre = Vec3::Zero();
+  double half_width = 0.0;  ///< [m]
+  [[nodiscard]] bool passes(const Vec3& x) const {
+    return ((x - centre).cwiseAbs().array() <= half_width).all();
+  }
+};
+
+struct AgentDiagnostics {
+  VoronoiCell cell;                ///< V_i used this step (built from step-1 positions)
+  CellIntegrals integrals;         ///< M_V, first moment, cost of eq. (9) for this cell
+  Vec3 centroid = Vec3::Zero();    ///< C_V (or the fallback when M_V ~ 0)
+  Vec3 attraction = Vec3::Zero();  ///< u_c, eq. (15)
+  Vec3 repulsion = Vec3::Zero();   ///< u_o, eq. (19)
+  std::size_t newly_inspected = 0; ///< by this agent's own flight this step
+  std::size_t merged = 0;          ///< new bits learned from neighbours this step
+  double needed_radius = 0.0;      ///< 2 max |p_i - vertex|: generators beyond cannot cut V_i
+  bool radius_sufficient = true;   ///< the filter in force covered needed_radius
+};
+
+struct AgentOutput {
+  Vec3 u = Vec3::Zero();                 ///< command [m/s^2], earth frame, eq. (18)
+  PositionMsg position;                  ///< always published
+  std::optional<BitsetMsg> bitset;       ///< published when changed, on a new neighbour, or periodically
+  PositionFilter filter;                 ///< positions wanted at the next step
+  AgentDiagnostics diag;
+};
+
+/// One UAV's controller. Deterministic: the same inputs give bit-identical outputs.
+
+class AgentCore {
+ public:
+  AgentCore(std::shared_ptr<const Scenario> world, int id);
+  ~AgentCore();
+  AgentCore(AgentCore&&) noexcept;
+  AgentCore& operator=(AgentCore&&) noexcept;
+
+  /// The position announcement before step 0 (step = -1), so every agent can build its first
+  /// cell. Also sets the initial filter (all of Q: nothing is known yet).
+  PositionMsg announce(const KinematicState& initial);
+  /// One step of Algorithm 1 (lines 2-9). Messages older than step-1 are ignored.
+  AgentOutput step(const AgentInput& in);
+
+  [[nodiscard]] int id() const { return id_; }
+  [[nodiscard]] const InspectionBits& bits() const { return bits_; }
+  [[nodiscard]] const PositionFilter& filter() const { return filter_; }
+  /// Bitset messages rejected as malformed so far.
+  [[nodiscard]] std::size_t malformed_messages() const { return malformed_; }
+  /// Neighbours lost (e.g. liveliness lost in the distributed runtime) are dropped from the next
+  /// cell; their last position is not used again.
+  void drop_neighbour(int id);
+
+ private:
+  Vec3 command(const AgentInput& in, AgentDiagnostics& d);
+
+  std::shared_ptr<const Scenario> world_;
+  int id_;
+  InspectionBits bits_;
+  GaussianField field_;
+  IntegrationOptions integration_;
+  ExclusionFn exclusion_;
+  PositionFilter filter_;
+  Vec3 generator_ = Vec3::Zero();   ///< own position published at the previous step
+  Vec3 last_position_ = Vec3::Zero();
+  bool have_last_ = false;
+  std::uint32_t version_ = 0;
+  std::int64_t last_bitset_step_ = -1000000;
+  std::vector<int> neighbours_;     ///< N_i of the previous step
+  std::vector<int> dropped_;
+  std::vector<Generator> others_;   ///< generators of the current step
+  std::size_t malformed_ = 0;
+  std::unique_ptr<CompleteLaw> complete_;  ///< set for complete, greedy, centralised-tour
+  std::vector<PeerFix> peers_;             ///< the delivered positions as the law sees them
+};
+
+/// Steps between periodic bitset publications (1 s of simulated time at dt).
+std::int64_t bitset_period_steps(double dt);
+
+}  // namespace uavinspect

@@ -1,0 +1,47 @@
+#pragma once
+/// @file variants.hpp The choices a scenario makes among the laws and inspection rules. They
+/// live below every component that branches on them (paper, planning, config), so the math does
+/// not depend on the config schema.
+
+namespace uavinspect {
+
+enum class LawVariant {
+  kPaperLiteral,     ///< eq. (15) as written: k_p M_V (C_V - p) - k_d v
+  kPaperNormalised,  ///< k_p (C_V - p) - k_d v
+  kComplete,         ///< the default law (docs/algorithm.md, "The complete law")
+  kGreedy,           ///< baseline: nearest uninspected target in the own cell (comparison only)
+  kCentralisedTour,  ///< baseline: offline min-max tours over all targets (comparison only)
+};
+enum class InspectionRule {
+  kPaperHalfSquare,  ///< eq. (13) as written: 1/2 |qbar - p|^2 <= r  (distance <= sqrt(2 r))
+  kRadius,           ///< |qbar - p| <= r
+};
+
+/// The config's spelling of each choice (docs/config.md).
+inline const char* to_string(LawVariant v) {
+  switch (v) {
+    case LawVariant::kPaperLiteral:
+      return "paper-literal";
+    case LawVariant::kPaperNormalised:
+      return "paper-normalised";
+    case LawVariant::kComplete:
+      return "complete";
+    case LawVariant::kGreedy:
+      return "greedy";
+    case LawVariant::kCentralisedTour:
+      return "centralised-tour";
+  }
+  return "unknown";
+}
+
+inline const char* to_string(InspectionRule r) {
+  switch (r) {
+    case InspectionRule::kPaperHalfSquare:
+      return "paper-half-square";
+    case InspectionRule::kRadius:
+      return "radius";
+  }
+  return "unknown";
+}
+
+}  // namespace uavinspect

@@ -1,0 +1,509 @@
+// Scenario configuration: strict YAML parsing (yaml-cpp) and the paper's defaults (Section VI).
+// Schema reference: docs/config.md. The writer is config_writer.cpp; building the object and
+// placing the UAVs belong to the scenario component.
+#include "uavinspect/config/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include "uavinspect/config/text.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+namespace uavinspect {
+namespace {
+
+namespace fs = std::filesystem;
+
+using text::fail;
+using text::fmt;
+using text::index_key;
+
+constexpr std::size_t kMinMaxPoints = 4;
+constexpr std::size_t kMaxMaxPoints = 100'000'000;
+
+/// The start positions of Section VI-B [m].
+const std::array<Vec3, 5> kPaperStarts = {Vec3{10, 20, 15}, Vec3{30, 9, 14}, Vec3{40, 17, 10},
+                                          Vec3{15, 30, 5}, Vec3{25, 20, 10}};
+
+/// YAML text of a node, flow style, for messages (long values are shortened).
+std::string render(const YAML::Node& n) {
+  std::string s;
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar:
+      s = n.Scalar();
+      break;
+    case YAML::NodeType::Sequence: {
+      s = "[";
+      bool first = true;
+      for (const auto& child : n) {
+        if (!first) s += ", ";
+        s += render(child);
+        first = false;
+      }
+      s += "]";
+      break;
+    }
+    case YAML::NodeType::Map: {
+      s = "{";
+      bool first = true;
+      for (const auto& kv : n) {
+        if (!first) s += ", ";
+        s += render(kv.first) + ": " + render(kv.second);
+        first = false;
+      }
+      s += "}";
+      break;
+    }
+    case YAML::NodeType::Null:
+    case YAML::NodeType::Undefined:
+      s = "null";
+      break;
+  }
+  constexpr std::size_t kMaxLen = 100;
+  if (s.size() > kMaxLen) s = s.substr(0, kMaxLen - 3) + "...";
+  return s;
+}
+
+std::string join_key(const std::string& parent, std::string_view name) {
+  return parent.empty() ? std::string(name) : parent + "." + std::string(name);
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+/// A closed interval with optionally open ends, and its wording for messages.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+
+  [[nodiscard]] bool contains(double v) const {
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+  [[nodiscard]] std::string describe() const {
+    const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+    if (has_lo && has_hi) {
+      return std::string("a number in ") + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) +
+             (hi_open ? ")" : "]");
+    }
+    if (has_lo) return std::string("a number ") + (lo_open ? "> " : ">= ") + fmt(lo);
+    if (has_hi) return std::string("a number ") + (hi_open ? "< " : "<= ") + fmt(hi);
+    return "a finite number";
+  }
+};
+constexpr Range kAny{};
+constexpr Range kPositive{0.0, std::numeric_limits<double>::infinity(), true, false};
+constexpr Range kNonNegative{0.0, std::numeric_limits<double>::infinity(), false, false};
+
+/// The entries of one YAML map, checked against the keys it may have.
+class Section {
+ public:
+  Section(const std::string& source, const YAML::Node& node, std::string key,
+          std::initializer_list<std::string_view> allowed)
+      : key_(std::move(key)) {
+    std::string allowed_list;
+    for (const auto a : allowed)
+      allowed_list += (allowed_list.empty() ? "" : ", ") + std::string(a);
+    if (!node.IsMap()) {
+      fail(source, key_.empty() ? "(top level)" : key_, render(node),
+           "a map with the keys " + allowed_list);
+    }
+    for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) {
+        fail(source, key_.empty() ? "(top level)" : key_, render(kv.first),
+             "a plain key (one of " + allowed_list + ")");
+      }
+      const std::string name = kv.first.Scalar();
+      const std::string path = join_key(key_, name);
+      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+        fail(source, path, render(kv.second),
+             "a known key" + std::string(key_.empty() ? "" : " of " + key_) + " (one of " +
+                 allowed_list + ")");
+      }
+      if (find(name) != nullptr) fail(source, path, render(kv.second), "the key only once");
+      entries_.emplace_back(name, kv.second);
+    }
+  }
+
+  [[nodiscard]] const YAML::Node* find(std::string_view name) const {
+    for (const auto& e : entries_) {
+      if (e.first == name) return &e.second;
+    }
+    return nullptr;
+  }
+  [[nodiscard]] std::string path(std::string_view name) const { return join_key(key_, name); }
+
+ private:
+  std::string key_;
+  std::vector<std::pair<std::string, YAML::Node>> entries_;
+};
+
+/// Strict YAML-to-ScenarioConfig conversion; every message names `source_`.
+class Parser {
+ public:
+  Parser(std::string source, fs::path base_dir)
+      : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
+
+  ScenarioConfig parse(const YAML::Node& root) {
+    ScenarioConfig c = default_scenario();
+    c.source = source_;
+    const Section top(source_, root, "",
+                      {"region", "object", "targets", "density", "inspection", "control", "limits",
+                       "complete", "uavs", "simulation"});
+    // Q first: later checks (starts, random box) need it, whatever the order in the file.
+    if (const auto* n = top.find("region")) c.region = box(*n, "region", "region Q", c.region);
+    if (const auto* n = top.find("object")) parse_object(*n, c.object);
+    if (const auto* n = top.find("targets")) {
+      const Section s(source_, *n, "targets", {"projection_offset"});
+      real(s, "projection_offset", kNonNegative, c.projection_offset);
+    }
+    if (const auto* n = top.find("density")) {
+      const Section s(source_, *n, "density", {"alpha", "beta", "exclude_object"});
+      real(s, "alpha", kPositive, c.alpha);  // eq. (12): alpha, beta > 0
+      real(s, "beta", kPositive, c.beta);
+      boolean(s, "exclude_object", c.exclude_object_from_density);
+    }
+    if (const auto* n = top.find("inspection")) {
+      const Section s(source_, *n, "inspection", {"rule", "r"});
+      if (const auto* v = s.find("rule")) {
+        const std::string name = text(*v, s.path("rule"));
+        if (name == to_string(InspectionRule::kRadius)) {
+          c.inspection_rule = InspectionRule::kRadius;
+        } else if (name == to_string(InspectionRule::kPaperHalfSquare)) {
+          c.inspection_rule = InspectionRule::kPaperHalfSquare;
+        } else {
+          fail(source_, s.path("rule"), name, "one of radius, paper-half-square");
+        }
+      }
+      real(s, "r", kPositive, c.inspection_r);  // eq. (13)
+    }
+    if (const auto* n = top.find("control")) {
+      const Section s(source_, *n, "control", {"law", "kp", "kd", "mu_o", "d_o"});
+      if (const auto* v = s.find("law")) {
+        const std::string name = text(*v, s.path("law"));
+        bool known = false;
+        for (const LawVariant law :
+             {LawVariant::kPaperLiteral, LawVariant::kPaperNormalised, LawVariant::kComplete,
+              LawVariant::kGreedy, LawVariant::kCentralisedTour}) {
+          if (name == to_string(law)) {
+            c.law = law;
+            known = true;
+          }
+        }
+        if (!known)
+          fail(source_, s.path("law"), name,
+               "one of paper-literal, paper-normalised, complete, greedy, centralised-tour");
+      }
+      real(s, "kp", kPositive, c.kp);  // eq. (15): k_p, k_d > 0
+      real(s, "kd", kPositive, c.kd);
+      real(s, "mu_o", kNonNegative, c.mu_o);  // eq. (19); 0 switches avoidance off
+      real(s, "d_o", kPositive, c.d_o);
+    }
+    if (const auto* n = top.find("limits")) {
+      const Section s(source_, *n, "limits", {"v_max", "a_max", "clearance_margin", "separation"});
+      real(s, "v_max", kPositive, c.v_max);
+      real(s, "a_max", kPositive, c.a_max);
+      real(s, "clearance_margin", kNonNegative, c.clearance_margin);
+      real(s, "separation", kNonNegative, c.separation);
+    }
+    if (const auto* n = top.find("complete")) {
+      const Section s(source_, *n, "complete",
+                      {"stall_speed", "stall_time", "plan_buffer", "guard_buffer",
+                       "brake_fraction", "claim_weight", "replan_period"});
+      real(s, "stall_speed", kPositive, c.stall_speed);
+      real(s, "stall_time", kPositive, c.stall_time);
+      real(s, "plan_buffer", kNonNegative, c.plan_buffer);
+      real(s, "guard_buffer", kNonNegative, c.guard_buffer);
+      real(s, "brake_fraction", Range{0.0, 1.0, true, false}, c.brake_fraction);
+      real(s, "claim_weight", Range{0.0, 10.0, false, false}, c.claim_weight);
+      real(s, "replan_period", kPositive, c.replan_period);
+    }
+    if (const auto* n = top.find("simulation")) {
+      const Section s(source_, *n, "simulation", {"dt", "time_limit"});
+      real(s, "dt", Range{0.0, 1.0, true, false}, c.dt);
+      real(s, "time_limit", kPositive, c.time_limit);
+      if (c.time_limit < c.dt) {
+        fail(source_, s.path("time_limit"), fmt(c.time_limit),
+             "a number >= simulation.dt (" + fmt(c.dt) + ")");
+      }
+    }
+    parse_uavs(top.find("uavs"), c);
+    return c;
+  }
+
+ private:
+  // --- scalars -------------------------------------------------------------------------------
+
+  /// A plain (unquoted) scalar; quoted text is a string, not a number or a boolean.
+  [[nodiscard]] bool plain_scalar(const YAML::Node& n) const {
+    return n.IsScalar() && n.Tag() != "!";
+  }
+
+  double number(const YAML::Node& n, const std::string& key, const Range& range) const {
+    if (n.IsScalar() && !plain_scalar(n))
+      fail(source_, key, n.Scalar(), range.describe() + ", not a quoted string");
+    if (!n.IsScalar()) fail(source_, key, render(n), range.describe());
+    std::string_view s = n.Scalar();
+    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+    double v = 0.0;
+    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size() || !std::isfinite(v) ||
+        !range.contains(v)) {
+      fail(source_, key, render(n), range.describe());
+    }
+    return v;
+  }
+
+  void real(const Section& s, std::string_view name, const Range& range, double& out) const {
+    if (const auto* n = s.find(name)) out = number(*n, s.path(name), range);
+  }
+
+  template <typename Int>
+  Int integer(const YAML::Node& n, const std::string& key, Int lo, Int hi) const {
+    const std::string expected =
+        "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (n.IsScalar() && !plain_scalar(n))
+      fail(source_, key, n.Scalar(), expected + ", not a quoted string");
+    if (!n.IsScalar()) fail(source_, key, render(n), expected);
+    std::string_view s = n.Scalar();
+    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+    Int v{};
+    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size() || v < lo || v > hi) {
+      fail(source_, key, render(n), expected);
+    }
+    return v;
+  }
+
+  void boolean(const Section& s, std::string_view name, bool& out) const {
+    const auto* n = s.find(name);
+    if (n == nullptr) return;
+    if (plain_scalar(*n) && n->Scalar() == "true") {
+      out = true;
+    } else if (plain_scalar(*n) && n->Scalar() == "false") {
+      out = false;
+    } else {
+      fail(source_, s.path(name), render(*n),
+           n->IsScalar() && !plain_scalar(*n) ? "true or false, not a quoted string"
+                                              : "true or false");
+    }
+  }
+
+  std::string text(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar() || n.Scalar().empty()) fail(source_, key, render(n), "a non-empty string");
+    return n.Scalar();
+  }
+
+  // --- composite values ----------------------------------------------------------------------
+
+  Vec3 vec3(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsSequence() || n.size() != 3)
+      fail(source_, key, render(n), "a list of 3 numbers [x, y, z]");
+    Vec3 v;
+    for (std::size_t i = 0; i < 3; ++i) {
+      v[static_cast<Eigen::Index>(i)] = number(n[i], index_key(key, i), kAny);
+    }
+    return v;
+  }
+
+  Box box(const YAML::Node& n, const std::string& key, const std::string& what, Box b) const {
+    const Section s(source_, n, key, {"min", "max"});
+    if (const auto* v = s.find("min")) b.lo = vec3(*v, s.path("min"));
+    if (const auto* v = s.find("max")) b.hi = vec3(*v, s.path("max"));
+    if (!(b.lo.array() < b.hi.array()).all()) {
+      fail(source_, key, fmt(b), what + " with min < max in every coordinate");
+    }
+    return b;
+  }
+
+  fs::path existing_file(const YAML::Node& n, const std::string& key, const std::string& kind,
+                         std::initializer_list<std::string_view> extensions) const {
+    const std::string value = text(n, key);
+    fs::path file(value);
+    if (file.is_relative() && !base_dir_.empty()) file = base_dir_ / file;
+    std::string ext_list;
+    bool ext_ok = false;
+    const std::string ext = lower(file.extension().string());
+    for (const auto e : extensions) {
+      ext_list += (ext_list.empty() ? "" : ", ") + std::string(e);
+      ext_ok = ext_ok || ext == e;
+    }
+    if (!ext_ok) fail(source_, key, value, "a " + kind + " file name ending in " + ext_list);
+    std::error_code ec;
+    const bool regular = fs::is_regular_file(file, ec);
+    if (!regular || !std::ifstream(file).good()) {
+      fail(source_, key, value,
+           "an existing, readable " + kind + " file (looked for '" + file.string() + "')");
+    }
+    return file;
+  }
+
+  // --- sections ------------------------------------------------------------------------------
+
+  void parse_object(const YAML::Node& n, ObjectConfig& o) const {
+    const Section s(
+        source_, n, "object",
+        {"builtin", "mesh", "point_cloud", "scale", "offset", "center_in_region", "max_points"});
+    std::vector<std::string> given;
+    for (const char* k : {"builtin", "mesh", "point_cloud"}) {
+      if (s.find(k) != nullptr) given.emplace_back(k);
+    }
+    if (given.size() > 1) {
+      std::string list;
+      for (const auto& g : given) list += (list.empty() ? "" : " and ") + s.path(g);
+      fail(source_, "object", render(n),
+           "exactly one of object.builtin, object.mesh, object.point_cloud (got " + list + ")");
+    }
+    if (const auto* v = s.find("builtin")) {
+      const std::string name = text(*v, s.path("builtin"));
+      if (name != "paper-standin") fail(source_, s.path("builtin"), name, "paper-standin");
+      o.kind = ObjectKind::kBuiltin;
+      o.builtin = name;
+    }
+    if (const auto* v = s.find("mesh")) {
+      o.kind = ObjectKind::kMesh;
+      o.file = existing_file(*v, s.path("mesh"), "mesh", {".off", ".obj", ".ply", ".stl"});
+    }
+    if (const auto* v = s.find("point_cloud")) {
+      o.kind = ObjectKind::kPointCloud;
+      o.file = existing_file(*v, s.path("point_cloud"), "point cloud", {".xyz", ".ply"});
+    }
+    real(s, "scale", kPositive, o.scale);
+    if (const auto* v = s.find("offset")) o.offset = vec3(*v, s.path("offset"));
+    boolean(s, "center_in_region", o.center_in_region);
+    if (const auto* v = s.find("max_points")) {
+      o.max_points = integer<std::size_t>(*v, s.path("max_points"), kMinMaxPoints, kMaxMaxPoints);
+    }
+  }
+
+  void parse_uavs(const YAML::Node* n, ScenarioConfig& c) const {
+    const YAML::Node* count = nullptr;
+    const YAML::Node* start = nullptr;
+    const YAML::Node* random = nullptr;
+    std::optional<Section> s;
+    if (n != nullptr) {
+      s.emplace(source_, *n, "uavs",
+                std::initializer_list<std::string_view>{"count", "start", "random"});
+      count = s->find("count");
+      start = s->find("start");
+      random = s->find("random");
+    }
+    if (start != nullptr && random != nullptr) {
+      fail(source_, "uavs", render(*n), "either uavs.start or uavs.random, not both");
+    }
+    if (start != nullptr) {
+      if (!start->IsSequence() || start->size() < 1 || start->size() > kMaxUavs) {
+        fail(source_, "uavs.start", render(*start),
+             "a list of 1 to " + std::to_string(kMaxUavs) + " points [x, y, z]");
+      }
+      c.start.positions.clear();
+      for (std::size_t i = 0; i < start->size(); ++i) {
+        c.start.positions.push_back(vec3((*start)[i], index_key("uavs.start", i)));
+      }
+      c.uav_count = static_cast<int>(c.start.positions.size());
+    }
+    if (random != nullptr) {
+      const Section r(source_, *random, "uavs.random", {"seed", "box", "min_separation"});
+      c.start.random = true;
+      c.start.positions.clear();
+      if (const auto* v = r.find("seed")) {
+        c.start.seed = integer<std::uint64_t>(*v, r.path("seed"), 0,
+                                              std::numeric_limits<std::uint64_t>::max());
+      }
+      if (const auto* v = r.find("box"))
+        c.start.random_box = box(*v, r.path("box"), "a box", c.start.random_box);
+      real(r, "min_separation", kNonNegative, c.start.min_separation);
+      if (!c.region.contains(c.start.random_box.lo) || !c.region.contains(c.start.random_box.hi)) {
+        fail(source_, r.path("box"), fmt(c.start.random_box),
+             "a box inside region Q " + fmt(c.region));
+      }
+    }
+    if (count != nullptr) {
+      const int v = integer<int>(*count, "uavs.count", 1, kMaxUavs);
+      if (start != nullptr && v != c.uav_count) {
+        fail(source_, "uavs.count", count->Scalar(),
+             std::to_string(c.uav_count) + " (the number of points in uavs.start)");
+      }
+      if (start == nullptr && random == nullptr && v != c.uav_count) {
+        fail(source_, "uavs.count", count->Scalar(),
+             std::to_string(c.uav_count) +
+                 " (the number of default start positions); for another count give uavs.start "
+                 "or uavs.random");
+      }
+      c.uav_count = v;
+    }
+    if (!c.start.random) {
+      for (std::size_t i = 0; i < c.start.positions.size(); ++i) {
+        if (!c.region.contains(c.start.positions[i])) {
+          fail(source_, index_key("uavs.start", i), fmt(c.start.positions[i]),
+               "a point inside region Q " + fmt(c.region));
+        }
+      }
+    }
+  }
+
+  std::string source_;
+  fs::path base_dir_;
+};
+
+}  // namespace
+
+ScenarioConfig default_scenario() {
+  ScenarioConfig c;
+  c.start.positions.assign(kPaperStarts.begin(), kPaperStarts.end());
+  c.uav_count = static_cast<int>(c.start.positions.size());
+  return c;
+}
+
+ScenarioConfig parse_config(const std::string& yaml_text, const std::string& source,
+                            const std::filesystem::path& base_dir) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    // Quote the offending line so the user sees what the parser saw.
+    std::istringstream lines(yaml_text);
+    std::string text;
+    for (int i = 0; i <= e.mark.line && std::getline(lines, text); ++i) {
+    }
+    throw InputError(source + ": line " + std::to_string(e.mark.line + 1) + ", column " +
+                     std::to_string(e.mark.column + 1) + ": value '" + text +
+                     "': expected valid YAML (" + e.msg + ")");
+  } catch (const YAML::Exception& e) {
+    throw InputError(source + ": value '': expected valid YAML (" + e.what() + ")");
+  }
+  if (docs.size() != 1) {
+    fail(source, "(top level)", std::to_string(docs.size()) + " YAML documents",
+         "exactly one YAML document");
+  }
+  return Parser(source, base_dir).parse(docs.front());
+}
+
+ScenarioConfig load_config(const std::filesystem::path& file) {
+  std::error_code ec;
+  std::ifstream in(file);
+  if (!fs::is_regular_file(file, ec) || !in) {
+    throw InputError(file.string() + ": value '" + file.string() +
+                     "': expected an existing, readable YAML config file");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_config(text.str(), file.string(), file.parent_path());
+}
+
+}  // namespace uavinspect

@@ -1,0 +1,124 @@
+#pragma once
+/// @file complete_law.hpp The default control law ("complete"): the paper's structure (Voronoi
+/// partition, Gaussian density on projected targets, neighbour bitsets, PD tracking) plus what
+/// completion and safety need; and the two comparison baselines that share its tracker and
+/// safety filter ("greedy", "centralised-tour"). docs/algorithm.md ("The complete law")
+/// describes each addition and why.
+///
+/// Layers, per step, for one UAV (all inputs local: own state, own cell, own bitset, and the
+/// positions its transport delivered):
+///  1. goal: a projected target to inspect (complete: own-cell targets by estimated flight time,
+///     or, with none in the cell, the target where this UAV's claim beats its owner's most;
+///     greedy: the nearest own-cell target; tour: the next one of the precomputed route),
+///     reached along a shortest path of the RoutingGraph (clear of the real surface);
+///  2. tracking: a desired velocity along the path (speed profile that brakes with a fraction
+///     of a_max before the goal), followed by u = (v_cmd - v) / dt, the PD law of eq. (15) with
+///     the position error shaped by the profile;
+///  3. safety filter: v_cmd = the velocity nearest the desired one that satisfies braking
+///     constraints towards the real surface, Q's faces and every known UAV (exact small QP),
+///     then |u| <= a_max and |v| <= v_max.
+#include <map>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "uavinspect/geometry/voronoi.hpp"
+#include "uavinspect/paper/dynamics.hpp"
+#include "uavinspect/paper/inspection.hpp"
+#include "uavinspect/planning/planning_view.hpp"
+#include "uavinspect/planning/routing.hpp"
+#include "uavinspect/planning/velocity_filter.hpp"
+
+namespace uavinspect {
+
+/// True for the laws that CompleteLaw handles (complete, greedy, centralised-tour).
+bool uses_goal_layer(LawVariant law);
+
+/// The RoutingGraph options a scenario's config implies (clearance_margin + complete.plan_buffer,
+/// viewpoints within 0.8 of the inspection distance, Q inset 1.5 m).
+RoutingOptions routing_options(const ScenarioConfig& config, double inspection_distance);
+
+/// A peer's published position as the law sees it (the agent's PositionMsg, converted).
+struct PeerFix {
+  int id = 0;
+  double t = 0.0;                ///< [s] simulated time of the fix
+  Vec3 p = Vec3::Zero();         ///< [m] earth frame
+};
+
+/// What one step of the law is given: all local (own state, own cell, the positions delivered).
+struct LawInput {
+  double t = 0.0;                  ///< [s] simulated time of the measurement
+  KinematicState measured;         ///< own measured state
+  std::span<const PeerFix> peers;  ///< positions the transport delivered this step
+  const VoronoiCell& cell;         ///< V_i of this step (eq. (8))
+  double mass = 0.0;               ///< M_V of eq. (11)
+  Vec3 centroid = Vec3::Zero();    ///< C_V of eq. (11) (or the fallback when M_V ~ 0)
+};
+
+struct LawOutput {
+  Vec3 u = Vec3::Zero();           ///< command [m/s^2], earth frame
+  Vec3 attraction = Vec3::Zero();  ///< the tracking term (within the limits)
+  Vec3 repulsion = Vec3::Zero();   ///< what the safety filter changed
+};
+
+class CompleteLaw {
+ public:
+  /// Builds (or takes from the view) the routing graph and, for centralised-tour, this UAV's
+  /// route. Precondition: uses_goal_layer(view.config.law). `view` must outlive the law.
+  CompleteLaw(const PlanningView& view, int id);
+  /// Re-weights b_l before the density integrals (hook for density shaping; the complete law
+  /// keeps the paper's b_l, see docs/algorithm.md).
+  void shape_weights(const InspectionBits& bits, std::vector<double>& weights) const;
+  /// The command for this step, with the tracking term and what the safety filter changed.
+  LawOutput command(const LawInput& in, const InspectionBits& bits);
+
+  /// Target currently flown to (-1: none).
+  [[nodiscard]] int goal() const { return goal_; }
+  /// Safety-filter steps whose constraint set had no solution (best effort was applied).
+  [[nodiscard]] std::size_t infeasible_steps() const { return infeasible_; }
+  /// Steps at which the next-step check overrode the filtered command.
+  [[nodiscard]] std::size_t guard_steps() const { return guard_steps_; }
+
+ private:
+  struct Neighbour {
+    Vec3 p = Vec3::Zero();
+    double t = 0.0;
+    Vec3 v = Vec3::Zero();
+    bool has_v = false;
+  };
+  void update_neighbours(const LawInput& in);
+  void choose_goal(const LawInput& in, const InspectionBits& bits);
+  [[nodiscard]] Vec3 track(const Vec3& p, const Vec3& v);
+  void clear_waypoints();
+  void push_waypoint(int node);
+  [[nodiscard]] std::vector<VelocityConstraint> constraints(const LawInput& in,
+                                                            const Vec3& v_des) const;
+  /// Braking constraint for the first inside-W point along `dir` within the braking horizon.
+  bool inside_constraint(const Vec3& p, const Vec3& dir, double speed,
+                         VelocityConstraint& out) const;
+
+  PlanningView view_;
+  int id_;
+  LawVariant law_;
+  const RoutingGraph* graph_ = nullptr;
+  std::unique_ptr<RoutingGraph> own_graph_;  ///< when the view carries none (hand-built scenarios)
+  std::vector<int> route_;                   ///< centralised-tour: this UAV's targets in order
+  std::size_t route_pos_ = 0;
+  int goal_ = -1;
+  int next_ = -1;                 ///< expected target after the goal (speed at the goal)
+  std::vector<Vec3> waypoints_;   ///< path to the goal's viewpoint
+  /// [m] per waypoint, the clearance the routing graph kept on the edge into it (lower for a
+  /// fallback viewpoint, RoutingGraph::node_clearance); the tracker's line-of-sight test uses it.
+  std::vector<double> waypoint_clear_;
+  double next_replan_ = -1.0;     ///< [s]
+  double progress_ = 0.0;         ///< [m] remaining path length to the goal
+  double progress_best_ = 1e300;  ///< [m] shortest remaining path length seen for this goal
+  double progress_time_ = 0.0;    ///< [s] when it last improved by 1 m
+  std::map<int, double> blocked_; ///< target -> time until which it is not chosen
+  std::map<int, Neighbour> neighbours_;
+  double t_ = 0.0;
+  std::size_t infeasible_ = 0;
+  std::size_t guard_steps_ = 0;
+};
+
+}  // namespace uavinspect

@@ -1,0 +1,490 @@
+// Routing graph over target viewpoints and a free-space lattice (docs/algorithm.md, "The complete
+// law"): shared static map knowledge computed identically by every agent from the Scenario.
+#include "uavinspect/planning/routing.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <string>
+#include <unordered_map>
+#include <utility>
+
+namespace uavinspect {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// [m] spacing of the inside() samples along a segment.
+constexpr double kInsideStep = 0.5;
+/// [m] nodes are outside W also at this offset along each axis.
+constexpr double kInsideMargin = 1.5;
+/// [m] radius of the ball a node must have free of inside-W points.
+constexpr double kPatchRadius = 2.5;
+/// Lattice nodes every node is offered as edge candidates (besides its k nearest).
+constexpr int kLatticeLinks = 4;
+
+/// Deterministic unit directions for the viewpoint search: the 26 lattice directions, then a
+/// Fibonacci sphere of 48 more.
+std::vector<Vec3> search_directions() {
+  std::vector<Vec3> d;
+  for (int x = -1; x <= 1; ++x)
+    for (int y = -1; y <= 1; ++y)
+      for (int z = -1; z <= 1; ++z)
+        if (x != 0 || y != 0 || z != 0) d.push_back(Vec3(x, y, z).normalized());
+  constexpr int kFib = 48;
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < kFib; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / kFib;
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const double a = golden * i;
+    d.emplace_back(r * std::cos(a), r * std::sin(a), z);
+  }
+  return d;
+}
+
+}  // namespace
+
+GraphPath ShortestPaths::path_to(int v) const {
+  GraphPath p;
+  if (v < 0 || static_cast<std::size_t>(v) >= dist.size() || !std::isfinite(dist[v])) return p;
+  p.length = dist[static_cast<std::size_t>(v)];
+  for (int x = v; x >= 0; x = parent[static_cast<std::size_t>(x)]) {
+    p.nodes.push_back(x);
+    if (p.nodes.size() > dist.size()) break;  // guard against a corrupt parent chain
+  }
+  std::reverse(p.nodes.begin(), p.nodes.end());
+  return p;
+}
+
+RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
+                           std::span<const Vec3> projected, const RoutingOptions& options)
+    : surface_(&surface), region_(region), opt_(options), targets_(projected.size()) {
+  if (!(opt_.clearance >= 0) || !(opt_.region_inset >= 0) || !(opt_.viewpoint_reach > 0) ||
+      opt_.neighbours < 1 || !(opt_.lattice_spacing >= 0) || !(opt_.max_edge >= 0)) {
+    throw InputError("RoutingGraph: options: value 'clearance " + std::to_string(opt_.clearance) +
+                     ", inset " + std::to_string(opt_.region_inset) + ", reach " +
+                     std::to_string(opt_.viewpoint_reach) + ", k " +
+                     std::to_string(opt_.neighbours) +
+                     "': expected clearance, inset, spacing, max_edge >= 0, reach > 0, k >= 1");
+  }
+  const Vec3 inset = Vec3::Constant(opt_.region_inset).cwiseMin(0.49 * region.size());
+  inner_.lo = region.lo + inset;
+  inner_.hi = region.hi - inset;
+  if (opt_.lattice_spacing <= 0) {
+    opt_.lattice_spacing = std::max(10.0, std::cbrt(region.volume() / 1500.0));
+  }
+  if (opt_.max_edge <= 0) opt_.max_edge = 3.0 * opt_.lattice_spacing;
+
+  // A node must be outside W with a margin: for open meshes inside() can be patchy (a scan's
+  // openings, the gap under walls that stop short of the ground), and a node in such a pocket
+  // would lead UAVs where the next step may be inside.
+  const auto outside_with_margin = [&](const Vec3& x) {
+    if (surface_->inside(x)) return false;
+    for (int k = 0; k < 3; ++k) {
+      for (const double sgn : {-1.0, 1.0}) {
+        Vec3 y = x;
+        y[k] += sgn * kInsideMargin;
+        if (surface_->inside(y)) return false;
+      }
+    }
+    return true;
+  };
+  const auto feasible = [&](const Vec3& x, double clearance) {
+    return inner_.contains(x, 1e-9) && surface_->distance(x) >= clearance &&
+           outside_with_margin(x);
+  };
+
+  // Viewpoints: the projected target itself when it is feasible, else the feasible point nearest
+  // to it on a fixed set of rays and radii; tiers of (reach, clearance) from the preferred one to
+  // the fallbacks.
+  static const std::vector<Vec3> dirs = search_directions();
+  const double reach_max = std::max(opt_.viewpoint_reach, opt_.viewpoint_reach_max);
+  const double low = std::min(opt_.clearance, opt_.min_clearance);
+  const std::array<std::pair<double, double>, 3> tiers{
+      {{opt_.viewpoint_reach, opt_.clearance}, {reach_max, opt_.clearance}, {reach_max, low}}};
+  nodes_.reserve(targets_);
+  valid_.reserve(targets_);
+  node_clear_.reserve(targets_);
+  for (const Vec3& q : projected) {
+    const Vec3 c0 = inner_.clamp(q);
+    bool found = false;
+    for (const auto& [reach, clearance] : tiers) {
+      if ((c0 - q).norm() <= reach && feasible(c0, clearance)) {
+        nodes_.push_back(c0);
+        node_clear_.push_back(clearance);
+        found = true;
+        break;
+      }
+      double best = kInf;
+      Vec3 best_x = c0;
+      for (const double frac : {0.25, 0.5, 0.75, 0.875, 1.0}) {
+        for (const Vec3& d : dirs) {
+          const Vec3 x = inner_.clamp(q + frac * reach * d);
+          const double off = (x - q).norm();
+          if (off > reach || off >= best) continue;
+          if (feasible(x, clearance)) {
+            best = off;
+            best_x = x;
+          }
+        }
+        if (std::isfinite(best)) break;  // the smallest radius that works
+      }
+      if (std::isfinite(best)) {
+        nodes_.push_back(best_x);
+        node_clear_.push_back(clearance);
+        found = true;
+        break;
+      }
+    }
+    if (!found) {
+      nodes_.push_back(c0);
+      node_clear_.push_back(0.0);
+    }
+    valid_.push_back(found ? 1 : 0);
+  }
+
+  // Free-space lattice nodes (connectivity around and over the object).
+  const Vec3 isz = inner_.size();
+  Eigen::Vector3i n;
+  for (int k = 0; k < 3; ++k) {
+    n[k] = std::max(1, static_cast<int>(std::lround(isz[k] / opt_.lattice_spacing)));
+  }
+  for (int i = 0; i < n.x(); ++i)
+    for (int j = 0; j < n.y(); ++j)
+      for (int k = 0; k < n.z(); ++k) {
+        const Vec3 x = inner_.lo + Vec3((i + 0.5) * isz.x() / n.x(), (j + 0.5) * isz.y() / n.y(),
+                                        (k + 0.5) * isz.z() / n.z());
+        if (feasible(x, opt_.clearance)) {
+          nodes_.push_back(x);
+          valid_.push_back(1);
+          node_clear_.push_back(opt_.clearance);
+        }
+      }
+
+  build_grid();
+
+  // Candidate edges: the k nearest valid nodes within max_edge of each valid node; each pair is
+  // checked for clearance once.
+  std::vector<std::pair<int, int>> pairs;
+  const int nn = static_cast<int>(nodes_.size());
+  for (int v = 0; v < nn; ++v) {
+    if (!valid_[static_cast<std::size_t>(v)]) continue;
+    const std::vector<int> near = nodes_near(node(v), opt_.max_edge);
+    int taken = 0, lattice = 0;
+    for (const int w : near) {
+      if (w == v) continue;
+      // The k nearest of any kind, and at least kLatticeLinks lattice nodes: targets can be much
+      // denser than the lattice, and their k nearest alone would form islands.
+      const bool is_lattice = static_cast<std::size_t>(w) >= targets_;
+      if (taken >= opt_.neighbours && (!is_lattice || lattice >= kLatticeLinks)) continue;
+      pairs.emplace_back(std::min(v, w), std::max(v, w));
+      ++taken;
+      if (is_lattice) ++lattice;
+      if (taken >= opt_.neighbours && lattice >= kLatticeLinks) break;
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(pairs.size());
+  for (const auto& [a, b] : pairs) {
+    // An edge keeps the planning clearance, or (to a fallback viewpoint) that of its ends.
+    const double need = std::min(node_clear_[static_cast<std::size_t>(a)],
+                                 node_clear_[static_cast<std::size_t>(b)]) - 0.05;
+    if (segment_clear(node(a), node(b), need)) edges.emplace_back(a, b);
+  }
+  std::vector<std::size_t> degree(nodes_.size() + 1, 0);
+  for (const auto& [a, b] : edges) {
+    ++degree[static_cast<std::size_t>(a)];
+    ++degree[static_cast<std::size_t>(b)];
+  }
+  adj_offset_.assign(nodes_.size() + 1, 0);
+  for (std::size_t v = 0; v < nodes_.size(); ++v) adj_offset_[v + 1] = adj_offset_[v] + degree[v];
+  adj_target_.assign(adj_offset_.back(), -1);
+  adj_length_.assign(adj_offset_.back(), 0.0);
+  std::vector<std::size_t> fill(adj_offset_.begin(), adj_offset_.end() - 1);
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const auto [a, b] = edges[e];
+    const double len = (node(a) - node(b)).norm();
+    const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+    adj_target_[fill[ua]] = b;
+    adj_length_[fill[ua]++] = len;
+    adj_target_[fill[ub]] = a;
+    adj_length_[fill[ub]++] = len;
+  }
+  drop_patchy();
+  drop_enclosed();
+}
+
+void RoutingGraph::drop_patchy() {
+  // A node with any inside-W point within kPatchRadius (26 directions, two radii) lies where the
+  // inside test of an open mesh is patchy (a scan's interior, under walls that stop short of the
+  // ground): the safety filter would keep braking there. Such nodes are dropped.
+  static const std::vector<Vec3> dirs = [] {
+    std::vector<Vec3> d;
+    for (int x = -1; x <= 1; ++x)
+      for (int y = -1; y <= 1; ++y)
+        for (int z = -1; z <= 1; ++z)
+          if (x != 0 || y != 0 || z != 0) d.push_back(Vec3(x, y, z).normalized());
+    return d;
+  }();
+  for (std::size_t v = 0; v < nodes_.size(); ++v) {
+    if (!valid_[v]) continue;
+    bool patchy = false;
+    for (const double r : {0.5 * kPatchRadius, kPatchRadius}) {
+      for (const Vec3& d : dirs) {
+        if (surface_->inside(nodes_[v] + r * d)) {
+          patchy = true;
+          break;
+        }
+      }
+      if (patchy) break;
+    }
+    if (patchy) {
+      valid_[v] = 0;
+      if (v < targets_) ++patchy_;
+    }
+  }
+}
+
+void RoutingGraph::drop_enclosed() {
+  // Connected components of the graph; the one holding the most lattice nodes is the open space
+  // around the object. A node outside it sits in a cavity of the object (e.g. a scan's interior
+  // reached through openings narrower than min_clearance allows) and cannot be flown to.
+  std::vector<int> comp(nodes_.size(), -1);
+  std::vector<std::size_t> lattice_count;
+  for (std::size_t s = 0; s < nodes_.size(); ++s) {
+    if (!valid_[s] || comp[s] >= 0) continue;
+    const int id = static_cast<int>(lattice_count.size());
+    lattice_count.push_back(0);
+    std::vector<int> queue{static_cast<int>(s)};
+    comp[s] = id;
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const auto v = static_cast<std::size_t>(queue[head]);
+      if (v >= targets_) ++lattice_count.back();
+      for (const int w : adjacent(queue[head])) {
+        if (comp[static_cast<std::size_t>(w)] < 0) {
+          comp[static_cast<std::size_t>(w)] = id;
+          queue.push_back(w);
+        }
+      }
+    }
+  }
+  if (lattice_count.empty()) return;
+  const int open =
+      static_cast<int>(std::max_element(lattice_count.begin(), lattice_count.end()) - lattice_count.begin());
+  for (std::size_t v = 0; v < nodes_.size(); ++v) {
+    if (valid_[v] && comp[v] != open) {
+      valid_[v] = 0;
+      if (v < targets_) ++enclosed_;
+    }
+  }
+}
+
+std::size_t RoutingGraph::unreachable_count() const {
+  return static_cast<std::size_t>(
+      std::count(valid_.begin(), valid_.begin() + static_cast<std::ptrdiff_t>(targets_), 0));
+}
+
+std::span<const int> RoutingGraph::adjacent(int v) const {
+  const auto u = static_cast<std::size_t>(v);
+  return {adj_target_.data() + adj_offset_[u], adj_offset_[u + 1] - adj_offset_[u]};
+}
+
+std::span<const double> RoutingGraph::adjacent_lengths(int v) const {
+  const auto u = static_cast<std::size_t>(v);
+  return {adj_length_.data() + adj_offset_[u], adj_offset_[u + 1] - adj_offset_[u]};
+}
+
+Eigen::Vector3i RoutingGraph::cell_of(const Vec3& x) const {
+  Eigen::Vector3i c;
+  for (int k = 0; k < 3; ++k) {
+    const int i = static_cast<int>(std::floor((x[k] - region_.lo[k]) / cell_));
+    c[k] = std::clamp(i, 0, dims_[k] - 1);
+  }
+  return c;
+}
+
+void RoutingGraph::build_grid() {
+  cell_ = std::max(1.0, 0.5 * opt_.max_edge);
+  for (int k = 0; k < 3; ++k) {
+    dims_[k] = std::max(1, static_cast<int>(std::ceil(region_.size()[k] / cell_)));
+  }
+  const std::size_t cells = static_cast<std::size_t>(dims_.x()) * dims_.y() * dims_.z();
+  const auto index = [&](const Eigen::Vector3i& c) {
+    return (static_cast<std::size_t>(c.z()) * dims_.y() + c.y()) * dims_.x() + c.x();
+  };
+  grid_offset_.assign(cells + 1, 0);
+  for (std::size_t v = 0; v < nodes_.size(); ++v) {
+    if (valid_[v]) ++grid_offset_[index(cell_of(nodes_[v])) + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) grid_offset_[c + 1] += grid_offset_[c];
+  grid_nodes_.assign(grid_offset_.back(), -1);
+  std::vector<std::size_t> fill(grid_offset_.begin(), grid_offset_.end() - 1);
+  for (std::size_t v = 0; v < nodes_.size(); ++v) {
+    if (valid_[v]) grid_nodes_[fill[index(cell_of(nodes_[v]))]++] = static_cast<int>(v);
+  }
+}
+
+std::vector<int> RoutingGraph::nodes_near(const Vec3& x, double radius) const {
+  std::vector<std::pair<double, int>> found;
+  const Eigen::Vector3i lo = cell_of(x - Vec3::Constant(radius));
+  const Eigen::Vector3i hi = cell_of(x + Vec3::Constant(radius));
+  const double r2 = radius * radius;
+  for (int k = lo.z(); k <= hi.z(); ++k)
+    for (int j = lo.y(); j <= hi.y(); ++j)
+      for (int i = lo.x(); i <= hi.x(); ++i) {
+        const std::size_t c = (static_cast<std::size_t>(k) * dims_.y() + j) * dims_.x() + i;
+        for (std::size_t e = grid_offset_[c]; e < grid_offset_[c + 1]; ++e) {
+          const int v = grid_nodes_[e];
+          const double d2 = (node(v) - x).squaredNorm();
+          if (d2 <= r2) found.emplace_back(d2, v);
+        }
+      }
+  std::sort(found.begin(), found.end());
+  std::vector<int> out;
+  out.reserve(found.size());
+  for (const auto& f : found) out.push_back(f.second);
+  return out;
+}
+
+bool RoutingGraph::segment_clear(const Vec3& a, const Vec3& b, double clearance) const {
+  if (!inner_.contains(a, 1e-9) || !inner_.contains(b, 1e-9)) return false;
+  return sight_clear(a, b, clearance);
+}
+
+bool RoutingGraph::sight_clear(const Vec3& a, const Vec3& b, double clearance) const {
+  const Vec3 ab = b - a;
+  const double len = ab.norm();
+  // Outside W all along: for an open mesh (a scan with openings) the inside test is not bounded
+  // by the mesh alone, so a segment can leave the solid's complement far from any triangle;
+  // sample it every kInsideStep metres.
+  const int samples = static_cast<int>(std::ceil(len / kInsideStep));
+  for (int k = 0; k <= samples; ++k) {
+    const double f = samples > 0 ? static_cast<double>(k) / samples : 0.0;
+    if (surface_->inside(a + f * ab)) return false;
+  }
+  // Sphere tracing: the distance is 1-Lipschitz, so from a point at distance d >= clearance every
+  // point within d - clearance along the segment is at least `clearance` away. A step below 1 cm
+  // (grazing) counts as blocked, which keeps the test conservative.
+  double t = 0.0;
+  for (int it = 0; it < 100000; ++it) {
+    const Vec3 x = len > 0 ? Vec3(a + (t / len) * ab) : a;
+    const double d = surface_->distance(x);
+    if (d < clearance) return false;
+    const double step = d - clearance;
+    if (t + step >= len) return true;
+    if (step < 0.01) return false;
+    t += step;
+  }
+  return false;
+}
+
+void RoutingGraph::dijkstra(std::vector<double>& dist, std::vector<int>& parent) const {
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  for (std::size_t v = 0; v < dist.size(); ++v) {
+    if (std::isfinite(dist[v])) heap.emplace(dist[v], static_cast<int>(v));
+  }
+  while (!heap.empty()) {
+    const auto [d, v] = heap.top();
+    heap.pop();
+    if (d > dist[static_cast<std::size_t>(v)]) continue;
+    const auto adj = adjacent(v);
+    const auto len = adjacent_lengths(v);
+    for (std::size_t e = 0; e < adj.size(); ++e) {
+      const double nd = d + len[e];
+      const auto w = static_cast<std::size_t>(adj[e]);
+      if (nd < dist[w]) {
+        dist[w] = nd;
+        parent[w] = v;
+        heap.emplace(nd, adj[e]);
+      }
+    }
+  }
+}
+
+ShortestPaths RoutingGraph::from_point(const Vec3& x) const {
+  ShortestPaths sp;
+  sp.source = x;
+  sp.dist.assign(nodes_.size(), kInf);
+  sp.parent.assign(nodes_.size(), -1);
+  // The UAV may be nearer the surface than the planning clearance (or nearer Q's boundary than
+  // the inset): join with the clearance it has, so that a path exists from wherever it is.
+  const double here = surface_->distance(x);
+  const double join_clearance = std::min(opt_.clearance, 0.9 * here);
+  int joined = 0;
+  for (double radius = 4.0 * opt_.lattice_spacing; joined == 0; radius *= 2.0) {
+    const std::vector<int> near = nodes_near(x, radius);
+    int tried = 0;
+    for (const int v : near) {
+      if (joined >= 8 || tried >= 32) break;
+      ++tried;
+      if (sight_clear(x, node(v), join_clearance)) {
+        sp.dist[static_cast<std::size_t>(v)] = (node(v) - x).norm();
+        ++joined;
+      }
+    }
+    if (joined == 0 && radius > 2.0 * region_.diameter()) {
+      // Nothing visible at all (x boxed in): join the nearest valid node straight; the safety
+      // filter of the law keeps the UAV clear while it moves.
+      if (!near.empty()) {
+        sp.dist[static_cast<std::size_t>(near.front())] = (node(near.front()) - x).norm();
+        joined = 1;
+      }
+      break;
+    }
+  }
+  dijkstra(sp.dist, sp.parent);
+  return sp;
+}
+
+std::vector<double> RoutingGraph::distances_to(int s, std::span<const int> targets) const {
+  std::vector<double> out(targets.size(), kInf);
+  if (s < 0 || static_cast<std::size_t>(s) >= nodes_.size() || !valid_[static_cast<std::size_t>(s)])
+    return out;
+  // Sparse Dijkstra state: only touched nodes are stored.
+  std::unordered_map<int, double> dist;
+  std::unordered_map<int, std::size_t> wanted;  // node -> count of target slots
+  for (const int t : targets) ++wanted[t];
+  std::size_t remaining = wanted.size();
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  dist[s] = 0.0;
+  heap.emplace(0.0, s);
+  std::unordered_map<int, double> done;
+  while (!heap.empty() && remaining > 0) {
+    const auto [d, v] = heap.top();
+    heap.pop();
+    if (done.count(v)) continue;
+    done[v] = d;
+    if (wanted.count(v)) --remaining;
+    const auto adj = adjacent(v);
+    const auto len = adjacent_lengths(v);
+    for (std::size_t e = 0; e < adj.size(); ++e) {
+      const double nd = d + len[e];
+      auto it = dist.find(adj[e]);
+      if (it == dist.end() || nd < it->second) {
+        dist[adj[e]] = nd;
+        heap.emplace(nd, adj[e]);
+      }
+    }
+  }
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    const auto it = done.find(targets[k]);
+    if (it != done.end()) out[k] = it->second;
+  }
+  return out;
+}
+
+std::vector<double> RoutingGraph::from_node(int s) const {
+  std::vector<double> dist(nodes_.size(), kInf);
+  std::vector<int> parent(nodes_.size(), -1);
+  if (s >= 0 && static_cast<std::size_t>(s) < nodes_.size() && valid_[static_cast<std::size_t>(s)])
+    dist[static_cast<std::size_t>(s)] = 0.0;
+  dijkstra(dist, parent);
+  return dist;
+}
+
+}  // namespace uavinspect

@@ -1,0 +1,532 @@
+// Centralised offline tour baseline (issue 3, section 3b): route-first cluster-second with a
+// min-max local search. See tour.hpp.
+#include "uavinspect/planning/tour.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace uavinspect {
+namespace {
+
+constexpr double kEps = 1e-7;
+constexpr float kUnreachable = 1e7F;  // [m] stands for "no path" in the table
+
+/// Path lengths between the routed targets and from each start.
+struct Table {
+  std::size_t n = 0;
+  std::vector<float> d;                 // n x n
+  std::vector<std::vector<double>> s;   // start i -> target
+  [[nodiscard]] double operator()(int a, int b) const {
+    return d[static_cast<std::size_t>(a) * n + static_cast<std::size_t>(b)];
+  }
+  [[nodiscard]] double start(std::size_t i, int b) const { return s[i][static_cast<std::size_t>(b)]; }
+};
+
+// ---- open routes with a fixed start ---------------------------------------------------------
+
+double route_cost(const Table& t, std::size_t uav, const std::vector<int>& r) {
+  if (r.empty()) return 0.0;
+  double c = t.start(uav, r.front());
+  for (std::size_t k = 1; k < r.size(); ++k) c += t(r[k - 1], r[k]);
+  return c;
+}
+
+/// Cost of the edge into position a (from the start when a == 0).
+double in_edge(const Table& t, std::size_t uav, const std::vector<int>& r, std::size_t a, int x) {
+  return a == 0 ? t.start(uav, x) : t(r[a - 1], x);
+}
+
+/// 2-opt on an open route (segment reversals), first improvement, until none or `rounds` passes.
+bool two_opt_open(const Table& t, std::size_t uav, std::vector<int>& r, int rounds) {
+  bool any = false;
+  const std::size_t m = r.size();
+  for (int pass = 0; pass < rounds; ++pass) {
+    bool improved = false;
+    for (std::size_t a = 0; a + 1 < m; ++a) {
+      for (std::size_t b = a + 1; b < m; ++b) {
+        const double before = in_edge(t, uav, r, a, r[a]) + (b + 1 < m ? t(r[b], r[b + 1]) : 0.0);
+        const double after = in_edge(t, uav, r, a, r[b]) + (b + 1 < m ? t(r[a], r[b + 1]) : 0.0);
+        if (after < before - kEps) {
+          std::reverse(r.begin() + static_cast<std::ptrdiff_t>(a),
+                       r.begin() + static_cast<std::ptrdiff_t>(b) + 1);
+          improved = any = true;
+        }
+      }
+    }
+    if (!improved) break;
+  }
+  return any;
+}
+
+/// Or-opt on an open route: move a segment of 1-3 targets (either orientation) elsewhere.
+bool or_opt_open(const Table& t, std::size_t uav, std::vector<int>& r, int rounds) {
+  bool any = false;
+  for (int pass = 0; pass < rounds; ++pass) {
+    bool improved = false;
+    for (std::size_t len = 1; len <= 3; ++len) {
+      for (std::size_t a = 0; a + len <= r.size(); ++a) {
+        const double base = route_cost(t, uav, r);
+        std::vector<int> seg(r.begin() + static_cast<std::ptrdiff_t>(a),
+                             r.begin() + static_cast<std::ptrdiff_t>(a + len));
+        std::vector<int> rest;
+        rest.reserve(r.size() - len);
+        rest.insert(rest.end(), r.begin(), r.begin() + static_cast<std::ptrdiff_t>(a));
+        rest.insert(rest.end(), r.begin() + static_cast<std::ptrdiff_t>(a + len), r.end());
+        const double rest_cost = route_cost(t, uav, rest);
+        double best = base - kEps;
+        std::size_t best_pos = 0;
+        bool best_rev = false, found = false;
+        for (std::size_t pos = 0; pos <= rest.size(); ++pos) {
+          if (pos == a) continue;  // the same place
+          for (const bool rev : {false, true}) {
+            const int first = rev ? seg.back() : seg.front();
+            const int last = rev ? seg.front() : seg.back();
+            double inner = 0.0;
+            for (std::size_t k = 1; k < len; ++k) inner += t(seg[k - 1], seg[k]);
+            const double into = pos == 0 ? t.start(uav, first) : t(rest[pos - 1], first);
+            const double out = pos < rest.size() ? t(last, rest[pos]) : 0.0;
+            const double removed = pos == 0 ? (rest.empty() ? 0.0 : t.start(uav, rest[0]))
+                                            : (pos < rest.size() ? t(rest[pos - 1], rest[pos]) : 0.0);
+            const double c = rest_cost - removed + into + inner + out;
+            if (c < best) {
+              best = c;
+              best_pos = pos;
+              best_rev = rev;
+              found = true;
+            }
+          }
+        }
+        if (found) {
+          if (best_rev) std::reverse(seg.begin(), seg.end());
+          rest.insert(rest.begin() + static_cast<std::ptrdiff_t>(best_pos), seg.begin(), seg.end());
+          r = std::move(rest);
+          improved = any = true;
+        }
+      }
+    }
+    if (!improved) break;
+  }
+  return any;
+}
+
+void improve_route(const Table& t, std::size_t uav, std::vector<int>& r, int rounds) {
+  for (int k = 0; k < rounds; ++k) {
+    const bool a = two_opt_open(t, uav, r, rounds);
+    const bool b = or_opt_open(t, uav, r, rounds);
+    if (!a && !b) break;
+  }
+}
+
+// ---- the giant closed tour ------------------------------------------------------------------
+
+std::vector<int> giant_tour(const Table& t, int rounds) {
+  const std::size_t n = t.n;
+  std::vector<int> tour;
+  if (n == 0) return tour;
+  // Start at the target nearest to the starts overall; then nearest neighbour.
+  int first = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t l = 0; l < n; ++l) {
+    double s = 0.0;
+    for (std::size_t i = 0; i < t.s.size(); ++i) s += t.start(i, static_cast<int>(l));
+    if (s < best) {
+      best = s;
+      first = static_cast<int>(l);
+    }
+  }
+  std::vector<char> used(n, 0);
+  tour.push_back(first);
+  used[static_cast<std::size_t>(first)] = 1;
+  for (std::size_t k = 1; k < n; ++k) {
+    const int a = tour.back();
+    int next = -1;
+    double dn = std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b < n; ++b) {
+      if (!used[b] && t(a, static_cast<int>(b)) < dn) {
+        dn = t(a, static_cast<int>(b));
+        next = static_cast<int>(b);
+      }
+    }
+    used[static_cast<std::size_t>(next)] = 1;
+    tour.push_back(next);
+  }
+  if (n < 4) return tour;
+
+  // 2-opt with neighbour lists on the closed tour.
+  const std::size_t kn = std::min<std::size_t>(16, n - 1);
+  std::vector<std::vector<int>> nbr(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    std::vector<int> all;
+    all.reserve(n - 1);
+    for (std::size_t b = 0; b < n; ++b)
+      if (b != a) all.push_back(static_cast<int>(b));
+    std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(kn), all.end(),
+                      [&](int x, int y) {
+                        const double dx = t(static_cast<int>(a), x), dy = t(static_cast<int>(a), y);
+                        return dx < dy || (dx == dy && x < y);
+                      });
+    nbr[a].assign(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(kn));
+  }
+  std::vector<std::size_t> pos(n);
+  const auto reindex = [&]() {
+    for (std::size_t k = 0; k < n; ++k) pos[static_cast<std::size_t>(tour[k])] = k;
+  };
+  // Reverses tour positions i..j (cyclic, inclusive).
+  const auto reverse_cyclic = [&](std::size_t i, std::size_t j) {
+    std::size_t len = (j + n - i) % n + 1;
+    if (2 * len > n) {  // reversing the complement gives the same cycle, cheaper
+      const std::size_t ni = (j + 1) % n, nj = (i + n - 1) % n;
+      i = ni;
+      j = nj;
+      len = n - len;
+    }
+    for (std::size_t k = 0; k < len / 2; ++k) {
+      const std::size_t a = (i + k) % n, b = (j + n - k) % n;
+      std::swap(tour[a], tour[b]);
+      pos[static_cast<std::size_t>(tour[a])] = a;
+      pos[static_cast<std::size_t>(tour[b])] = b;
+    }
+  };
+  reindex();
+  for (int pass = 0; pass < rounds; ++pass) {
+    bool improved = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      const int a = tour[i];
+      const int b = tour[(i + 1) % n];
+      for (const int c : nbr[static_cast<std::size_t>(a)]) {
+        if (t(a, c) >= t(a, b)) break;
+        const std::size_t j = pos[static_cast<std::size_t>(c)];
+        const int d = tour[(j + 1) % n];
+        if (c == b || d == a) continue;
+        const double delta = t(a, c) + t(b, d) - t(a, b) - t(c, d);
+        if (delta < -kEps) {
+          reverse_cyclic((pos[static_cast<std::size_t>(a)] + 1) % n, j);
+          improved = true;
+          break;
+        }
+      }
+    }
+    if (!improved) break;
+  }
+  // Or-opt on the closed tour (segments of 1-3), by rebuilding the array for each move.
+  for (int pass = 0; pass < rounds; ++pass) {
+    bool improved = false;
+    for (std::size_t len = 1; len <= 3 && len + 2 < n; ++len) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const int p = tour[(i + n - 1) % n];
+        const int s0 = tour[i], sl = tour[(i + len - 1) % n];
+        const int nx = tour[(i + len) % n];
+        const double gain = t(p, s0) + t(sl, nx) - t(p, nx);
+        std::vector<char> inseg(n, 0);
+        for (std::size_t k = 0; k < len; ++k) inseg[static_cast<std::size_t>(tour[(i + k) % n])] = 1;
+        double best_c = gain - kEps;
+        int best_at = -1;
+        bool best_rev = false;
+        for (const int end : {s0, sl}) {
+          for (const int c : nbr[static_cast<std::size_t>(end)]) {
+            if (inseg[static_cast<std::size_t>(c)] || c == p) continue;
+            const int e = tour[(pos[static_cast<std::size_t>(c)] + 1) % n];
+            if (inseg[static_cast<std::size_t>(e)]) continue;
+            const double fwd = t(c, s0) + t(sl, e) - t(c, e);
+            const double rev = t(c, sl) + t(s0, e) - t(c, e);
+            if (fwd < best_c) {
+              best_c = fwd;
+              best_at = c;
+              best_rev = false;
+            }
+            if (rev < best_c) {
+              best_c = rev;
+              best_at = c;
+              best_rev = true;
+            }
+          }
+        }
+        if (best_at < 0) continue;
+        std::vector<int> seg;
+        for (std::size_t k = 0; k < len; ++k) seg.push_back(tour[(i + k) % n]);
+        if (best_rev) std::reverse(seg.begin(), seg.end());
+        std::vector<int> rest;
+        rest.reserve(n);
+        for (std::size_t k = 0; k < n; ++k)
+          if (!inseg[static_cast<std::size_t>(tour[k])]) rest.push_back(tour[k]);
+        const auto at = std::find(rest.begin(), rest.end(), best_at);
+        rest.insert(at + 1, seg.begin(), seg.end());
+        tour = std::move(rest);
+        reindex();
+        improved = true;
+      }
+    }
+    if (!improved) break;
+  }
+  return tour;
+}
+
+// ---- bottleneck assignment of chunks to UAVs ------------------------------------------------
+
+/// Kuhn's augmenting paths on the bipartite graph {cost <= limit}. Returns the chunk of each UAV
+/// (-1 none) when every chunk can be matched, else an empty vector.
+std::vector<int> match_under(const std::vector<std::vector<double>>& cost, double limit) {
+  const std::size_t nu = cost.size();
+  const std::size_t nc = nu ? cost[0].size() : 0;
+  std::vector<int> chunk_uav(nc, -1);
+  std::function<bool(std::size_t, std::vector<char>&)> augment = [&](std::size_t c,
+                                                                     std::vector<char>& seen) {
+    for (std::size_t u = 0; u < nu; ++u) {
+      if (cost[u][c] > limit || seen[u]) continue;
+      seen[u] = 1;
+      if (chunk_uav[u] < 0 || augment(static_cast<std::size_t>(chunk_uav[u]), seen)) {
+        chunk_uav[u] = static_cast<int>(c);
+        return true;
+      }
+    }
+    return false;
+  };
+  // chunk_uav is indexed by UAV here (size nu >= nc).
+  chunk_uav.assign(nu, -1);
+  for (std::size_t c = 0; c < nc; ++c) {
+    std::vector<char> seen(nu, 0);
+    if (!augment(c, seen)) return {};
+  }
+  return chunk_uav;
+}
+
+}  // namespace
+
+std::vector<int> order_open_path(std::span<const float> dist, std::span<const double> start,
+                                 int rounds) {
+  Table t;
+  t.n = start.size();
+  if (dist.size() != t.n * t.n) {
+    throw std::invalid_argument("order_open_path: dist has " + std::to_string(dist.size()) +
+                                " entries, expected " + std::to_string(t.n * t.n));
+  }
+  t.d.assign(dist.begin(), dist.end());
+  t.s.emplace_back(start.begin(), start.end());
+  std::vector<int> r;
+  std::vector<char> used(t.n, 0);
+  // Nearest neighbour from the start.
+  int last = -1;
+  for (std::size_t k = 0; k < t.n; ++k) {
+    int best = -1;
+    double bd = std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b < t.n; ++b) {
+      if (used[b]) continue;
+      const double x = last < 0 ? t.start(0, static_cast<int>(b)) : t(last, static_cast<int>(b));
+      if (x < bd) {
+        bd = x;
+        best = static_cast<int>(b);
+      }
+    }
+    used[static_cast<std::size_t>(best)] = 1;
+    r.push_back(best);
+    last = best;
+  }
+  improve_route(t, 0, r, rounds);
+  return r;
+}
+
+TourPlan plan_centralised_tours(const RoutingGraph& g, std::span<const Vec3> starts,
+                                const TourOptions& opt) {
+  if (starts.empty()) {
+    throw InputError("plan_centralised_tours: uavs: value '0': expected at least one UAV");
+  }
+  TourPlan plan;
+  const std::size_t nu = starts.size();
+  std::vector<int> ids;  // routed target ids
+  for (std::size_t l = 0; l < g.target_count(); ++l) {
+    if (g.reachable(l)) ids.push_back(static_cast<int>(l));
+  }
+  plan.skipped_unreachable = g.target_count() - ids.size();
+  if (ids.size() > opt.max_targets) {
+    throw InputError("control.law: value 'centralised-tour': expected at most " +
+                     std::to_string(opt.max_targets) +
+                     " reachable targets for the centralised tour baseline (its path table is "
+                     "n x n); the object has " +
+                     std::to_string(ids.size()) + " (lower object.max_points)");
+  }
+  Table t;
+  t.n = ids.size();
+  t.d.assign(t.n * t.n, kUnreachable);
+  for (std::size_t a = 0; a < t.n; ++a) {
+    const std::vector<double> dist = g.from_node(ids[a]);
+    for (std::size_t b = 0; b < t.n; ++b) {
+      const double x = dist[static_cast<std::size_t>(ids[b])];
+      if (std::isfinite(x)) t.d[a * t.n + b] = static_cast<float>(x);
+    }
+  }
+  // Symmetrise (float rounding of the two directions).
+  for (std::size_t a = 0; a < t.n; ++a)
+    for (std::size_t b = a + 1; b < t.n; ++b) {
+      const float m = std::min(t.d[a * t.n + b], t.d[b * t.n + a]);
+      t.d[a * t.n + b] = t.d[b * t.n + a] = m;
+    }
+  t.s.resize(nu);
+  for (std::size_t i = 0; i < nu; ++i) {
+    const ShortestPaths sp = g.from_point(starts[i]);
+    t.s[i].resize(t.n);
+    for (std::size_t b = 0; b < t.n; ++b) {
+      const double x = sp.dist[static_cast<std::size_t>(ids[b])];
+      t.s[i][b] = std::isfinite(x) ? x : static_cast<double>(kUnreachable);
+    }
+  }
+
+  std::vector<std::vector<int>> routes(nu);
+  if (t.n > 0) {
+    const std::vector<int> tour = giant_tour(t, opt.max_rounds);
+    const std::size_t n = tour.size();
+    const std::size_t chunks = std::min(nu, n);
+    std::vector<double> prefix(n + 1, 0.0);  // prefix[k]: length tour[0] -> tour[k] (cyclic)
+    for (std::size_t k = 1; k <= n; ++k) prefix[k] = prefix[k - 1] + t(tour[k - 1], tour[k % n]);
+    const double total = prefix[n];
+    // Try offsets; cut into `chunks` pieces of about equal arc length; assign by bottleneck.
+    double best_span = std::numeric_limits<double>::infinity();
+    std::vector<std::vector<int>> best_routes(nu);
+    const std::size_t samples = std::min<std::size_t>(n, 400);
+    for (std::size_t sidx = 0; sidx < samples; ++sidx) {
+      const std::size_t o = sidx * n / samples;
+      std::vector<std::vector<int>> pieces(chunks);
+      std::size_t c = 0;
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t idx = (o + k) % n;
+        // Arc position of this target relative to the offset.
+        double arc = prefix[idx] - prefix[o];
+        if (arc < 0) arc += total;
+        const std::size_t remaining_targets = n - k;
+        const std::size_t remaining_chunks = chunks - c;
+        while (c + 1 < chunks && !pieces[c].empty() &&
+               (arc >= total * static_cast<double>(c + 1) / static_cast<double>(chunks) ||
+                remaining_targets <= remaining_chunks - 1)) {
+          ++c;
+        }
+        pieces[c].push_back(tour[idx]);
+      }
+      std::vector<std::vector<double>> cost(nu, std::vector<double>(chunks, 0.0));
+      std::vector<std::vector<char>> reversed(nu, std::vector<char>(chunks, 0));
+      std::vector<double> all;
+      for (std::size_t u = 0; u < nu; ++u) {
+        for (std::size_t k = 0; k < chunks; ++k) {
+          const auto& pc = pieces[k];
+          double inner = 0.0;
+          for (std::size_t m = 1; m < pc.size(); ++m) inner += t(pc[m - 1], pc[m]);
+          const double fwd = t.start(u, pc.front()) + inner;
+          const double rev = t.start(u, pc.back()) + inner;
+          cost[u][k] = std::min(fwd, rev);
+          reversed[u][k] = rev < fwd ? 1 : 0;
+          all.push_back(cost[u][k]);
+        }
+      }
+      std::sort(all.begin(), all.end());
+      all.erase(std::unique(all.begin(), all.end()), all.end());
+      // Smallest threshold with a perfect matching of the chunks.
+      std::size_t lo = 0, hi = all.size() - 1;
+      std::vector<int> assign = match_under(cost, all[hi]);
+      while (lo < hi) {
+        const std::size_t mid = (lo + hi) / 2;
+        std::vector<int> a = match_under(cost, all[mid]);
+        if (!a.empty()) {
+          hi = mid;
+          assign = std::move(a);
+        } else {
+          lo = mid + 1;
+        }
+      }
+      const double span = all[hi];
+      if (span < best_span - kEps) {
+        best_span = span;
+        for (std::size_t u = 0; u < nu; ++u) {
+          best_routes[u].clear();
+          if (assign[u] < 0) continue;
+          const auto k = static_cast<std::size_t>(assign[u]);
+          best_routes[u] = pieces[k];
+          if (reversed[u][k]) std::reverse(best_routes[u].begin(), best_routes[u].end());
+        }
+      }
+    }
+    routes = std::move(best_routes);
+
+    // Min-max local search: improve each route (2-opt, Or-opt), then move targets out of the
+    // longest route into another one while the longest gets shorter; repeat until neither helps.
+    std::vector<double> cost(nu);
+    const auto relocate_best = [&]() {
+      const std::size_t L =
+          static_cast<std::size_t>(std::max_element(cost.begin(), cost.end()) - cost.begin());
+      const double span = cost[L];
+      // The largest cost among the routes other than L and k, in O(1): keep the top three.
+      std::vector<std::size_t> order(nu);
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      std::sort(order.begin(), order.end(),
+                [&](std::size_t a, std::size_t b) { return cost[a] > cost[b] || (cost[a] == cost[b] && a < b); });
+      const auto max_except = [&](std::size_t a, std::size_t b) {
+        for (const std::size_t u : order)
+          if (u != a && u != b) return cost[u];
+        return 0.0;
+      };
+      double best_new = span - kEps;
+      std::size_t best_p = 0, best_k = 0, best_q = 0;
+      bool found = false;
+      auto& rl = routes[L];
+      for (std::size_t p = 0; p < rl.size(); ++p) {
+        const int x = rl[p];
+        const double in = p == 0 ? t.start(L, x) : t(rl[p - 1], x);
+        const double out = p + 1 < rl.size() ? t(x, rl[p + 1]) : 0.0;
+        const double bridge = p + 1 < rl.size()
+                                  ? (p == 0 ? t.start(L, rl[p + 1]) : t(rl[p - 1], rl[p + 1]))
+                                  : 0.0;
+        const double cl = cost[L] - in - out + bridge;
+        if (cl >= best_new) continue;
+        for (std::size_t k = 0; k < nu; ++k) {
+          if (k == L) continue;
+          const double rest = std::max(cl, max_except(L, k));
+          if (rest >= best_new) continue;
+          const auto& rk = routes[k];
+          for (std::size_t q = 0; q <= rk.size(); ++q) {
+            const double add_in = q == 0 ? t.start(k, x) : t(rk[q - 1], x);
+            const double add_out = q < rk.size() ? t(x, rk[q]) : 0.0;
+            const double removed =
+                q < rk.size() ? (q == 0 ? t.start(k, rk[0]) : t(rk[q - 1], rk[q])) : 0.0;
+            const double nm = std::max(rest, cost[k] + add_in + add_out - removed);
+            if (nm < best_new) {
+              best_new = nm;
+              best_p = p;
+              best_k = k;
+              best_q = q;
+              found = true;
+            }
+          }
+        }
+      }
+      if (!found) return false;
+      const int x = rl[best_p];
+      rl.erase(rl.begin() + static_cast<std::ptrdiff_t>(best_p));
+      auto& rk = routes[best_k];
+      rk.insert(rk.begin() + static_cast<std::ptrdiff_t>(best_q), x);
+      cost[L] = route_cost(t, L, rl);
+      cost[best_k] = route_cost(t, best_k, rk);
+      return true;
+    };
+    for (int cycle = 0; cycle < opt.max_rounds; ++cycle) {
+      for (std::size_t u = 0; u < nu; ++u) {
+        improve_route(t, u, routes[u], opt.max_rounds);
+        cost[u] = route_cost(t, u, routes[u]);
+      }
+      int moves = 0;
+      while (moves < 50 && relocate_best()) ++moves;
+      if (moves == 0) break;
+    }
+  }
+  plan.routes.resize(nu);
+  plan.lengths.assign(nu, 0.0);
+  for (std::size_t u = 0; u < nu; ++u) {
+    plan.lengths[u] = route_cost(t, u, routes[u]);
+    for (const int x : routes[u]) plan.routes[u].push_back(ids[static_cast<std::size_t>(x)]);
+    plan.longest = std::max(plan.longest, plan.lengths[u]);
+  }
+  return plan;
+}
+
+}  // namespace uavinspect

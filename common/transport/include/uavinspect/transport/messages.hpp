@@ -1,0 +1,100 @@
+#pragma once
+/// @file messages.hpp DDS-free mirrors of the runtime topics that the core does not define
+/// (idl/uavinspect_msgs.idl is the wire contract; docs/topics.md the table). The agent and world
+/// cores see only these structs and the core's PositionMsg / BitsetMsg; the DDS adapters convert
+/// at the border (uavinspect/runtime/convert.hpp).
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "uavinspect/agent/agent_core.hpp"
+#include "uavinspect/paper/dynamics.hpp"
+
+namespace uavinspect::runtime {
+
+/// Sender id of the world simulator.
+inline constexpr int kWorldSender = -1;
+/// Largest team the runtime accepts (the IDL's MAX_UAVS).
+inline constexpr int kMaxUavs = 256;
+/// Bound of the bitset's word sequence (the IDL's MAX_BITSET_WORDS): 262144 targets.
+inline constexpr std::size_t kMaxBitsetWords = 4096;
+
+/// Mission phases (MissionStatus::phase).
+enum class Phase : std::uint8_t { kWaiting = 0, kRunning = 1, kComplete = 2, kEnded = 3, kAborted = 4 };
+/// Agent phases (AgentStatus::phase).
+enum class AgentPhase : std::uint8_t { kStarting = 0, kReady = 1, kRunning = 2, kStopping = 3 };
+/// Clock modes.
+enum class ClockMode : std::uint8_t { kLockstep = 0, kRealtime = 1 };
+
+/// Topic uavinspect/state: one UAV's measured state at step `step`.
+struct StateMsg {
+  int uav = 0;
+  std::int64_t step = 0;
+  double t = 0.0;                       ///< [s] simulated time
+  KinematicState s;                     ///< p [m], v [m/s], frame E
+  Vec3 attitude = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());  ///< roll, pitch, yaw [rad]; NaN under eq. (6)
+  Vec3 omega = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());     ///< body rates [rad/s]; NaN under eq. (6)
+  std::vector<std::uint8_t> alive;      ///< alive[j] = 1: UAV j alive in the world's view
+  ClockMode mode = ClockMode::kLockstep;
+  std::int64_t stamp_ns = 0;
+};
+
+/// Topic uavinspect/command: the agent's answer to the state of step `step`.
+struct CommandMsg {
+  int sender = 0;
+  std::int64_t step = 0;
+  double t = 0.0;
+  Vec3 u = Vec3::Zero();        ///< [m/s^2] frame E, eq. (18)
+  double cell_cost = 0.0;       ///< H_i of eq. (9)
+  double cell_volume = 0.0;     ///< [m^3]
+  bool radius_sufficient = true;
+  std::uint32_t positions_used = 0, bitsets_used = 0, bitset_words_used = 0;
+  std::int64_t stamp_ns = 0;
+};
+
+/// Topic uavinspect/position_query: `sender` asks every live peer for its position of `step`
+/// (lock-step, when the box certainly in force at the writers did not cover its request).
+struct PositionQueryMsg {
+  int sender = 0;               ///< the requester
+  std::int64_t step = -1;       ///< step of the positions asked for (-1: the announcements)
+  PositionFilter filter;        ///< the requester's AgentCore::filter(): centre +- half_width [m]
+  std::int64_t stamp_ns = 0;
+};
+
+/// Topic uavinspect/position_reply: `sender`'s answer to `recipient`'s query. The position
+/// travels only when it passes the query's filter; otherwise only inside = false does.
+struct PositionReplyMsg {
+  int sender = 0;               ///< the responder
+  int recipient = 0;            ///< the requester
+  std::int64_t step = -1;
+  bool inside = false;
+  PositionMsg position;         ///< meaningful only when inside (sender, step, t, p)
+  std::int64_t stamp_ns = 0;
+};
+
+/// Topic uavinspect/status.
+struct StatusMsg {
+  Phase phase = Phase::kWaiting;
+  std::int64_t step = 0;
+  double t = 0.0;
+  double completeness = 0.0;
+  std::uint32_t inspected = 0, target_count = 0, uav_count = 0;
+  std::vector<std::uint8_t> alive;
+  double wall_elapsed = 0.0;  ///< [s]
+  std::string message;
+  std::int64_t stamp_ns = 0;
+};
+
+/// Topic uavinspect/agent.
+struct AgentHello {
+  int sender = 0;
+  AgentPhase phase = AgentPhase::kStarting;
+  int pid = 0;
+  std::string host;
+  std::int64_t start_ns = 0;
+  std::uint32_t peers_matched = 0;
+  std::int64_t stamp_ns = 0;
+};
+
+}  // namespace uavinspect::runtime

@@ -1,0 +1,121 @@
+#pragma once
+/// @file dds.hpp The thin Fast DDS layer every runtime process shares: QoS profiles
+/// (config/qos.xml, compiled in), a participant with the project's topics, entity creation that
+/// checks every step, and Application-like teardown. docs/topics.md lists the topics and QoS.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+// The core (Eigen) first: Fast DDS 2.9's ReturnCode_t comparison templates make Eigen's
+// internal enum comparisons ambiguous when they are declared before Eigen.
+#include "uavinspect/geometry/box.hpp"
+#include "uavinspect/scenario/scenario.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+namespace uavinspect::runtime {
+
+namespace topic {
+inline constexpr const char* kState = "uavinspect/state";
+inline constexpr const char* kCommand = "uavinspect/command";
+inline constexpr const char* kPosition = "uavinspect/position";
+inline constexpr const char* kBitset = "uavinspect/bitset";
+inline constexpr const char* kPositionQuery = "uavinspect/position_query";
+inline constexpr const char* kPositionReply = "uavinspect/position_reply";
+inline constexpr const char* kClock = "uavinspect/clock";
+inline constexpr const char* kStatus = "uavinspect/status";
+inline constexpr const char* kAgent = "uavinspect/agent";
+}  // namespace topic
+
+/// The position reader's content filter (docs/topics.md): an axis-aligned box on the fields
+/// px, py, pz with parameters %0..%5 = x_lo, x_hi, y_lo, y_hi, z_lo, z_hi.
+inline constexpr const char* kPositionFilter =
+    "px >= %0 AND px <= %1 AND py >= %2 AND py <= %3 AND pz >= %4 AND pz <= %5";
+/// The box as filter parameters, rounded outwards to 1 mm so the box in force contains `box`.
+std::vector<std::string> box_parameters(const Box& box);
+
+/// The compiled-in copy of config/qos.xml.
+const char* embedded_qos_xml();
+
+/// Highest DDS domain id whose ports fit the default port mapping (7400 + 250 d + ...).
+inline constexpr int kMaxDomain = 232;
+
+struct TransportOptions {
+  int domain = 0;                             ///< 0..kMaxDomain
+  std::string qos_file;                       ///< empty: the compiled-in config/qos.xml
+  std::string profile = "uavinspect_loopback";  ///< participant profile name
+  int expected_participants = 8;  ///< participants on one host; maxInitialPeersRange >= this + 8
+};
+
+/// Loads Fast DDS's own default profile file first (DomainParticipantFactory::load_profiles(),
+/// so an environment's FASTRTPS_DEFAULT_PROFILES_FILE is honoured), then the project's profiles.
+/// Throws InputError when the file cannot be loaded or the profile is unknown.
+void load_qos(const TransportOptions& options);
+
+/// Checks a --domain value; throws InputError naming the flag otherwise.
+void check_domain(int domain);
+
+/// A participant with every project type registered and every project topic created. Each
+/// creation is checked (std::runtime_error naming the entity otherwise). The destructor tears
+/// down in order: delete_contained_entities() then delete_participant().
+class Participant {
+ public:
+  Participant(const TransportOptions& options, const std::string& name);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  eprosima::fastdds::dds::DomainParticipant* get() { return participant_; }
+  eprosima::fastdds::dds::Topic* topic(const char* name);
+  /// A content-filtered topic over `base` with `expression` and `parameters`.
+  eprosima::fastdds::dds::ContentFilteredTopic* filtered(const std::string& name,
+                                                         eprosima::fastdds::dds::Topic* base,
+                                                         const std::string& expression,
+                                                         const std::vector<std::string>& parameters);
+  /// A data writer with the XML profile `profile`; `reader_filters` raises the number of
+  /// content-filtered readers the writer can filter for (Fast DDS's default is 32).
+  eprosima::fastdds::dds::DataWriter* writer(eprosima::fastdds::dds::Topic* t,
+                                             const std::string& profile,
+                                             eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
+                                             std::size_t reader_filters = 32);
+  eprosima::fastdds::dds::DataReader* reader(eprosima::fastdds::dds::TopicDescription* t,
+                                             const std::string& profile,
+                                             eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
+
+ private:
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::vector<std::pair<std::string, eprosima::fastdds::dds::Topic*>> topics_;
+};
+
+/// Wall clock [ns since the Unix epoch] for message stamps (never used for control).
+std::int64_t wall_ns();
+/// This host's name (for AgentStatus).
+std::string host_name();
+
+/// Loads a scenario for the runtime: load_config(), then `agents` (> 0) overrides uavs.count
+/// (with explicit starts, the first `agents` of them; more than listed is an InputError naming
+/// --agents). Also rejects what the wire format cannot carry (more than kMaxUavs UAVs).
+ScenarioConfig load_runtime_config(const std::string& file, int agents);
+/// Throws InputError when the world's targets do not fit one bitset sample
+/// (kMaxBitsetWords 64-bit words).
+void check_runtime_limits(const Scenario& world);
+
+/// True when no participant of `domain` with participant id 0..3 is bound on this host (probed
+/// by binding its UDP metatraffic unicast ports on 127.0.0.1 and on every address).
+bool domain_free_locally(int domain);
+/// A domain for a new run: starting at 1 + seed % kMaxDomain, the first one that looks free.
+/// Throws std::runtime_error when none does.
+int pick_free_domain(std::uint64_t seed);
+
+}  // namespace uavinspect::runtime

@@ -1,0 +1,281 @@
+#include "uavinspect/dds/participant.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <stdexcept>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+
+#include "uavinspect/transport/messages.hpp"
+#include "uavinspect_msgsPubSubTypes.h"
+
+namespace uavinspect::runtime {
+
+void register_type_objects();  // type_objects.cpp
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+std::string fmt_mm(double v, bool up) {
+  const double r = up ? std::ceil(v * 1000.0) / 1000.0 : std::floor(v * 1000.0) / 1000.0;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3f", r);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<std::string> box_parameters(const Box& b) {
+  return {fmt_mm(b.lo.x(), false), fmt_mm(b.hi.x(), true), fmt_mm(b.lo.y(), false),
+          fmt_mm(b.hi.y(), true),  fmt_mm(b.lo.z(), false), fmt_mm(b.hi.z(), true)};
+}
+
+void check_domain(int domain) {
+  if (domain < 0 || domain > kMaxDomain) {
+    throw InputError("--domain: value '" + std::to_string(domain) +
+                     "': expected an integer in [0, " + std::to_string(kMaxDomain) + "]");
+  }
+}
+
+void load_qos(const TransportOptions& o) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  // Fast DDS's own default file (FASTRTPS_DEFAULT_PROFILES_FILE or ./DEFAULT_FASTRTPS_PROFILES.xml)
+  // first, so that reading the default QoS afterwards sees the XML profiles at all.
+  factory->load_profiles();
+  if (o.qos_file.empty()) {
+    const std::string xml = embedded_qos_xml();
+    if (factory->load_XML_profiles_string(xml.c_str(), xml.size()) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("the compiled-in QoS profiles (config/qos.xml) did not load");
+    }
+  } else if (factory->load_XML_profiles_file(o.qos_file) != ReturnCode_t::RETCODE_OK) {
+    throw InputError("--qos: value '" + o.qos_file +
+                     "': expected a readable Fast DDS XML profile file");
+  }
+  dds::DomainParticipantQos q;
+  if (factory->get_participant_qos_from_profile(o.profile, q) != ReturnCode_t::RETCODE_OK) {
+    throw InputError("--profile: value '" + o.profile +
+                     "': expected a participant profile of the QoS file (uavinspect_loopback or "
+                     "uavinspect_multihost in config/qos.xml)");
+  }
+}
+
+Participant::Participant(const TransportOptions& o, const std::string& name) {
+  check_domain(o.domain);
+  register_type_objects();
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos q;
+  if (factory->get_participant_qos_from_profile(o.profile, q) != ReturnCode_t::RETCODE_OK) {
+    throw InputError("--profile: value '" + o.profile + "': expected a loaded participant profile");
+  }
+  q.name(name);
+  // Every participant of a run on one host must be within the initial-peer probe range.
+  const auto wanted = static_cast<std::uint32_t>(std::max(4, o.expected_participants + 8));
+  for (auto& t : q.transport().user_transports) {
+    if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+      if (udp->maxInitialPeersRange < wanted) {
+        auto copy = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+        copy->maxInitialPeersRange = wanted;
+        t = copy;
+      }
+    }
+  }
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), q);
+  if (participant_ == nullptr) {
+    throw std::runtime_error("could not create the DDS participant on domain " +
+                             std::to_string(o.domain));
+  }
+  try {
+    const std::vector<std::pair<const char*, dds::TypeSupport>> types = {
+        {topic::kState, dds::TypeSupport(new msgs::MeasuredStatePubSubType())},
+        {topic::kCommand, dds::TypeSupport(new msgs::CommandPubSubType())},
+        {topic::kPosition, dds::TypeSupport(new msgs::PositionSamplePubSubType())},
+        {topic::kBitset, dds::TypeSupport(new msgs::BitsetSamplePubSubType())},
+        {topic::kPositionQuery, dds::TypeSupport(new msgs::PositionQueryPubSubType())},
+        {topic::kPositionReply, dds::TypeSupport(new msgs::PositionReplyPubSubType())},
+        {topic::kClock, dds::TypeSupport(new msgs::ClockPubSubType())},
+        {topic::kStatus, dds::TypeSupport(new msgs::MissionStatusPubSubType())},
+        {topic::kAgent, dds::TypeSupport(new msgs::AgentStatusPubSubType())},
+    };
+    for (const auto& [topic_name, type] : types) {
+      if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+        throw std::runtime_error(std::string("could not register the type of ") + topic_name);
+      }
+      dds::Topic* t = participant_->create_topic(topic_name, type.get_type_name(),
+                                                 dds::TOPIC_QOS_DEFAULT);
+      if (t == nullptr) throw std::runtime_error(std::string("could not create topic ") + topic_name);
+      topics_.emplace_back(topic_name, t);
+    }
+    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    if (publisher_ == nullptr) throw std::runtime_error("could not create the publisher");
+    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    if (subscriber_ == nullptr) throw std::runtime_error("could not create the subscriber");
+  } catch (...) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    participant_ = nullptr;
+    throw;
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+dds::Topic* Participant::topic(const char* name) {
+  for (auto& [n, t] : topics_) {
+    if (n == name) return t;
+  }
+  throw std::runtime_error(std::string("unknown topic ") + name);
+}
+
+dds::ContentFilteredTopic* Participant::filtered(const std::string& name, dds::Topic* base,
+                                                 const std::string& expression,
+                                                 const std::vector<std::string>& parameters) {
+  dds::ContentFilteredTopic* t =
+      participant_->create_contentfilteredtopic(name, base, expression, parameters);
+  if (t == nullptr) {
+    throw std::runtime_error("could not create the content-filtered topic " + name + " (" +
+                             expression + ")");
+  }
+  return t;
+}
+
+dds::DataWriter* Participant::writer(dds::Topic* t, const std::string& profile,
+                                     dds::DataWriterListener* listener,
+                                     std::size_t reader_filters) {
+  dds::DataWriterQos q;
+  if (publisher_->get_datawriter_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("the QoS file has no data_writer profile " + profile);
+  }
+  if (reader_filters > 32) {
+    q.writer_resource_limits().reader_filters_allocation =
+        eprosima::fastrtps::ResourceLimitedContainerConfig(0, reader_filters, 1);
+  }
+  if (std::getenv("UAVINSPECT_QOS_TRACE") != nullptr) {
+    const auto& tm = q.reliable_writer_qos().times;
+    std::fprintf(stderr, "qos %s: reliability %d durability %d depth %d hb-period %d.%09u s "
+                 "nack-response %d.%09u s\n", profile.c_str(), static_cast<int>(q.reliability().kind),
+                 static_cast<int>(q.durability().kind), q.history().depth,
+                 tm.heartbeatPeriod.seconds, tm.heartbeatPeriod.nanosec,
+                 tm.nackResponseDelay.seconds, tm.nackResponseDelay.nanosec);
+  }
+  dds::DataWriter* w = publisher_->create_datawriter(t, q, listener, dds::StatusMask::all());
+  if (w == nullptr) throw std::runtime_error("could not create the writer of " + t->get_name());
+  return w;
+}
+
+dds::DataReader* Participant::reader(dds::TopicDescription* t, const std::string& profile,
+                                     dds::DataReaderListener* listener) {
+  dds::DataReaderQos q;
+  if (subscriber_->get_datareader_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("the QoS file has no data_reader profile " + profile);
+  }
+  if (std::getenv("UAVINSPECT_QOS_TRACE") != nullptr) {
+    const auto& tm = q.reliable_reader_qos().times;
+    std::fprintf(stderr, "qos %s: reliability %d history %d depth %d hb-response %d.%09u s\n",
+                 profile.c_str(), static_cast<int>(q.reliability().kind),
+                 static_cast<int>(q.history().kind), q.history().depth,
+                 tm.heartbeatResponseDelay.seconds, tm.heartbeatResponseDelay.nanosec);
+  }
+  dds::DataReader* r = subscriber_->create_datareader(t, q, listener, dds::StatusMask::all());
+  if (r == nullptr) throw std::runtime_error("could not create the reader of " + t->get_name());
+  return r;
+}
+
+std::int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string host_name() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return std::string(buf).substr(0, 64);
+}
+
+ScenarioConfig load_runtime_config(const std::string& file, int agents) {
+  ScenarioConfig c = load_config(file);
+  if (agents > 0) {
+    if (agents > kMaxUavs) {
+      throw InputError("--agents: value '" + std::to_string(agents) +
+                       "': expected an integer in [1, " + std::to_string(kMaxUavs) + "]");
+    }
+    if (!c.start.random) {
+      if (static_cast<std::size_t>(agents) > c.start.positions.size()) {
+        throw InputError("--agents: value '" + std::to_string(agents) + "': expected at most " +
+                         std::to_string(c.start.positions.size()) + " (the start positions in " +
+                         file + "; give more in uavs.start or use uavs.start.random)");
+      }
+      c.start.positions.resize(static_cast<std::size_t>(agents));
+    }
+    c.uav_count = agents;
+  }
+  if (c.uav_count > kMaxUavs) {
+    throw InputError(file + ": uavs.count: value '" + std::to_string(c.uav_count) +
+                     "': expected at most " + std::to_string(kMaxUavs) +
+                     " (the runtime's MAX_UAVS)");
+  }
+  return c;
+}
+
+void check_runtime_limits(const Scenario& world) {
+  const std::size_t words = (world.targets.size() + 63) / 64;
+  if (words > kMaxBitsetWords) {
+    throw InputError(world.config.source + ": object: value '" +
+                     std::to_string(world.targets.size()) + " targets': expected at most " +
+                     std::to_string(kMaxBitsetWords * 64) +
+                     " targets (the bitset topic carries at most " +
+                     std::to_string(kMaxBitsetWords) + " 64-bit words)");
+  }
+}
+
+namespace {
+
+bool port_bindable(std::uint32_t addr, int port) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) return false;
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(addr);
+  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  ::close(fd);
+  return ok;
+}
+
+}  // namespace
+
+bool domain_free_locally(int domain) {
+  // RTPS default port mapping: metatraffic unicast = 7400 + 250 d + 10 + 2 p (participant id p).
+  for (int p = 0; p < 4; ++p) {
+    const int port = 7400 + 250 * domain + 10 + 2 * p;
+    if (!port_bindable(INADDR_LOOPBACK, port) || !port_bindable(INADDR_ANY, port)) return false;
+  }
+  return true;
+}
+
+int pick_free_domain(std::uint64_t seed) {
+  const int start = 1 + static_cast<int>(seed % static_cast<std::uint64_t>(kMaxDomain));
+  for (int i = 0; i < kMaxDomain; ++i) {
+    const int d = 1 + (start - 1 + i) % kMaxDomain;
+    if (domain_free_locally(d)) return d;
+  }
+  throw std::runtime_error("no free DDS domain on this host (probed 1.." +
+                           std::to_string(kMaxDomain) + ")");
+}
+
+}  // namespace uavinspect::runtime

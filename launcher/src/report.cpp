@@ -1,0 +1,46 @@
+#include "uavinspect/launcher/report.hpp"
+
+#include <array>
+
+namespace uavinspect::launcher {
+
+nlohmann::json merge_agent_stats(nlohmann::json runtime, const std::vector<nlohmann::json>& agents) {
+  // The counters that must be zero, with what a non-zero value means.
+  static constexpr std::array<std::pair<const char*, const char*>, 5> kMustBeZero{{
+      {"lost_writes", "writes given up after the retry (samples never sent)"},
+      {"ack_timeouts", "acknowledgement waits that timed out"},
+      {"query_timeouts", "position queries abandoned before every live peer answered"},
+      {"unverified_steps", "steps on a position box not certainly in force"},
+      {"certain_box_misses", "positions inside the certain box that had not arrived"},
+  }};
+  std::vector<std::string> problems;
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const nlohmann::json& a = agents[i];
+    const std::string who = "agent " + std::to_string(i);
+    list.push_back(a);
+    if (!a.is_object()) {
+      problems.push_back(who + ": wrote no end-of-run counters (killed or crashed)");
+      continue;
+    }
+    for (const auto& [key, meaning] : kMustBeZero) {
+      const auto it = a.find(key);
+      if (it == a.end() || !it->is_number_integer()) {
+        problems.push_back(who + ": counter '" + key + "' missing");
+      } else if (it->get<long long>() != 0) {
+        problems.push_back(who + ": " + std::to_string(it->get<long long>()) + " " + meaning);
+      }
+    }
+  }
+  const auto w = runtime.find("world_lost_writes");
+  if (w != runtime.end() && w->is_number_integer() && w->get<long long>() != 0) {
+    problems.push_back("world: " + std::to_string(w->get<long long>()) +
+                       " writes given up after the retry (samples never sent)");
+  }
+  runtime["agents"] = list;
+  runtime["messages_complete"] = problems.empty();
+  runtime["message_problems"] = problems;
+  return runtime;
+}
+
+}  // namespace uavinspect::launcher

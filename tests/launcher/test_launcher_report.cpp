@@ -1,0 +1,61 @@
+// What the launcher adds to runtime.json (launcher/report.hpp): every agent's end-of-run counters
+// and the verdict on lost messages.
+#include <gtest/gtest.h>
+
+#include "uavinspect/launcher/report.hpp"
+
+namespace uavinspect::launcher {
+namespace {
+
+nlohmann::json clean_agent(int id) {
+  return {{"id", id},          {"steps", 500},         {"lost_writes", 0},
+          {"ack_timeouts", 0}, {"query_timeouts", 0},  {"unverified_steps", 0},
+          {"certain_box_misses", 0}, {"write_refusals", 3}};
+}
+
+nlohmann::json world() { return {{"mode", "lockstep"}, {"world_lost_writes", 0}}; }
+
+TEST(LauncherReport, CleanAgentsMakeACompleteRunAndKeepTheWorldsFields) {
+  const nlohmann::json j = merge_agent_stats(world(), {clean_agent(0), clean_agent(1)});
+  EXPECT_TRUE(j["messages_complete"].get<bool>());
+  EXPECT_TRUE(j["message_problems"].empty());
+  ASSERT_EQ(j["agents"].size(), 2u);
+  EXPECT_EQ(j["agents"][1]["id"], 1);
+  EXPECT_EQ(j["mode"], "lockstep");
+  // Refused writes that the retry recovered lose nothing.
+  EXPECT_EQ(j["agents"][0]["write_refusals"], 3);
+}
+
+TEST(LauncherReport, EachLostMessageCounterBreaksItAndNamesTheAgent) {
+  for (const char* key :
+       {"lost_writes", "ack_timeouts", "query_timeouts", "unverified_steps", "certain_box_misses"}) {
+    nlohmann::json bad = clean_agent(1);
+    bad[key] = 2;
+    const nlohmann::json j = merge_agent_stats(world(), {clean_agent(0), bad});
+    EXPECT_FALSE(j["messages_complete"].get<bool>()) << key;
+    ASSERT_EQ(j["message_problems"].size(), 1u) << key;
+    EXPECT_EQ(j["message_problems"][0].get<std::string>().rfind("agent 1: 2 ", 0), 0u)
+        << j["message_problems"][0];
+  }
+}
+
+TEST(LauncherReport, MissingCountersOrAMissingFileOrTheWorldsLostWritesBreakIt) {
+  nlohmann::json partial = clean_agent(0);
+  partial.erase("lost_writes");
+  nlohmann::json j = merge_agent_stats(world(), {partial, nullptr});
+  EXPECT_FALSE(j["messages_complete"].get<bool>());
+  ASSERT_EQ(j["message_problems"].size(), 2u);
+  EXPECT_EQ(j["message_problems"][0], "agent 0: counter 'lost_writes' missing");
+  EXPECT_EQ(j["message_problems"][1], "agent 1: wrote no end-of-run counters (killed or crashed)");
+  EXPECT_TRUE(j["agents"][1].is_null());
+
+  nlohmann::json w = world();
+  w["world_lost_writes"] = 1;
+  j = merge_agent_stats(w, {clean_agent(0)});
+  EXPECT_FALSE(j["messages_complete"].get<bool>());
+  ASSERT_EQ(j["message_problems"].size(), 1u);
+  EXPECT_EQ(j["message_problems"][0].get<std::string>().rfind("world: 1 ", 0), 0u);
+}
+
+}  // namespace
+}  // namespace uavinspect::launcher

@@ -1,0 +1,178 @@
+#include "uavinspect/world_core/world_core.hpp"
+
+#include <algorithm>
+
+namespace uavinspect::worldsim {
+
+WorldCore::WorldCore(std::shared_ptr<const Scenario> world, WorldOptions options)
+    : world_(std::move(world)), opt_(std::move(options)), rec_(world_, opt_.mission) {
+  const auto n = static_cast<std::size_t>(world_->config.uav_count);
+  di_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) di_[i].p = world_->starts[i];
+  if (opt_.dynamics == Dynamics::kQuadrotor) {
+    validate(opt_.quadrotor, "quadrotor");
+    for (std::size_t i = 0; i < n; ++i) quad_.emplace_back(opt_.quadrotor, world_->starts[i]);
+  }
+  cmd_.resize(n);
+  alive_.assign(n, 1);
+  // The cells of step 0: every agent builds its first cell from all announcements (its filter
+  // starts as all of Q), which is this exact call (generators sorted by id).
+  cells_t0_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<Generator> others;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j != i) others.push_back({static_cast<int>(j), world_->starts[j]});
+    }
+    cells_t0_[i] = voronoi_cell(world_->config.region, world_->starts[i], static_cast<int>(i), others);
+  }
+}
+
+KinematicState WorldCore::kinematic(std::size_t i) const {
+  return quad_.empty() ? di_[i] : quad_[i].kinematic();
+}
+
+int WorldCore::alive_count() const {
+  return static_cast<int>(std::count(alive_.begin(), alive_.end(), std::uint8_t{1}));
+}
+
+double WorldCore::peak_tilt() const {
+  double m = 0.0;
+  for (const Quadrotor& q : quad_) m = std::max(m, q.peak_tilt());
+  return m;
+}
+
+bool WorldCore::begin_step() {
+  const std::size_t n = alive_.size();
+  std::vector<Vec3> p(n), v(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const KinematicState s = kinematic(i);
+    p[i] = s.p;
+    v[i] = s.v;
+  }
+  begun_ = true;
+  if (rec_.observe(k_, p, v)) return true;
+  if (alive_count() == 0) {
+    rec_.abort("every agent is dead");
+    return true;
+  }
+  return false;
+}
+
+std::vector<runtime::StateMsg> WorldCore::states() const {
+  std::vector<runtime::StateMsg> out;
+  for (std::size_t i = 0; i < alive_.size(); ++i) {
+    if (!alive_[i]) continue;
+    runtime::StateMsg m;
+    m.uav = static_cast<int>(i);
+    m.step = k_;
+    m.t = time();
+    m.s = kinematic(i);
+    if (!quad_.empty()) {
+      m.attitude = euler_from_rotation(quad_[i].state().R);
+      m.omega = quad_[i].state().omega;
+    }
+    m.alive = alive_;
+    m.mode = opt_.mode;
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+void WorldCore::on_command(const runtime::CommandMsg& c) {
+  if (c.sender < 0 || c.sender >= static_cast<int>(alive_.size())) return;
+  const auto i = static_cast<std::size_t>(c.sender);
+  if (!alive_[i]) return;
+  if (opt_.mode == runtime::ClockMode::kLockstep) {
+    if (c.step == k_) cmd_[i] = c;
+  } else if (c.step <= k_ && (!cmd_[i] || c.step > cmd_[i]->step)) {
+    cmd_[i] = c;
+  }
+}
+
+bool WorldCore::all_answered() const { return unanswered().empty(); }
+
+std::vector<int> WorldCore::unanswered() const {
+  std::vector<int> out;
+  for (std::size_t i = 0; i < alive_.size(); ++i) {
+    if (alive_[i] && (!cmd_[i] || cmd_[i]->step != k_)) out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+void WorldCore::declare_dead(int uav, const std::string& reason) {
+  if (uav < 0 || uav >= static_cast<int>(alive_.size())) return;
+  const auto i = static_cast<std::size_t>(uav);
+  if (!alive_[i]) return;
+  alive_[i] = 0;
+  cmd_[i].reset();
+  deaths_.push_back({uav, k_, time(), reason});
+}
+
+bool WorldCore::end_step() {
+  const ScenarioConfig& c = world_->config;
+  const std::size_t n = alive_.size();
+  std::vector<Vec3> u(n, Vec3::Zero());
+  double cost = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const KinematicState s = kinematic(i);
+    if (!alive_[i]) {
+      // Failsafe hold: brake at up to a_max until at rest.
+      const Vec3 brake = -s.v / c.dt;
+      u[i] = brake.norm() > c.a_max ? Vec3(brake.normalized() * c.a_max) : brake;
+      continue;
+    }
+    if (!cmd_[i]) continue;  // real time before the first command: u = 0
+    const runtime::CommandMsg& m = *cmd_[i];
+    u[i] = m.u;
+    cost += m.cell_cost;
+    if (m.step == k_) {  // count each answer once (real time holds old ones)
+      if (!m.radius_sufficient) ++radius_misses_;
+      positions_ += m.positions_used;
+      bitsets_ += m.bitsets_used;
+      words_ += m.bitset_words_used;
+    }
+  }
+  rec_.record(k_, cost, u, &cells_t0_);
+  std::vector<Vec3> p(n), v(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (quad_.empty()) {
+      di_[i] = step_double_integrator(di_[i], u[i], c.dt);  // eq. (6), zero-order hold
+    } else {
+      quad_[i].step(u[i], c.dt);  // eqs. (1)-(5), zero-order hold of u
+    }
+    const KinematicState s = kinematic(i);
+    p[i] = s.p;
+    v[i] = s.v;
+  }
+  if (opt_.mode == runtime::ClockMode::kLockstep) {
+    for (auto& m : cmd_) m.reset();
+  }
+  const bool stop = rec_.after_integration(p, v);
+  ++k_;
+  return stop;
+}
+
+MissionResult WorldCore::finish() {
+  MissionResult r = rec_.finish();
+  r.radius_misses = radius_misses_;
+  r.positions_delivered = positions_;
+  r.bitsets_delivered = bitsets_;
+  r.bitset_words_delivered = words_;
+  return r;
+}
+
+runtime::StatusMsg WorldCore::status(runtime::Phase phase, const std::string& message) const {
+  runtime::StatusMsg s;
+  s.phase = phase;
+  s.step = k_;
+  s.t = time();
+  s.completeness = rec_.truth().fraction();
+  s.inspected = static_cast<std::uint32_t>(rec_.truth().count());
+  s.target_count = static_cast<std::uint32_t>(world_->targets.size());
+  s.uav_count = static_cast<std::uint32_t>(alive_.size());
+  s.alive = alive_;
+  s.message = message;
+  return s;
+}
+
+}  // namespace uavinspect::worldsim
