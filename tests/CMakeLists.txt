@@ -45,3 +45,12 @@ target_compile_definitions(test_plot PRIVATE UAVINSPECT_PLOT_EXE="$<TARGET_FILE:
 if(UAVINSPECT_BUILD_DDS)
   add_subdirectory(integration)
 endif()
+
+# The dependency order of docs/architecture.md, checked by text on the source tree, and the check
+# itself on a tree with deliberately wrong includes (it must fail there).
+add_test(NAME Architecture.LayerOrder
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.cmake)
+add_test(NAME Architecture.WrongIncludeIsCaught
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/architecture/wrong_tree -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.cmake)
+set_tests_properties(Architecture.WrongIncludeIsCaught PROPERTIES
+  PASS_REGULAR_EXPRESSION "2 forbidden include\\(s\\).*geometry/src/upward.cpp: includes a header of 'planning'.*paper/src/dds_in_core.cpp: includes Fast DDS")

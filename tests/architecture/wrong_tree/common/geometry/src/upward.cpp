@@ -1,0 +1,2 @@
+// A deliberately wrong include for Architecture.WrongIncludeIsCaught: geometry is below planning.
+#include "uavinspect/planning/routing.hpp"
