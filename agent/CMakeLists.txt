@@ -1,9 +1,5 @@
 # agent: one UAV's controller as a process. agent_node (no DDS; built with or without Fast DDS)
 # is the logic the tests drive; dds_agent is the thin adapter; main parses the command line.
-add_library(uavinspect_agent_node STATIC src/agent_node.cpp)
-target_include_directories(uavinspect_agent_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(uavinspect_agent_node PUBLIC uavinspect_transport PRIVATE uavinspect_warnings)
-
 if(UAVINSPECT_BUILD_DDS)
   add_executable(uavinspect-agent src/main.cpp src/dds_agent.cpp)
   target_link_libraries(uavinspect-agent PRIVATE uavinspect_agent_node uavinspect_dds CLI11::CLI11

@@ -4,7 +4,7 @@
 # No DDS include anywhere below this folder. CGAL only in object/src/cgal_*.cpp.
 # The order, lowest first (docs/architecture.md):
 #   base < geometry < density < object < config < paper < planning < scenario < agent
-#        < transport < mission
+#        < transport < recorder < agent_node, world_core < mission
 
 # uavinspect_component(NAME [SOURCES ...] [DEPS ...] [PRIVATE_DEPS ...])
 # Defines uavinspect_NAME from common/NAME/src/SOURCES with common/NAME/include as its public
@@ -50,8 +50,14 @@ uavinspect_component(scenario SOURCES scenario.cpp load_object.cpp start_positio
 # The per-agent step of Algorithm 1 and its messages.
 uavinspect_component(agent SOURCES agent_core.cpp
   DEPS uavinspect_scenario uavinspect_density)
-# What agents and the world send and receive, and the in-memory bus.
-uavinspect_component(transport DEPS uavinspect_agent)
-# The in-process mission runner, ground truth, results files.
-uavinspect_component(mission SOURCES mission.cpp results.cpp
+# The transport seam: what agents and the world send and receive, and the in-memory bus.
+uavinspect_component(transport SOURCES memory_bus.cpp DEPS uavinspect_agent)
+# Ground truth, safety figures, stop rules and the results files every runner writes.
+uavinspect_component(recorder SOURCES recorder.cpp results.cpp
   DEPS uavinspect_transport PRIVATE_DEPS nlohmann_json::nlohmann_json)
+# The agent process's logic without DDS (the node and its driver over the seam).
+uavinspect_component(agent_node SOURCES agent_node.cpp agent_driver.cpp DEPS uavinspect_transport)
+# The world simulator's logic without DDS (dynamics, clock bookkeeping, the recorder).
+uavinspect_component(world_core SOURCES world_core.cpp DEPS uavinspect_recorder)
+# The in-process runner: the world core and the agent drivers over the in-memory bus.
+uavinspect_component(mission SOURCES mission.cpp DEPS uavinspect_agent_node uavinspect_world_core)

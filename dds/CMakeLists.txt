@@ -11,6 +11,8 @@ configure_file(src/embedded_qos.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_qos.
 
 add_library(uavinspect_dds STATIC
   src/participant.cpp
+  src/agent_link.cpp
+  src/world_link.cpp
   src/convert.cpp
   src/type_objects.cpp
   src/process.cpp

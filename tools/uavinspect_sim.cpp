@@ -6,7 +6,8 @@
 #include <iostream>
 #include <string>
 
-#include "uavinspect/mission/results.hpp"
+#include "uavinspect/mission/mission.hpp"
+#include "uavinspect/recorder/results.hpp"
 
 int main(int argc, char** argv) {
   using namespace uavinspect;

@@ -1,9 +1,5 @@
 # world_sim: the world simulator process. world_core (no DDS; built with or without Fast DDS) is
 # the logic the tests drive; dds_world is the thin adapter; main parses the command line.
-add_library(uavinspect_world_core STATIC src/world_core.cpp)
-target_include_directories(uavinspect_world_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(uavinspect_world_core PUBLIC uavinspect_mission PRIVATE uavinspect_warnings)
-
 if(UAVINSPECT_BUILD_DDS)
   add_executable(uavinspect-world src/main.cpp src/dds_world.cpp)
   target_link_libraries(uavinspect-world PRIVATE uavinspect_world_core uavinspect_dds CLI11::CLI11

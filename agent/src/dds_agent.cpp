@@ -5,8 +5,6 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <map>
-#include <set>
 #include <thread>
 
 #include "uavinspect/dds/convert.hpp"
@@ -22,54 +20,31 @@ namespace {
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
-eprosima::fastrtps::Duration_t duration(double s) {
-  const auto sec = static_cast<std::int32_t>(s);
-  return {sec, static_cast<std::uint32_t>((s - sec) * 1e9)};
+double wall_seconds() {
+  return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
+void sleep_for(double s, const std::atomic<bool>& stop) {
+  const auto t0 = Clock::now();
+  while (!stop.load() && seconds_since(t0) < s) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 }  // namespace
 
+/// The participant and the agent-status topic (the id check and the ready handshake); the data
+/// path is the DdsAgentLink.
 struct AgentApp::Dds {
-  explicit Dds(runtime::Wakeup& w) : wake(w) {}
-  runtime::Wakeup& wake;  ///< owned by the app: stop() may notify it from the signal thread
-  runtime::ReaderEvents state_ev{wake}, pos_ev{wake}, bits_ev{wake}, status_ev{wake}, hello_ev{wake},
-      query_ev{wake}, reply_ev{wake};
-  runtime::WriterEvents writer_ev{wake};
+  explicit Dds(runtime::Wakeup& w) : hello_ev(w) {}
+  runtime::ReaderEvents hello_ev;
   std::unique_ptr<runtime::Participant> p;  // after the listeners: destroyed before them
   dds::DataWriter* hello_w = nullptr;
-  dds::DataWriter* pos_w = nullptr;
-  dds::DataWriter* bits_w = nullptr;
-  dds::DataWriter* cmd_w = nullptr;
-  dds::DataWriter* query_w = nullptr;
-  dds::DataWriter* reply_w = nullptr;
   dds::DataReader* hello_r = nullptr;
-  dds::DataReader* state_r = nullptr;
-  dds::DataReader* pos_r = nullptr;
-  dds::DataReader* bits_r = nullptr;
-  dds::DataReader* status_r = nullptr;
-  dds::DataReader* query_r = nullptr;
-  dds::DataReader* reply_r = nullptr;
-  dds::ContentFilteredTopic* pos_cft = nullptr;
-  std::map<dds::InstanceHandle_t, int> pos_writer_sender;
   struct Hello {
     runtime::AgentHello h;
     dds::InstanceHandle_t writer;
     bool alive = true;
   };
   std::vector<Hello> hellos;
-  // Serialized sizes (CDR payload bytes) of what this agent writes, for the traffic figures.
-  msgs::PositionSamplePubSubType pos_type;
-  msgs::BitsetSamplePubSubType bits_type;
-  msgs::CommandPubSubType cmd_type;
-  msgs::PositionQueryPubSubType query_type;
-  msgs::PositionReplyPubSubType reply_type;
-  std::function<std::uint32_t()> size_of(eprosima::fastdds::dds::TopicDataType& t, void* data) {
-    return t.getSerializedSizeProvider(data);
-  }
-  std::function<std::uint32_t()> pos_size(void* p) { return size_of(pos_type, p); }
-  std::function<std::uint32_t()> bits_size(void* p) { return size_of(bits_type, p); }
-  std::function<std::uint32_t()> cmd_size(void* p) { return size_of(cmd_type, p); }
-  std::function<std::uint32_t()> query_size(void* p) { return size_of(query_type, p); }
-  std::function<std::uint32_t()> reply_size(void* p) { return size_of(reply_type, p); }
 };
 
 AgentApp::AgentApp(AgentOptions options) : opt_(std::move(options)) {
@@ -83,13 +58,11 @@ AgentApp::AgentApp(AgentOptions options) : opt_(std::move(options)) {
   }
   world_ = Scenario::build(cfg);
   runtime::check_runtime_limits(*world_);
-  node_ = std::make_unique<AgentNode>(world_, opt_.id);
   if (!opt_.debug_log.empty()) {
     debug_.open(opt_.debug_log);
     if (!debug_) {
       throw InputError("--debug-log: value '" + opt_.debug_log + "': expected a writable file");
     }
-    node_->set_debug_log(&debug_);
   }
   opt_.transport.expected_participants = cfg.uav_count + 2;
   runtime::load_qos(opt_.transport);
@@ -106,15 +79,13 @@ int AgentApp::run() {
   dds_ = std::make_unique<Dds>(wake_);
   const int rc = run_checked();
   if (dds_->hello_w != nullptr) publish_hello(runtime::AgentPhase::kStopping, 0);
-  dds_.reset();  // delete_contained_entities(), then delete_participant()
+  // The participant first (delete_contained_entities(), then delete_participant()): the link
+  // and dds_ hold the listeners its readers call.
+  dds_->p.reset();
+  driver_.reset();
+  link_.reset();
+  dds_.reset();
   return rc;
-}
-
-void AgentApp::put(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what) {
-  if (!runtime::write_sample(w, sample, who_.c_str(), what, std::chrono::duration<double>(opt_.ack_timeout),
-                             write_refusals_)) {
-    ++lost_writes_;
-  }
 }
 
 void AgentApp::publish_hello(runtime::AgentPhase phase, std::uint32_t peers) {
@@ -127,7 +98,10 @@ void AgentApp::publish_hello(runtime::AgentPhase phase, std::uint32_t peers) {
   h.peers_matched = peers;
   h.stamp_ns = runtime::wall_ns();
   msgs::AgentStatus s = runtime::to_wire(h);
-  put(dds_->hello_w, &s, "agent status");
+  if (!runtime::write_sample(dds_->hello_w, &s, who_.c_str(), "agent status",
+                             std::chrono::duration<double>(opt_.ack_timeout), hello_refusals_)) {
+    ++hello_lost_;
+  }
 }
 
 bool AgentApp::id_is_free(std::string& who) {
@@ -156,31 +130,60 @@ bool AgentApp::id_is_free(std::string& who) {
   return true;
 }
 
-bool AgentApp::wait_ready() {
+bool AgentApp::claim_id() {
   Dds& d = *dds_;
+  d.hello_r = d.p->reader(d.p->topic(runtime::topic::kAgent), "uavinspect_agent_status_reader",
+                          &d.hello_ev);
+  d.hello_w = d.p->writer(d.p->topic(runtime::topic::kAgent), "uavinspect_agent_status_writer");
+  sleep_for(opt_.id_check_time, stop_);
+  std::string who;
+  if (!id_is_free(who)) {
+    std::fprintf(stderr,
+                 "uavinspect-agent: error: agent id %d is already alive (%s) on domain %d; "
+                 "refusing to start a second one\n",
+                 opt_.id, who.c_str(), opt_.transport.domain);
+    return false;
+  }
+  publish_hello(runtime::AgentPhase::kStarting, 0);
+  sleep_for(0.3, stop_);
+  if (!id_is_free(who)) {
+    std::fprintf(stderr,
+                 "uavinspect-agent: error: agent id %d was claimed at the same time by %s on "
+                 "domain %d, which started first; refusing to start a second one\n",
+                 opt_.id, who.c_str(), opt_.transport.domain);
+    return false;
+  }
+  return true;
+}
+
+void AgentApp::create_data_path() {
+  const int n = world_->config.uav_count;
+  // The node's first box is the reader's creation filter; the driver's start() sets it again
+  // (no change, so no parameter update) and announces.
+  const BoxPolicy policy;
+  const Box first = AgentNode(world_, opt_.id, policy).first_box();
+  link_ = std::make_unique<runtime::DdsAgentLink>(*dds_->p, opt_.id, n, world_->targets.size(),
+                                                  first, wake_,
+                                                  std::chrono::duration<double>(opt_.ack_timeout));
+  driver_ = std::make_unique<AgentDriver>(world_, opt_.id, *link_, policy, wall_seconds);
+  if (debug_.is_open()) driver_->node().set_debug_log(&debug_);
+  driver_->start();
+}
+
+bool AgentApp::wait_ready() {
   const std::size_t peers = static_cast<std::size_t>(world_->config.uav_count - 1);
   const auto t0 = Clock::now();
   std::uint64_t seen = 0;
   bool ready_sent = false;
   while (!stop_.load()) {
     pump();
-    if (node_->last_step() >= 0 || mission_phase_ >= 2) return true;  // the world started
+    if (driver_->node().last_step() >= 0 || driver_->mission_phase() >= 2) return true;
     // Discovery can take longer than the id check under load: keep checking until ready.
     if (!id_is_free(refused_by_)) return false;
-    const bool world = runtime::matched_count(d.state_r) >= 1 &&
-                       runtime::matched_count(d.cmd_w) >= 1;
+    const bool world = link_->world_matched();
     if (world) world_seen_ = true;
-    // Own writer and reader of a topic match each other: N matched = every peer and itself.
-    const std::size_t all =
-        std::min({runtime::matched_count(d.pos_r), runtime::matched_count(d.pos_w),
-                  runtime::matched_count(d.bits_r), runtime::matched_count(d.bits_w),
-                  runtime::matched_count(d.query_r), runtime::matched_count(d.query_w),
-                  runtime::matched_count(d.reply_r), runtime::matched_count(d.reply_w)});
-    const std::size_t matched = all > 0 ? all - 1 : 0;
-    std::size_t announced = 0;  // peers whose announcement arrived (not this agent's own)
-    for (const auto& [handle, sender] : d.pos_writer_sender) {
-      if (sender != opt_.id) ++announced;
-    }
+    const std::size_t matched = link_->peers_matched();
+    const std::size_t announced = link_->peers_announced();
     if (world && matched >= peers && announced >= peers && !ready_sent) {
       publish_hello(runtime::AgentPhase::kReady, static_cast<std::uint32_t>(matched));
       ready_sent = true;
@@ -189,263 +192,49 @@ bool AgentApp::wait_ready() {
       if (!world) return false;
       if (!ready_sent) {
         std::fprintf(stderr,
-                     "uavinspect-agent %d: after %.0f s: %zu of %zu peers matched (position "
-                     "reader %zu, writer %zu; bitset reader %zu, writer %zu), %zu announcements; "
-                     "waiting for the world to start without the others\n",
-                     opt_.id, opt_.startup_timeout, matched, peers, runtime::matched_count(d.pos_r),
-                     runtime::matched_count(d.pos_w), runtime::matched_count(d.bits_r),
-                     runtime::matched_count(d.bits_w), announced);
+                     "uavinspect-agent %d: after %.0f s: %zu of %zu peers matched (%s), %zu "
+                     "announcements; waiting for the world to start without the others\n",
+                     opt_.id, opt_.startup_timeout, matched, peers,
+                     link_->matched_summary().c_str(), announced);
         publish_hello(runtime::AgentPhase::kReady, static_cast<std::uint32_t>(matched));
         ready_sent = true;
       }
     }
-    d.wake.wait(seen, std::chrono::milliseconds(20));
+    wake_.wait(seen, std::chrono::milliseconds(20));
   }
   return true;
 }
 
-void AgentApp::take_exchange() {
-  Dds& d = *dds_;
-  {
-    msgs::PositionSample s;
-    dds::SampleInfo info;
-    while (d.pos_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      d.pos_writer_sender[info.publication_handle] = s.sender();
-      node_->on_position(runtime::from_wire(s));
-    }
-  }
-  {
-    msgs::BitsetSample s;
-    dds::SampleInfo info;
-    while (d.bits_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) node_->on_bitset(runtime::from_wire(s), s.recipient());
-    }
-  }
-  {
-    // Peers' queries are answered at once, also while this agent waits for its own replies.
-    msgs::PositionQuery s;
-    dds::SampleInfo info;
-    while (d.query_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      if (auto a = node_->answer(runtime::from_wire(s))) {
-        a->stamp_ns = runtime::wall_ns();
-        msgs::PositionReply w = runtime::to_wire(*a);
-        put(d.reply_w, &w, "position reply");
-        sent_samples_ += 1;
-        sent_bytes_ += d.reply_size(&w)();
-      }
-    }
-  }
-  {
-    msgs::PositionReply s;
-    dds::SampleInfo info;
-    while (d.reply_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) node_->on_reply(runtime::from_wire(s));
-    }
-  }
-  {
-    msgs::MissionStatus s;
-    dds::SampleInfo info;
-    while (d.status_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) mission_phase_ = s.phase();
-    }
-  }
-  for (const auto& loss : d.pos_ev.take_lost()) {
-    auto it = d.pos_writer_sender.find(loss.writer);
-    if (it != d.pos_writer_sender.end()) node_->on_peer_lost(it->second);
-  }
-}
-
 void AgentApp::pump() {
-  Dds& d = *dds_;
-  std::vector<runtime::StateMsg> states;
-  {
-    msgs::MeasuredState s;
-    dds::SampleInfo info;
-    while (d.state_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && s.uav() == opt_.id) states.push_back(runtime::from_wire(s));
-    }
+  driver_->pump();
+  // Lock-step, a position query pending: wait (bounded) for every live peer's answer.
+  if (!driver_->waiting_for_replies()) return;
+  const auto q0 = Clock::now();
+  std::uint64_t seen = 0;
+  while (driver_->waiting_for_replies() && !driver_->node().replies_complete() && !stop_.load() &&
+         seconds_since(q0) < opt_.ack_timeout) {
+    wake_.wait(seen, std::chrono::milliseconds(5));
+    driver_->pump();
   }
-  // Positions and bitsets after the states: everything of step k-1 was acknowledged before the
-  // world wrote state k, so it is in the reader caches now.
-  take_exchange();
-  if (states.empty()) return;
-  if (states.back().mode == runtime::ClockMode::kRealtime) {
-    step_on(states.back());  // real time: the newest state only
-  } else {
-    for (const auto& s : states) step_on(s);
+  if (driver_->waiting_for_replies() && !driver_->node().replies_complete()) {
+    std::string missing;
+    for (int j : driver_->node().awaited()) missing += " " + std::to_string(j);
+    std::fprintf(stderr, "uavinspect-agent %d: step %lld: no position reply from%s within %.1f s\n",
+                 opt_.id, static_cast<long long>(driver_->node().last_step() + 1), missing.c_str(),
+                 opt_.ack_timeout);
+    driver_->abandon_query();
   }
+  if (driver_->waiting_for_replies()) driver_->pump();  // step on the replies (or without them)
 }
 
-void AgentApp::step_on(const runtime::StateMsg& state) {
-  Dds& d = *dds_;
-  auto wall = [] { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); };
-  auto c0 = Clock::now();
-  auto r = node_->step(state, wall());
-  if (!r && node_->pending_query() != nullptr) {
-    // Lock-step, request outside the box certainly in force: ask every live peer for its step
-    // k-1 position inside the request, wait (bounded) for every answer, then step.
-    const auto q0 = Clock::now();
-    runtime::PositionQueryMsg q = *node_->pending_query();
-    q.stamp_ns = runtime::wall_ns();
-    msgs::PositionQuery w = runtime::to_wire(q);
-    put(d.query_w, &w, "position query");
-    sent_samples_ += 1;
-    sent_bytes_ += d.query_size(&w)();
-    std::uint64_t seen = 0;
-    while (!node_->replies_complete() && !stop_.load() && seconds_since(q0) < opt_.ack_timeout) {
-      take_exchange();
-      if (node_->replies_complete()) break;
-      d.wake.wait(seen, std::chrono::milliseconds(5));
-    }
-    if (!node_->replies_complete()) {
-      std::string missing;
-      for (int j : node_->awaited()) missing += " " + std::to_string(j);
-      std::fprintf(stderr, "uavinspect-agent %d: step %lld: no position reply from%s within %.1f s\n",
-                   opt_.id, static_cast<long long>(state.step), missing.c_str(), opt_.ack_timeout);
-      node_->abandon_query();
-    }
-    query_s_ += seconds_since(q0);
-    c0 = Clock::now();
-    r = node_->step(state, wall());
-  }
-  if (!r) return;
-  const auto c1 = Clock::now();
-  compute_s_ += std::chrono::duration<double>(c1 - c0).count();
-  if (r->new_box) {
-    if (d.pos_cft->set_expression_parameters(runtime::box_parameters(*r->new_box)) !=
-        ReturnCode_t::RETCODE_OK) {
-      std::fprintf(stderr, "uavinspect-agent %d: could not update the position filter\n", opt_.id);
-    }
-  }
-  const std::int64_t stamp = runtime::wall_ns();
-  msgs::PositionSample ps = runtime::to_wire(r->out.position, stamp);
-  put(d.pos_w, &ps, "position");
-  sent_samples_ += 1;
-  sent_bytes_ += d.pos_size(&ps)();
-  if (r->out.bitset) {
-    for (int rec : r->out.bitset->recipients) {
-      msgs::BitsetSample bs =
-          runtime::to_wire(*r->out.bitset, rec, world_->targets.size(), stamp);
-      put(d.bits_w, &bs, "bitset");
-      sent_samples_ += 1;
-      sent_bytes_ += d.bits_size(&bs)();
-    }
-  }
-  if (state.mode == runtime::ClockMode::kLockstep) {
-    // Deterministic delivery: every step-k sample is in its readers' caches before the command
-    // lets the world write state k+1.
-    const auto a0 = Clock::now();
-    const auto wait = duration(opt_.ack_timeout);
-    if (d.pos_w->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK) ++ack_timeouts_;
-    if (r->out.bitset && d.bits_w->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK) {
-      ++ack_timeouts_;
-    }
-    ack_s_ += std::chrono::duration<double>(Clock::now() - a0).count();
-  }
-  r->command.stamp_ns = runtime::wall_ns();
-  msgs::Command c = runtime::to_wire(r->command);
-  put(d.cmd_w, &c, "command");
-  sent_samples_ += 1;
-  sent_bytes_ += d.cmd_size(&c)();
-}
-
-int AgentApp::run_checked() {
-  Dds& d = *dds_;
-  const int id = opt_.id;
-  const int n = world_->config.uav_count;
-  d.p = std::make_unique<runtime::Participant>(opt_.transport, "uavinspect-agent-" + std::to_string(id));
-
-  // 1. Hello: is the id free?
-  d.hello_r = d.p->reader(d.p->topic(runtime::topic::kAgent), "uavinspect_agent_status_reader",
-                          &d.hello_ev);
-  d.hello_w = d.p->writer(d.p->topic(runtime::topic::kAgent), "uavinspect_agent_status_writer");
-  d.status_r = d.p->reader(d.p->topic(runtime::topic::kStatus), "uavinspect_mission_status_reader",
-                           &d.status_ev);
-  {
-    const auto t0 = Clock::now();
-    while (!stop_.load() && seconds_since(t0) < opt_.id_check_time) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    std::string who;
-    if (!id_is_free(who)) {
-      std::fprintf(stderr,
-                   "uavinspect-agent: error: agent id %d is already alive (%s) on domain %d; "
-                   "refusing to start a second one\n",
-                   id, who.c_str(), opt_.transport.domain);
-      return kExitRefused;
-    }
-    publish_hello(runtime::AgentPhase::kStarting, 0);
-    const auto t1 = Clock::now();
-    while (!stop_.load() && seconds_since(t1) < 0.3) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    if (!id_is_free(who)) {
-      std::fprintf(stderr,
-                   "uavinspect-agent: error: agent id %d was claimed at the same time by %s on "
-                   "domain %d, which started first; refusing to start a second one\n",
-                   id, who.c_str(), opt_.transport.domain);
-      return kExitRefused;
-    }
-  }
-
-  // 2. The data path.
-  const std::string sid = std::to_string(id);
-  auto* state_t = d.p->filtered("uavinspect/state/" + sid, d.p->topic(runtime::topic::kState),
-                                "uav = %0", {sid});
-  d.state_r = d.p->reader(state_t, "uavinspect_state_reader", &d.state_ev);
-  d.cmd_w = d.p->writer(d.p->topic(runtime::topic::kCommand), "uavinspect_command_writer",
-                        &d.writer_ev);
-  const PositionMsg announcement = node_->announce();
-  d.pos_cft = d.p->filtered("uavinspect/position/" + sid, d.p->topic(runtime::topic::kPosition),
-                            runtime::kPositionFilter, runtime::box_parameters(node_->box()));
-  d.pos_r = d.p->reader(d.pos_cft, "uavinspect_position_reader", &d.pos_ev);
-  d.pos_w = d.p->writer(d.p->topic(runtime::topic::kPosition), "uavinspect_position_writer",
-                        &d.writer_ev, static_cast<std::size_t>(n));
-  auto* bits_t = d.p->filtered("uavinspect/bitset/" + sid, d.p->topic(runtime::topic::kBitset),
-                               "recipient = %0", {sid});
-  d.bits_r = d.p->reader(bits_t, "uavinspect_bitset_reader", &d.bits_ev);
-  d.bits_w = d.p->writer(d.p->topic(runtime::topic::kBitset), "uavinspect_bitset_writer",
-                         &d.writer_ev, static_cast<std::size_t>(n));
-  d.query_r = d.p->reader(d.p->topic(runtime::topic::kPositionQuery),
-                          "uavinspect_position_query_reader", &d.query_ev);
-  d.query_w = d.p->writer(d.p->topic(runtime::topic::kPositionQuery),
-                          "uavinspect_position_query_writer", &d.writer_ev);
-  auto* reply_t = d.p->filtered("uavinspect/position_reply/" + sid,
-                                d.p->topic(runtime::topic::kPositionReply), "recipient = %0", {sid});
-  d.reply_r = d.p->reader(reply_t, "uavinspect_position_reply_reader", &d.reply_ev);
-  d.reply_w = d.p->writer(d.p->topic(runtime::topic::kPositionReply),
-                          "uavinspect_position_reply_writer", &d.writer_ev,
-                          static_cast<std::size_t>(n));
-  msgs::PositionSample a = runtime::to_wire(announcement, runtime::wall_ns());
-  put(d.pos_w, &a, "announcement");
-
-  // 3. Ready when matched with the world and every peer.
-  if (!wait_ready()) {
-    if (!refused_by_.empty()) {
-      std::fprintf(stderr,
-                   "uavinspect-agent: error: agent id %d is already alive (%s) on domain %d; "
-                   "refusing to start a second one\n",
-                   id, refused_by_.c_str(), opt_.transport.domain);
-      return kExitRefused;
-    }
-    std::fprintf(stderr, "uavinspect-agent %d: error: no world simulator on domain %d after %.0f s\n",
-                 id, opt_.transport.domain, opt_.startup_timeout);
-    return kExitWorldLost;
-  }
-  publish_hello(runtime::AgentPhase::kRunning, static_cast<std::uint32_t>(n - 1));
-
-  // 4. Step on every state until the world ends the mission.
-  const auto run0 = Clock::now();
+int AgentApp::run_mission_loop() {
   std::uint64_t seen = 0;
   auto world_missing_since = Clock::now();
   bool world_missing = false;
   while (!stop_.load()) {
     pump();
-    if (mission_phase_ >= 2) break;
-    const bool world = runtime::matched_count(d.state_r) >= 1;
-    if (world) {
+    if (driver_->mission_phase() >= 2) break;
+    if (link_->world_present()) {
       world_seen_ = true;
       world_missing = false;
     } else if (!world_missing) {
@@ -453,47 +242,85 @@ int AgentApp::run_checked() {
       world_missing_since = Clock::now();
     } else if (seconds_since(world_missing_since) > opt_.world_lost_timeout) {
       std::fprintf(stderr, "uavinspect-agent %d: error: the world simulator disappeared at step %lld\n",
-                   id, static_cast<long long>(node_->last_step()));
+                   opt_.id, static_cast<long long>(driver_->node().last_step()));
       write_stats("world lost");
       return kExitWorldLost;
     }
-    d.wake.wait(seen, std::chrono::milliseconds(20));
+    wake_.wait(seen, std::chrono::milliseconds(20));
   }
-  const NodeCounters& c = node_->counters();
-  std::fprintf(stderr,
-               "uavinspect-agent %d: wall %.3f s stepping (%.3f ms per step: core %.3f ms, "
-               "waiting for acknowledgements %.3f ms, for position replies %.3f ms); sent %lld "
-               "samples, %lld bytes\n",
-               id, seconds_since(run0), 1e3 * seconds_since(run0) / std::max<double>(1, c.steps),
-               1e3 * compute_s_ / std::max<double>(1, c.steps),
-               1e3 * ack_s_ / std::max<double>(1, c.steps),
-               1e3 * query_s_ / std::max<double>(1, c.steps), static_cast<long long>(sent_samples_),
-               static_cast<long long>(sent_bytes_));
-  std::fprintf(stderr,
-               "uavinspect-agent %d: %lld steps; positions received %lld, used %lld; bitsets "
-               "received %lld, used %lld; box changes %lld, box uncovered %lld, radius misses "
-               "%lld, ack timeouts %lld, write refusals %lld, lost writes %lld, dropped peers %zu\n",
-               id, static_cast<long long>(c.steps), static_cast<long long>(c.positions_received),
-               static_cast<long long>(c.positions_used), static_cast<long long>(c.bitsets_received),
-               static_cast<long long>(c.bitsets_used), static_cast<long long>(c.box_changes),
-               static_cast<long long>(c.box_uncovered), static_cast<long long>(c.radius_misses),
-               static_cast<long long>(ack_timeouts_), static_cast<long long>(write_refusals_),
-               static_cast<long long>(lost_writes_), node_->dropped().size());
-  std::fprintf(stderr,
-               "uavinspect-agent %d: position queries %lld, replies received %lld (with a position "
-               "%lld), replies sent %lld, query timeouts %lld, unverified steps %lld, certain-box "
-               "misses %lld\n",
-               id, static_cast<long long>(c.queries), static_cast<long long>(c.replies_received),
-               static_cast<long long>(c.reply_positions), static_cast<long long>(c.replies_sent),
-               static_cast<long long>(c.query_timeouts), static_cast<long long>(c.unverified_steps),
-               static_cast<long long>(c.certain_box_misses));
+  return kExitOk;
+}
+
+int AgentApp::run_checked() {
+  Dds& d = *dds_;
+  const int n = world_->config.uav_count;
+  d.p = std::make_unique<runtime::Participant>(opt_.transport,
+                                               "uavinspect-agent-" + std::to_string(opt_.id));
+  // 1. Hello: is the id free?
+  if (!claim_id()) return kExitRefused;
+  // 2. The data path, and the announcement.
+  create_data_path();
+  // 3. Ready when matched with the world and every peer.
+  if (!wait_ready()) {
+    if (!refused_by_.empty()) {
+      std::fprintf(stderr,
+                   "uavinspect-agent: error: agent id %d is already alive (%s) on domain %d; "
+                   "refusing to start a second one\n",
+                   opt_.id, refused_by_.c_str(), opt_.transport.domain);
+      return kExitRefused;
+    }
+    std::fprintf(stderr, "uavinspect-agent %d: error: no world simulator on domain %d after %.0f s\n",
+                 opt_.id, opt_.transport.domain, opt_.startup_timeout);
+    return kExitWorldLost;
+  }
+  publish_hello(runtime::AgentPhase::kRunning, static_cast<std::uint32_t>(n - 1));
+  // 4. Step on every state until the world ends the mission.
+  const auto run0 = Clock::now();
+  const int rc = run_mission_loop();
+  if (rc != kExitOk) return rc;
+  print_figures(seconds_since(run0));
   write_stats(stop_.load() ? "stopped" : "mission ended");
   return kExitOk;
 }
 
+void AgentApp::print_figures(double stepping_s) const {
+  const NodeCounters& c = driver_->node().counters();
+  const DriverCounters& dc = driver_->counters();
+  const runtime::DdsLinkCounters& lc = link_->counters();
+  const double steps = std::max<double>(1, static_cast<double>(c.steps));
+  std::fprintf(stderr,
+               "uavinspect-agent %d: wall %.3f s stepping (%.3f ms per step: core %.3f ms, "
+               "waiting for acknowledgements %.3f ms, for position replies %.3f ms); sent %lld "
+               "samples, %lld bytes\n",
+               opt_.id, stepping_s, 1e3 * stepping_s / steps, 1e3 * dc.compute_s / steps,
+               1e3 * lc.ack_s / steps, 1e3 * dc.query_s / steps,
+               static_cast<long long>(lc.sent_samples), static_cast<long long>(lc.sent_bytes));
+  std::fprintf(stderr,
+               "uavinspect-agent %d: %lld steps; positions received %lld, used %lld; bitsets "
+               "received %lld, used %lld; box changes %lld, box uncovered %lld, radius misses "
+               "%lld, ack timeouts %lld, write refusals %lld, lost writes %lld, dropped peers %zu\n",
+               opt_.id, static_cast<long long>(c.steps), static_cast<long long>(c.positions_received),
+               static_cast<long long>(c.positions_used), static_cast<long long>(c.bitsets_received),
+               static_cast<long long>(c.bitsets_used), static_cast<long long>(c.box_changes),
+               static_cast<long long>(c.box_uncovered), static_cast<long long>(c.radius_misses),
+               static_cast<long long>(lc.ack_timeouts),
+               static_cast<long long>(lc.write_refusals + hello_refusals_),
+               static_cast<long long>(lc.lost_writes + hello_lost_),
+               driver_->node().dropped().size());
+  std::fprintf(stderr,
+               "uavinspect-agent %d: position queries %lld, replies received %lld (with a position "
+               "%lld), replies sent %lld, query timeouts %lld, unverified steps %lld, certain-box "
+               "misses %lld\n",
+               opt_.id, static_cast<long long>(c.queries), static_cast<long long>(c.replies_received),
+               static_cast<long long>(c.reply_positions), static_cast<long long>(c.replies_sent),
+               static_cast<long long>(c.query_timeouts), static_cast<long long>(c.unverified_steps),
+               static_cast<long long>(c.certain_box_misses));
+}
+
 void AgentApp::write_stats(const char* outcome) const {
-  if (opt_.stats_file.empty()) return;
-  const NodeCounters& c = node_->counters();
+  if (opt_.stats_file.empty() || !driver_) return;
+  const NodeCounters& c = driver_->node().counters();
+  const runtime::DdsLinkCounters& lc = link_->counters();
   const nlohmann::json j = {
       {"id", opt_.id},
       {"outcome", outcome},
@@ -508,12 +335,12 @@ void AgentApp::write_stats(const char* outcome) const {
       {"unverified_steps", c.unverified_steps},
       {"certain_box_misses", c.certain_box_misses},
       {"radius_misses", c.radius_misses},
-      {"ack_timeouts", ack_timeouts_},
-      {"write_refusals", write_refusals_},
-      {"lost_writes", lost_writes_},
-      {"dropped_peers", node_->dropped().size()},
-      {"sent_samples", sent_samples_},
-      {"sent_bytes", sent_bytes_},
+      {"ack_timeouts", lc.ack_timeouts},
+      {"write_refusals", lc.write_refusals + hello_refusals_},
+      {"lost_writes", lc.lost_writes + hello_lost_},
+      {"dropped_peers", driver_->node().dropped().size()},
+      {"sent_samples", lc.sent_samples},
+      {"sent_bytes", lc.sent_bytes},
   };
   std::ofstream f(opt_.stats_file);
   f << j.dump(2) << "\n";

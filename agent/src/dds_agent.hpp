@@ -1,13 +1,14 @@
 #pragma once
 /// @file dds_agent.hpp The agent process's DDS adapter: creates the entities in order, checks
-/// that its id is free, waits for the world and its peers, then feeds AgentNode with samples and
-/// publishes what it returns. docs/runtime.md describes the life cycle.
+/// that its id is free, waits for the world and its peers, then runs the AgentDriver over the
+/// Fast DDS link whenever a reader wakes it. docs/runtime.md describes the life cycle.
 #include <atomic>
 #include <fstream>
 #include <memory>
 #include <string>
 
-#include "uavinspect/agent_node/agent_node.hpp"
+#include "uavinspect/agent_node/agent_driver.hpp"
+#include "uavinspect/dds/agent_link.hpp"
 #include "uavinspect/dds/participant.hpp"
 #include "uavinspect/dds/process.hpp"
 
@@ -53,34 +54,32 @@ class AgentApp {
  private:
   struct Dds;
   int run_checked();
+  /// Checks the id against the other agents' status samples; false (with `who`) when a live
+  /// agent holds it.
   bool id_is_free(std::string& who);
+  bool claim_id();
+  void create_data_path();
   void publish_hello(runtime::AgentPhase phase, std::uint32_t peers);
-  /// Writes a sample through runtime::write_sample (retried while refused, for ack_timeout).
-  void put(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what);
   bool wait_ready();
+  /// Steps on what arrived; in lock-step gives up a position query after ack_timeout.
   void pump();
-  /// Takes positions, bitsets, queries (answered at once), replies and the mission status.
-  void take_exchange();
-  void step_on(const runtime::StateMsg& s);
+  /// Runs until the world ends the mission; kExitOk or kExitWorldLost.
+  int run_mission_loop();
+  void print_figures(double stepping_s) const;
   /// Writes opt_.stats_file (when set); `outcome` says why the agent stopped.
   void write_stats(const char* outcome) const;
 
   AgentOptions opt_;
   std::shared_ptr<const Scenario> world_;
-  std::unique_ptr<AgentNode> node_;
   runtime::Wakeup wake_;
   std::unique_ptr<Dds> dds_;
+  std::unique_ptr<runtime::DdsAgentLink> link_;
+  std::unique_ptr<AgentDriver> driver_;
   std::atomic<bool> stop_{false};
   std::ofstream debug_;
   std::int64_t start_ns_ = 0;
-  std::int64_t ack_timeouts_ = 0;
-  std::int64_t write_refusals_ = 0;  ///< writes Fast DDS refused and that were retried
-  std::int64_t lost_writes_ = 0;     ///< writes still refused after ack_timeout: sample lost
+  std::int64_t hello_refusals_ = 0, hello_lost_ = 0;  ///< writes of the agent-status topic
   std::string who_;                  ///< "uavinspect-agent I", the prefix of messages
-  double compute_s_ = 0.0, ack_s_ = 0.0;  ///< [s] wall in AgentNode::step / acknowledgements
-  double query_s_ = 0.0;                  ///< [s] wall waiting for position replies
-  std::int64_t sent_samples_ = 0, sent_bytes_ = 0;
-  int mission_phase_ = -1;
   bool world_seen_ = false;
   std::string refused_by_;  ///< set when another live agent holds this id
 };

@@ -10,7 +10,8 @@ endif()
 
 # Each component and the components it may include (directly; the closure is computed below).
 # The common/ components, lowest first:
-set(order base geometry density object config paper planning scenario agent transport mission)
+set(order base geometry density object config paper planning scenario agent transport recorder
+  agent_node world_core mission)
 set(allow_base "")
 set(allow_geometry base)
 set(allow_density geometry)
@@ -21,30 +22,34 @@ set(allow_planning paper config object)
 set(allow_scenario planning)
 set(allow_agent scenario density)
 set(allow_transport agent)
-set(allow_mission transport)
-# The process side: the DDS-free node libraries, the Fast DDS transport, the binaries.
+set(allow_recorder transport)
 set(allow_agent_node transport)
-set(allow_world_core mission)
+set(allow_world_core recorder)
+set(allow_mission agent_node world_core)
+# The process side: the Fast DDS transport and the process folders (their executables may use
+# the transport and everything below it).
 set(allow_dds transport scenario)
+set(allow_agent_exe agent_node dds)
+set(allow_world_exe world_core dds)
 set(allow_launcher_lib "")
 
 # Folder of each component's files.
 foreach(c IN LISTS order)
   set(dir_${c} common/${c})
 endforeach()
-set(dir_agent_node agent)
-set(dir_world_core world_sim)
 set(dir_dds dds)
+set(dir_agent_exe agent)
+set(dir_world_exe world_sim)
 set(dir_launcher_lib launcher)
 # Header folder name (include/uavinspect/<name>/) of each component.
-foreach(c IN LISTS order ITEMS agent_node world_core dds)
+foreach(c IN LISTS order ITEMS dds)
   set(inc_${c} ${c})
 endforeach()
+set(inc_agent_exe agent_exe)
+set(inc_world_exe world_exe)
 set(inc_launcher_lib launcher)
-set(components ${order} agent_node world_core dds launcher_lib)
-# The binaries in a process folder may include that folder's DDS adapter as well.
-set(exe_agent_node dds)
-set(exe_world_core dds)
+set(components ${order} dds agent_exe world_exe launcher_lib)
+# The launcher's binary (src/main.cpp, src/supervisor.cpp) may use the DDS transport as well.
 set(exe_launcher_lib dds)
 
 # Transitive closure of allow_*.

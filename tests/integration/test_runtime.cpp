@@ -22,7 +22,8 @@
 #include <thread>
 
 #include "uavinspect/config/config.hpp"
-#include "uavinspect/mission/results.hpp"
+#include "uavinspect/mission/mission.hpp"
+#include "uavinspect/recorder/results.hpp"
 #include "uavinspect/dds/participant.hpp"
 #include "uavinspect/dds/process.hpp"
 #include "uavinspect_msgs.h"

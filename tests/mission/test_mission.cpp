@@ -8,7 +8,8 @@
 #include <sstream>
 
 #include "test_support.hpp"
-#include "uavinspect/mission/results.hpp"
+#include "uavinspect/mission/mission.hpp"
+#include "uavinspect/recorder/results.hpp"
 
 namespace uavinspect {
 namespace {
@@ -50,12 +51,11 @@ TEST(Mission, PaperScenarioRunTwiceIsBitIdentical) {
 TEST(Mission, EveryCellEqualsTheCellFromAllPositionsAndBitsetsComeOnlyFromNeighbours) {
   const auto world = Scenario::build(short_paper(6.0));
   const ScenarioConfig& c = world->config;
-  MissionOptions opt;
   std::vector<Vec3> prev_positions = world->starts;  // what was published before this step
   std::vector<std::vector<int>> prev_neighbours(static_cast<std::size_t>(c.uav_count));
   std::int64_t checked = 0, bitsets = 0;
-  opt.observer = [&](std::int64_t, const std::vector<AgentInput>& ins,
-                     const std::vector<AgentOutput>& outs) {
+  const auto observer = [&](std::int64_t, const std::vector<AgentInput>& ins,
+                            const std::vector<AgentOutput>& outs) {
     for (std::size_t i = 0; i < outs.size(); ++i) {
       std::vector<Generator> all;
       for (std::size_t j = 0; j < outs.size(); ++j) {
@@ -77,7 +77,7 @@ TEST(Mission, EveryCellEqualsTheCellFromAllPositionsAndBitsetsComeOnlyFromNeighb
       prev_neighbours[i] = outs[i].diag.cell.neighbours;
     }
   };
-  const MissionResult r = run_mission(world, opt);
+  const MissionResult r = run_in_process(world, {}, {}, observer).result;
   EXPECT_EQ(r.radius_misses, 0);
   EXPECT_GT(checked, 5 * 500);
   EXPECT_GT(bitsets, 0);
@@ -85,8 +85,8 @@ TEST(Mission, EveryCellEqualsTheCellFromAllPositionsAndBitsetsComeOnlyFromNeighb
 
 TEST(Mission, VoronoiNeighbourhoodIsSymmetric) {
   const auto world = Scenario::build(short_paper(2.0));
-  MissionOptions opt;
-  opt.observer = [&](std::int64_t, const std::vector<AgentInput>&, const std::vector<AgentOutput>& outs) {
+  const auto observer = [&](std::int64_t, const std::vector<AgentInput>&,
+                            const std::vector<AgentOutput>& outs) {
     for (std::size_t i = 0; i < outs.size(); ++i) {
       for (int j : outs[i].diag.cell.neighbours) {
         const auto& nj = outs[static_cast<std::size_t>(j)].diag.cell.neighbours;
@@ -94,7 +94,7 @@ TEST(Mission, VoronoiNeighbourhoodIsSymmetric) {
       }
     }
   };
-  run_mission(world, opt);
+  run_in_process(world, {}, {}, observer);
 }
 
 TEST(Mission, ResultsDirectoryHasEveryFileAndTheSummaryFields) {

@@ -1,7 +1,7 @@
-// The agent and world logic without DDS: N AgentNodes and a WorldCore exchanging messages
-// through an in-memory bus that delivers what the DDS readers would (positions inside each
-// reader's box, bitsets to their recipient), in lock-step. The result must be bit-identical to
-// run_mission(): this is what makes the distributed lock-step run reproduce the in-process one.
+// The agent and world logic without DDS: N agent drivers and a WorldCore exchanging messages
+// through the in-memory bus, whose position boxes reach the writers late as Fast DDS's do. The
+// result must be bit-identical to the ideal run_mission(): the certain-box and query logic of
+// AgentNode is what makes the distributed lock-step run reproduce the in-process one.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -9,6 +9,7 @@
 #include "test_support.hpp"
 #include "uavinspect/agent_node/agent_node.hpp"
 #include "uavinspect/config/config.hpp"
+#include "uavinspect/mission/mission.hpp"
 #include "uavinspect/world_core/world_core.hpp"
 
 namespace uavinspect {
@@ -18,87 +19,17 @@ std::shared_ptr<const Scenario> paper_world(double time_limit) {
   return Scenario::build(test::paper_scenario(time_limit, LawVariant::kComplete));
 }
 
-// A lock-step run over the in-memory bus. A node's position box reaches the writers `lag` steps
-// late (0: the box set at the previous step is in force, as if parameters travelled at once);
-// step k's call gets the wall time k * wall_per_step. Queries are answered by every other live
-// node from its record.
-struct BusRun {
-  MissionResult result;
-  std::vector<agent::NodeCounters> counters;
-  std::int64_t steps = 0;
-};
-
-BusRun run_bus(const std::shared_ptr<const Scenario>& world, int lag, double wall_per_step) {
-  const int n = world->config.uav_count;
-  const auto un = static_cast<std::size_t>(n);
-  worldsim::WorldCore wc(world, worldsim::WorldOptions{});
-  std::vector<agent::AgentNode> nodes;
-  for (int i = 0; i < n; ++i) nodes.emplace_back(world, i);
-  // boxes[i][r]: node i's box after round r-1 (r = 0: the creation box).
-  std::vector<std::vector<Box>> boxes(un);
-  for (int i = 0; i < n; ++i) {
-    nodes[static_cast<std::size_t>(i)].announce();
-    boxes[static_cast<std::size_t>(i)].push_back(nodes[static_cast<std::size_t>(i)].box());
-  }
-  // The writer-side filter of round r (the samples of step r-1): the box of round r - lag.
-  auto deliver_position = [&](const PositionMsg& m, std::size_t round) {
-    for (std::size_t j = 0; j < un; ++j) {
-      const auto& h = boxes[j];
-      const std::size_t at = std::min(h.size() - 1, round > static_cast<std::size_t>(lag) ? round - static_cast<std::size_t>(lag) : 0);
-      if (h[at].contains(m.position)) nodes[j].on_position(m);
-    }
-  };
-  for (int i = 0; i < n; ++i) {
-    PositionMsg a;
-    a.sender = i;
-    a.step = -1;
-    a.position = world->starts[static_cast<std::size_t>(i)];
-    deliver_position(a, 0);
-  }
-  BusRun run;
-  while (!wc.begin_step()) {
-    const auto states = wc.states();
-    const std::int64_t k = states.front().step;
-    const double wall = static_cast<double>(k) * wall_per_step;
-    std::vector<agent::StepResult> out;
-    for (std::size_t i = 0; i < un; ++i) {
-      auto r = nodes[i].step(states[i], wall);
-      if (!r) {
-        const runtime::PositionQueryMsg* q = nodes[i].pending_query();
-        EXPECT_NE(q, nullptr) << "node " << i << " step " << k;
-        if (q == nullptr) return run;
-        const runtime::PositionQueryMsg query = *q;
-        EXPECT_EQ(query.step, k - 1);
-        for (std::size_t j = 0; j < un; ++j) {
-          if (auto a = nodes[j].answer(query)) nodes[i].on_reply(*a);
-        }
-        EXPECT_TRUE(nodes[i].replies_complete());
-        r = nodes[i].step(states[i], wall);
-      }
-      EXPECT_TRUE(r.has_value()) << "node " << i << " step " << k;
-      if (!r) return run;
-      out.push_back(*r);
-    }
-    for (std::size_t i = 0; i < un; ++i) {
-      const agent::StepResult& r = out[i];
-      deliver_position(r.out.position, static_cast<std::size_t>(k + 1));
-      if (r.out.bitset) {
-        for (int rec : r.out.bitset->recipients) {
-          BitsetMsg b = *r.out.bitset;
-          b.recipients = {rec};
-          nodes[static_cast<std::size_t>(rec)].on_bitset(b, rec);
-        }
-      }
-      wc.on_command(r.command);
-    }
-    for (std::size_t i = 0; i < un; ++i) boxes[i].push_back(nodes[i].box());
-    EXPECT_TRUE(wc.all_answered());
-    ++run.steps;
-    if (wc.end_step()) break;
-  }
-  run.result = wc.finish();
-  for (const auto& a : nodes) run.counters.push_back(a.counters());
-  return run;
+// A lock-step run of the agent drivers and the world core over the in-memory bus, whose position
+// boxes reach the writers `lag` steps late (0: the box set during the step of the sample, as if
+// parameters travelled at once; 1: the box set one step before, which is what a writer still
+// holds when every agent steps at once); step k's call gets the wall time k * wall_per_step.
+// The nodes keep the default box policy (a box is trusted after settle_steps and settle_wall_s).
+InProcessRun run_bus(const std::shared_ptr<const Scenario>& world, int lag, double wall_per_step) {
+  InProcessNetwork net;
+  net.faults.box_lag_steps = lag;
+  net.box_policy = agent::BoxPolicy{};
+  net.wall_per_step = wall_per_step;
+  return run_in_process(world, MissionOptions{}, net);
 }
 
 void expect_identical(const MissionResult& d, const MissionResult& r, int n) {
@@ -130,11 +61,11 @@ struct BusFigures {
 BusFigures check_bus_run(const std::shared_ptr<const Scenario>& world, int lag, double wall_per_step) {
   const int n = world->config.uav_count;
   const MissionResult r = run_mission(world, MissionOptions{});
-  const BusRun run = run_bus(world, lag, wall_per_step);
+  const InProcessRun run = run_bus(world, lag, wall_per_step);
   expect_identical(run.result, r, n);
   BusFigures f;
   std::int64_t received = 0;
-  for (const auto& c : run.counters) {
+  for (const auto& c : run.agents) {
     EXPECT_EQ(c.unverified_steps, 0);
     EXPECT_EQ(c.query_timeouts, 0);
     EXPECT_EQ(c.certain_box_misses, 0);
@@ -143,7 +74,7 @@ BusFigures check_bus_run(const std::shared_ptr<const Scenario>& world, int lag, 
     f.box_changes += c.box_changes;
     f.queries += c.queries;
   }
-  f.received_per_step = static_cast<double>(received) / static_cast<double>(n * run.steps);
+  f.received_per_step = static_cast<double>(received) / static_cast<double>(n * run.result.steps);
   return f;
 }
 
@@ -157,9 +88,9 @@ std::string corridor_yaml(double time_limit) {
 }
 
 TEST(AgentNode, LockstepBusRunIsBitIdenticalToRunMission) {
-  // The paper scenario, boxes in force one step after they were set and three steps late (the
+  // The paper scenario, boxes in force one step after they were set and four steps late (the
   // node trusts a box only after settle_steps and settle_wall_s = 2 s, 4 steps of 0.5 s here).
-  for (int lag : {0, 3}) {
+  for (int lag : {1, 4}) {
     SCOPED_TRACE("paper, lag " + std::to_string(lag));
     const BusFigures f = check_bus_run(paper_world(3.0), lag, 0.5);
     EXPECT_GT(f.box_changes, 0);
@@ -167,19 +98,19 @@ TEST(AgentNode, LockstepBusRunIsBitIdenticalToRunMission) {
   // Ten UAVs across Q at 12 ms of wall per step (2 s is 167 steps): boxes that grew are not
   // trusted for a long time, so requests leave the certain box and the queries answer them.
   {
-    SCOPED_TRACE("ten UAVs, lag 3");
+    SCOPED_TRACE("ten UAVs, lag 4");
     const auto world = Scenario::build(parse_config(
         "uavs:\n  count: 10\n  random: {seed: 1, box: {min: [0, 0, 0], max: [180, 180, 40]}, "
         "min_separation: 2.0}\nsimulation:\n  time_limit: 3.0\n",
         "ten.yaml"));
-    const BusFigures f = check_bus_run(world, 3, 0.012);
+    const BusFigures f = check_bus_run(world, 4, 0.012);
     EXPECT_GT(f.queries, 0);
   }
   // The corridor: the boxes narrow to the nearer neighbours.
   {
-    SCOPED_TRACE("corridor, lag 3");
+    SCOPED_TRACE("corridor, lag 4");
     const auto world = Scenario::build(parse_config(corridor_yaml(5.0), "corridor.yaml"));
-    const BusFigures f = check_bus_run(world, 3, 0.012);
+    const BusFigures f = check_bus_run(world, 4, 0.012);
     EXPECT_GT(f.box_changes, 0);
     EXPECT_LT(f.received_per_step, 0.7 * (world->config.uav_count - 1));
   }

@@ -15,7 +15,8 @@
 #include <vector>
 
 #include "test_support.hpp"
-#include "uavinspect/mission/results.hpp"
+#include "uavinspect/mission/mission.hpp"
+#include "uavinspect/recorder/results.hpp"
 
 namespace uavinspect {
 namespace {

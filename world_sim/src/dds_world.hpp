@@ -9,6 +9,7 @@
 
 #include "uavinspect/dds/participant.hpp"
 #include "uavinspect/dds/process.hpp"
+#include "uavinspect/dds/world_link.hpp"
 #include "uavinspect/world_core/world_core.hpp"
 
 namespace uavinspect::worldsim {
@@ -41,24 +42,32 @@ class WorldApp {
   void stop();
 
  private:
-  struct Dds;
   int run_checked();
+  /// Takes commands, hellos and losses from the link into the core.
   void pump();
   void publish_states();
   void publish_status(runtime::Phase phase, const std::string& message, bool force);
-  void process_losses();
-  /// Writes a sample through runtime::write_sample (retried while refused, for half the step
-  /// timeout); a sample still refused is counted as lost.
-  void put(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what);
+  /// Waits until every agent is ready (or the start-up timeout passes); false when stopped.
+  bool wait_for_agents();
+  /// Lock-step: waits for every live agent's command of the step (or declares the missing dead).
+  void await_commands();
+  /// Real time: pumps until the wall-clock deadline of the step; counts an overrun when late.
+  void await_tick(std::int64_t& overruns);
+  /// Runs the clock until the mission ends; the error text when it was stopped.
+  std::string run_clock(std::int64_t& overruns);
+  void write_runtime_json(const MissionResult& r, double wall, std::int64_t overruns) const;
 
   WorldAppOptions opt_;
   std::shared_ptr<const Scenario> world_;
   std::unique_ptr<WorldCore> core_;
   runtime::Wakeup wake_;
-  std::unique_ptr<Dds> dds_;
+  std::unique_ptr<runtime::Participant> participant_;
+  std::unique_ptr<runtime::DdsWorldLink> link_;
   std::atomic<bool> stop_{false};
-  std::int64_t write_refusals_ = 0;  ///< writes Fast DDS refused and that were retried
-  std::int64_t lost_writes_ = 0;     ///< writes still refused after the retry time
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_status_ =
+      std::chrono::steady_clock::now() - std::chrono::hours(1);
+  bool started_ = false;
 };
 
 }  // namespace uavinspect::worldsim

@@ -1,130 +1,59 @@
 #pragma once
-/// @file mission.hpp The in-process mission runner: all N agent cores stepped in one process
-/// through AgentCore::step, with an in-memory exchange that delivers each agent only what the
-/// distributed transport would (positions that pass its filter, bitsets addressed to it), and
-/// the double integrator (6) as the world. Deterministic: the same Scenario gives a bit-identical
-/// result. Ground truth (inspection from true positions, clearance, separation) is evaluated
-/// here, independently of what the agents believe.
-#include <cstdint>
+/// @file mission.hpp The in-process mission runner: the world core and one agent driver per UAV,
+/// exactly the logic of the distributed processes, stepped in one process in a fixed order over
+/// the in-memory bus (transport/memory_bus.hpp) instead of Fast DDS. Deterministic: the same
+/// Scenario and options give a bit-identical result, also with a seeded fault model.
 #include <functional>
-#include <string>
+#include <memory>
 #include <vector>
 
-#include "uavinspect/agent/agent_core.hpp"
+#include "uavinspect/agent_node/agent_driver.hpp"
+#include "uavinspect/recorder/recorder.hpp"
+#include "uavinspect/transport/memory_bus.hpp"
+#include "uavinspect/world_core/world_core.hpp"
 
 namespace uavinspect {
 
-struct MissionOptions {
-  /// Stop early when nothing new was inspected for this long and every UAV is slower than
-  /// stall_stop_speed (the law has settled), or every reachable target (a safe viewpoint in the
-  /// routing graph, goal-seeking laws only) is inspected and nothing new came for this long.
-  /// 0 disables.
-  double stall_window = 30.0;       ///< [s]
-  double stall_stop_speed = 0.05;   ///< [m/s]
-  bool record_series = true;        ///< one row per step in MissionResult::series
-  std::int64_t series_stride = 1;   ///< keep every n-th step
-  /// Called after every agent answered step k, with what each agent was given and returned
-  /// (tests use it to check cells and message addressing). Must not throw.
-  std::function<void(std::int64_t k, const std::vector<AgentInput>& inputs,
-                     const std::vector<AgentOutput>& outputs)>
-      observer;
+/// How the in-process network behaves.
+struct InProcessNetwork {
+  /// Lock-step: the world waits for every live agent's command before it integrates. Real time:
+  /// the world integrates every step with the newest command it has (zero-order hold), as the
+  /// distributed real-time mode does on the wall clock; here the clock is the simulated step.
+  runtime::ClockMode mode = runtime::ClockMode::kLockstep;
+  /// Losses, delays, duplicates, partitions and position-box lag of the bus. The ideal default
+  /// reproduces the exchange of docs/architecture.md exactly.
+  runtime::FaultModel faults;
+  /// The agents' position-box policy. In process a box is in force from the step it was set
+  /// (box_lag_steps 0), so nothing needs to settle.
+  agent::BoxPolicy box_policy = in_process_box_policy();
+  /// The wall clock the agents see at step k is k * wall_per_step [s] (tests of box settling).
+  double wall_per_step = 0.0;
+  /// Lock-step: pump rounds per step before the missing commands are given up (their agents are
+  /// declared dead, as the distributed world does after its step timeout).
+  int max_rounds = 64;
+
+  static agent::BoxPolicy in_process_box_policy();
 };
 
-struct StepRecord {
-  double t = 0.0;
-  double completeness = 0.0;  ///< ground truth, fraction of targets
-  double cost = 0.0;          ///< H of eq. (9) for the partition the agents used this step
-  std::vector<Vec3> p, v, u;
+/// Called after every agent answered step k, with what each agent was given and returned (tests
+/// use it to check cells and message addressing). Agents that did not step at k are left out.
+using StepObserver = std::function<void(std::int64_t k, const std::vector<AgentInput>& inputs,
+                                        const std::vector<AgentOutput>& outputs)>;
+
+/// A whole in-process run: the mission result, and what each agent's node and the bus counted.
+struct InProcessRun {
+  MissionResult result;
+  std::vector<agent::NodeCounters> agents;
+  runtime::BusCounters bus;
 };
 
-/// Worst safety figures over a run, and whether each configured limit was violated.
-struct SafetyReport {
-  double min_clearance = 1e300;    ///< [m] to the object's surface, over all steps and UAVs
-  double min_separation = 1e300;   ///< [m] between two UAVs
-  double peak_speed = 0.0;         ///< [m/s]
-  double peak_accel = 0.0;         ///< [m/s^2] |u|
-  bool entered_object = false;     ///< any UAV inside W at any step
-  double max_penetration = 0.0;    ///< [m] deepest point inside W
-  bool left_region = false;        ///< any UAV outside Q
-  std::int64_t clearance_violations = 0, separation_violations = 0, speed_violations = 0,
-               accel_violations = 0, region_violations = 0;  ///< counts of (step, UAV) samples
-  [[nodiscard]] bool any_violation() const {
-    return clearance_violations + separation_violations + speed_violations + accel_violations +
-               region_violations >
-           0;
-  }
-};
+InProcessRun run_in_process(const std::shared_ptr<const Scenario>& scenario,
+                            const MissionOptions& options = {},
+                            const InProcessNetwork& network = {},
+                            const StepObserver& observer = {});
 
-struct MissionResult {
-  std::int64_t steps = 0;
-  double end_time = 0.0;         ///< [s] simulated time when the run stopped
-  bool complete = false;         ///< every target inspected (ground truth)
-  double completeness = 0.0;     ///< fraction at the end
-  double mission_time = -1.0;    ///< [s] time of the last new inspection (t_f); -1 when none
-  bool stalled = false;          ///< incomplete, and nothing new inspected in the last stall_window
-  /// Targets with a safe viewpoint in the routing graph (Scenario::routing); -1 when the law builds
-  /// none (paper laws). The rest cannot be inspected without breaking clearance or leaving Q.
-  std::int64_t reachable_targets = -1;
-  std::int64_t reachable_inspected = 0;  ///< of those, inspected at the end (ground truth)
-  /// [s] when the last reachable target was first inspected (every reachable one was); -1
-  /// otherwise. mission_time can be later: a UAV may pass within reach of an "unreachable"
-  /// target's projection by chance after the reachable ones are done.
-  double reachable_mission_time = -1.0;
-  bool diverged = false;         ///< a state became non-finite or left Q by more than |Q|
-  std::vector<double> target_time;  ///< [s] ground-truth first inspection time; -1 never
-  std::vector<int> target_by;       ///< UAV that first inspected it; -1 never
-  std::vector<double> path_length;  ///< [m] per UAV
-  std::vector<VoronoiCell> cells_t0;
-  std::vector<StepRecord> series;
-  SafetyReport safety;
-  std::int64_t radius_misses = 0;   ///< agent steps whose filter did not cover the needed radius
-  std::int64_t positions_delivered = 0, bitsets_delivered = 0, bitset_words_delivered = 0;
-};
-
-MissionResult run_mission(const std::shared_ptr<const Scenario>& world,
+/// The mission over the ideal in-process network (the reference run).
+MissionResult run_mission(const std::shared_ptr<const Scenario>& scenario,
                           const MissionOptions& options = {});
-
-/// The world side of a mission, shared by every runner (the in-process one and the world
-/// simulator process) so that they inspect, record, judge safety and stop identically:
-///   observe(k, p, v)  at the start of step k with the true state (inspects the segments flown
-///                     since step k-1, returns true when the mission must stop now);
-///   record(k, cost, u) after the agents answered step k;
-///   after_integration(p_next, v_next) once the world integrated step k (returns true to stop:
-///                     divergence or a settled stall);
-///   finish()          the MissionResult.
-class MissionRecorder {
- public:
-  MissionRecorder(std::shared_ptr<const Scenario> world, MissionOptions options);
-  bool observe(std::int64_t k, const std::vector<Vec3>& p, const std::vector<Vec3>& v);
-  void record(std::int64_t k, double cost, const std::vector<Vec3>& u,
-              const std::vector<VoronoiCell>* cells_t0 = nullptr);
-  bool after_integration(const std::vector<Vec3>& p_next, const std::vector<Vec3>& v_next);
-  /// Marks that the run stopped for an outside reason (e.g. every agent dead).
-  void abort(const std::string& reason) { aborted_ = reason; }
-  [[nodiscard]] const InspectionBits& truth() const { return truth_; }
-  [[nodiscard]] const MissionResult& partial() const { return r_; }
-  [[nodiscard]] std::int64_t max_steps() const { return max_steps_; }
-  [[nodiscard]] const std::string& abort_reason() const { return aborted_; }
-  MissionResult finish();
-  MissionResult& result() { return r_; }
-  /// Every reachable target inspected (false without a routing graph).
-  [[nodiscard]] bool reachable_done() const;
-
- private:
-  std::shared_ptr<const Scenario> world_;
-  MissionOptions opt_;
-  MissionResult r_;
-  InspectionBits truth_;
-  std::vector<Vec3> prev_, pos_, vel_;
-  std::int64_t k_ = 0, max_steps_ = 0;
-  double last_new_ = 0.0;
-  std::string aborted_;
-};
-
-/// Ground-truth safety bookkeeping for one step, shared by every runner (the in-process one and
-/// the world simulator). `positions`, `velocities` and `inputs` are per UAV.
-void update_safety(const Scenario& world, const std::vector<Vec3>& positions,
-                   const std::vector<Vec3>& velocities, const std::vector<Vec3>& inputs,
-                   SafetyReport& report);
 
 }  // namespace uavinspect

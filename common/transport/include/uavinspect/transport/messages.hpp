@@ -1,8 +1,8 @@
 #pragma once
-/// @file messages.hpp DDS-free mirrors of the runtime topics that the core does not define
-/// (idl/uavinspect_msgs.idl is the wire contract; docs/topics.md the table). The agent and world
-/// cores see only these structs and the core's PositionMsg / BitsetMsg; the DDS adapters convert
-/// at the border (uavinspect/runtime/convert.hpp).
+/// @file messages.hpp DDS-free mirrors of the runtime topics that the agent component does not
+/// define (idl/uavinspect_msgs.idl is the wire contract; docs/topics.md the table). The agent and
+/// world cores see only these structs and the agent's PositionMsg / BitsetMsg; the Fast DDS
+/// transport converts at the border (dds/include/uavinspect/dds/convert.hpp).
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -15,8 +15,8 @@ namespace uavinspect::runtime {
 
 /// Sender id of the world simulator.
 inline constexpr int kWorldSender = -1;
-/// Largest team the runtime accepts (the IDL's MAX_UAVS).
-inline constexpr int kMaxUavs = 256;
+/// Largest team the runtime accepts (config.hpp's kMaxUavs, the IDL's MAX_UAVS).
+using uavinspect::kMaxUavs;
 /// Bound of the bitset's word sequence (the IDL's MAX_BITSET_WORDS): 262144 targets.
 inline constexpr std::size_t kMaxBitsetWords = 4096;
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "uavinspect/mission/mission.hpp"
+#include "uavinspect/recorder/recorder.hpp"
 #include "uavinspect/paper/quadrotor.hpp"
 #include "uavinspect/transport/messages.hpp"
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "uavinspect/mission/mission.hpp"
+#include "uavinspect/recorder/recorder.hpp"
 
 namespace uavinspect {
 

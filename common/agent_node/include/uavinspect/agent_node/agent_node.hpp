@@ -76,6 +76,7 @@ struct NodeCounters {
 };
 
 struct StepResult {
+  AgentInput input;            ///< what the core was given (for observers and tests)
   AgentOutput out;
   runtime::CommandMsg command;
   std::optional<Box> new_box;  ///< set the position reader's filter parameters to this box
@@ -90,6 +91,8 @@ class AgentNode {
   PositionMsg announce();
   /// The box the position reader filters with now.
   [[nodiscard]] const Box& box() const { return box_; }
+  /// The box announce() sets: the core's first request (all of Q) grown by the policy's margin.
+  [[nodiscard]] Box first_box() const;
 
   /// A position sample taken from the reader (own samples are ignored).
   void on_position(const PositionMsg& m);

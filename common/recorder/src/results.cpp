@@ -1,4 +1,4 @@
-#include "uavinspect/mission/results.hpp"
+#include "uavinspect/recorder/results.hpp"
 
 #include <cstdio>
 #include <fstream>

@@ -42,13 +42,19 @@ std::string fmt17(double x) {
 AgentNode::AgentNode(std::shared_ptr<const Scenario> world, int id, BoxPolicy policy)
     : world_(world), id_(id), policy_(policy), core_(std::move(world), id) {}
 
+Box AgentNode::first_box() const {
+  // The core's first request is all of Q (AgentCore::announce()).
+  PositionFilter f;
+  f.centre = world_->config.region.center();
+  f.half_width = world_->config.region.diameter();
+  return grown(relevant(f), std::max(policy_.grow_min, policy_.grow_fraction * f.half_width));
+}
+
 PositionMsg AgentNode::announce() {
   KinematicState s;
   s.p = world_->starts[static_cast<std::size_t>(id_)];
   const PositionMsg m = core_.announce(s);
-  const PositionFilter& f = core_.filter();
-  const double half = f.half_width;
-  box_ = grown(relevant(f), std::max(policy_.grow_min, policy_.grow_fraction * half));
+  box_ = first_box();
   box_history_.assign(1, BoxEntry{kCreation, -kInf, box_});
   published_[m.step] = m;
   announced_ = true;
@@ -331,6 +337,7 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state, double
   const Box before = box_;
   update_box(r.out.filter, k);
   if (!box_contains(box_, before) || !box_contains(before, box_)) r.new_box = box_;
+  r.input = std::move(in);
   return r;
 }
 

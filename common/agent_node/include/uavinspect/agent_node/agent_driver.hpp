@@ -1,0 +1,72 @@
+#pragma once
+/// @file agent_driver.hpp An agent process's main loop body, written once over the transport seam
+/// (AgentLink): take what arrived, answer peers' position queries, step the AgentNode on its
+/// measured states, send what the step produced. Never blocks: the Fast DDS adapter calls pump()
+/// whenever its readers wake it, the in-process runner calls it in a fixed order, so the same
+/// logic runs in both and an in-process run is the reference for a distributed one.
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include "uavinspect/agent_node/agent_node.hpp"
+#include "uavinspect/transport/link.hpp"
+
+namespace uavinspect::agent {
+
+struct DriverCounters {
+  std::int64_t queries_sent = 0;
+  std::int64_t replies_sent = 0;
+  double compute_s = 0.0;  ///< [s] wall in AgentNode::step (from the injected clock)
+  double query_s = 0.0;    ///< [s] wall between sending a query and the step it served
+};
+
+class AgentDriver {
+ public:
+  /// `clock` returns wall seconds (any origin, non-decreasing). It only times the steps and
+  /// tells AgentNode which position boxes have had time to reach the writers; an empty function
+  /// means 0 always (the in-process runner, where a box is in force from the step it was set).
+  AgentDriver(std::shared_ptr<const Scenario> scenario, int id, runtime::AgentLink& link,
+              BoxPolicy policy = {}, std::function<double()> clock = {});
+
+  /// Sets the first position box and sends the announcement (step -1). Call once, first.
+  void start();
+  /// Takes everything that arrived, answers queries, steps on the pending states (lock-step:
+  /// each in order; real time: the newest only) and sends their results. Returns the number of
+  /// steps taken; a lock-step state whose position query is unanswered stays pending.
+  int pump();
+  /// A lock-step position query waits for replies.
+  [[nodiscard]] bool waiting_for_replies() const { return node_.pending_query() != nullptr; }
+  /// Gives up on the pending query (the adapter's timeout): the next pump() steps on what it has.
+  void abandon_query() { node_.abandon_query(); }
+
+  [[nodiscard]] const AgentNode& node() const { return node_; }
+  AgentNode& node() { return node_; }
+  /// The result of the last step taken (nullptr before the first).
+  [[nodiscard]] const StepResult* last() const { return last_ ? &*last_ : nullptr; }
+  /// Phase of the newest mission status received (-1: none yet).
+  [[nodiscard]] int mission_phase() const { return mission_phase_; }
+  [[nodiscard]] const DriverCounters& counters() const { return counters_; }
+
+ private:
+  void take(runtime::AgentInbox& in);
+  /// Steps on `state`; false when it waits for query replies.
+  bool step_on(const runtime::StateMsg& state);
+  void publish(const StepResult& r, runtime::ClockMode mode);
+  [[nodiscard]] double now() const { return clock_ ? clock_() : 0.0; }
+
+  int id_;
+  runtime::AgentLink& link_;
+  AgentNode node_;
+  std::function<double()> clock_;
+  runtime::AgentInbox inbox_;
+  std::deque<runtime::StateMsg> pending_;
+  std::optional<StepResult> last_;
+  std::int64_t queried_step_ = -2;  ///< the state step whose query was sent
+  double query_sent_at_ = 0.0;
+  int mission_phase_ = -1;
+  DriverCounters counters_;
+};
+
+}  // namespace uavinspect::agent

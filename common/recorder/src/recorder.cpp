@@ -1,0 +1,172 @@
+#include "uavinspect/recorder/recorder.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace uavinspect {
+
+void update_safety(const Scenario& world, const std::vector<Vec3>& positions,
+                   const std::vector<Vec3>& velocities, const std::vector<Vec3>& inputs,
+                   SafetyReport& r) {
+  const ScenarioConfig& c = world.config;
+  const std::size_t n = positions.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& p = positions[i];
+    const double clearance = world.surface->distance(p);
+    const bool inside = world.surface->inside(p);
+    if (inside) {
+      r.entered_object = true;
+      r.max_penetration = std::max(r.max_penetration, clearance);
+    }
+    const double signed_clearance = inside ? -clearance : clearance;
+    r.min_clearance = std::min(r.min_clearance, signed_clearance);
+    if (signed_clearance < c.clearance_margin) ++r.clearance_violations;
+    const double speed = velocities[i].norm();
+    r.peak_speed = std::max(r.peak_speed, speed);
+    if (speed > c.v_max * (1 + 1e-9)) ++r.speed_violations;
+    const double accel = inputs[i].norm();
+    r.peak_accel = std::max(r.peak_accel, accel);
+    if (accel > c.a_max * (1 + 1e-9)) ++r.accel_violations;
+    if (!c.region.contains(p, 1e-9)) {
+      r.left_region = true;
+      ++r.region_violations;
+    }
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double sep = (p - positions[j]).norm();
+      r.min_separation = std::min(r.min_separation, sep);
+      if (sep < c.separation) ++r.separation_violations;
+    }
+  }
+}
+
+namespace {
+
+// Ground-truth eq. (13) along every UAV's segment of the last step; the first contact over all
+// UAVs decides the inspection time and the inspector. Returns the number of new inspections.
+std::size_t inspect_truth(const Scenario& w, const std::vector<Vec3>& from,
+                          const std::vector<Vec3>& to, double t0, double dt,
+                          InspectionBits& truth, MissionResult& r) {
+  std::size_t fresh = 0;
+  for (std::size_t l = 0; l < w.projected.size(); ++l) {
+    if (truth.inspected(l)) continue;
+    double best = 2.0;
+    int by = -1;
+    for (std::size_t i = 0; i < from.size(); ++i) {
+      const double s = first_contact(from[i], to[i], w.projected[l], w.inspection_radius);
+      if (s >= 0.0 && s < best) {
+        best = s;
+        by = static_cast<int>(i);
+      }
+    }
+    if (by < 0) continue;
+    truth.mark(l);
+    r.target_time[l] = t0 + best * dt;
+    r.target_by[l] = by;
+    ++fresh;
+  }
+  return fresh;
+}
+
+}  // namespace
+
+MissionRecorder::MissionRecorder(std::shared_ptr<const Scenario> world, MissionOptions options)
+    : world_(std::move(world)), opt_(options), truth_(world_->targets.size()) {
+  const ScenarioConfig& c = world_->config;
+  const auto n = static_cast<std::size_t>(c.uav_count);
+  r_.target_time.assign(world_->targets.size(), -1.0);
+  r_.target_by.assign(world_->targets.size(), -1);
+  r_.path_length.assign(n, 0.0);
+  max_steps_ = static_cast<std::int64_t>(std::ceil(c.time_limit / c.dt - 1e-9));
+}
+
+bool MissionRecorder::observe(std::int64_t k, const std::vector<Vec3>& p,
+                              const std::vector<Vec3>& v) {
+  const double dt = world_->config.dt;
+  const double t = static_cast<double>(k) * dt;
+  k_ = k;
+  pos_ = p;
+  vel_ = v;
+  if (k > 0 && inspect_truth(*world_, prev_, pos_, t - dt, dt, truth_, r_) > 0) last_new_ = t;
+  r_.steps = k;
+  r_.end_time = t;
+  return truth_.complete() || k >= max_steps_;
+}
+
+void MissionRecorder::record(std::int64_t k, double cost, const std::vector<Vec3>& u,
+                             const std::vector<VoronoiCell>* cells_t0) {
+  if (k == 0 && cells_t0) r_.cells_t0 = *cells_t0;
+  update_safety(*world_, pos_, vel_, u, r_.safety);
+  if (opt_.record_series && k % std::max<std::int64_t>(1, opt_.series_stride) == 0) {
+    r_.series.push_back({static_cast<double>(k) * world_->config.dt, truth_.fraction(), cost,
+                         pos_, vel_, u});
+  }
+}
+
+bool MissionRecorder::after_integration(const std::vector<Vec3>& p_next,
+                                        const std::vector<Vec3>& v_next) {
+  const ScenarioConfig& c = world_->config;
+  const double t_next = static_cast<double>(k_ + 1) * c.dt;
+  bool diverged = false;
+  double max_speed = 0.0;
+  for (std::size_t i = 0; i < p_next.size(); ++i) {
+    r_.path_length[i] += (p_next[i] - pos_[i]).norm();
+    max_speed = std::max(max_speed, v_next[i].norm());
+    if (!p_next[i].allFinite() || !v_next[i].allFinite() ||
+        (p_next[i] - c.region.center()).norm() > 2.0 * c.region.diameter()) {
+      diverged = true;
+    }
+  }
+  prev_ = pos_;
+  if (diverged) {
+    r_.diverged = true;
+  }
+  const bool quiet = opt_.stall_window > 0 && t_next - last_new_ >= opt_.stall_window;
+  const bool settled = quiet && (max_speed < opt_.stall_stop_speed || reachable_done());
+  if (diverged || settled) {
+    r_.steps = k_ + 1;
+    r_.end_time = t_next;
+    return true;
+  }
+  return false;
+}
+
+bool MissionRecorder::reachable_done() const {
+  if (!world_->routing) return false;
+  for (std::size_t l = 0; l < world_->targets.size(); ++l) {
+    if (world_->routing->reachable(l) && !truth_.inspected(l)) return false;
+  }
+  return true;
+}
+
+MissionResult MissionRecorder::finish() {
+  // The step that ended the run (completion, stall, time limit) has no agent answer; its row
+  // repeats the last inputs (they act until the end: zero-order hold).
+  if (opt_.record_series && !r_.series.empty() && r_.series.back().t < r_.end_time - 1e-9) {
+    StepRecord last = r_.series.back();
+    last.t = r_.end_time;
+    last.completeness = truth_.fraction();
+    last.p = pos_;
+    last.v = vel_;
+    r_.series.push_back(std::move(last));
+  }
+  if (world_->routing) {
+    double last_reachable = 0.0;
+    r_.reachable_targets = 0;
+    r_.reachable_inspected = 0;
+    for (std::size_t l = 0; l < world_->targets.size(); ++l) {
+      if (!world_->routing->reachable(l)) continue;
+      ++r_.reachable_targets;
+      if (truth_.inspected(l)) ++r_.reachable_inspected;
+      last_reachable = std::max(last_reachable, r_.target_time[l]);
+    }
+    r_.reachable_mission_time = r_.reachable_inspected == r_.reachable_targets ? last_reachable : -1.0;
+  }
+  r_.completeness = truth_.fraction();
+  r_.complete = truth_.complete();
+  r_.mission_time = -1.0;
+  for (double tt : r_.target_time) r_.mission_time = std::max(r_.mission_time, tt);
+  r_.stalled = !r_.complete && opt_.stall_window > 0 && r_.end_time - last_new_ >= opt_.stall_window;
+  return r_;
+}
+
+}  // namespace uavinspect

@@ -1,0 +1,74 @@
+#pragma once
+/// @file agent_link.hpp The Fast DDS implementation of one agent's end of the transport seam
+/// (transport/link.hpp): the data-path readers and writers of docs/topics.md, content filters at
+/// the writers (positions by box, bitsets and replies by recipient, states by UAV), every write
+/// checked and retried (write_sample), and the lock-step flush as acknowledgement waits.
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "uavinspect/dds/participant.hpp"
+#include "uavinspect/dds/process.hpp"
+#include "uavinspect/transport/link.hpp"
+
+namespace uavinspect::runtime {
+
+/// What the link counted, for the agent's end-of-run figures.
+struct DdsLinkCounters {
+  std::int64_t write_refusals = 0;  ///< writes Fast DDS refused and that were retried
+  std::int64_t lost_writes = 0;     ///< writes still refused after the retry time: sample lost
+  std::int64_t ack_timeouts = 0;    ///< lock-step flushes that ran out of time
+  double ack_s = 0.0;               ///< [s] wall in flush()
+  std::int64_t sent_samples = 0, sent_bytes = 0;  ///< CDR payload bytes
+};
+
+class DdsAgentLink : public AgentLink {
+ public:
+  /// Creates the data-path entities of agent `id` of `agents` on `p`; the position reader starts
+  /// with `box`; bitsets carry `target_count` bits. `retry` bounds every write retry and every
+  /// flush. Listeners notify `wake`.
+  DdsAgentLink(Participant& p, int id, int agents, std::size_t target_count, const Box& box,
+               Wakeup& wake, std::chrono::duration<double> retry);
+  ~DdsAgentLink() override;
+  DdsAgentLink(const DdsAgentLink&) = delete;
+  DdsAgentLink& operator=(const DdsAgentLink&) = delete;
+
+  void send(const PositionMsg& m) override;
+  void send(const BitsetMsg& m) override;
+  void send(const PositionQueryMsg& m) override;
+  void send(const PositionReplyMsg& m) override;
+  void send(const CommandMsg& m) override;
+  void set_position_box(const Box& box) override;
+  void flush() override;
+  void receive(AgentInbox& inbox) override;
+
+  /// The world's state reader and command writer are matched.
+  [[nodiscard]] bool world_matched() const;
+  /// Peers matched on every data-path topic (own writer and reader of a topic match each other,
+  /// so this is the smallest matched count less one).
+  [[nodiscard]] std::size_t peers_matched() const;
+  /// Peers whose announcement (or any position) arrived.
+  [[nodiscard]] std::size_t peers_announced() const;
+  /// The state reader still sees the world.
+  [[nodiscard]] bool world_present() const;
+  /// Matched counts, for the start-up diagnostics.
+  [[nodiscard]] std::string matched_summary() const;
+  [[nodiscard]] const DdsLinkCounters& counters() const { return counters_; }
+
+ private:
+  struct Entities;
+  void put(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what,
+           std::uint32_t bytes);
+
+  int id_;
+  std::size_t target_count_ = 0;
+  std::chrono::duration<double> retry_;
+  std::unique_ptr<Entities> e_;
+  std::string who_;
+  bool bits_unflushed_ = false;
+  std::vector<std::string> box_params_;  ///< the position filter's parameters in force
+  DdsLinkCounters counters_;
+};
+
+}  // namespace uavinspect::runtime

@@ -1,0 +1,61 @@
+#pragma once
+/// @file world_link.hpp The Fast DDS implementation of the world's end of the transport seam
+/// (transport/link.hpp): states (filtered per UAV at the writer), mission status and clock out;
+/// commands and agent status in. The link decides which writer speaks for an id: the first one
+/// whose agent said it was ready (a refused duplicate never gets there), and it reports an
+/// accepted agent lost when its writers' liveliness is lost or they leave.
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+
+#include "uavinspect/dds/participant.hpp"
+#include "uavinspect/dds/process.hpp"
+#include "uavinspect/transport/link.hpp"
+
+namespace uavinspect::runtime {
+
+class DdsWorldLink : public WorldLink {
+ public:
+  /// Creates the world's entities for `agents` UAVs on `p`; `retry` bounds every write retry.
+  DdsWorldLink(Participant& p, int agents, Wakeup& wake, std::chrono::duration<double> retry);
+  ~DdsWorldLink() override;
+  DdsWorldLink(const DdsWorldLink&) = delete;
+  DdsWorldLink& operator=(const DdsWorldLink&) = delete;
+
+  void send(const StateMsg& m) override;
+  void send(const StatusMsg& m) override;
+  /// Commands of accepted agents, the accepted agents' hellos, and agents lost (after start()).
+  void receive(WorldInbox& inbox) override;
+
+  /// The clock topic (docs/topics.md): step, t, dt, mode, rate, wall time.
+  void send_clock(std::int64_t step, double t, double dt, ClockMode mode, double rate,
+                  double wall_elapsed, std::int64_t stamp_ns);
+  /// From now on a lost agent is reported; before, it is forgotten (it may start again).
+  void start() { started_ = true; }
+  /// Agents that said they were ready (or running).
+  [[nodiscard]] std::size_t ready_agents() const { return hello_.size(); }
+  [[nodiscard]] bool ready(int id) const { return hello_.count(id) != 0; }
+  /// Every agent's state reader and command writer are matched.
+  [[nodiscard]] bool all_matched(std::size_t agents) const;
+  [[nodiscard]] std::string matched_summary() const;
+  /// Waits (bounded) until the status reaches its readers.
+  void flush_status(std::chrono::duration<double> timeout);
+  [[nodiscard]] std::int64_t write_refusals() const { return write_refusals_; }
+  [[nodiscard]] std::int64_t lost_writes() const { return lost_writes_; }
+
+ private:
+  struct Entities;
+  void put(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what);
+
+  int agents_;
+  std::chrono::duration<double> retry_;
+  std::unique_ptr<Entities> e_;
+  std::map<eprosima::fastdds::dds::InstanceHandle_t, int> writer_uav_;  ///< accepted writers
+  std::map<int, AgentHello> hello_;                                      ///< accepted agents
+  std::map<int, eprosima::fastdds::dds::InstanceHandle_t> hello_writer_;
+  bool started_ = false;
+  std::int64_t write_refusals_ = 0, lost_writes_ = 0;
+};
+
+}  // namespace uavinspect::runtime

@@ -1,0 +1,225 @@
+#include "uavinspect/dds/agent_link.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "uavinspect/dds/convert.hpp"
+#include "uavinspect_msgsPubSubTypes.h"
+
+namespace uavinspect::runtime {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+eprosima::fastrtps::Duration_t duration(double s) {
+  const auto sec = static_cast<std::int32_t>(s);
+  return {sec, static_cast<std::uint32_t>((s - sec) * 1e9)};
+}
+
+/// Takes every valid sample of `r` and hands it to `f(sample, info)`.
+template <class Sample, class F>
+void take_all(dds::DataReader* r, F&& f) {
+  Sample s;
+  dds::SampleInfo info;
+  while (r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+    if (info.valid_data) f(s, info);
+  }
+}
+
+template <class PubSub, class Sample>
+std::uint32_t serialized_size(Sample& s) {
+  static PubSub type;
+  return type.getSerializedSizeProvider(&s)();
+}
+
+}  // namespace
+
+struct DdsAgentLink::Entities {
+  explicit Entities(Wakeup& w) : state_ev(w), pos_ev(w), bits_ev(w), status_ev(w), query_ev(w),
+                                 reply_ev(w), writer_ev(w) {}
+  ReaderEvents state_ev, pos_ev, bits_ev, status_ev, query_ev, reply_ev;
+  WriterEvents writer_ev;
+  dds::DataWriter* pos_w = nullptr;
+  dds::DataWriter* bits_w = nullptr;
+  dds::DataWriter* cmd_w = nullptr;
+  dds::DataWriter* query_w = nullptr;
+  dds::DataWriter* reply_w = nullptr;
+  dds::DataReader* state_r = nullptr;
+  dds::DataReader* pos_r = nullptr;
+  dds::DataReader* bits_r = nullptr;
+  dds::DataReader* status_r = nullptr;
+  dds::DataReader* query_r = nullptr;
+  dds::DataReader* reply_r = nullptr;
+  dds::ContentFilteredTopic* pos_cft = nullptr;
+  std::map<dds::InstanceHandle_t, int> pos_writer_sender;  ///< who wrote the positions seen
+};
+
+DdsAgentLink::DdsAgentLink(Participant& p, int id, int agents, std::size_t target_count,
+                           const Box& box, Wakeup& wake, std::chrono::duration<double> retry)
+    : id_(id),
+      target_count_(target_count),
+      retry_(retry),
+      e_(std::make_unique<Entities>(wake)),
+      who_("uavinspect-agent " + std::to_string(id)) {
+  Entities& d = *e_;
+  const auto n = static_cast<std::size_t>(agents);
+  const std::string sid = std::to_string(id);
+  auto* state_t = p.filtered("uavinspect/state/" + sid, p.topic(topic::kState), "uav = %0", {sid});
+  d.state_r = p.reader(state_t, "uavinspect_state_reader", &d.state_ev);
+  d.cmd_w = p.writer(p.topic(topic::kCommand), "uavinspect_command_writer", &d.writer_ev);
+  d.status_r = p.reader(p.topic(topic::kStatus), "uavinspect_mission_status_reader", &d.status_ev);
+  box_params_ = box_parameters(box);
+  d.pos_cft = p.filtered("uavinspect/position/" + sid, p.topic(topic::kPosition), kPositionFilter,
+                         box_params_);
+  d.pos_r = p.reader(d.pos_cft, "uavinspect_position_reader", &d.pos_ev);
+  d.pos_w = p.writer(p.topic(topic::kPosition), "uavinspect_position_writer", &d.writer_ev, n);
+  auto* bits_t = p.filtered("uavinspect/bitset/" + sid, p.topic(topic::kBitset), "recipient = %0",
+                            {sid});
+  d.bits_r = p.reader(bits_t, "uavinspect_bitset_reader", &d.bits_ev);
+  d.bits_w = p.writer(p.topic(topic::kBitset), "uavinspect_bitset_writer", &d.writer_ev, n);
+  d.query_r = p.reader(p.topic(topic::kPositionQuery), "uavinspect_position_query_reader",
+                       &d.query_ev);
+  d.query_w = p.writer(p.topic(topic::kPositionQuery), "uavinspect_position_query_writer",
+                       &d.writer_ev);
+  auto* reply_t = p.filtered("uavinspect/position_reply/" + sid, p.topic(topic::kPositionReply),
+                             "recipient = %0", {sid});
+  d.reply_r = p.reader(reply_t, "uavinspect_position_reply_reader", &d.reply_ev);
+  d.reply_w = p.writer(p.topic(topic::kPositionReply), "uavinspect_position_reply_writer",
+                       &d.writer_ev, n);
+}
+
+DdsAgentLink::~DdsAgentLink() = default;
+
+void DdsAgentLink::put(dds::DataWriter* w, void* sample, const char* what, std::uint32_t bytes) {
+  if (!write_sample(w, sample, who_.c_str(), what, retry_, counters_.write_refusals)) {
+    ++counters_.lost_writes;
+  }
+  counters_.sent_samples += 1;
+  counters_.sent_bytes += bytes;
+}
+
+void DdsAgentLink::send(const PositionMsg& m) {
+  msgs::PositionSample s = to_wire(m, wall_ns());
+  put(e_->pos_w, &s, m.step < 0 ? "announcement" : "position",
+      serialized_size<msgs::PositionSamplePubSubType>(s));
+}
+
+void DdsAgentLink::send(const BitsetMsg& m) {
+  const std::int64_t stamp = wall_ns();
+  for (const int rec : m.recipients) {
+    msgs::BitsetSample s = to_wire(m, rec, target_count_, stamp);
+    put(e_->bits_w, &s, "bitset", serialized_size<msgs::BitsetSamplePubSubType>(s));
+    bits_unflushed_ = true;
+  }
+}
+
+void DdsAgentLink::send(const PositionQueryMsg& m) {
+  PositionQueryMsg q = m;
+  q.stamp_ns = wall_ns();
+  msgs::PositionQuery s = to_wire(q);
+  put(e_->query_w, &s, "position query", serialized_size<msgs::PositionQueryPubSubType>(s));
+}
+
+void DdsAgentLink::send(const PositionReplyMsg& m) {
+  PositionReplyMsg r = m;
+  r.stamp_ns = wall_ns();
+  msgs::PositionReply s = to_wire(r);
+  put(e_->reply_w, &s, "position reply", serialized_size<msgs::PositionReplyPubSubType>(s));
+}
+
+void DdsAgentLink::send(const CommandMsg& m) {
+  CommandMsg c = m;
+  c.stamp_ns = wall_ns();
+  msgs::Command s = to_wire(c);
+  put(e_->cmd_w, &s, "command", serialized_size<msgs::CommandPubSubType>(s));
+}
+
+void DdsAgentLink::set_position_box(const Box& box) {
+  std::vector<std::string> params = box_parameters(box);
+  if (params == box_params_) return;  // no change: no parameter update to the writers
+  box_params_ = params;
+  if (e_->pos_cft->set_expression_parameters(params) != ReturnCode_t::RETCODE_OK) {
+    std::fprintf(stderr, "%s: could not update the position filter\n", who_.c_str());
+  }
+}
+
+void DdsAgentLink::flush() {
+  // Deterministic delivery in lock-step: every sample of this step is in its readers' caches
+  // before the command lets the world write the next state.
+  const auto a0 = std::chrono::steady_clock::now();
+  const auto wait = duration(retry_.count());
+  if (e_->pos_w->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK) {
+    ++counters_.ack_timeouts;
+  }
+  if (bits_unflushed_ && e_->bits_w->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK) {
+    ++counters_.ack_timeouts;
+  }
+  bits_unflushed_ = false;
+  counters_.ack_s +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
+}
+
+void DdsAgentLink::receive(AgentInbox& in) {
+  Entities& d = *e_;
+  // States first: everything of step k-1 was acknowledged before the world wrote state k, so
+  // what is taken after them is complete for the step.
+  take_all<msgs::MeasuredState>(d.state_r, [&](const msgs::MeasuredState& s, const auto&) {
+    if (s.uav() == id_) in.states.push_back(from_wire(s));
+  });
+  take_all<msgs::PositionSample>(d.pos_r, [&](const msgs::PositionSample& s, const auto& info) {
+    d.pos_writer_sender[info.publication_handle] = s.sender();
+    in.positions.push_back(from_wire(s));
+  });
+  take_all<msgs::BitsetSample>(d.bits_r, [&](const msgs::BitsetSample& s, const auto&) {
+    in.bitsets.push_back(from_wire(s));
+  });
+  take_all<msgs::PositionQuery>(d.query_r, [&](const msgs::PositionQuery& s, const auto&) {
+    in.queries.push_back(from_wire(s));
+  });
+  take_all<msgs::PositionReply>(d.reply_r, [&](const msgs::PositionReply& s, const auto&) {
+    in.replies.push_back(from_wire(s));
+  });
+  take_all<msgs::MissionStatus>(d.status_r, [&](const msgs::MissionStatus& s, const auto&) {
+    in.status.push_back(from_wire(s));
+  });
+  for (const auto& loss : d.pos_ev.take_lost()) {
+    const auto it = d.pos_writer_sender.find(loss.writer);
+    if (it != d.pos_writer_sender.end()) in.peers_lost.push_back(it->second);
+  }
+}
+
+bool DdsAgentLink::world_matched() const {
+  return matched_count(e_->state_r) >= 1 && matched_count(e_->cmd_w) >= 1;
+}
+
+bool DdsAgentLink::world_present() const { return matched_count(e_->state_r) >= 1; }
+
+std::size_t DdsAgentLink::peers_matched() const {
+  const Entities& d = *e_;
+  const std::size_t all =
+      std::min({matched_count(d.pos_r), matched_count(d.pos_w), matched_count(d.bits_r),
+                matched_count(d.bits_w), matched_count(d.query_r), matched_count(d.query_w),
+                matched_count(d.reply_r), matched_count(d.reply_w)});
+  return all > 0 ? all - 1 : 0;
+}
+
+std::size_t DdsAgentLink::peers_announced() const {
+  std::size_t n = 0;
+  for (const auto& [handle, sender] : e_->pos_writer_sender) {
+    if (sender != id_) ++n;
+  }
+  return n;
+}
+
+std::string DdsAgentLink::matched_summary() const {
+  const Entities& d = *e_;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "position reader %zu, writer %zu; bitset reader %zu, writer %zu",
+                matched_count(d.pos_r), matched_count(d.pos_w), matched_count(d.bits_r),
+                matched_count(d.bits_w));
+  return buf;
+}
+
+}  // namespace uavinspect::runtime

@@ -1,0 +1,132 @@
+#include "uavinspect/dds/world_link.hpp"
+
+#include <cstdio>
+
+#include "uavinspect/dds/convert.hpp"
+
+namespace uavinspect::runtime {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+struct DdsWorldLink::Entities {
+  explicit Entities(Wakeup& w) : cmd_ev(w), hello_ev(w), writer_ev(w) {}
+  ReaderEvents cmd_ev, hello_ev;
+  WriterEvents writer_ev;
+  dds::DataWriter* state_w = nullptr;
+  dds::DataWriter* status_w = nullptr;
+  dds::DataWriter* clock_w = nullptr;
+  dds::DataReader* cmd_r = nullptr;
+  dds::DataReader* hello_r = nullptr;
+};
+
+DdsWorldLink::DdsWorldLink(Participant& p, int agents, Wakeup& wake,
+                           std::chrono::duration<double> retry)
+    : agents_(agents), retry_(retry), e_(std::make_unique<Entities>(wake)) {
+  Entities& d = *e_;
+  d.status_w = p.writer(p.topic(topic::kStatus), "uavinspect_mission_status_writer");
+  d.clock_w = p.writer(p.topic(topic::kClock), "uavinspect_clock_writer");
+  d.hello_r = p.reader(p.topic(topic::kAgent), "uavinspect_agent_status_reader", &d.hello_ev);
+  d.cmd_r = p.reader(p.topic(topic::kCommand), "uavinspect_command_reader", &d.cmd_ev);
+  d.state_w = p.writer(p.topic(topic::kState), "uavinspect_state_writer", &d.writer_ev,
+                       static_cast<std::size_t>(agents));
+}
+
+DdsWorldLink::~DdsWorldLink() = default;
+
+void DdsWorldLink::put(dds::DataWriter* w, void* sample, const char* what) {
+  if (!write_sample(w, sample, "uavinspect-world", what, retry_, write_refusals_)) ++lost_writes_;
+}
+
+void DdsWorldLink::send(const StateMsg& m) {
+  StateMsg s = m;
+  if (s.stamp_ns == 0) s.stamp_ns = wall_ns();
+  msgs::MeasuredState w = to_wire(s);
+  put(e_->state_w, &w, "measured state");
+}
+
+void DdsWorldLink::send(const StatusMsg& m) {
+  msgs::MissionStatus w = to_wire(m);
+  put(e_->status_w, &w, "mission status");
+}
+
+void DdsWorldLink::send_clock(std::int64_t step, double t, double dt, ClockMode mode, double rate,
+                              double wall_elapsed, std::int64_t stamp_ns) {
+  msgs::Clock c;
+  c.sender(kWorldSender);
+  c.step(step);
+  c.t(t);
+  c.dt(dt);
+  c.mode(static_cast<std::uint8_t>(mode));
+  c.rate(rate);
+  c.wall_elapsed(wall_elapsed);
+  c.stamp_ns(stamp_ns);
+  put(e_->clock_w, &c, "clock");
+}
+
+void DdsWorldLink::receive(WorldInbox& in) {
+  Entities& d = *e_;
+  {
+    msgs::AgentStatus s;
+    dds::SampleInfo info;
+    while (d.hello_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const AgentHello h = from_wire(s);
+      if (h.sender < 0 || h.sender >= agents_) continue;
+      if (h.phase != AgentPhase::kReady && h.phase != AgentPhase::kRunning) continue;
+      // The first writer that became ready for an id is the agent; a refused duplicate never
+      // gets here (it exits before it says ready).
+      const auto it = hello_writer_.find(h.sender);
+      if (it != hello_writer_.end() && it->second != info.publication_handle) continue;
+      hello_writer_[h.sender] = info.publication_handle;
+      hello_[h.sender] = h;
+      writer_uav_[info.publication_handle] = h.sender;
+      in.hellos.push_back(h);
+    }
+  }
+  {
+    msgs::Command s;
+    dds::SampleInfo info;
+    while (d.cmd_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const CommandMsg c = from_wire(s);
+      if (!hello_.count(c.sender)) continue;  // not an accepted agent
+      writer_uav_.emplace(info.publication_handle, c.sender);
+      in.commands.push_back(c);
+    }
+  }
+  std::vector<ReaderEvents::Loss> lost = d.cmd_ev.take_lost();
+  for (const auto& h : d.hello_ev.take_lost()) lost.push_back(h);
+  for (const auto& loss : lost) {
+    const auto it = writer_uav_.find(loss.writer);
+    if (it == writer_uav_.end()) continue;
+    const int uav = it->second;
+    if (!started_) {
+      hello_.erase(uav);
+      hello_writer_.erase(uav);
+      continue;
+    }
+    in.agents_lost.push_back(
+        {uav, loss.unmatched ? "its writer left (process ended or participant lease expired)"
+                             : "liveliness lost"});
+  }
+}
+
+bool DdsWorldLink::all_matched(std::size_t agents) const {
+  return matched_count(e_->state_w) >= agents && matched_count(e_->cmd_r) >= agents;
+}
+
+std::string DdsWorldLink::matched_summary() const {
+  char buf[120];
+  std::snprintf(buf, sizeof buf, "matched %zu state readers and %zu command writers",
+                matched_count(e_->state_w), matched_count(e_->cmd_r));
+  return buf;
+}
+
+void DdsWorldLink::flush_status(std::chrono::duration<double> timeout) {
+  const auto sec = static_cast<std::int32_t>(timeout.count());
+  e_->status_w->wait_for_acknowledgments(
+      {sec, static_cast<std::uint32_t>((timeout.count() - sec) * 1e9)});
+}
+
+}  // namespace uavinspect::runtime
