@@ -31,6 +31,7 @@ uavinspect_test(paper test_quadrotor LIBS uavinspect_paper)
 uavinspect_test(planning test_velocity_filter LIBS uavinspect_planning)
 uavinspect_test(planning test_routing LIBS uavinspect_scenario)
 uavinspect_test(planning test_complete_law LIBS uavinspect_mission)
+uavinspect_test(transport test_memory_bus LIBS uavinspect_transport)
 uavinspect_test(mission test_mission LIBS uavinspect_mission nlohmann_json::nlohmann_json)
 # The process logic without DDS: AgentNode and WorldCore over the in-memory bus.
 uavinspect_test(nodes test_agent_node LIBS uavinspect_mission)

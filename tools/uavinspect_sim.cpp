@@ -16,12 +16,22 @@ int main(int argc, char** argv) {
   std::string out_dir = "results/run";
   bool print_default = false;
   double stall_window = 30.0;
+  std::string faults_text;
+  std::string clock = "auto";
   app.add_option("config", config_file, "scenario YAML (default: the embedded paper scenario)");
   app.add_option("-o,--out", out_dir, "results directory")->capture_default_str();
   app.add_option("--stall-window", stall_window,
                  "stop when nothing new was inspected for this long and every UAV is slow [s]; 0 = never")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--faults", faults_text,
+                 "simulate a faulty network in process: drop=P,delay=STEPS,jitter=STEPS,"
+                 "duplicate=P,seed=N,box_lag=STEPS,world,partition=FROM:TO:ID+ID (docs/runtime.md)");
+  app.add_option("--clock", clock,
+                 "lockstep (the world waits for every command) or realtime (zero-order hold of "
+                 "the newest command each step); auto: realtime when --faults is given")
+      ->check(CLI::IsMember({"auto", "lockstep", "realtime"}))
+      ->capture_default_str();
   app.add_flag("--print-default-config", print_default, "print the embedded default config and exit");
   CLI11_PARSE(app, argc, argv);
   if (print_default) {
@@ -36,10 +46,25 @@ int main(int argc, char** argv) {
                  to_string(cfg.inspection_rule), cfg.dt);
     MissionOptions opt;
     opt.stall_window = stall_window;
-    const auto t0 = std::chrono::steady_clock::now();
-    const MissionResult r = run_mission(world, opt);
+    InProcessNetwork net;
     RunInfo info;
+    if (!faults_text.empty()) net.faults = runtime::parse_fault_model(faults_text, "--faults");
+    const bool realtime = clock == "realtime" || (clock == "auto" && !faults_text.empty());
+    if (realtime) net.mode = runtime::ClockMode::kRealtime;
+    if (realtime || !faults_text.empty()) {
+      info.network = std::string(realtime ? "realtime" : "lockstep") + ", " +
+                     runtime::to_string(net.faults);
+      std::fprintf(stderr, "uavinspect-sim: in-process network: %s\n", info.network.c_str());
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const InProcessRun run = run_in_process(world, opt, net);
+    const MissionResult& r = run.result;
     info.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!info.network.empty()) {
+      info.network_counters = {{"sent", run.bus.sent},          {"delivered", run.bus.delivered},
+                               {"dropped", run.bus.dropped},    {"partitioned", run.bus.partitioned},
+                               {"duplicated", run.bus.duplicated}};
+    }
     write_results(out_dir, *world, r, info);
     std::string reachable;
     if (r.reachable_targets >= 0 && r.reachable_targets < static_cast<std::int64_t>(r.target_time.size())) {

@@ -48,6 +48,44 @@ TEST(Mission, PaperScenarioRunTwiceIsBitIdentical) {
   }
 }
 
+/// Every file of a results directory but summary.json's wall time, as one text.
+std::string results_bytes(const std::filesystem::path& dir) {
+  std::string all;
+  for (const char* f : {"timeseries.csv", "targets.csv", "facets.csv", "cells_t0.json"}) {
+    all += slurp(dir / f);
+  }
+  std::istringstream summary(slurp(dir / "summary.json"));
+  for (std::string line; std::getline(summary, line);) {
+    if (line.find("wall_time_s") == std::string::npos) all += line + "\n";
+  }
+  return all;
+}
+
+// The in-memory bus's fault model: 20 % loss and 100 ms +- 50 ms of delay (5 + U{0..10} steps
+// at dt = 0.01 s) between agents, in real-time mode (zero-order hold of the newest command).
+TEST(Mission, SeededFaultyNetworkGivesTheSameBytesTwiceAndAnotherSeedOtherBytes) {
+  const auto world = Scenario::build(short_paper(4.0, LawVariant::kComplete));
+  const auto dir = std::filesystem::path(UAVINSPECT_BINARY_DIR) / "test-results" / "faults";
+  const auto run = [&](std::uint64_t seed, const char* name) {
+    InProcessNetwork net;
+    net.mode = runtime::ClockMode::kRealtime;
+    net.faults = runtime::parse_fault_model("drop=0.2,delay=5,jitter=10", "test");
+    net.faults.seed = seed;
+    const InProcessRun r = run_in_process(world, {}, net);
+    EXPECT_GT(r.bus.dropped, 0);
+    write_results(dir / name, *world, r.result, RunInfo{});
+    return results_bytes(dir / name);
+  };
+  const std::string a = run(1, "a"), b = run(1, "b"), c = run(2, "c");
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  // The ideal bus leaves the lock-step run's bytes as they are.
+  write_results(dir / "ideal", *world, run_mission(world), RunInfo{});
+  write_results(dir / "ideal2", *world, run_in_process(world, {}, {}).result, RunInfo{});
+  EXPECT_EQ(results_bytes(dir / "ideal"), results_bytes(dir / "ideal2"));
+  EXPECT_NE(results_bytes(dir / "ideal"), a);
+}
+
 TEST(Mission, EveryCellEqualsTheCellFromAllPositionsAndBitsetsComeOnlyFromNeighbours) {
   const auto world = Scenario::build(short_paper(6.0));
   const ScenarioConfig& c = world->config;

@@ -87,6 +87,10 @@ std::string summary_json(const Scenario& world, const MissionResult& r, const Ru
   j["messages"] = {{"positions_delivered", r.positions_delivered},
                    {"bitsets_delivered", r.bitsets_delivered},
                    {"bitset_words_delivered", r.bitset_words_delivered}};
+  if (!info.network.empty()) {
+    j["network"] = {{"model", info.network}};
+    for (const auto& [k, v] : info.network_counters) j["network"][k] = v;
+  }
   j["wall_time_s"] = info.wall_seconds;
   if (!info.error.empty()) j["error"] = info.error;
   return j.dump(2) + "\n";

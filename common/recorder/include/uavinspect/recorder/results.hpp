@@ -1,7 +1,9 @@
 #pragma once
 /// @file results.hpp The results directory every runner writes (docs/results-format.md):
 /// summary.json, timeseries.csv, targets.csv, facets.csv, cells_t0.json, object.off.
+#include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "uavinspect/recorder/recorder.hpp"
@@ -12,6 +14,10 @@ struct RunInfo {
   std::string runner = "in-process";  ///< or "distributed-lockstep", "distributed-realtime"
   double wall_seconds = 0.0;          ///< measured by the caller (the core never reads the clock)
   std::string error;                  ///< non-empty when the run ended on an error
+  /// In-process runs over a faulty bus: the clock mode and fault model, and what the bus did
+  /// (summary.json "network"; left out when empty, so an ideal run's summary is unchanged).
+  std::string network;
+  std::map<std::string, std::int64_t> network_counters;
 };
 
 /// Writes every file of the results directory (created if missing). Each file is written to a

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <memory>
 #include <random>
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -44,6 +45,15 @@ struct FaultModel {
   /// True when nothing is lost, late, duplicated or cut (box_lag_steps aside).
   [[nodiscard]] bool ideal() const;
 };
+
+/// Parses a fault model from "key=value,key=value,...": drop=P, delay=STEPS, jitter=STEPS,
+/// duplicate=P, seed=N, box_lag=STEPS, world (also the states and commands), and
+/// partition=FROM:TO:ID+ID+... (steps [FROM, TO), the listed agents against the rest; may
+/// repeat). `what` names the option in messages; throws InputError("what: value 'text':
+/// expected ...") for anything else.
+FaultModel parse_fault_model(const std::string& text, const std::string& what);
+/// The same form, for messages and results files.
+std::string to_string(const FaultModel& f);
 
 /// What the bus did, per kind of sample, for the figures of a run.
 struct BusCounters {
