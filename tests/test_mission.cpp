@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 
 #include "uavinspect/results.hpp"
@@ -44,7 +45,8 @@ TEST(Mission, PaperScenarioRunTwiceIsBitIdentical) {
   const auto dir = std::filesystem::path(UAVINSPECT_BINARY_DIR) / "test-results" / "twice";
   write_results(dir / "a", *world, a, RunInfo{});
   write_results(dir / "b", *world, b, RunInfo{});
-  for (const char* f : {"summary.json", "timeseries.csv", "targets.csv", "facets.csv", "cells_t0.json"}) {
+  for (const char* f : {"summary.json", "timeseries.csv", "targets.csv", "facets.csv",
+                        "cells_t0.json", "cells_series.json"}) {
     EXPECT_EQ(slurp(dir / "a" / f), slurp(dir / "b" / f)) << f;
   }
 }
@@ -127,6 +129,74 @@ TEST(Mission, ResultsDirectoryHasEveryFileAndTheSummaryFields) {
   EXPECT_NEAR(volume, 180.0 * 180.0 * 40.0, 1e-6 * 180.0 * 180.0 * 40.0);
   EXPECT_TRUE(std::filesystem::exists(dir / "object.off"));
   EXPECT_FALSE(std::filesystem::exists(dir / "summary.json.tmp"));
+}
+
+/// Whether x is inside the convex cell given as cells_series.json writes it (flat vertices,
+/// faces as vertex lists), within tol [m]: x is on the inner side of every face's plane.
+bool inside_cell(const nlohmann::json& cell, const Vec3& x, double tol) {
+  const auto& v = cell["v"];
+  auto vertex = [&](int i) {
+    const auto u = static_cast<std::size_t>(3 * i);
+    return Vec3(v[u].get<double>(), v[u + 1].get<double>(), v[u + 2].get<double>());
+  };
+  Vec3 centre = Vec3::Zero();
+  const int nv = static_cast<int>(v.size() / 3);
+  for (int i = 0; i < nv; ++i) centre += vertex(i) / nv;
+  for (const auto& f : cell["f"]) {
+    const Vec3 a = vertex(f[0].get<int>()), b = vertex(f[1].get<int>()),
+               c = vertex(f[2].get<int>());
+    Vec3 n = (b - a).cross(c - a).normalized();
+    if (n.dot(centre - a) > 0) n = -n;  // outward
+    if (n.dot(x - a) > tol) return false;
+  }
+  return true;
+}
+
+TEST(Mission, CellsSeriesHoldsTheVoronoiCellsOfTheRecordedPositionsEveryHalfSecond) {
+  const auto world = World::build(short_paper(3.2));
+  const MissionResult r = run_mission(world);
+  const auto dir = std::filesystem::path(UAVINSPECT_BINARY_DIR) / "test-results" / "cells-series";
+  std::filesystem::remove_all(dir);
+  write_results(dir, *world, r, RunInfo{});
+  const auto j = nlohmann::json::parse(slurp(dir / "cells_series.json"));
+  EXPECT_EQ(j["format"], "uavinspect-cells-series/1");
+  EXPECT_EQ(j["uav_count"], 5);
+  const auto& frames = j["frames"];
+  // t = 0, 0.5, ..., 3.0 and the last row (3.2 s).
+  ASSERT_EQ(frames.size(), 8U);
+  for (std::size_t f = 0; f + 1 < frames.size(); ++f) {
+    EXPECT_NEAR(frames[f]["t"].get<double>(), 0.5 * static_cast<double>(f), 1e-9) << f;
+  }
+  EXPECT_EQ(frames.back()["row"].get<std::size_t>(), r.series.size() - 1);
+  EXPECT_DOUBLE_EQ(frames.back()["t"].get<double>(), r.series.back().t);
+  // At t = 0 the vertices are cells_t0.json's, rounded to the millimetre.
+  const auto t0 = nlohmann::json::parse(slurp(dir / "cells_t0.json"));
+  for (std::size_t i = 0; i < 5; ++i) {
+    const auto& flat = frames[0]["cells"][i]["v"];
+    ASSERT_EQ(flat.size(), 3 * t0[i]["vertices"].size()) << i;
+    for (std::size_t k = 0; k < flat.size(); ++k) {
+      EXPECT_NEAR(flat[k].get<double>(), t0[i]["vertices"][k / 3][k % 3].get<double>(),
+                  5e-4 + 1e-12);
+    }
+  }
+  // Every frame is the Voronoi partition of Q by that row's positions: a point of Q is in the
+  // cell of its nearest UAV (independent check, no Voronoi code: sampled points, face planes).
+  std::mt19937 rng(3);
+  const Box& q = world->config.region;
+  std::uniform_real_distribution<double> ux(q.lo.x(), q.hi.x()), uy(q.lo.y(), q.hi.y()),
+      uz(q.lo.z(), q.hi.z());
+  for (const auto& frame : frames) {
+    const StepRecord& row = r.series[frame["row"].get<std::size_t>()];
+    EXPECT_DOUBLE_EQ(frame["t"].get<double>(), row.t);
+    for (int s = 0; s < 300; ++s) {
+      const Vec3 x(ux(rng), uy(rng), uz(rng));
+      std::size_t best = 0;
+      for (std::size_t i = 1; i < row.p.size(); ++i) {
+        if ((row.p[i] - x).norm() < (row.p[best] - x).norm()) best = i;
+      }
+      EXPECT_TRUE(inside_cell(frame["cells"][best], x, 2e-3)) << "t " << row.t << " UAV " << best;
+    }
+  }
 }
 
 TEST(Mission, GroundTruthInspectionTimesAreWithinTheRun) {

@@ -76,7 +76,8 @@ void check_lockstep_run(const std::string& tag, const std::string& yaml, int dom
   const MissionResult& ref = run.ref;
   const fs::path sim = tmp.path() / "sim";
   write_results(sim, *world, ref, RunInfo{});
-  for (const char* f : {"timeseries.csv", "targets.csv", "facets.csv", "cells_t0.json", "object.off"}) {
+  for (const char* f : {"timeseries.csv", "targets.csv", "facets.csv", "cells_t0.json",
+                        "cells_series.json", "object.off"}) {
     EXPECT_EQ(slurp(dist / f), slurp(sim / f)) << f << " differs";
   }
   nlohmann::json a = summary(dist), b = summary(sim);
