@@ -1,8 +1,14 @@
 add_executable(uavinspect-sim uavinspect_sim.cpp)
 target_link_libraries(uavinspect-sim PRIVATE uavinspect_core CLI11::CLI11 uavinspect_warnings)
 
-# Figures from results directories (docs/figures.md). Reads files only: it needs the core's
-# headers (uavinspect::InputError) but links none of its libraries.
+# Reading a results directory, for the tools that draw one (plot, view). Files only: it needs
+# the core's headers (uavinspect::InputError) but links none of its libraries.
+add_library(uavinspect_run_files STATIC run_files.cpp)
+target_include_directories(uavinspect_run_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${PROJECT_SOURCE_DIR}/common/include)
+target_link_libraries(uavinspect_run_files PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                      PRIVATE uavinspect_warnings)
+
+# Figures from results directories (docs/figures.md).
 add_executable(uavinspect-plot uavinspect_plot.cpp)
-target_include_directories(uavinspect-plot PRIVATE ${PROJECT_SOURCE_DIR}/common/include)
-target_link_libraries(uavinspect-plot PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json CLI11::CLI11 uavinspect_warnings)
+target_link_libraries(uavinspect-plot PRIVATE uavinspect_run_files CLI11::CLI11 uavinspect_warnings)
