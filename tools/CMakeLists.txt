@@ -12,3 +12,8 @@ target_link_libraries(uavinspect_run_files PUBLIC Eigen3::Eigen nlohmann_json::n
 # Figures from results directories (docs/figures.md).
 add_executable(uavinspect-plot uavinspect_plot.cpp)
 target_link_libraries(uavinspect-plot PRIVATE uavinspect_run_files CLI11::CLI11 uavinspect_warnings)
+
+# The 3D viewer: one self-contained HTML page per results directory (docs/viewer.md).
+add_subdirectory(viewer)
+add_executable(uavinspect-view uavinspect_view.cpp)
+target_link_libraries(uavinspect-view PRIVATE uavinspect_viewer CLI11::CLI11 uavinspect_warnings)
