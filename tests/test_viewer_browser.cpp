@@ -1,0 +1,235 @@
+// uavinspect-view's page in a real browser (headless Debian chromium over the DevTools protocol,
+// tests/browser/chromium.hpp): a short run made by uavinspect-sim is turned into a page, which
+// loads with no JavaScript error and no request but itself, holds the run's UAVs, targets and
+// mesh, shows summary.json's final completeness with the slider at the end, and draws a
+// non-blank picture. Load time and frame rate while playing are printed, never asserted.
+// Skips only when chromium is not installed.
+//
+// The same code makes the screenshots and figures of docs/viewer.md (scripts/viewer-shots):
+//   UAVINSPECT_VIEWER_RUN=DIR        use this results directory instead of a short run
+//   UAVINSPECT_VIEWER_SHOTS=DIR      keep the screenshots there as NAME-mid.png and NAME-end.png
+//   UAVINSPECT_VIEWER_SHOT_TIME=T    the "mid" instant [s] (default: half the mission time)
+//   UAVINSPECT_VIEWER_METRICS=FILE   append the measured figures there as one JSON line
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "browser/chromium.hpp"
+#include "tool_fixtures.hpp"
+
+namespace uavinspect {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::Chromium;
+using testing::q;
+using testing::slurp;
+
+const fs::path kRoot = fs::path(UAVINSPECT_BINARY_DIR) / "test-results" / "viewer-browser";
+constexpr unsigned kBackground = 0xf4f5f7;  // the page's 3D background (viewer.js BACKGROUND)
+constexpr int kWidth = 1280, kHeight = 800;
+
+std::string env(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? v : "";
+}
+
+/// The paper scenario (embedded default) for 6 s at dt 0.05 s, by uavinspect-sim.
+fs::path make_short_run() {
+  const fs::path dir = kRoot / "paper-5-short";
+  fs::remove_all(dir);
+  fs::create_directories(kRoot);
+  const fs::path config = kRoot / "paper-5-short.yaml";
+  testing::spit(config, "simulation: {dt: 0.05, time_limit: 6.0}\n");
+  const testing::Outcome o = testing::run_command(std::string("'") + UAVINSPECT_SIM_EXE + "' " +
+                                                  q(config) + " --out " + q(dir));
+  // 3: the run ended incomplete, as a 6 s run does.
+  EXPECT_TRUE(o.exit_code == 0 || o.exit_code == 3) << o.output;
+  return dir;
+}
+
+/// Target rows of targets.csv: inspected_time (column 12) and reachable (column 14).
+std::vector<std::pair<double, int>> target_rows(const fs::path& dir) {
+  std::vector<std::pair<double, int>> out;
+  std::istringstream in(slurp(dir / "targets.csv"));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream s(line);
+    for (std::string x; std::getline(s, x, ',');) f.push_back(x);
+    out.emplace_back(std::stod(f.at(11)), std::stoi(f.at(13)));
+  }
+  return out;
+}
+
+std::size_t off_count(const fs::path& file, int which) {
+  std::istringstream in(slurp(file));
+  std::string magic;
+  std::size_t nv = 0, nf = 0;
+  in >> magic >> nv >> nf;
+  return which == 0 ? nv : nf;
+}
+
+/// Checks the picture of the 3D view and keeps it as `name` in kRoot (and in the shots folder).
+void check_and_keep_screenshot(Chromium& b, const std::string& name, json& metrics) {
+  const json rect = b.evaluate(
+      "(() => { const r = document.getElementById('view').getBoundingClientRect();"
+      " return [r.left, r.top, r.width, r.height].map(Math.round); })()");
+  const std::string png = b.screenshot_png();
+  testing::spit(kRoot / name, png);
+  const testing::PngContent c =
+      testing::png_content(png, kBackground, 8, rect[0], rect[1], rect[2], rect[3]);
+  EXPECT_EQ(c.width, kWidth);
+  EXPECT_EQ(c.height, kHeight);
+  // Non-blank: the object, targets, trajectories and cells cover a good part of the view, in many
+  // shades (a blank or failed WebGL canvas is one colour).
+  EXPECT_GT(c.distinct_colours, 200U) << name;
+  EXPECT_GT(static_cast<double>(c.non_background), 0.03 * static_cast<double>(c.pixels)) << name;
+  metrics[name] = {{"distinct_colours", c.distinct_colours},
+                   {"non_background_fraction",
+                    static_cast<double>(c.non_background) / static_cast<double>(c.pixels)}};
+  if (const std::string shots = env("UAVINSPECT_VIEWER_SHOTS"); !shots.empty()) {
+    fs::create_directories(shots);
+    fs::copy_file(kRoot / name, fs::path(shots) / name, fs::copy_options::overwrite_existing);
+  }
+}
+
+/// Plays from t = 0 for 3 s of wall time and returns the requestAnimationFrame intervals' figures.
+json measure_playing(Chromium& b) {
+  return b.evaluate(R"js((async () => {
+    const v = window.uavinspectViewer;
+    v.setTime(0);
+    v.play();
+    const r0 = v.stats().renders;
+    const ts = await new Promise((done) => {
+      const ts = [];
+      const f = (now) => { ts.push(now); if (now - ts[0] < 3000) requestAnimationFrame(f); else done(ts); };
+      requestAnimationFrame(f);
+    });
+    const renders = v.stats().renders - r0;
+    const simulated = v.stats().time;
+    v.pause();
+    const d = ts.slice(1).map((x, k) => x - ts[k]).sort((a, b) => a - b);
+    const seconds = (ts[ts.length - 1] - ts[0]) / 1000;
+    return { frames: d.length, seconds: seconds, fps: d.length / seconds, median_ms: d[d.length >> 1],
+             p95_ms: d[Math.floor(0.95 * (d.length - 1))], max_ms: d[d.length - 1], renders: renders,
+             simulated_s: simulated };
+  })())js",
+                    60.0);
+}
+
+TEST(ViewerBrowser, ShortRunLoadsWithoutErrorsShowsTheRunAndPlays) {
+  const std::string exe = testing::chromium_path();
+  if (access(exe.c_str(), X_OK) != 0) {
+    GTEST_SKIP() << "chromium is not installed (" << exe
+                 << "): apt-get install chromium (scripts/setup does), or set UAVINSPECT_CHROMIUM";
+  }
+  const fs::path run = env("UAVINSPECT_VIEWER_RUN").empty()
+                           ? make_short_run()
+                           : fs::path(env("UAVINSPECT_VIEWER_RUN"));
+  const std::string name = fs::path(run).lexically_normal().filename().string();
+  const fs::path page = kRoot / (name + ".html");
+  fs::create_directories(kRoot);
+  const testing::Outcome made = testing::run_command(std::string("'") + UAVINSPECT_VIEW_EXE + "' " +
+                                                     q(run) + " --out " + q(page));
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  const json summary = json::parse(slurp(run / "summary.json"));
+  const json cells = json::parse(slurp(run / "cells_series.json"));
+  const auto targets = target_rows(run);
+  const int n = summary["uav_count"].get<int>();
+  json metrics = {
+      {"run", name}, {"html_bytes", fs::file_size(page)}, {"uavs", n}, {"targets", targets.size()}};
+
+  Chromium b(exe, kRoot / ("profile-" + name), kWidth, kHeight);
+  const auto t0 = std::chrono::steady_clock::now();
+  b.navigate("file://" + fs::absolute(page).string());
+  const bool ready =
+      b.wait_until("window.uavinspectViewer && window.uavinspectViewer.stats().renders > 0", 120.0);
+  metrics["load_ms"] =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(ready) << "the page did not become ready; errors: " << json(b.errors()).dump();
+  json s = b.evaluate("window.uavinspectViewer.stats()");
+  metrics["page_ready_ms"] = s["loadMs"];
+
+  // The scene holds the run.
+  EXPECT_EQ(s["uavs"], n);
+  EXPECT_EQ(s["uavMarkers"], n);
+  EXPECT_EQ(s["targets"], targets.size());
+  EXPECT_EQ(s["unreachable"],
+            std::count_if(targets.begin(), targets.end(), [](auto& t) { return t.second == 0; }));
+  EXPECT_TRUE(s["meshInScene"].get<bool>());
+  EXPECT_EQ(s["meshVertices"], off_count(run / "object.off", 0));
+  EXPECT_EQ(s["meshTriangles"], off_count(run / "object.off", 1));
+  EXPECT_EQ(s["cellFrames"], cells["frames"].size());
+
+  // Mid-mission (cells and inspection radii shown): the targets inspected by then, the cells of
+  // the last frame at or before it.
+  const double end = s["endTime"].get<double>();
+  const double mid =
+      env("UAVINSPECT_VIEWER_SHOT_TIME").empty()
+          ? 0.5 * (summary["mission_time_s"].is_number() ? summary["mission_time_s"].get<double>()
+                                                         : end)
+          : std::stod(env("UAVINSPECT_VIEWER_SHOT_TIME"));
+  b.evaluate("window.uavinspectViewer.show('radius', true); window.uavinspectViewer.setTime(" +
+             std::to_string(mid) + ")");
+  s = b.evaluate("window.uavinspectViewer.stats()");
+  EXPECT_EQ(s["inspected"], std::count_if(targets.begin(), targets.end(), [&](auto& t) {
+              return t.first >= 0 && t.first <= s["time"].get<double>();
+            }));
+  EXPECT_EQ(s["cellsShown"], n);
+  std::size_t frame = 0;
+  while (frame + 1 < cells["frames"].size() &&
+         cells["frames"][frame + 1]["t"].get<double>() <= s["time"].get<double>())
+    ++frame;
+  EXPECT_EQ(s["cellFrame"], frame);
+  b.wait_until("window.uavinspectViewer.stats().renders > " + s["renders"].dump(), 10.0);
+  check_and_keep_screenshot(b, name + "-mid.png", metrics);
+
+  // The slider at its end (as a user drags it) shows summary.json's final completeness.
+  b.evaluate(
+      "(() => { const s = document.getElementById('slider'); s.value = s.max;"
+      " s.dispatchEvent(new Event('input')); window.uavinspectViewer.show('radius', false); })()");
+  s = b.evaluate("window.uavinspectViewer.stats()");
+  EXPECT_DOUBLE_EQ(s["time"].get<double>(), end);
+  const double final_percent = summary["completeness_percent"].get<double>();
+  EXPECT_NEAR(s["completenessPercent"].get<double>(), final_percent, 1e-9);
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", final_percent);
+  EXPECT_EQ(s["completenessText"], text);
+  EXPECT_EQ(s["inspected"],
+            std::count_if(targets.begin(), targets.end(), [](auto& t) { return t.first >= 0; }));
+  b.wait_until("window.uavinspectViewer.stats().renders > " + s["renders"].dump(), 10.0);
+  check_and_keep_screenshot(b, name + "-end.png", metrics);
+
+  metrics["playing"] = measure_playing(b);
+  EXPECT_GT(metrics["playing"]["frames"].get<int>(), 0);
+  EXPECT_TRUE(b.errors().empty()) << json(b.errors()).dump(1);
+  // Nothing but the page itself was requested (textures are drawn, data is inline).
+  for (const std::string& url : b.requests()) EXPECT_EQ(url.rfind("file://", 0), 0U) << url;
+  EXPECT_LE(b.requests().size(), 1U) << json(b.requests()).dump();
+
+  const json& p = metrics["playing"];
+  std::printf(
+      "viewer %s: %d UAVs, %zu targets; page %.2f MB; load %.0f ms (page ready at %.0f ms); "
+      "playing: %.1f fps (median %.1f ms, p95 %.1f ms, max %.1f ms per frame) over %.1f s\n",
+      name.c_str(), n, targets.size(),
+      static_cast<double>(metrics["html_bytes"].get<std::size_t>()) / 1e6,
+      metrics["load_ms"].get<double>(), metrics["page_ready_ms"].get<double>(),
+      p["fps"].get<double>(), p["median_ms"].get<double>(), p["p95_ms"].get<double>(),
+      p["max_ms"].get<double>(), p["seconds"].get<double>());
+  if (const std::string file = env("UAVINSPECT_VIEWER_METRICS"); !file.empty()) {
+    std::ofstream(file, std::ios::app) << metrics.dump() << "\n";
+  }
+}
+
+}  // namespace
+}  // namespace uavinspect
