@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "tool_fixtures.hpp"
 #include "uavinspect/results.hpp"
 
 namespace uavinspect {
@@ -51,22 +52,10 @@ fs::path make_run(const std::string& name, double time_limit, int uavs = 5) {
   return dir;
 }
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
+using testing::Outcome;
 
 Outcome plot(const std::string& args) {
-  const std::string cmd = std::string("'") + UAVINSPECT_PLOT_EXE + "' " + args + " 2>&1";
-  Outcome o;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return o;
-  std::array<char, 4096> buf{};
-  std::size_t got = 0;
-  while ((got = fread(buf.data(), 1, buf.size(), p)) > 0) o.output.append(buf.data(), got);
-  const int status = pclose(p);
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
+  return testing::run_command(std::string("'") + UAVINSPECT_PLOT_EXE + "' " + args);
 }
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }

@@ -56,9 +56,14 @@ fs::path make_short_run() {
   return dir;
 }
 
-/// Target rows of targets.csv: inspected_time (column 12) and reachable (column 14).
-std::vector<std::pair<double, int>> target_rows(const fs::path& dir) {
-  std::vector<std::pair<double, int>> out;
+struct TargetRow {
+  double time = -1.0;  // inspected_time
+  int by = -1;         // inspected_by
+  int reachable = -1;
+};
+
+std::vector<TargetRow> target_rows(const fs::path& dir) {
+  std::vector<TargetRow> out;
   std::istringstream in(slurp(dir / "targets.csv"));
   std::string line;
   std::getline(in, line);
@@ -66,7 +71,7 @@ std::vector<std::pair<double, int>> target_rows(const fs::path& dir) {
     std::vector<std::string> f;
     std::stringstream s(line);
     for (std::string x; std::getline(s, x, ',');) f.push_back(x);
-    out.emplace_back(std::stod(f.at(11)), std::stoi(f.at(13)));
+    out.push_back({std::stod(f.at(11)), std::stoi(f.at(12)), std::stoi(f.at(13))});
   }
   return out;
 }
@@ -101,6 +106,40 @@ void check_and_keep_screenshot(Chromium& b, const std::string& name, json& metri
     fs::create_directories(shots);
     fs::copy_file(kRoot / name, fs::path(shots) / name, fs::copy_options::overwrite_existing);
   }
+}
+
+/// Hovering over an inspected target shows its inspection time and inspector (targets.csv), and
+/// a click keeps them in the side panel.
+void check_hover_and_click(Chromium& b, const std::vector<TargetRow>& targets) {
+  const json rect = b.evaluate(
+      "(() => { const r = document.getElementById('view').getBoundingClientRect();"
+      " return [r.left, r.top, r.right, r.bottom]; })()");
+  json at;
+  for (std::size_t l = 0; l < targets.size() && at.is_null(); ++l) {
+    if (targets[l].time < 0) continue;
+    const json p = b.evaluate("window.uavinspectViewer.targetOnPage(" + std::to_string(l) + ")");
+    if (p.is_array() && p[0] > rect[0].get<double>() + 60 && p[0] < rect[2].get<double>() - 60 &&
+        p[1] > rect[1].get<double>() + 60 && p[1] < rect[3].get<double>() - 60) {
+      at = p;
+    }
+  }
+  ASSERT_FALSE(at.is_null()) << "no inspected target inside the view";
+  b.call("Input.dispatchMouseEvent", {{"type", "mouseMoved"}, {"x", at[0]}, {"y", at[1]}});
+  ASSERT_TRUE(b.wait_until("!document.getElementById('tooltip').hidden", 10.0));
+  const std::string tip = b.evaluate("document.getElementById('tooltip').textContent");
+  // The nearest target on screen: the one named, whose time and inspector must be targets.csv's.
+  const std::size_t id = std::stoul(tip.substr(tip.find("target ") + 7));
+  ASSERT_LT(id, targets.size()) << tip;
+  char expected[96];
+  std::snprintf(expected, sizeof expected, "inspected at %.2f s by UAV %d", targets[id].time, targets[id].by);
+  EXPECT_NE(tip.find(expected), std::string::npos) << tip << " / expected: " << expected;
+  for (const char* type : {"mousePressed", "mouseReleased"}) {
+    b.call("Input.dispatchMouseEvent",
+           {{"type", type}, {"x", at[0]}, {"y", at[1]}, {"button", "left"}, {"clickCount", 1}});
+  }
+  ASSERT_TRUE(b.wait_until("document.getElementById('picked').textContent.includes('target " +
+                               std::to_string(id) + " ')",
+                           10.0));
 }
 
 /// Plays from t = 0 for 3 s of wall time and returns the requestAnimationFrame intervals' figures.
@@ -165,7 +204,7 @@ TEST(ViewerBrowser, ShortRunLoadsWithoutErrorsShowsTheRunAndPlays) {
   EXPECT_EQ(s["uavMarkers"], n);
   EXPECT_EQ(s["targets"], targets.size());
   EXPECT_EQ(s["unreachable"],
-            std::count_if(targets.begin(), targets.end(), [](auto& t) { return t.second == 0; }));
+            std::count_if(targets.begin(), targets.end(), [](auto& t) { return t.reachable == 0; }));
   EXPECT_TRUE(s["meshInScene"].get<bool>());
   EXPECT_EQ(s["meshVertices"], off_count(run / "object.off", 0));
   EXPECT_EQ(s["meshTriangles"], off_count(run / "object.off", 1));
@@ -183,7 +222,7 @@ TEST(ViewerBrowser, ShortRunLoadsWithoutErrorsShowsTheRunAndPlays) {
              std::to_string(mid) + ")");
   s = b.evaluate("window.uavinspectViewer.stats()");
   EXPECT_EQ(s["inspected"], std::count_if(targets.begin(), targets.end(), [&](auto& t) {
-              return t.first >= 0 && t.first <= s["time"].get<double>();
+              return t.time >= 0 && t.time <= s["time"].get<double>();
             }));
   EXPECT_EQ(s["cellsShown"], n);
   std::size_t frame = 0;
@@ -206,9 +245,11 @@ TEST(ViewerBrowser, ShortRunLoadsWithoutErrorsShowsTheRunAndPlays) {
   std::snprintf(text, sizeof text, "%.2f", final_percent);
   EXPECT_EQ(s["completenessText"], text);
   EXPECT_EQ(s["inspected"],
-            std::count_if(targets.begin(), targets.end(), [](auto& t) { return t.first >= 0; }));
+            std::count_if(targets.begin(), targets.end(), [](auto& t) { return t.time >= 0; }));
   b.wait_until("window.uavinspectViewer.stats().renders > " + s["renders"].dump(), 10.0);
   check_and_keep_screenshot(b, name + "-end.png", metrics);
+  check_hover_and_click(b, targets);
+  b.call("Input.dispatchMouseEvent", {{"type", "mouseMoved"}, {"x", 0}, {"y", 0}});
 
   metrics["playing"] = measure_playing(b);
   EXPECT_GT(metrics["playing"]["frames"].get<int>(), 0);

@@ -352,7 +352,7 @@
     const meta = m.meta;
     $('about').textContent = [meta.runner, 'law ' + meta.law, 'rule ' + meta.inspection_rule + ', r = ' + meta.inspection_distance_m + ' m',
       'dt ' + meta.dt_s + ' s', m.rows + ' rows, ' + m.frames.length + ' cell frames',
-      meta.complete ? 'complete at ' + meta.mission_time_s + ' s' : (meta.stalled ? 'stalled' : 'incomplete') + ' at ' + meta.end_time_s + ' s',
+      meta.complete ? 'complete at ' + meta.mission_time_s.toFixed(2) + ' s' : (meta.stalled ? 'stalled' : 'incomplete') + ' at ' + meta.end_time_s.toFixed(2) + ' s',
       'three.js r' + THREE.REVISION].join(' \u00b7 ');
     const canvas = this.renderer.domElement;
     canvas.addEventListener('pointermove', (e) => { this.hover = { x: e.offsetX, y: e.offsetY, click: false }; });
@@ -391,7 +391,7 @@
     const vfov = this.camera.fov * Math.PI / 180;
     const fov = Math.min(vfov, 2 * Math.atan(Math.tan(vfov / 2) * this.camera.aspect));
     const distance = 0.5 * this.diag / Math.sin(fov / 2);
-    this.camera.position.copy(this.centre).addScaledVector(d, distance * (name === 'reset' ? 0.8 : 0.9));
+    this.camera.position.copy(this.centre).addScaledVector(d, distance * (name === 'reset' ? 0.95 : 0.9));
     this.controls.target.copy(this.centre);
     this.controls.update();
     this.dirty = true;
@@ -486,18 +486,26 @@
     $('play').innerHTML = '&#9654;';
   };
 
-  /** The target nearest to the pointer on screen (within 8 px), or -1. */
-  Viewer.prototype.pick = function (x, y) {
+  /** A function from a target id to its position on the canvas [px], or null behind the camera. */
+  Viewer.prototype.projector = function () {
     const m = this.m, e = new THREE.Matrix4().multiplyMatrices(this.camera.projectionMatrix, this.camera.matrixWorldInverse).elements;
     const w = this.renderer.domElement.clientWidth, h = this.renderer.domElement.clientHeight;
-    let best = -1, bestD = 64;
-    for (let l = 0; l < m.targetCount; ++l) {
+    return (l) => {
       const a = m.q[3 * l], b = m.q[3 * l + 1], c = m.q[3 * l + 2];
       const cw = e[3] * a + e[7] * b + e[11] * c + e[15];
-      if (cw <= 0) continue;
-      const sx = ((e[0] * a + e[4] * b + e[8] * c + e[12]) / cw + 1) * w / 2;
-      const sy = (1 - (e[1] * a + e[5] * b + e[9] * c + e[13]) / cw) * h / 2;
-      const d = (sx - x) * (sx - x) + (sy - y) * (sy - y);
+      if (cw <= 0) return null;
+      return [((e[0] * a + e[4] * b + e[8] * c + e[12]) / cw + 1) * w / 2, (1 - (e[1] * a + e[5] * b + e[9] * c + e[13]) / cw) * h / 2];
+    };
+  };
+
+  /** The target nearest to the pointer on screen (within 8 px), or -1. */
+  Viewer.prototype.pick = function (x, y) {
+    const project = this.projector();
+    let best = -1, bestD = 64;
+    for (let l = 0; l < this.m.targetCount; ++l) {
+      const s = project(l);
+      if (s === null) continue;
+      const d = (s[0] - x) * (s[0] - x) + (s[1] - y) * (s[1] - y);
       if (d < bestD) { bestD = d; best = l; }
     }
     return best;
@@ -605,6 +613,11 @@
       play: (speed) => viewer.play(speed),
       pause: () => viewer.pause(),
       setView: (name) => viewer.setView(name),
+      /** Where target `id` is in the page [CSS px] (null behind the camera), for pointer tests. */
+      targetOnPage: (id) => {
+        const s = viewer.projector()(id), r = viewer.renderer.domElement.getBoundingClientRect();
+        return s && [r.left + s[0], r.top + s[1]];
+      },
       show: (layer, on) => { const b = $('show-' + layer); b.checked = on; b.dispatchEvent(new Event('change')); },
     });
   } catch (e) {
