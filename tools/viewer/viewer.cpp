@@ -253,8 +253,8 @@ std::string viewer_html(const ViewOptions& o) {
   const std::string orbit =
       read_script(o.three_dir / "examples" / "js" / "controls" / "OrbitControls.js", three_what);
   const std::string title = fs::path(o.run_dir).lexically_normal().filename().string() + " (" +
-                            std::to_string(run.summary.uav_count) + " UAVs, " + run.summary.law +
-                            ")";
+                            std::to_string(run.summary.uav_count) + " UAVs, law " +
+                            run.summary.law + ")";
   return fill(web_html(), {{"TITLE", html_escaped(title)},
                            {"CSS", web_css()},
                            {"THREE", three},

@@ -102,7 +102,7 @@
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(m.q, 3));
     g.setAttribute('color', new THREE.BufferAttribute(new Float32Array(3 * m.targetCount), 3));
-    const size = m.targetCount > 3000 ? 4 : 7;
+    const size = m.targetCount > 5000 ? 3 : m.targetCount > 1000 ? 4 : 7;
     const points = new THREE.Points(g, new THREE.PointsMaterial({
       size: size, sizeAttenuation: false, vertexColors: THREE.VertexColors, map: discTexture(false), alphaTest: 0.5,
     }));
@@ -269,8 +269,11 @@
     this.hover = null;
     this.pickedId = -1;
     const lo = m.meta.region.lo, hi = m.meta.region.hi;
-    this.centre = new THREE.Vector3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2);
-    this.diag = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+    this.diag = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);  // of Q: sizes, clipping
+    // The views frame what there is to see: the object and the trajectories (Q can be far larger).
+    const content = new THREE.Box3().setFromArray(m.meshVertices).union(new THREE.Box3().setFromArray(m.p));
+    this.centre = content.getCenter(new THREE.Vector3());
+    this.fitDiag = content.getSize(new THREE.Vector3()).length();
     this.buildScene();
     this.buildUi();
     this.setView('reset');
@@ -279,8 +282,12 @@
 
   Viewer.prototype.buildScene = function () {
     const m = this.m, view = $('view');
-    this.renderer = new THREE.WebGLRenderer({ antialias: true });
-    this.renderer.setPixelRatio(window.devicePixelRatio || 1);
+    // No MSAA: under a software renderer (SwiftShader) it halved the frame rate whatever the
+    // scene. Instead a still picture is drawn at twice the resolution (supersampled), a moving
+    // one (playing, camera dragged) at the screen's.
+    this.renderer = new THREE.WebGLRenderer({ antialias: false });
+    this.basePixelRatio = window.devicePixelRatio || 1;
+    this.renderer.setPixelRatio(2 * this.basePixelRatio);
     this.renderer.setClearColor(BACKGROUND);
     view.insertBefore(this.renderer.domElement, view.firstChild);
     this.scene = new THREE.Scene();
@@ -289,6 +296,8 @@
     this.controls = new THREE.OrbitControls(this.camera, this.renderer.domElement);
     this.controls.screenSpacePanning = true;
     this.controls.addEventListener('change', () => { this.dirty = true; });
+    this.controls.addEventListener('start', () => { this.dragging = true; this.updateQuality(); });
+    this.controls.addEventListener('end', () => { this.dragging = false; this.updateQuality(); });
     this.scene.add(new THREE.AmbientLight(0xffffff, 0.55));
     const sun = new THREE.DirectionalLight(0xffffff, 0.55);
     sun.position.set(-0.4, -0.7, 1);
@@ -390,7 +399,7 @@
     // Far enough for Q's bounding sphere to fit the narrower of the two fields of view.
     const vfov = this.camera.fov * Math.PI / 180;
     const fov = Math.min(vfov, 2 * Math.atan(Math.tan(vfov / 2) * this.camera.aspect));
-    const distance = 0.5 * this.diag / Math.sin(fov / 2);
+    const distance = 0.5 * this.fitDiag / Math.sin(fov / 2);
     this.camera.position.copy(this.centre).addScaledVector(d, distance * (name === 'reset' ? 0.95 : 0.9));
     this.controls.target.copy(this.centre);
     this.controls.update();
@@ -479,11 +488,21 @@
     this.playing = true;
     this.last = null;
     $('play').innerHTML = '&#10074;&#10074;';
+    this.updateQuality();
   };
 
   Viewer.prototype.pause = function () {
     this.playing = false;
     $('play').innerHTML = '&#9654;';
+    this.updateQuality();
+  };
+
+  /** Supersampled when still, the screen's resolution when moving. */
+  Viewer.prototype.updateQuality = function () {
+    const ratio = (this.playing || this.dragging ? 1 : 2) * this.basePixelRatio;
+    if (ratio === this.renderer.getPixelRatio()) return;
+    this.renderer.setPixelRatio(ratio);
+    this.dirty = true;
   };
 
   /** A function from a target id to its position on the canvas [px], or null behind the camera. */
@@ -587,6 +606,7 @@
       summaryCompletenessPercent: m.meta.completeness_percent,
       playing: this.playing,
       renders: this.renders,
+      pixelRatio: this.renderer.getPixelRatio(),
       loadMs: this.loadMs,
       threeRevision: THREE.REVISION,
     };
