@@ -136,7 +136,8 @@ TEST(Viewer, BadInputIsOneLineNamingTheFileAndExitCode2) {
   const fs::path none = kRoot / "does-not-exist";
   expect_error(q(none), {none.string() + ": does not exist: expected a results directory"});
   const fs::path no_cells = broken("no-cells", "cells_series.json", "");
-  expect_error(q(no_cells), {(no_cells / "cells_series.json").string() + ": missing", "rerun"});
+  expect_error(q(no_cells),
+               {(no_cells / "cells_series.json").string() + ": missing", "run the mission again"});
   json cells = json::parse(slurp(short_run().dir / "cells_series.json"));
   cells["frames"][2]["cells"][1]["f"][0][1] = 999;
   const fs::path bad_face = broken("bad-face", "cells_series.json", cells.dump());

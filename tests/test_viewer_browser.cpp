@@ -131,7 +131,8 @@ void check_hover_and_click(Chromium& b, const std::vector<TargetRow>& targets) {
   const std::size_t id = std::stoul(tip.substr(tip.find("target ") + 7));
   ASSERT_LT(id, targets.size()) << tip;
   char expected[96];
-  std::snprintf(expected, sizeof expected, "inspected at %.2f s by UAV %d", targets[id].time, targets[id].by);
+  std::snprintf(expected, sizeof expected, "inspected at %.2f s by UAV %d", targets[id].time,
+                targets[id].by);
   EXPECT_NE(tip.find(expected), std::string::npos) << tip << " / expected: " << expected;
   for (const char* type : {"mousePressed", "mouseReleased"}) {
     b.call("Input.dispatchMouseEvent",
@@ -166,103 +167,78 @@ json measure_playing(Chromium& b) {
                     60.0);
 }
 
-TEST(ViewerBrowser, ShortRunLoadsWithoutErrorsShowsTheRunAndPlays) {
-  const std::string exe = testing::chromium_path();
-  if (access(exe.c_str(), X_OK) != 0) {
-    GTEST_SKIP() << "chromium is not installed (" << exe
-                 << "): apt-get install chromium (scripts/setup does), or set UAVINSPECT_CHROMIUM";
-  }
-  const fs::path run = env("UAVINSPECT_VIEWER_RUN").empty()
-                           ? make_short_run()
-                           : fs::path(env("UAVINSPECT_VIEWER_RUN"));
-  const std::string name = fs::path(run).lexically_normal().filename().string();
-  const fs::path page = kRoot / (name + ".html");
-  fs::create_directories(kRoot);
-  const testing::Outcome made = testing::run_command(std::string("'") + UAVINSPECT_VIEW_EXE + "' " +
-                                                     q(run) + " --out " + q(page));
-  ASSERT_EQ(made.exit_code, 0) << made.output;
-  const json summary = json::parse(slurp(run / "summary.json"));
-  const json cells = json::parse(slurp(run / "cells_series.json"));
-  const auto targets = target_rows(run);
-  const int n = summary["uav_count"].get<int>();
-  json metrics = {
-      {"run", name}, {"html_bytes", fs::file_size(page)}, {"uavs", n}, {"targets", targets.size()}};
+/// What the test knows of the run from its files (independently of the page).
+struct RunFacts {
+  fs::path dir;
+  std::string name;
+  json summary, cells;
+  std::vector<TargetRow> targets;
+  int n = 0;
+};
 
-  Chromium b(exe, kRoot / ("profile-" + name), kWidth, kHeight);
-  const auto t0 = std::chrono::steady_clock::now();
-  b.navigate("file://" + fs::absolute(page).string());
-  const bool ready =
-      b.wait_until("window.uavinspectViewer && window.uavinspectViewer.stats().renders > 0", 120.0);
-  metrics["load_ms"] =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  ASSERT_TRUE(ready) << "the page did not become ready; errors: " << json(b.errors()).dump();
-  json s = b.evaluate("window.uavinspectViewer.stats()");
-  metrics["page_ready_ms"] = s["loadMs"];
+std::size_t inspected_by(const RunFacts& r, double t) {
+  return static_cast<std::size_t>(std::count_if(
+      r.targets.begin(), r.targets.end(), [&](auto& x) { return x.time >= 0 && x.time <= t; }));
+}
 
-  // The scene holds the run.
-  EXPECT_EQ(s["uavs"], n);
-  EXPECT_EQ(s["uavMarkers"], n);
-  EXPECT_EQ(s["targets"], targets.size());
-  EXPECT_EQ(s["unreachable"],
-            std::count_if(targets.begin(), targets.end(), [](auto& t) { return t.reachable == 0; }));
+/// The scene holds the run: its UAVs, targets (the unreachable ones marked), mesh, cell frames.
+void check_scene(const json& s, const RunFacts& r) {
+  EXPECT_EQ(s["uavs"], r.n);
+  EXPECT_EQ(s["uavMarkers"], r.n);
+  EXPECT_EQ(s["targets"], r.targets.size());
+  EXPECT_EQ(s["unreachable"], std::count_if(r.targets.begin(), r.targets.end(),
+                                            [](auto& t) { return t.reachable == 0; }));
   EXPECT_TRUE(s["meshInScene"].get<bool>());
-  EXPECT_EQ(s["meshVertices"], off_count(run / "object.off", 0));
-  EXPECT_EQ(s["meshTriangles"], off_count(run / "object.off", 1));
-  EXPECT_EQ(s["cellFrames"], cells["frames"].size());
+  EXPECT_EQ(s["meshVertices"], off_count(r.dir / "object.off", 0));
+  EXPECT_EQ(s["meshTriangles"], off_count(r.dir / "object.off", 1));
+  EXPECT_EQ(s["cellFrames"], r.cells["frames"].size());
+}
 
-  // Mid-mission (cells and inspection radii shown): the targets inspected by then, the cells of
-  // the last frame at or before it.
-  const double end = s["endTime"].get<double>();
-  const double mid =
-      env("UAVINSPECT_VIEWER_SHOT_TIME").empty()
-          ? 0.5 * (summary["mission_time_s"].is_number() ? summary["mission_time_s"].get<double>()
-                                                         : end)
-          : std::stod(env("UAVINSPECT_VIEWER_SHOT_TIME"));
+/// Mid-mission (cells and inspection radii shown): the targets inspected by then, the cells of
+/// the last frame at or before it; and its screenshot.
+void check_mid_mission(Chromium& b, const RunFacts& r, double end, json& metrics) {
+  const json& tf = r.summary["mission_time_s"];
+  const double mid = env("UAVINSPECT_VIEWER_SHOT_TIME").empty()
+                         ? 0.5 * (tf.is_number() ? tf.get<double>() : end)
+                         : std::stod(env("UAVINSPECT_VIEWER_SHOT_TIME"));
   b.evaluate("window.uavinspectViewer.show('radius', true); window.uavinspectViewer.setTime(" +
              std::to_string(mid) + ")");
-  s = b.evaluate("window.uavinspectViewer.stats()");
-  EXPECT_EQ(s["inspected"], std::count_if(targets.begin(), targets.end(), [&](auto& t) {
-              return t.time >= 0 && t.time <= s["time"].get<double>();
-            }));
-  EXPECT_EQ(s["cellsShown"], n);
+  const json s = b.evaluate("window.uavinspectViewer.stats()");
+  const double t = s["time"].get<double>();
+  EXPECT_EQ(s["inspected"], inspected_by(r, t));
+  EXPECT_EQ(s["cellsShown"], r.n);
+  const json& frames = r.cells["frames"];
   std::size_t frame = 0;
-  while (frame + 1 < cells["frames"].size() &&
-         cells["frames"][frame + 1]["t"].get<double>() <= s["time"].get<double>())
-    ++frame;
+  while (frame + 1 < frames.size() && frames[frame + 1]["t"].get<double>() <= t) ++frame;
   EXPECT_EQ(s["cellFrame"], frame);
   b.wait_until("window.uavinspectViewer.stats().renders > " + s["renders"].dump(), 10.0);
-  check_and_keep_screenshot(b, name + "-mid.png", metrics);
+  check_and_keep_screenshot(b, r.name + "-mid.png", metrics);
+}
 
-  // The slider at its end (as a user drags it) shows summary.json's final completeness.
+/// The slider at its end (set and an input event sent, as a user drags it) shows summary.json's
+/// final completeness; and its screenshot.
+void check_end(Chromium& b, const RunFacts& r, double end, json& metrics) {
   b.evaluate(
       "(() => { const s = document.getElementById('slider'); s.value = s.max;"
       " s.dispatchEvent(new Event('input')); window.uavinspectViewer.show('radius', false); })()");
-  s = b.evaluate("window.uavinspectViewer.stats()");
+  const json s = b.evaluate("window.uavinspectViewer.stats()");
   EXPECT_DOUBLE_EQ(s["time"].get<double>(), end);
-  const double final_percent = summary["completeness_percent"].get<double>();
+  const double final_percent = r.summary["completeness_percent"].get<double>();
   EXPECT_NEAR(s["completenessPercent"].get<double>(), final_percent, 1e-9);
   char text[32];
   std::snprintf(text, sizeof text, "%.2f", final_percent);
   EXPECT_EQ(s["completenessText"], text);
-  EXPECT_EQ(s["inspected"],
-            std::count_if(targets.begin(), targets.end(), [](auto& t) { return t.time >= 0; }));
+  EXPECT_EQ(s["inspected"], inspected_by(r, 1e300));
   b.wait_until("window.uavinspectViewer.stats().renders > " + s["renders"].dump(), 10.0);
-  check_and_keep_screenshot(b, name + "-end.png", metrics);
-  check_hover_and_click(b, targets);
-  b.call("Input.dispatchMouseEvent", {{"type", "mouseMoved"}, {"x", 0}, {"y", 0}});
+  check_and_keep_screenshot(b, r.name + "-end.png", metrics);
+}
 
-  metrics["playing"] = measure_playing(b);
-  EXPECT_GT(metrics["playing"]["frames"].get<int>(), 0);
-  EXPECT_TRUE(b.errors().empty()) << json(b.errors()).dump(1);
-  // Nothing but the page itself was requested (textures are drawn, data is inline).
-  for (const std::string& url : b.requests()) EXPECT_EQ(url.rfind("file://", 0), 0U) << url;
-  EXPECT_LE(b.requests().size(), 1U) << json(b.requests()).dump();
-
+void report(const RunFacts& r, const json& metrics) {
   const json& p = metrics["playing"];
   std::printf(
       "viewer %s: %d UAVs, %zu targets; page %.2f MB; load %.0f ms (page ready at %.0f ms); "
       "playing: %.1f fps (median %.1f ms, p95 %.1f ms, max %.1f ms per frame) over %.1f s\n",
-      name.c_str(), n, targets.size(),
+      r.name.c_str(), r.n, r.targets.size(),
       static_cast<double>(metrics["html_bytes"].get<std::size_t>()) / 1e6,
       metrics["load_ms"].get<double>(), metrics["page_ready_ms"].get<double>(),
       p["fps"].get<double>(), p["median_ms"].get<double>(), p["p95_ms"].get<double>(),
@@ -270,6 +246,54 @@ TEST(ViewerBrowser, ShortRunLoadsWithoutErrorsShowsTheRunAndPlays) {
   if (const std::string file = env("UAVINSPECT_VIEWER_METRICS"); !file.empty()) {
     std::ofstream(file, std::ios::app) << metrics.dump() << "\n";
   }
+}
+
+TEST(ViewerBrowser, ShortRunLoadsWithoutErrorsShowsTheRunAndPlays) {
+  const std::string exe = testing::chromium_path();
+  if (access(exe.c_str(), X_OK) != 0) {
+    GTEST_SKIP() << "chromium is not installed (" << exe
+                 << "): apt-get install chromium (scripts/setup does), or set UAVINSPECT_CHROMIUM";
+  }
+  RunFacts r;
+  r.dir = env("UAVINSPECT_VIEWER_RUN").empty() ? make_short_run()
+                                               : fs::path(env("UAVINSPECT_VIEWER_RUN"));
+  r.name = fs::path(r.dir).lexically_normal().filename().string();
+  const fs::path page = kRoot / (r.name + ".html");
+  fs::create_directories(kRoot);
+  const testing::Outcome made = testing::run_command(std::string("'") + UAVINSPECT_VIEW_EXE + "' " +
+                                                     q(r.dir) + " --out " + q(page));
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  r.summary = json::parse(slurp(r.dir / "summary.json"));
+  r.cells = json::parse(slurp(r.dir / "cells_series.json"));
+  r.targets = target_rows(r.dir);
+  r.n = r.summary["uav_count"].get<int>();
+  json metrics = {{"run", r.name},
+                  {"html_bytes", fs::file_size(page)},
+                  {"uavs", r.n},
+                  {"targets", r.targets.size()}};
+
+  Chromium b(exe, kRoot / ("profile-" + r.name), kWidth, kHeight);
+  const auto t0 = std::chrono::steady_clock::now();
+  b.navigate("file://" + fs::absolute(page).string());
+  const bool ready =
+      b.wait_until("window.uavinspectViewer && window.uavinspectViewer.stats().renders > 0", 120.0);
+  metrics["load_ms"] =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(ready) << "the page did not become ready; errors: " << json(b.errors()).dump();
+  const json s = b.evaluate("window.uavinspectViewer.stats()");
+  metrics["page_ready_ms"] = s["loadMs"];
+  check_scene(s, r);
+  check_mid_mission(b, r, s["endTime"].get<double>(), metrics);
+  check_end(b, r, s["endTime"].get<double>(), metrics);
+  check_hover_and_click(b, r.targets);
+  b.call("Input.dispatchMouseEvent", {{"type", "mouseMoved"}, {"x", 0}, {"y", 0}});
+  metrics["playing"] = measure_playing(b);
+  EXPECT_GT(metrics["playing"]["frames"].get<int>(), 0);
+  EXPECT_TRUE(b.errors().empty()) << json(b.errors()).dump(1);
+  // Nothing but the page itself was requested (textures are drawn, data is inline).
+  for (const std::string& url : b.requests()) EXPECT_EQ(url.rfind("file://", 0), 0U) << url;
+  EXPECT_LE(b.requests().size(), 1U) << json(b.requests()).dump();
+  report(r, metrics);
 }
 
 }  // namespace

@@ -174,8 +174,8 @@ void check_cell(const json& c, const fs::path& file, const std::string& at) {
 json read_cells_series(const fs::path& dir, int uav_count, std::size_t rows) {
   const fs::path file = dir / "cells_series.json";
   const std::string what =
-      "the Voronoi cells over time (a JSON object, written by the results "
-      "writer since the viewer exists: rerun an older mission)";
+      "the Voronoi cells over time (a JSON object; results directories written before "
+      "uavinspect-view existed lack it: run the mission again)";
   json j = runfiles::read_json(file, what);
   const json& format = runfiles::key(j, file, "", "format", "'uavinspect-cells-series/1'");
   if (format != "uavinspect-cells-series/1") {
