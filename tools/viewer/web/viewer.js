@@ -287,7 +287,7 @@
     // one (playing, camera dragged) at the screen's.
     this.renderer = new THREE.WebGLRenderer({ antialias: false });
     this.basePixelRatio = window.devicePixelRatio || 1;
-    this.renderer.setPixelRatio(2 * this.basePixelRatio);
+    this.renderer.setPixelRatio(this.stillPixelRatio());
     this.renderer.setClearColor(BACKGROUND);
     view.insertBefore(this.renderer.domElement, view.firstChild);
     this.scene = new THREE.Scene();
@@ -497,9 +497,14 @@
     this.updateQuality();
   };
 
+  /** Twice the screen's resolution on a 1x screen, the screen's on a 2x one or finer. */
+  Viewer.prototype.stillPixelRatio = function () {
+    return Math.max(this.basePixelRatio, Math.min(2 * this.basePixelRatio, 2));
+  };
+
   /** Supersampled when still, the screen's resolution when moving. */
   Viewer.prototype.updateQuality = function () {
-    const ratio = (this.playing || this.dragging ? 1 : 2) * this.basePixelRatio;
+    const ratio = this.playing || this.dragging ? this.basePixelRatio : this.stillPixelRatio();
     if (ratio === this.renderer.getPixelRatio()) return;
     this.renderer.setPixelRatio(ratio);
     this.dirty = true;
