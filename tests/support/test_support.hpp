@@ -4,11 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <functional>
-#include <sstream>
 #include <string>
 
+#include "files.hpp"
 #include "uavinspect/base/types.hpp"
 #include "uavinspect/config/config.hpp"
 
@@ -33,18 +32,6 @@ inline fs::path scratch_dir(const std::string& group, const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
-}
-
-inline void write_file(const fs::path& file, const std::string& text) {
-  std::ofstream out(file);
-  out << text;
-}
-
-inline std::string read_file(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 /// Exact equality of two vectors, coordinate by coordinate.

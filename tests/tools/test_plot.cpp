@@ -25,18 +25,6 @@ namespace fs = std::filesystem;
 
 const fs::path kRoot = fs::path(UAVINSPECT_BINARY_DIR) / "test-results" / "plot";
 
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void spit(const fs::path& f, const std::string& text) {
-  std::ofstream out(f, std::ios::binary);
-  out << text;
-}
-
 /// Runs the paper scenario (or its first `uavs` UAVs) for `time_limit` s at dt 0.05 s and writes
 /// its results directory (a fresh one: the directory is removed first).
 fs::path make_run(const std::string& name, double time_limit, int uavs = 5) {
@@ -51,25 +39,11 @@ fs::path make_run(const std::string& name, double time_limit, int uavs = 5) {
   return dir;
 }
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
+using test::Outcome;
 
 Outcome plot(const std::string& args) {
-  const std::string cmd = std::string("'") + UAVINSPECT_PLOT_EXE + "' " + args + " 2>&1";
-  Outcome o;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return o;
-  std::array<char, 4096> buf{};
-  std::size_t got = 0;
-  while ((got = fread(buf.data(), 1, buf.size(), p)) > 0) o.output.append(buf.data(), got);
-  const int status = pclose(p);
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
+  return test::run_command(std::string("'") + UAVINSPECT_PLOT_EXE + "' " + args);
 }
-
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
 struct PngInfo {
   std::string error;  // empty when valid
@@ -85,7 +59,7 @@ std::uint32_t be32(const std::string& s, std::size_t at) {
 /// Checks the PNG signature, that the first chunk is IHDR (13 bytes) and the last is IEND.
 PngInfo read_png(const fs::path& f) {
   PngInfo info;
-  const std::string s = slurp(f);
+  const std::string s = test::read_file(f);
   static const std::string kSignature{'\x89', 'P', 'N', 'G', '\r', '\n', '\x1a', '\n'};
   static const std::string kIend{'\0', '\0', '\0', '\0', 'I', 'E', 'N', 'D', '\xae', 'B', '`', '\x82'};
   if (s.size() < 8 + 25 + 12) {
@@ -105,7 +79,7 @@ PngInfo read_png(const fs::path& f) {
 
 /// Data lines (not blank, not comments) of a data file the plot command kept.
 std::size_t data_lines(const fs::path& f) {
-  std::istringstream in(slurp(f));
+  std::istringstream in(test::read_file(f));
   std::size_t n = 0;
   for (std::string line; std::getline(in, line);) n += !line.empty() && line[0] != '#';
   return n;
@@ -121,7 +95,7 @@ TEST(Plot, WritesEveryFigureAsAValidPngWithItsScriptAndOverlaysSeveralRuns) {
   const fs::path three = make_run("three", 4.0, 3);
   const fs::path out = kRoot / "figures-single";
   fs::remove_all(out);
-  const Outcome one = plot(q(five) + " --out " + q(out));
+  const Outcome one = plot(test::q(five) + " --out " + test::q(out));
   ASSERT_EQ(one.exit_code, 0) << one.output;
   for (const std::string& f : kFigures) {
     const PngInfo png = read_png(out / (f + ".png"));
@@ -139,11 +113,11 @@ TEST(Plot, WritesEveryFigureAsAValidPngWithItsScriptAndOverlaysSeveralRuns) {
   // Several runs: Figs. 5 and 6 overlay them; each run's Figs. 3-4 go to its own folder.
   const fs::path cmp = kRoot / "figures-compare";
   fs::remove_all(cmp);
-  const Outcome two = plot(q(three) + " " + q(five) + " --out " + q(cmp) + " --label '3 UAVs' '5 UAVs'");
+  const Outcome two = plot(test::q(three) + " " + test::q(five) + " --out " + test::q(cmp) + " --label '3 UAVs' '5 UAVs'");
   ASSERT_EQ(two.exit_code, 0) << two.output;
   for (const char* f : {"fig5_cost", "fig6_completeness"}) {
     EXPECT_EQ(read_png(cmp / (std::string(f) + ".png")).error, "") << f;
-    const std::string gp = slurp(cmp / (std::string(f) + ".gp"));
+    const std::string gp = test::read_file(cmp / (std::string(f) + ".gp"));
     EXPECT_NE(gp.find("series_run0.dat"), std::string::npos);
     EXPECT_NE(gp.find("series_run1.dat"), std::string::npos);
     EXPECT_NE(gp.find("3 UAVs"), std::string::npos);
@@ -154,7 +128,7 @@ TEST(Plot, WritesEveryFigureAsAValidPngWithItsScriptAndOverlaysSeveralRuns) {
   }
   EXPECT_EQ(data_lines(cmp / "three" / "fig3_voronoi_t0_uavs.dat"), 3U);
   // The legends' numbers as a table: one row per run, in order.
-  const std::string table = slurp(cmp / "runs.md");
+  const std::string table = test::read_file(cmp / "runs.md");
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 4);
   const std::size_t row3 = table.find("| 3 UAVs | 3 | complete |");
   const std::size_t row5 = table.find("| 5 UAVs | 5 | complete |");
@@ -169,7 +143,7 @@ TEST(Plot, FacetsAtTimeTAndFacetTimesFollowFacetsCsv) {
   // Rewrite the facet times: facet k inspected at 0.1 k s when k is even, never when odd. At
   // T = 3.05 s the inspected ones are k = 0, 2, ..., 30: 16 facets; 80 - 16 = 64 are not.
   const fs::path dir = make_run("facets", 0.5);
-  std::istringstream in(slurp(dir / "facets.csv"));
+  std::istringstream in(test::read_file(dir / "facets.csv"));
   std::string line, text;
   std::getline(in, line);
   text = line + "\n";
@@ -181,17 +155,17 @@ TEST(Plot, FacetsAtTimeTAndFacetTimesFollowFacetsCsv) {
     text += head + t + "\n";
   }
   ASSERT_EQ(k, 80U);
-  spit(dir / "facets.csv", text);
+  test::write_file(dir / "facets.csv", text);
   const fs::path out = kRoot / "figures-facets";
   fs::remove_all(out);
-  const Outcome o = plot(q(dir) + " --out " + q(out) + " --time 3.05");
+  const Outcome o = plot(test::q(dir) + " --out " + test::q(out) + " --time 3.05");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_EQ(data_lines(out / "fig4c_facets_at_T_inspected.dat"), 16U * 3);    // 3 vertices each
   EXPECT_EQ(data_lines(out / "fig4c_facets_at_T_uninspected.dat"), 64U * 3);
   EXPECT_EQ(data_lines(out / "fig4e_facet_times_timed.dat"), 40U * 4);        // 2x2 pm3d grid each
   EXPECT_EQ(data_lines(out / "fig4e_facet_times_never.dat"), 40U * 3);
   // The colour scale runs to the last inspection, facet 78 at 7.8 s.
-  EXPECT_NE(slurp(out / "fig4e_facet_times.gp").find("set cbrange [0:7.8]"), std::string::npos);
+  EXPECT_NE(test::read_file(out / "fig4e_facet_times.gp").find("set cbrange [0:7.8]"), std::string::npos);
   EXPECT_EQ(read_png(out / "fig4e_facet_times.png").error, "");
 }
 
@@ -205,10 +179,10 @@ void expect_error(const std::string& args, const std::vector<std::string>& parts
 TEST(Plot, MissingDirectoryOrFileIsAClearError) {
   const fs::path none = kRoot / "no-such-run";
   fs::remove_all(none);
-  expect_error(q(none), {none.string() + ": does not exist: expected a results directory"});
+  expect_error(test::q(none), {none.string() + ": does not exist: expected a results directory"});
   const fs::path dir = make_run("missing-file", 0.5);
   fs::remove(dir / "facets.csv");
-  expect_error(q(dir) + " --out " + q(kRoot / "out-missing"),
+  expect_error(test::q(dir) + " --out " + test::q(kRoot / "out-missing"),
                {(dir / "facets.csv").string() + ": missing: expected one row per facet"});
   EXPECT_FALSE(fs::exists(kRoot / "out-missing" / "fig3_voronoi_t0.png"));
 }
@@ -222,12 +196,12 @@ TEST(Plot, CorruptResultsAreClearErrorsNamingTheFile) {
     const fs::path dir = kRoot / ("corrupt-" + std::to_string(++case_no));
     fs::remove_all(dir);
     fs::copy(good, dir, fs::copy_options::recursive);
-    spit(dir / file, text);
+    test::write_file(dir / file, text);
     std::vector<std::string> expected{(dir / file).string()};
     expected.insert(expected.end(), parts.begin(), parts.end());
-    expect_error(q(dir) + " --out " + q(dir / "figures"), expected);
+    expect_error(test::q(dir) + " --out " + test::q(dir / "figures"), expected);
   };
-  const std::string ts = slurp(good / "timeseries.csv");
+  const std::string ts = test::read_file(good / "timeseries.csv");
   const std::string header = ts.substr(0, ts.find('\n') + 1);
   const std::size_t row2 = ts.find('\n', header.size()) + 1;
   // Cut in the middle of a line.
@@ -244,10 +218,10 @@ TEST(Plot, CorruptResultsAreClearErrorsNamingTheFile) {
   corrupt("timeseries.csv", text_in_number, {"line 3, column t: value 'x", "expected a number"});
   corrupt("summary.json", "{ this is not json", {"expected the run summary (a JSON object) as valid JSON"});
   corrupt("summary.json", "{\"law\": \"complete\"}\n", {"key 'uav_count': missing"});
-  std::string summary = slurp(good / "summary.json");
+  std::string summary = test::read_file(good / "summary.json");
   summary.replace(summary.find("\"uav_count\": 5"), 14, "\"uav_count\": 0");
   corrupt("summary.json", summary, {"key 'uav_count': value '0': expected an integer in [1, 256]"});
-  const std::string targets = slurp(good / "targets.csv");
+  const std::string targets = test::read_file(good / "targets.csv");
   corrupt("targets.csv", targets.substr(0, targets.rfind('\n', targets.size() - 2) + 1),
           {"131 target rows: expected 132"});
   // The last field of the first row (the reachable flag) made 2.
@@ -262,10 +236,10 @@ TEST(Plot, CorruptResultsAreClearErrorsNamingTheFile) {
 
 TEST(Plot, BadCommandLineIsAClearError) {
   const fs::path dir = make_run("cli", 0.5);
-  expect_error(q(dir) + " " + q(dir) + " --label only-one",
+  expect_error(test::q(dir) + " " + test::q(dir) + " --label only-one",
                {"--label", "expected one label per results directory (2 given, 1 labels)"});
   // A gnuplot that cannot run is reported (exit code 1), not silently skipped.
-  const Outcome o = plot(q(dir) + " --out " + q(kRoot / "out-nognuplot") + " --gnuplot /nonexistent/gnuplot");
+  const Outcome o = plot(test::q(dir) + " --out " + test::q(kRoot / "out-nognuplot") + " --gnuplot /nonexistent/gnuplot");
   EXPECT_EQ(o.exit_code, 1) << o.output;
   EXPECT_NE(o.output.find("cannot execute gnuplot"), std::string::npos) << o.output;
 }
