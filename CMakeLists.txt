@@ -32,6 +32,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 
 # The pure core first, then the transport over Fast DDS, then the processes (their DDS-free node

@@ -61,3 +61,7 @@ uavinspect_component(agent_node SOURCES agent_node.cpp agent_driver.cpp DEPS uav
 uavinspect_component(world_core SOURCES world_core.cpp DEPS uavinspect_recorder)
 # The in-process runner: the world core and the agent drivers over the in-memory bus.
 uavinspect_component(mission SOURCES mission.cpp DEPS uavinspect_agent_node uavinspect_world_core)
+# What every binary shares: the command line (errors exit 2), the log (spdlog), signals in a
+# thread, and run_app(). Outside the core's order: the core never logs and never sees argv.
+uavinspect_component(process SOURCES app.cpp log.cpp signals.cpp
+  DEPS uavinspect_base spdlog::spdlog CLI11::CLI11 Threads::Threads)

@@ -19,4 +19,5 @@ add_library(uavinspect_dds STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_qos.cpp)
 target_include_directories(uavinspect_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(uavinspect_dds PUBLIC uavinspect_msgs uavinspect_transport uavinspect_scenario
+  uavinspect_process
   PRIVATE uavinspect_warnings)

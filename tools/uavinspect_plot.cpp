@@ -31,6 +31,7 @@
 #include <string_view>
 #include <vector>
 
+#include "uavinspect/process/app.hpp"
 #include "run_files.hpp"
 #include "uavinspect/base/types.hpp"
 
@@ -718,10 +719,10 @@ int main(int argc, char** argv) {
   app.add_option("-o,--out", out_dir,
                  "output folder (default: RUN_DIR/figures for one run, ./figures for several)");
   app.add_option("-t,--time", time, "time T of Fig. 4c [s] (default: half the mission time of each run)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(uavinspect::process::non_negative_number());
   app.add_option("-l,--label", labels, "legend text per run, in order (default: 'N UAVs, LAW')");
   app.add_option("--gnuplot", gnuplot, "gnuplot executable")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = uavinspect::process::parse(app, argc, argv, "uavinspect-plot")) return *rc;
   try {
     if (!labels.empty() && labels.size() != dirs.size()) {
       throw InputError("--label: value '" + join(labels, "' '") + "': expected one label per results directory (" +

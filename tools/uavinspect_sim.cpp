@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "uavinspect/process/app.hpp"
 #include "uavinspect/mission/mission.hpp"
 #include "uavinspect/recorder/results.hpp"
 
@@ -23,7 +24,7 @@ int main(int argc, char** argv) {
   app.add_option("--stall-window", stall_window,
                  "stop when nothing new was inspected for this long and every UAV is slow [s]; 0 = never")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(uavinspect::process::non_negative_number());
   app.add_option("--faults", faults_text,
                  "simulate a faulty network in process: drop=P,delay=STEPS,jitter=STEPS,"
                  "duplicate=P,seed=N,box_lag=STEPS,world,partition=FROM:TO:ID+ID (docs/runtime.md)");
@@ -33,7 +34,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "lockstep", "realtime"}))
       ->capture_default_str();
   app.add_flag("--print-default-config", print_default, "print the embedded default config and exit");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = process::parse(app, argc, argv, "uavinspect-sim")) return *rc;
   if (print_default) {
     std::cout << default_config_yaml();
     return 0;

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <string>
 
+#include "uavinspect/process/app.hpp"
 #include "uavinspect/base/types.hpp"
 #include "viewer.hpp"
 
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
   app.add_option("-o,--out", out, "the page to write (default: RUN_DIR/view.html)");
   app.add_option("--three", three, "three.js r111 folder (Debian libjs-three)")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = uavinspect::process::parse(app, argc, argv, "uavinspect-view")) return *rc;
   try {
     const auto written = viewer::write_viewer({run_dir, out, three});
     std::cout << written.string() << "\n";

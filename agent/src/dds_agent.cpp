@@ -1,5 +1,6 @@
 #include "dds_agent.hpp"
 
+#include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
@@ -98,7 +99,7 @@ void AgentApp::publish_hello(runtime::AgentPhase phase, std::uint32_t peers) {
   h.peers_matched = peers;
   h.stamp_ns = runtime::wall_ns();
   msgs::AgentStatus s = runtime::to_wire(h);
-  if (!runtime::write_sample(dds_->hello_w, &s, who_.c_str(), "agent status",
+  if (!runtime::write_sample(dds_->hello_w, &s, "agent status",
                              std::chrono::duration<double>(opt_.ack_timeout), hello_refusals_)) {
     ++hello_lost_;
   }
@@ -138,19 +139,13 @@ bool AgentApp::claim_id() {
   sleep_for(opt_.id_check_time, stop_);
   std::string who;
   if (!id_is_free(who)) {
-    std::fprintf(stderr,
-                 "uavinspect-agent: error: agent id %d is already alive (%s) on domain %d; "
-                 "refusing to start a second one\n",
-                 opt_.id, who.c_str(), opt_.transport.domain);
+    spdlog::error("agent id {} is already alive ({}) on domain {}; refusing to start a second one", opt_.id, who, opt_.transport.domain);
     return false;
   }
   publish_hello(runtime::AgentPhase::kStarting, 0);
   sleep_for(0.3, stop_);
   if (!id_is_free(who)) {
-    std::fprintf(stderr,
-                 "uavinspect-agent: error: agent id %d was claimed at the same time by %s on "
-                 "domain %d, which started first; refusing to start a second one\n",
-                 opt_.id, who.c_str(), opt_.transport.domain);
+    spdlog::error("agent id {} was claimed at the same time by {} on domain {}, which started first; refusing to start a second one", opt_.id, who, opt_.transport.domain);
     return false;
   }
   return true;
@@ -191,11 +186,7 @@ bool AgentApp::wait_ready() {
     if (seconds_since(t0) > opt_.startup_timeout) {
       if (!world) return false;
       if (!ready_sent) {
-        std::fprintf(stderr,
-                     "uavinspect-agent %d: after %.0f s: %zu of %zu peers matched (%s), %zu "
-                     "announcements; waiting for the world to start without the others\n",
-                     opt_.id, opt_.startup_timeout, matched, peers,
-                     link_->matched_summary().c_str(), announced);
+        spdlog::info("after {:.0f} s: {} of {} peers matched ({}), {} announcements; waiting for the world to start without the others", opt_.startup_timeout, matched, peers, link_->matched_summary(), announced);
         publish_hello(runtime::AgentPhase::kReady, static_cast<std::uint32_t>(matched));
         ready_sent = true;
       }
@@ -219,9 +210,7 @@ void AgentApp::pump() {
   if (driver_->waiting_for_replies() && !driver_->node().replies_complete()) {
     std::string missing;
     for (int j : driver_->node().awaited()) missing += " " + std::to_string(j);
-    std::fprintf(stderr, "uavinspect-agent %d: step %lld: no position reply from%s within %.1f s\n",
-                 opt_.id, static_cast<long long>(driver_->node().last_step() + 1), missing.c_str(),
-                 opt_.ack_timeout);
+    spdlog::warn("step {}: no position reply from{} within {:.1f} s", driver_->node().last_step() + 1, missing, opt_.ack_timeout);
     driver_->abandon_query();
   }
   if (driver_->waiting_for_replies()) driver_->pump();  // step on the replies (or without them)
@@ -241,8 +230,7 @@ int AgentApp::run_mission_loop() {
       world_missing = true;
       world_missing_since = Clock::now();
     } else if (seconds_since(world_missing_since) > opt_.world_lost_timeout) {
-      std::fprintf(stderr, "uavinspect-agent %d: error: the world simulator disappeared at step %lld\n",
-                   opt_.id, static_cast<long long>(driver_->node().last_step()));
+      spdlog::error("the world simulator disappeared at step {}", driver_->node().last_step());
       write_stats("world lost");
       return kExitWorldLost;
     }
@@ -263,14 +251,10 @@ int AgentApp::run_checked() {
   // 3. Ready when matched with the world and every peer.
   if (!wait_ready()) {
     if (!refused_by_.empty()) {
-      std::fprintf(stderr,
-                   "uavinspect-agent: error: agent id %d is already alive (%s) on domain %d; "
-                   "refusing to start a second one\n",
-                   opt_.id, refused_by_.c_str(), opt_.transport.domain);
+      spdlog::error("agent id {} is already alive ({}) on domain {}; refusing to start a second one", opt_.id, refused_by_, opt_.transport.domain);
       return kExitRefused;
     }
-    std::fprintf(stderr, "uavinspect-agent %d: error: no world simulator on domain %d after %.0f s\n",
-                 opt_.id, opt_.transport.domain, opt_.startup_timeout);
+    spdlog::error("no world simulator on domain {} after {:.0f} s", opt_.transport.domain, opt_.startup_timeout);
     return kExitWorldLost;
   }
   publish_hello(runtime::AgentPhase::kRunning, static_cast<std::uint32_t>(n - 1));
@@ -288,33 +272,9 @@ void AgentApp::print_figures(double stepping_s) const {
   const DriverCounters& dc = driver_->counters();
   const runtime::DdsLinkCounters& lc = link_->counters();
   const double steps = std::max<double>(1, static_cast<double>(c.steps));
-  std::fprintf(stderr,
-               "uavinspect-agent %d: wall %.3f s stepping (%.3f ms per step: core %.3f ms, "
-               "waiting for acknowledgements %.3f ms, for position replies %.3f ms); sent %lld "
-               "samples, %lld bytes\n",
-               opt_.id, stepping_s, 1e3 * stepping_s / steps, 1e3 * dc.compute_s / steps,
-               1e3 * lc.ack_s / steps, 1e3 * dc.query_s / steps,
-               static_cast<long long>(lc.sent_samples), static_cast<long long>(lc.sent_bytes));
-  std::fprintf(stderr,
-               "uavinspect-agent %d: %lld steps; positions received %lld, used %lld; bitsets "
-               "received %lld, used %lld; box changes %lld, box uncovered %lld, radius misses "
-               "%lld, ack timeouts %lld, write refusals %lld, lost writes %lld, dropped peers %zu\n",
-               opt_.id, static_cast<long long>(c.steps), static_cast<long long>(c.positions_received),
-               static_cast<long long>(c.positions_used), static_cast<long long>(c.bitsets_received),
-               static_cast<long long>(c.bitsets_used), static_cast<long long>(c.box_changes),
-               static_cast<long long>(c.box_uncovered), static_cast<long long>(c.radius_misses),
-               static_cast<long long>(lc.ack_timeouts),
-               static_cast<long long>(lc.write_refusals + hello_refusals_),
-               static_cast<long long>(lc.lost_writes + hello_lost_),
-               driver_->node().dropped().size());
-  std::fprintf(stderr,
-               "uavinspect-agent %d: position queries %lld, replies received %lld (with a position "
-               "%lld), replies sent %lld, query timeouts %lld, unverified steps %lld, certain-box "
-               "misses %lld\n",
-               opt_.id, static_cast<long long>(c.queries), static_cast<long long>(c.replies_received),
-               static_cast<long long>(c.reply_positions), static_cast<long long>(c.replies_sent),
-               static_cast<long long>(c.query_timeouts), static_cast<long long>(c.unverified_steps),
-               static_cast<long long>(c.certain_box_misses));
+  spdlog::info("wall {:.3f} s stepping ({:.3f} ms per step: core {:.3f} ms, waiting for acknowledgements {:.3f} ms, for position replies {:.3f} ms); sent {} samples, {} bytes", stepping_s, 1e3 * stepping_s / steps, 1e3 * dc.compute_s / steps, 1e3 * lc.ack_s / steps, 1e3 * dc.query_s / steps, lc.sent_samples, lc.sent_bytes);
+  spdlog::info("{} steps; positions received {}, used {}; bitsets received {}, used {}; box changes {}, box uncovered {}, radius misses {}, ack timeouts {}, write refusals {}, lost writes {}, dropped peers {}", c.steps, c.positions_received, c.positions_used, c.bitsets_received, c.bitsets_used, c.box_changes, c.box_uncovered, c.radius_misses, lc.ack_timeouts, lc.write_refusals + hello_refusals_, lc.lost_writes + hello_lost_, driver_->node().dropped().size());
+  spdlog::info("position queries {}, replies received {} (with a position {}), replies sent {}, query timeouts {}, unverified steps {}, certain-box misses {}", c.queries, c.replies_received, c.reply_positions, c.replies_sent, c.query_timeouts, c.unverified_steps, c.certain_box_misses);
 }
 
 void AgentApp::write_stats(const char* outcome) const {
@@ -345,8 +305,7 @@ void AgentApp::write_stats(const char* outcome) const {
   std::ofstream f(opt_.stats_file);
   f << j.dump(2) << "\n";
   if (!f) {
-    std::fprintf(stderr, "uavinspect-agent %d: warning: --stats: cannot write '%s'\n", opt_.id,
-                 opt_.stats_file.c_str());
+    spdlog::warn("--stats: cannot write '{}'", opt_.stats_file);
   }
 }
 

@@ -3,10 +3,9 @@
 // Its only inputs are its measured state (from the world simulator) and its Voronoi neighbours'
 // positions and bitsets; its outputs are its command, position and bitset.
 #include <CLI/CLI.hpp>
-#include <atomic>
-#include <cstdio>
 
 #include "dds_agent.hpp"
+#include "uavinspect/process/app.hpp"
 
 int main(int argc, char** argv) {
   using namespace uavinspect;
@@ -16,34 +15,25 @@ int main(int argc, char** argv) {
   app.add_option("--id", o.id, "this UAV's id, 0..N-1")->required();
   app.add_option("--domain", o.transport.domain, "DDS domain id")->capture_default_str();
   app.add_option("--agents", o.agents, "override uavs.count (the first N start positions)");
-  app.add_option("--qos", o.transport.qos_file, "Fast DDS XML profile file (default: the compiled-in config/qos.xml)");
+  app.add_option("--qos", o.transport.qos_file,
+                 "Fast DDS XML profile file (default: the compiled-in config/qos.xml)");
   app.add_option("--profile", o.transport.profile, "participant profile")->capture_default_str();
-  app.add_option("--debug-log", o.debug_log, "write each step's cell and every received bitset to this CSV file");
-  app.add_option("--stats", o.stats_file, "write the end-of-run counters to this JSON file (the launcher merges them into runtime.json)");
-  app.add_option("--startup-timeout", o.startup_timeout, "wait this long for the world and the peers [s]")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--ack-timeout", o.ack_timeout, "lock-step wait for acknowledgements and for position replies [s]")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
-
-  std::unique_ptr<agent::AgentApp> a;
-  std::atomic<agent::AgentApp*> running{nullptr};  // what the signal thread may stop
-  runtime::SignalWatcher signals([&running](int) {
-    if (auto* p = running.load()) p->stop();
-  });
-  try {
-    a = std::make_unique<agent::AgentApp>(o);
-    running.store(a.get());
-    if (signals.received() != 0) a->stop();  // a signal during start-up
-    const int rc = a->run();
-    running.store(nullptr);
-    if (signals.received() != 0) return 128 + signals.received();
-    return rc;
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "uavinspect-agent: error: %s\n", e.what());
-    return agent::kExitInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "uavinspect-agent %d: internal error: %s\n", o.id, e.what());
-    return agent::kExitInternal;
-  }
+  app.add_option("--debug-log", o.debug_log,
+                 "write each step's cell and every received bitset to this CSV file");
+  app.add_option("--stats", o.stats_file,
+                 "write the end-of-run counters to this JSON file (the launcher merges them into "
+                 "runtime.json)");
+  app.add_option("--startup-timeout", o.startup_timeout,
+                 "wait this long for the world and the peers [s]")
+      ->capture_default_str()
+      ->check(uavinspect::process::positive_number());
+  app.add_option("--ack-timeout", o.ack_timeout,
+                 "lock-step wait for acknowledgements and for position replies [s]")
+      ->capture_default_str()
+      ->check(uavinspect::process::positive_number());
+  std::string level = "info";
+  process::add_log_level(app, level);
+  if (const auto rc = process::parse(app, argc, argv, "uavinspect-agent")) return *rc;
+  log::init("uavinspect-agent " + std::to_string(o.id), level);
+  return process::run_app<agent::AgentApp>(o);
 }

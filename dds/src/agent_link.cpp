@@ -1,5 +1,6 @@
 #include "uavinspect/dds/agent_link.hpp"
 
+#include <spdlog/spdlog.h>
 #include <algorithm>
 #include <cstdio>
 
@@ -61,8 +62,7 @@ DdsAgentLink::DdsAgentLink(Participant& p, int id, int agents, std::size_t targe
     : id_(id),
       target_count_(target_count),
       retry_(retry),
-      e_(std::make_unique<Entities>(wake)),
-      who_("uavinspect-agent " + std::to_string(id)) {
+      e_(std::make_unique<Entities>(wake)) {
   Entities& d = *e_;
   const auto n = static_cast<std::size_t>(agents);
   const std::string sid = std::to_string(id);
@@ -93,7 +93,7 @@ DdsAgentLink::DdsAgentLink(Participant& p, int id, int agents, std::size_t targe
 DdsAgentLink::~DdsAgentLink() = default;
 
 void DdsAgentLink::put(dds::DataWriter* w, void* sample, const char* what, std::uint32_t bytes) {
-  if (!write_sample(w, sample, who_.c_str(), what, retry_, counters_.write_refusals)) {
+  if (!write_sample(w, sample, what, retry_, counters_.write_refusals)) {
     ++counters_.lost_writes;
   }
   counters_.sent_samples += 1;
@@ -141,7 +141,7 @@ void DdsAgentLink::set_position_box(const Box& box) {
   if (params == box_params_) return;  // no change: no parameter update to the writers
   box_params_ = params;
   if (e_->pos_cft->set_expression_parameters(params) != ReturnCode_t::RETCODE_OK) {
-    std::fprintf(stderr, "%s: could not update the position filter\n", who_.c_str());
+    spdlog::error("could not update the position filter");
   }
 }
 

@@ -1,5 +1,6 @@
 #include "uavinspect/dds/participant.hpp"
 
+#include <spdlog/spdlog.h>
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -164,13 +165,9 @@ dds::DataWriter* Participant::writer(dds::Topic* t, const std::string& profile,
     q.writer_resource_limits().reader_filters_allocation =
         eprosima::fastrtps::ResourceLimitedContainerConfig(0, reader_filters, 1);
   }
-  if (std::getenv("UAVINSPECT_QOS_TRACE") != nullptr) {
+  {
     const auto& tm = q.reliable_writer_qos().times;
-    std::fprintf(stderr, "qos %s: reliability %d durability %d depth %d hb-period %d.%09u s "
-                 "nack-response %d.%09u s\n", profile.c_str(), static_cast<int>(q.reliability().kind),
-                 static_cast<int>(q.durability().kind), q.history().depth,
-                 tm.heartbeatPeriod.seconds, tm.heartbeatPeriod.nanosec,
-                 tm.nackResponseDelay.seconds, tm.nackResponseDelay.nanosec);
+    spdlog::debug("qos {}: reliability {} durability {} depth {} hb-period {}.{:09} s nack-response {}.{:09} s", profile, static_cast<int>(q.reliability().kind), static_cast<int>(q.durability().kind), q.history().depth, tm.heartbeatPeriod.seconds, tm.heartbeatPeriod.nanosec, tm.nackResponseDelay.seconds, tm.nackResponseDelay.nanosec);
   }
   dds::DataWriter* w = publisher_->create_datawriter(t, q, listener, dds::StatusMask::all());
   if (w == nullptr) throw std::runtime_error("could not create the writer of " + t->get_name());
@@ -183,12 +180,9 @@ dds::DataReader* Participant::reader(dds::TopicDescription* t, const std::string
   if (subscriber_->get_datareader_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("the QoS file has no data_reader profile " + profile);
   }
-  if (std::getenv("UAVINSPECT_QOS_TRACE") != nullptr) {
+  {
     const auto& tm = q.reliable_reader_qos().times;
-    std::fprintf(stderr, "qos %s: reliability %d history %d depth %d hb-response %d.%09u s\n",
-                 profile.c_str(), static_cast<int>(q.reliability().kind),
-                 static_cast<int>(q.history().kind), q.history().depth,
-                 tm.heartbeatResponseDelay.seconds, tm.heartbeatResponseDelay.nanosec);
+    spdlog::debug("qos {}: reliability {} history {} depth {} hb-response {}.{:09} s", profile, static_cast<int>(q.reliability().kind), static_cast<int>(q.history().kind), q.history().depth, tm.heartbeatResponseDelay.seconds, tm.heartbeatResponseDelay.nanosec);
   }
   dds::DataReader* r = subscriber_->create_datareader(t, q, listener, dds::StatusMask::all());
   if (r == nullptr) throw std::runtime_error("could not create the reader of " + t->get_name());

@@ -1,8 +1,6 @@
 #include "uavinspect/dds/process.hpp"
 
-#include <pthread.h>
-#include <signal.h>
-
+#include <spdlog/spdlog.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -11,52 +9,6 @@ namespace uavinspect::runtime {
 
 namespace dds = eprosima::fastdds::dds;
 
-namespace {
-sigset_t watched_set() {
-  sigset_t s;
-  sigemptyset(&s);
-  sigaddset(&s, SIGINT);
-  sigaddset(&s, SIGTERM);
-  sigaddset(&s, SIGUSR1);
-  return s;
-}
-}  // namespace
-
-SignalWatcher::SignalWatcher(std::function<void(int)> on_signal) : on_signal_(std::move(on_signal)) {
-  const sigset_t s = watched_set();
-  pthread_sigmask(SIG_BLOCK, &s, nullptr);
-  thread_ = std::thread([this] {
-    const sigset_t set = watched_set();
-    for (;;) {
-      int sig = 0;
-      if (sigwait(&set, &sig) != 0) continue;
-      if (stopping_.load()) return;
-      if (sig == SIGUSR1) continue;
-      received_.store(sig);
-      if (on_signal_) on_signal_(sig);
-    }
-  });
-}
-
-SignalWatcher::~SignalWatcher() {
-  stopping_.store(true);
-  pthread_kill(thread_.native_handle(), SIGUSR1);
-  thread_.join();
-}
-
-void Wakeup::notify() {
-  {
-    std::lock_guard<std::mutex> lock(m_);
-    ++count_;
-  }
-  cv_.notify_all();
-}
-
-void Wakeup::wait(std::uint64_t& seen, std::chrono::microseconds timeout) {
-  std::unique_lock<std::mutex> lock(m_);
-  cv_.wait_for(lock, timeout, [&] { return count_ != seen; });
-  seen = count_;
-}
 
 void ReaderEvents::on_data_available(dds::DataReader*) { wake_.notify(); }
 
@@ -107,7 +59,7 @@ std::size_t matched_count(dds::DataWriter* w) {
   return static_cast<std::size_t>(std::max(0, st.current_count));
 }
 
-bool write_sample(dds::DataWriter* w, void* sample, const char* who, const char* what,
+bool write_sample(dds::DataWriter* w, void* sample, const char* what,
                   std::chrono::duration<double> timeout, std::int64_t& refused) {
   using eprosima::fastrtps::types::ReturnCode_t;
   const auto t0 = std::chrono::steady_clock::now();
@@ -117,16 +69,14 @@ bool write_sample(dds::DataWriter* w, void* sample, const char* who, const char*
     const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (rc == ReturnCode_t::RETCODE_OK) {
       if (here > 0) {
-        std::fprintf(stderr, "%s: write of %s accepted after %lld refusals in %.3f s\n", who, what,
-                     static_cast<long long>(here), waited);
+        spdlog::info("write of {} accepted after {} refusals in {:.3f} s", what, here, waited);
       }
       return true;
     }
     ++refused;
     ++here;
     if (here == 1 || waited >= timeout.count()) {
-      std::fprintf(stderr, "%s: write of %s refused (return code %d after %.3f s), %s\n", who, what,
-                   static_cast<int>(rc()), waited, waited < timeout.count() ? "retrying" : "giving up");
+      spdlog::warn("write of {} refused (return code {} after {:.3f} s), {}", what, static_cast<int>(rc()), waited, waited < timeout.count() ? "retrying" : "giving up");
     }
     if (waited >= timeout.count()) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(here < 10 ? 1 : 10));

@@ -35,7 +35,7 @@ DdsWorldLink::DdsWorldLink(Participant& p, int agents, Wakeup& wake,
 DdsWorldLink::~DdsWorldLink() = default;
 
 void DdsWorldLink::put(dds::DataWriter* w, void* sample, const char* what) {
-  if (!write_sample(w, sample, "uavinspect-world", what, retry_, write_refusals_)) ++lost_writes_;
+  if (!write_sample(w, sample, what, retry_, write_refusals_)) ++lost_writes_;
 }
 
 void DdsWorldLink::send(const StateMsg& m) {

@@ -11,7 +11,7 @@ endif()
 # Each component and the components it may include (directly; the closure is computed below).
 # The common/ components, lowest first:
 set(order base geometry density object config paper planning scenario agent transport recorder
-  agent_node world_core mission)
+  agent_node world_core mission process)
 set(allow_base "")
 set(allow_geometry base)
 set(allow_density geometry)
@@ -28,7 +28,8 @@ set(allow_world_core recorder)
 set(allow_mission agent_node world_core)
 # The process side: the Fast DDS transport and the process folders (their executables may use
 # the transport and everything below it).
-set(allow_dds transport scenario)
+set(allow_process base)
+set(allow_dds transport scenario process)
 set(allow_agent_exe agent_node dds)
 set(allow_world_exe world_core dds)
 set(allow_launcher_lib "")

@@ -407,14 +407,14 @@ TEST(Runtime, RefusedWriteIsRetriedCountedAndReported) {
   c.step(7);
   std::int64_t refused = 0;
   const auto t0 = Clock::now();
-  EXPECT_FALSE(runtime::write_sample(w, &c, "test", "clock", std::chrono::duration<double>(0.05), refused));
+  EXPECT_FALSE(runtime::write_sample(w, &c, "clock", std::chrono::duration<double>(0.05), refused));
   const double waited = std::chrono::duration<double>(Clock::now() - t0).count();
   EXPECT_GE(refused, 2);        // retried, not given up at the first refusal
   EXPECT_GE(waited, 0.05);      // for the whole timeout
   EXPECT_LT(waited, 5.0);       // and not much longer (a loose bound: this is no timing test)
   ASSERT_EQ(w->enable(), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
   const std::int64_t before = refused;
-  EXPECT_TRUE(runtime::write_sample(w, &c, "test", "clock", std::chrono::duration<double>(1.0), refused));
+  EXPECT_TRUE(runtime::write_sample(w, &c, "clock", std::chrono::duration<double>(1.0), refused));
   EXPECT_EQ(refused, before);
 }
 

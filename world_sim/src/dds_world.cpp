@@ -1,5 +1,6 @@
 #include "dds_world.hpp"
 
+#include <spdlog/spdlog.h>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -73,9 +74,7 @@ void WorldApp::pump() {
   for (const runtime::AgentLoss& loss : in.agents_lost) {
     if (!core_->alive(loss.id)) continue;
     core_->declare_dead(loss.id, loss.reason);
-    std::fprintf(stderr, "uavinspect-world: agent %d declared dead at step %lld (t = %.2f s): %s\n",
-                 loss.id, static_cast<long long>(core_->step()), core_->time(),
-                 loss.reason.c_str());
+    spdlog::warn("agent {} declared dead at step {} (t = {:.2f} s): {}", loss.id, core_->step(), core_->time(), loss.reason);
     publish_status(Phase::kRunning, "agent " + std::to_string(loss.id) + " dead", true);
   }
 }
@@ -98,8 +97,7 @@ bool WorldApp::wait_for_agents() {
     const bool matched = link_->all_matched(static_cast<std::size_t>(n));
     if (static_cast<int>(link_->ready_agents()) == n && matched) break;
     if (seconds_since(wait0) > opt_.startup_timeout) {
-      std::fprintf(stderr, "uavinspect-world: start-up timeout: %zu of %d agents ready; %s\n",
-                   link_->ready_agents(), n, link_->matched_summary().c_str());
+      spdlog::warn("start-up timeout: {} of {} agents ready; {}", link_->ready_agents(), n, link_->matched_summary());
       break;
     }
     wake_.wait(seen, std::chrono::milliseconds(20));
@@ -107,8 +105,7 @@ bool WorldApp::wait_for_agents() {
   for (int i = 0; i < n; ++i) {
     if (!link_->ready(i)) {
       core_->declare_dead(i, "not ready within the start-up timeout");
-      std::fprintf(stderr, "uavinspect-world: agent %d not ready after %.0f s; starting without it\n",
-                   i, opt_.startup_timeout);
+      spdlog::warn("agent {} not ready after {:.0f} s; starting without it", i, opt_.startup_timeout);
     }
   }
   return !stop_.load();
@@ -123,10 +120,7 @@ void WorldApp::await_commands() {
     if (seconds_since(step0) > opt_.step_timeout) {
       for (int uav : core_->unanswered()) {
         core_->declare_dead(uav, "no command within the lock-step timeout");
-        std::fprintf(stderr,
-                     "uavinspect-world: agent %d declared dead at step %lld (t = %.2f s): "
-                     "no command within %.1f s\n",
-                     uav, static_cast<long long>(core_->step()), core_->time(), opt_.step_timeout);
+        spdlog::warn("agent {} declared dead at step {} (t = {:.2f} s): no command within {:.1f} s", uav, core_->step(), core_->time(), opt_.step_timeout);
       }
       publish_status(Phase::kRunning, "agent dead", true);
       return;
@@ -197,13 +191,7 @@ int WorldApp::run_checked() {
   participant_ = std::make_unique<runtime::Participant>(opt_.transport, "uavinspect-world");
   link_ = std::make_unique<runtime::DdsWorldLink>(
       *participant_, n, wake_, std::chrono::duration<double>(0.5 * opt_.step_timeout));
-  std::fprintf(stderr,
-               "uavinspect-world: %s, %d UAVs, %zu targets, law %s, %s, %s dynamics, domain %d; "
-               "waiting for the agents\n",
-               world_->config.source.c_str(), n, world_->targets.size(),
-               to_string(world_->config.law), lockstep ? "lock-step" : "real time",
-               opt_.world.dynamics == Dynamics::kQuadrotor ? "quadrotor" : "double-integrator",
-               opt_.transport.domain);
+  spdlog::info("{}, {} UAVs, {} targets, law {}, {}, {} dynamics, domain {}; waiting for the agents", world_->config.source, n, world_->targets.size(), to_string(world_->config.law), lockstep ? "lock-step" : "real time", opt_.world.dynamics == Dynamics::kQuadrotor ? "quadrotor" : "double-integrator", opt_.transport.domain);
 
   // 1. Wait until every agent is ready (or the start-up timeout passes); 2. the clock.
   std::string error;
@@ -233,14 +221,7 @@ int WorldApp::run_checked() {
   if (!info.error.empty()) message = info.error;
   publish_status(phase, message, true);
   link_->flush_status(std::chrono::seconds(1));
-  std::fprintf(stderr,
-               "uavinspect-world: %s: %.1f %% inspected, mission time %.2f s, end %.2f s, %lld "
-               "steps, wall %.2f s (%.3f wall s per simulated s), %d of %d agents alive, write "
-               "refusals %lld, lost writes %lld -> %s\n",
-               message.c_str(), 100.0 * r.completeness, r.mission_time, r.end_time,
-               static_cast<long long>(r.steps), wall, r.end_time > 0 ? wall / r.end_time : 0.0,
-               core_->alive_count(), n, static_cast<long long>(link_->write_refusals()),
-               static_cast<long long>(link_->lost_writes()), opt_.out_dir.c_str());
+  spdlog::info("{}: {:.1f} % inspected, mission time {:.2f} s, end {:.2f} s, {} steps, wall {:.2f} s ({:.3f} wall s per simulated s), {} of {} agents alive, write refusals {}, lost writes {} -> {}", message, 100.0 * r.completeness, r.mission_time, r.end_time, r.steps, wall, r.end_time > 0 ? wall / r.end_time : 0.0, core_->alive_count(), n, link_->write_refusals(), link_->lost_writes(), opt_.out_dir.string());
   if (!error.empty()) return kExitInternal;
   if (core_->alive_count() == 0) return kExitNoAgents;
   return r.complete ? kExitComplete : kExitIncomplete;

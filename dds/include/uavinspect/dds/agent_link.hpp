@@ -65,7 +65,6 @@ class DdsAgentLink : public AgentLink {
   std::size_t target_count_ = 0;
   std::chrono::duration<double> retry_;
   std::unique_ptr<Entities> e_;
-  std::string who_;
   bool bits_unflushed_ = false;
   std::vector<std::string> box_params_;  ///< the position filter's parameters in force
   DdsLinkCounters counters_;

@@ -1,7 +1,7 @@
 #pragma once
-/// @file process.hpp Process plumbing shared by the runtime binaries: signals handled in an
-/// ordinary thread (sigwait, never user code in a signal handler), and a wake-up that DDS
-/// listeners poke so the main loop sleeps until something arrived.
+/// @file process.hpp The Fast DDS side of the runtime binaries' plumbing: listeners that only
+/// wake the main loop (process/signals.hpp's Wakeup) and queue losses, matched counts, and the
+/// checked, retried write.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -12,41 +12,9 @@
 #include <vector>
 
 #include "uavinspect/dds/participant.hpp"
+#include "uavinspect/process/signals.hpp"
 
 namespace uavinspect::runtime {
-
-/// Blocks SIGINT and SIGTERM (and SIGUSR1, used to stop the watcher) in the calling thread and
-/// starts a thread that waits for them with sigwait(). Construct it first in main(), before any
-/// DDS thread exists, so every thread inherits the mask. On a signal the flag is set and
-/// `on_signal` runs in the watcher thread.
-class SignalWatcher {
- public:
-  explicit SignalWatcher(std::function<void(int)> on_signal);
-  ~SignalWatcher();
-  SignalWatcher(const SignalWatcher&) = delete;
-  SignalWatcher& operator=(const SignalWatcher&) = delete;
-  /// The signal received, 0 when none.
-  [[nodiscard]] int received() const { return received_.load(); }
-
- private:
-  std::function<void(int)> on_signal_;
-  std::atomic<int> received_{0};
-  std::atomic<bool> stopping_{false};
-  std::thread thread_;
-};
-
-/// A counter with a condition variable: DDS listeners notify(), the main loop waits.
-class Wakeup {
- public:
-  void notify();
-  /// Waits until the counter differs from `seen` or `timeout` passes; updates `seen`.
-  void wait(std::uint64_t& seen, std::chrono::microseconds timeout);
-
- private:
-  std::mutex m_;
-  std::condition_variable cv_;
-  std::uint64_t count_ = 0;
-};
 
 /// A reader listener that only wakes the main loop and queues losses: the publication handles
 /// of writers that stopped asserting liveliness or were unmatched. Never throws.
@@ -92,10 +60,10 @@ std::size_t matched_count(eprosima::fastdds::dds::DataWriter* w);
 /// refused writes here with RETCODE_TIMEOUT within 2 ms (well inside max_blocking_time) on a
 /// loaded machine; the cause inside Fast DDS was not traced. A write whose result is ignored
 /// then silently loses the sample (seen here: one step's position never reached any reader, and
-/// a lock-step run left the in-process one). Each refusal is counted in `refused` and printed
-/// to stderr: the first refusal, then the outcome (accepted after n refusals, or giving up).
-/// Returns false when every attempt failed.
-bool write_sample(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* who,
-                  const char* what, std::chrono::duration<double> timeout, std::int64_t& refused);
+/// a lock-step run left the in-process one). Each refusal is counted in `refused` and logged:
+/// the first refusal, then the outcome (accepted after n refusals, or giving up). `what` names
+/// the sample in the log. Returns false when every attempt failed.
+bool write_sample(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what,
+                  std::chrono::duration<double> timeout, std::int64_t& refused);
 
 }  // namespace uavinspect::runtime
