@@ -75,5 +75,9 @@ add_test(NAME Architecture.LayerOrder
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.cmake)
 add_test(NAME Architecture.WrongIncludeIsCaught
   COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/architecture/wrong_tree -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.cmake)
+add_test(NAME Architecture.DiagramIsTheCheckedTable
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DDOT=${PROJECT_BINARY_DIR}/architecture.dot
+          -DCHECK_DOT=${PROJECT_SOURCE_DIR}/docs/architecture.dot
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.cmake)
 set_tests_properties(Architecture.WrongIncludeIsCaught PROPERTIES
   PASS_REGULAR_EXPRESSION "2 forbidden include\\(s\\).*geometry/src/upward.cpp: includes a header of 'planning'.*paper/src/dds_in_core.cpp: includes Fast DDS")

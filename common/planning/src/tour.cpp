@@ -1,4 +1,4 @@
-// Centralised offline tour baseline (issue 3, section 3b): route-first cluster-second with a
+// Centralised offline tour baseline (docs/algorithm.md, "Baselines"): route-first cluster-second with a
 // min-max local search. See tour.hpp.
 #include "uavinspect/planning/tour.hpp"
 

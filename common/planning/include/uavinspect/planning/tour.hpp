@@ -1,5 +1,5 @@
 #pragma once
-/// @file tour.hpp The centralised offline tour baseline (issue 3, comparison only; the default law
+/// @file tour.hpp The centralised offline tour baseline (comparison only; the default law
 /// never uses it): every reachable target split among the N UAVs and ordered, balanced by the
 /// longest route. Route-first, cluster-second: one closed tour over all viewpoints (nearest
 /// neighbour, then 2-opt and Or-opt), cut into N contiguous chunks assigned to the UAVs by a
