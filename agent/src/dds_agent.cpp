@@ -51,22 +51,21 @@ struct AgentApp::Dds {
 AgentApp::AgentApp(AgentOptions options) : opt_(std::move(options)) {
   start_ns_ = runtime::wall_ns();
   who_ = "uavinspect-agent " + std::to_string(opt_.id);
-  const ScenarioConfig cfg = runtime::load_runtime_config(opt_.config_file, opt_.agents);
-  if (opt_.id < 0 || opt_.id >= cfg.uav_count) {
-    throw InputError("--id: value '" + std::to_string(opt_.id) + "': expected an integer in [0, " +
-                     std::to_string(cfg.uav_count - 1) + "] (uavs.count is " +
-                     std::to_string(cfg.uav_count) + " in " + opt_.config_file + ")");
-  }
-  world_ = Scenario::build(cfg);
-  runtime::check_runtime_limits(*world_);
+  world_ = runtime::load_runtime_scenario(
+      opt_.config_file, opt_.agents, opt_.transport, [this](const ScenarioConfig& cfg) {
+        if (opt_.id < 0 || opt_.id >= cfg.uav_count) {
+          throw InputError("--id: value '" + std::to_string(opt_.id) +
+                           "': expected an integer in [0, " + std::to_string(cfg.uav_count - 1) +
+                           "] (uavs.count is " + std::to_string(cfg.uav_count) + " in " +
+                           opt_.config_file + ")");
+        }
+      });
   if (!opt_.debug_log.empty()) {
     debug_.open(opt_.debug_log);
     if (!debug_) {
       throw InputError("--debug-log: value '" + opt_.debug_log + "': expected a writable file");
     }
   }
-  opt_.transport.expected_participants = cfg.uav_count + 2;
-  runtime::load_qos(opt_.transport);
 }
 
 AgentApp::~AgentApp() = default;

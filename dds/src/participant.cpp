@@ -237,6 +237,18 @@ void check_runtime_limits(const Scenario& world) {
   }
 }
 
+std::shared_ptr<const Scenario> load_runtime_scenario(
+    const std::string& file, int agents, TransportOptions& transport,
+    const std::function<void(const ScenarioConfig&)>& check) {
+  const ScenarioConfig cfg = load_runtime_config(file, agents);
+  if (check) check(cfg);
+  auto scenario = Scenario::build(cfg);
+  check_runtime_limits(*scenario);
+  transport.expected_participants = cfg.uav_count + 2;
+  load_qos(transport);
+  return scenario;
+}
+
 namespace {
 
 bool port_bindable(std::uint32_t addr, int port) {

@@ -21,16 +21,12 @@ double seconds_since(Clock::time_point t0) {
 }  // namespace
 
 WorldApp::WorldApp(WorldAppOptions options) : opt_(std::move(options)) {
-  const ScenarioConfig cfg = runtime::load_runtime_config(opt_.config_file, opt_.agents);
-  world_ = Scenario::build(cfg);
-  runtime::check_runtime_limits(*world_);
+  world_ = runtime::load_runtime_scenario(opt_.config_file, opt_.agents, opt_.transport);
   if (opt_.world.dynamics == Dynamics::kQuadrotor) validate(opt_.world.quadrotor, "--quadrotor");
   if (!(opt_.rate > 0)) {
     throw InputError("--rate: value '" + std::to_string(opt_.rate) + "': expected a number > 0");
   }
   core_ = std::make_unique<WorldCore>(world_, opt_.world);
-  opt_.transport.expected_participants = cfg.uav_count + 2;
-  runtime::load_qos(opt_.transport);
 }
 
 WorldApp::~WorldApp() = default;

@@ -3,6 +3,7 @@
 /// (config/qos.xml, compiled in), a participant with the project's topics, entity creation that
 /// checks every step, and Application-like teardown. docs/topics.md lists the topics and QoS.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -110,6 +111,12 @@ ScenarioConfig load_runtime_config(const std::string& file, int agents);
 /// Throws InputError when the world's targets do not fit one bitset sample
 /// (kMaxBitsetWords 64-bit words).
 void check_runtime_limits(const Scenario& world);
+/// What every runtime process does first: load_runtime_config(), then `check` on the config
+/// (e.g. an agent's id against uavs.count), the scenario, check_runtime_limits(), the transport's
+/// participant count for the team, and load_qos(). Throws InputError.
+std::shared_ptr<const Scenario> load_runtime_scenario(
+    const std::string& file, int agents, TransportOptions& transport,
+    const std::function<void(const ScenarioConfig&)>& check = {});
 
 /// True when no participant of `domain` with participant id 0..3 is bound on this host (probed
 /// by binding its UDP metatraffic unicast ports on 127.0.0.1 and on every address).
