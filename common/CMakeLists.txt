@@ -16,6 +16,7 @@ add_library(uavinspect_object STATIC
   src/cgal_mesh_io.cpp
   src/cgal_reconstruction.cpp
   src/cgal_surface_distance.cpp
+  src/winding_tree.cpp
 )
 target_include_directories(uavinspect_object PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(uavinspect_object PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL uavinspect_warnings)

@@ -10,13 +10,14 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
-#include <numbers>
+#include <optional>
 #include <sstream>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "uavinspect/object_model.hpp"
+#include "uavinspect/winding_tree.hpp"
 
 namespace uavinspect {
 
@@ -63,29 +64,12 @@ Hit ray_hits(const Vec3& o, const Vec3& d, const Triangle& t) {
   return Hit::kHit;
 }
 
-// The generalised winding number of the triangles at x (Jacobson, Kavan and Sorkine-Hornung,
-// "Robust inside-outside segmentation using generalized winding numbers", 2013): the sum of the
-// triangles' signed solid angles over 4 pi, each by Van Oosterom and Strackee's formula. It is
-// 1 inside and 0 outside a closed, outward-oriented mesh and degrades smoothly across holes.
-double winding_number(const std::vector<Triangle>& triangles, const Vec3& x) {
-  double sum = 0.0;
-  for (const Triangle& t : triangles) {
-    const Vec3 a = Vec3(t[0].x(), t[0].y(), t[0].z()) - x;
-    const Vec3 b = Vec3(t[1].x(), t[1].y(), t[1].z()) - x;
-    const Vec3 c = Vec3(t[2].x(), t[2].y(), t[2].z()) - x;
-    const double la = a.norm(), lb = b.norm(), lc = c.norm();
-    const double det = a.dot(b.cross(c));
-    const double den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
-    sum += 2.0 * std::atan2(det, den);
-  }
-  return sum / (4.0 * std::numbers::pi);
-}
-
 }  // namespace
 
 struct SurfaceDistance::Impl {
   std::vector<Triangle> triangles;
   Tree tree;
+  std::optional<WindingTree> winding;  ///< the winding number (InsideRule::kWindingNumber)
   double zmin = 0.0;
   Box bounds;
   InsideRule rule = InsideRule::kRayParity;
@@ -114,6 +98,7 @@ SurfaceDistance::SurfaceDistance(const SurfaceMesh& mesh) : impl_(std::make_uniq
   impl_->bounds = mesh.bounding_box();
   impl_->zmin = impl_->bounds.lo.z();
   impl_->rule = inside_rule_of(mesh);
+  impl_->winding.emplace(mesh.vertices, mesh.faces);
   // Build the tree (rebuild) and its distance kd-tree now, so const queries never build lazily.
   impl_->tree.rebuild(impl_->triangles.cbegin(), impl_->triangles.cend());
   impl_->tree.accelerate_distance_queries();
@@ -134,7 +119,9 @@ Vec3 SurfaceDistance::closest_point(const Vec3& x) const {
 
 InsideRule SurfaceDistance::rule() const { return impl_->rule; }
 
-double SurfaceDistance::winding(const Vec3& x) const { return winding_number(impl_->triangles, x); }
+double SurfaceDistance::winding(const Vec3& x) const {
+  return impl_->winding->winding(x);
+}
 
 bool SurfaceDistance::inside(const Vec3& x) const {
   if (impl_->rule == InsideRule::kWindingNumber) {
@@ -142,7 +129,7 @@ bool SurfaceDistance::inside(const Vec3& x) const {
     // parity, the winding number only changes near the hole. Below the ground and outside the
     // bounding box is outside.
     if (!impl_->bounds.contains(x, 0.0)) return false;
-    return std::abs(winding_number(impl_->triangles, x)) >= 0.5;
+    return impl_->winding->at_least_half(x);
   }
   // An open mesh standing on the ground bounds a volume together with the plane z = zmin;
   // below that plane is outside. For either kind, a ray going up from x crosses the boundary an

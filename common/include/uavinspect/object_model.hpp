@@ -129,7 +129,8 @@ class SurfaceDistance {
   [[nodiscard]] Vec3 closest_point(const Vec3& x) const;
   /// For a closed mesh: inside the solid. For an open mesh standing on the ground (the stand-in):
   /// inside the volume bounded by the mesh and the plane z = min z (ray cast upward, odd count).
-  /// For a mesh with holes elsewhere: |winding(x)| >= 1/2 (see InsideRule).
+  /// For a mesh with holes elsewhere: |winding(x)| >= 1/2 (see InsideRule), decided in about
+  /// O(log faces) by WindingTree::at_least_half with the brute force's answer.
   [[nodiscard]] bool inside(const Vec3& x) const;
   /// The rule inside() uses for this mesh.
   [[nodiscard]] InsideRule rule() const;
