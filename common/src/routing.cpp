@@ -91,8 +91,7 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
     return true;
   };
   const auto feasible = [&](const Vec3& x, double clearance) {
-    return inner_.contains(x, 1e-9) && surface_->distance(x) >= clearance &&
-           outside_with_margin(x);
+    return inner_.contains(x, 1e-9) && surface_->distance(x) >= clearance && outside_with_margin(x);
   };
 
   // Viewpoints: the projected target itself when it is feasible, else the feasible point nearest
@@ -170,19 +169,7 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
   const int nn = static_cast<int>(nodes_.size());
   for (int v = 0; v < nn; ++v) {
     if (!valid_[static_cast<std::size_t>(v)]) continue;
-    const std::vector<int> near = nodes_near(node(v), opt_.max_edge);
-    int taken = 0, lattice = 0;
-    for (const int w : near) {
-      if (w == v) continue;
-      // The k nearest of any kind, and at least kLatticeLinks lattice nodes: targets can be much
-      // denser than the lattice, and their k nearest alone would form islands.
-      const bool is_lattice = static_cast<std::size_t>(w) >= targets_;
-      if (taken >= opt_.neighbours && (!is_lattice || lattice >= kLatticeLinks)) continue;
-      pairs.emplace_back(std::min(v, w), std::max(v, w));
-      ++taken;
-      if (is_lattice) ++lattice;
-      if (taken >= opt_.neighbours && lattice >= kLatticeLinks) break;
-    }
+    for (const int w : edge_candidates(v)) pairs.emplace_back(std::min(v, w), std::max(v, w));
   }
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
@@ -191,7 +178,8 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
   for (const auto& [a, b] : pairs) {
     // An edge keeps the planning clearance, or (to a fallback viewpoint) that of its ends.
     const double need = std::min(node_clear_[static_cast<std::size_t>(a)],
-                                 node_clear_[static_cast<std::size_t>(b)]) - 0.05;
+                                 node_clear_[static_cast<std::size_t>(b)]) -
+                        0.05;
     if (segment_clear(node(a), node(b), need)) edges.emplace_back(a, b);
   }
   std::vector<std::size_t> degree(nodes_.size() + 1, 0);
@@ -215,6 +203,36 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
   }
   drop_patchy();
   drop_enclosed();
+}
+
+std::vector<int> RoutingGraph::edge_candidates(int v) const {
+  // The k nearest valid nodes of any kind and the kLatticeLinks nearest lattice nodes, within
+  // max_edge, nearest first with ties by id (targets can be much denser than the lattice, and
+  // their k nearest alone would form islands). Each search radius grows up to max_edge; a radius
+  // that already holds enough nodes gives the same nearest ones as max_edge (every nearer node
+  // is inside it), at a fraction of the cost where viewpoints are dense.
+  std::vector<int> out;
+  const auto nearest = [&](double radius, int count, bool lattice_only) {
+    for (;; radius *= 2.0) {
+      radius = std::min(radius, opt_.max_edge);
+      const std::vector<int> near = nodes_near(node(v), radius, lattice_only);
+      // v itself is among them (unless lattice_only and v is a viewpoint).
+      const auto found = static_cast<int>(near.size()) -
+                         (std::find(near.begin(), near.end(), v) != near.end() ? 1 : 0);
+      if (found >= count || radius >= opt_.max_edge) {
+        int taken = 0;
+        for (const int w : near) {
+          if (w == v) continue;
+          if (taken++ >= count) break;
+          out.push_back(w);
+        }
+        return;
+      }
+    }
+  };
+  nearest(0.25 * opt_.lattice_spacing, opt_.neighbours, false);
+  nearest(opt_.lattice_spacing, kLatticeLinks, true);
+  return out;
 }
 
 void RoutingGraph::drop_patchy() {
@@ -272,8 +290,8 @@ void RoutingGraph::drop_enclosed() {
     }
   }
   if (lattice_count.empty()) return;
-  const int open =
-      static_cast<int>(std::max_element(lattice_count.begin(), lattice_count.end()) - lattice_count.begin());
+  const int open = static_cast<int>(std::max_element(lattice_count.begin(), lattice_count.end()) -
+                                    lattice_count.begin());
   for (std::size_t v = 0; v < nodes_.size(); ++v) {
     if (valid_[v] && comp[v] != open) {
       valid_[v] = 0;
@@ -328,6 +346,10 @@ void RoutingGraph::build_grid() {
 }
 
 std::vector<int> RoutingGraph::nodes_near(const Vec3& x, double radius) const {
+  return nodes_near(x, radius, false);
+}
+
+std::vector<int> RoutingGraph::nodes_near(const Vec3& x, double radius, bool lattice_only) const {
   std::vector<std::pair<double, int>> found;
   const Eigen::Vector3i lo = cell_of(x - Vec3::Constant(radius));
   const Eigen::Vector3i hi = cell_of(x + Vec3::Constant(radius));
@@ -338,6 +360,7 @@ std::vector<int> RoutingGraph::nodes_near(const Vec3& x, double radius) const {
         const std::size_t c = (static_cast<std::size_t>(k) * dims_.y() + j) * dims_.x() + i;
         for (std::size_t e = grid_offset_[c]; e < grid_offset_[c + 1]; ++e) {
           const int v = grid_nodes_[e];
+          if (lattice_only && static_cast<std::size_t>(v) < targets_) continue;
           const double d2 = (node(v) - x).squaredNorm();
           if (d2 <= r2) found.emplace_back(d2, v);
         }
@@ -355,19 +378,31 @@ bool RoutingGraph::segment_clear(const Vec3& a, const Vec3& b, double clearance)
 }
 
 bool RoutingGraph::sight_clear(const Vec3& a, const Vec3& b, double clearance) const {
-  const Vec3 ab = b - a;
-  const double len = ab.norm();
+  // Both tests must pass; the distance test goes first as it is much cheaper and most rejected
+  // segments fail it (the answer does not depend on the order).
+  return keeps_clearance(a, b, clearance) && outside_all_along(a, b);
+}
+
+bool RoutingGraph::outside_all_along(const Vec3& a, const Vec3& b) const {
   // Outside W all along: for an open mesh (a scan with openings) the inside test is not bounded
   // by the mesh alone, so a segment can leave the solid's complement far from any triangle;
   // sample it every kInsideStep metres.
+  const Vec3 ab = b - a;
+  const double len = ab.norm();
   const int samples = static_cast<int>(std::ceil(len / kInsideStep));
   for (int k = 0; k <= samples; ++k) {
     const double f = samples > 0 ? static_cast<double>(k) / samples : 0.0;
     if (surface_->inside(a + f * ab)) return false;
   }
+  return true;
+}
+
+bool RoutingGraph::keeps_clearance(const Vec3& a, const Vec3& b, double clearance) const {
   // Sphere tracing: the distance is 1-Lipschitz, so from a point at distance d >= clearance every
   // point within d - clearance along the segment is at least `clearance` away. A step below 1 cm
   // (grazing) counts as blocked, which keeps the test conservative.
+  const Vec3 ab = b - a;
+  const double len = ab.norm();
   double t = 0.0;
   for (int it = 0; it < 100000; ++it) {
     const Vec3 x = len > 0 ? Vec3(a + (t / len) * ab) : a;

@@ -32,8 +32,8 @@ struct RoutingOptions {
   double min_clearance = 3.8;
   /// [m] spacing of the free-space lattice; 0 chooses max(10, cbrt(|Q| / 1500)).
   double lattice_spacing = 0.0;
-  int neighbours = 12;       ///< k of the k-nearest candidate edges per node
-  double max_edge = 0.0;     ///< [m] longest edge; 0 = 3 x lattice spacing
+  int neighbours = 12;    ///< k of the k-nearest candidate edges per node
+  double max_edge = 0.0;  ///< [m] longest edge; 0 = 3 x lattice spacing
 };
 
 /// A path from a free point through the graph: the node ids after the start, in order.
@@ -84,7 +84,9 @@ class RoutingGraph {
   /// Number of edges (each counted once).
   [[nodiscard]] std::size_t edge_count() const { return adj_target_.size() / 2; }
   /// Clearance node v was placed with (options().clearance, or less for a fallback viewpoint).
-  [[nodiscard]] double node_clearance(int v) const { return node_clear_[static_cast<std::size_t>(v)]; }
+  [[nodiscard]] double node_clearance(int v) const {
+    return node_clear_[static_cast<std::size_t>(v)];
+  }
   /// Node ids adjacent to v and the edge costs [m]: the length, tripled for an edge that only
   /// keeps min_clearance.
   [[nodiscard]] std::span<const int> adjacent(int v) const;
@@ -113,9 +115,15 @@ class RoutingGraph {
 
  private:
   void build_grid();
+  /// Candidate edge ends of node v (see the constructor).
+  [[nodiscard]] std::vector<int> edge_candidates(int v) const;
+  [[nodiscard]] std::vector<int> nodes_near(const Vec3& x, double radius, bool lattice_only) const;
   void drop_enclosed();
   void drop_patchy();
   void dijkstra(std::vector<double>& dist, std::vector<int>& parent) const;
+  /// The two halves of sight_clear: clearance by sphere tracing, inside() samples every 0.5 m.
+  [[nodiscard]] bool keeps_clearance(const Vec3& a, const Vec3& b, double clearance) const;
+  [[nodiscard]] bool outside_all_along(const Vec3& a, const Vec3& b) const;
 
   const SurfaceDistance* surface_;
   Box region_, inner_;
