@@ -1,4 +1,4 @@
-add_executable(uavinspect-sim uavinspect_sim.cpp)
+add_executable(uavinspect-sim uavinspect_sim.cpp setup_progress.cpp)
 target_link_libraries(uavinspect-sim PRIVATE uavinspect_core CLI11::CLI11 uavinspect_warnings)
 
 # Figures from results directories (docs/figures.md). Reads files only: it needs the core's

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "setup_progress.hpp"
 #include "uavinspect/results.hpp"
 
 int main(int argc, char** argv) {
@@ -17,19 +18,30 @@ int main(int argc, char** argv) {
   double stall_window = 30.0;
   app.add_option("config", config_file, "scenario YAML (default: the embedded paper scenario)");
   app.add_option("-o,--out", out_dir, "results directory")->capture_default_str();
-  app.add_option("--stall-window", stall_window,
-                 "stop when nothing new was inspected for this long and every UAV is slow [s]; 0 = never")
+  app.add_option(
+         "--stall-window", stall_window,
+         "stop when nothing new was inspected for this long and every UAV is slow [s]; 0 = never")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_flag("--print-default-config", print_default, "print the embedded default config and exit");
+  app.add_flag("--print-default-config", print_default,
+               "print the embedded default config and exit");
   CLI11_PARSE(app, argc, argv);
   if (print_default) {
     std::cout << default_config_yaml();
     return 0;
   }
   try {
+    StderrSetupProgress progress("uavinspect-sim");
+    const auto setup_start = std::chrono::steady_clock::now();
+    progress.begin("config", 0);
     const ScenarioConfig cfg = config_file.empty() ? default_scenario() : load_config(config_file);
-    const auto world = World::build(cfg);
+    progress.end(cfg.source);
+    const auto world = World::build(cfg, &progress);
+    const double setup_wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
+    const long setup_rss = peak_rss_kib();
+    std::fprintf(stderr, "uavinspect-sim: set-up: %.2f s wall, peak memory %.1f MiB\n", setup_wall,
+                 static_cast<double>(setup_rss) / 1024.0);
     std::fprintf(stderr, "uavinspect-sim: %s, %d UAVs, %zu targets, law %s, rule %s, dt %.4g s\n",
                  cfg.source.c_str(), cfg.uav_count, world->targets.size(), to_string(cfg.law),
                  to_string(cfg.inspection_rule), cfg.dt);
@@ -38,10 +50,15 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const MissionResult r = run_mission(world, opt);
     RunInfo info;
-    info.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    info.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    info.setup = progress.stages();
+    info.peak_rss_kib_setup = setup_rss;
+    info.peak_rss_kib_end = peak_rss_kib();
     write_results(out_dir, *world, r, info);
     std::string reachable;
-    if (r.reachable_targets >= 0 && r.reachable_targets < static_cast<std::int64_t>(r.target_time.size())) {
+    if (r.reachable_targets >= 0 &&
+        r.reachable_targets < static_cast<std::int64_t>(r.target_time.size())) {
       reachable = " (" + std::to_string(r.reachable_inspected) + " of the " +
                   std::to_string(r.reachable_targets) + " reachable targets)";
     }
@@ -57,8 +74,8 @@ int main(int argc, char** argv) {
                  100.0 * r.completeness, reachable.c_str(),
                  r.mission_time >= 0 ? std::to_string(r.mission_time).c_str() : "-", r.end_time,
                  r.stalled ? " (stalled)" : "", r.diverged ? " (diverged)" : "",
-                 r.safety.min_clearance, separation, r.safety.peak_accel,
-                 r.safety.peak_speed, info.wall_seconds, out_dir.c_str());
+                 r.safety.min_clearance, separation, r.safety.peak_accel, r.safety.peak_speed,
+                 info.wall_seconds, out_dir.c_str());
     return r.complete ? 0 : 3;
   } catch (const InputError& e) {
     std::fprintf(stderr, "uavinspect-sim: error: %s\n", e.what());

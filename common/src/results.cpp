@@ -55,10 +55,10 @@ std::string summary_json(const World& world, const MissionResult& r, const RunIn
   j["stalled"] = r.stalled;
   if (r.reachable_targets >= 0) {
     j["reachable_targets"] = r.reachable_targets;
-    j["reachable_completeness_percent"] =
-        r.reachable_targets > 0 ? 100.0 * static_cast<double>(r.reachable_inspected) /
-                                      static_cast<double>(r.reachable_targets)
-                                : 100.0;
+    j["reachable_completeness_percent"] = r.reachable_targets > 0
+                                              ? 100.0 * static_cast<double>(r.reachable_inspected) /
+                                                    static_cast<double>(r.reachable_targets)
+                                              : 100.0;
     j["reachable_mission_time_s"] =
         r.reachable_mission_time >= 0 ? json(r.reachable_mission_time) : json(nullptr);
   } else {
@@ -70,24 +70,41 @@ std::string summary_json(const World& world, const MissionResult& r, const RunIn
   j["peak_u_mps2"] = s.peak_accel;
   j["peak_v_mps"] = s.peak_speed;
   j["min_surface_distance_m"] = finite_or(s.min_clearance, 0.0);
-  j["min_uav_separation_m"] = c.uav_count > 1 ? json(finite_or(s.min_separation, 0.0)) : json(nullptr);
+  j["min_uav_separation_m"] =
+      c.uav_count > 1 ? json(finite_or(s.min_separation, 0.0)) : json(nullptr);
   j["entered_object"] = s.entered_object;
   j["max_penetration_m"] = s.max_penetration;
   j["left_region"] = s.left_region;
-  j["violations"] = {{"clearance", s.clearance_violations},
-                     {"separation", s.separation_violations},
-                     {"speed", s.speed_violations},
-                     {"accel", s.accel_violations},
-                     {"region", s.region_violations},
-                     {"any", s.any_violation()}};
-  j["limits"] = {{"clearance_margin_m", c.clearance_margin}, {"separation_m", c.separation},
-                 {"v_max_mps", c.v_max}, {"a_max_mps2", c.a_max}};
+  j["violations"] = {{"clearance", s.clearance_violations}, {"separation", s.separation_violations},
+                     {"speed", s.speed_violations},         {"accel", s.accel_violations},
+                     {"region", s.region_violations},       {"any", s.any_violation()}};
+  j["limits"] = {{"clearance_margin_m", c.clearance_margin},
+                 {"separation_m", c.separation},
+                 {"v_max_mps", c.v_max},
+                 {"a_max_mps2", c.a_max}};
   j["path_length_m"] = r.path_length;
   j["radius_misses"] = r.radius_misses;
   j["messages"] = {{"positions_delivered", r.positions_delivered},
                    {"bitsets_delivered", r.bitsets_delivered},
                    {"bitset_words_delivered", r.bitset_words_delivered}};
   j["wall_time_s"] = info.wall_seconds;
+  if (!info.setup.empty()) {
+    json stages = json::array();
+    double total = 0.0;
+    for (const StageTime& st : info.setup) {
+      stages.push_back({{"stage", st.name},
+                        {"wall_s", st.wall_s},
+                        {"cpu_s", st.cpu_s},
+                        {"items", st.items},
+                        {"counts", st.counts}});
+      total += st.wall_s;
+    }
+    j["wall_setup"] = {
+        {"stages", stages},
+        {"total_wall_s", total},
+        {"peak_rss_mib_after_setup", static_cast<double>(info.peak_rss_kib_setup) / 1024.0},
+        {"peak_rss_mib_at_end", static_cast<double>(info.peak_rss_kib_end) / 1024.0}};
+  }
   if (!info.error.empty()) j["error"] = info.error;
   return j.dump(2) + "\n";
 }
@@ -164,7 +181,8 @@ void write_results(const std::filesystem::path& dir, const World& world, const M
     for (const Vec3& v : cell.polytope.vertices) verts.push_back(vec(v));
     jc["vertices"] = verts;
     json faces = json::array();
-    for (const PolytopeFace& f : cell.polytope.faces) faces.push_back({{"vertices", f.vertices}, {"source", f.source}});
+    for (const PolytopeFace& f : cell.polytope.faces)
+      faces.push_back({{"vertices", f.vertices}, {"source", f.source}});
     jc["faces"] = faces;
     cells.push_back(jc);
   }
@@ -172,7 +190,8 @@ void write_results(const std::filesystem::path& dir, const World& world, const M
 
   std::ostringstream off;
   off << "OFF\n" << world.mesh.vertices.size() << ' ' << world.mesh.faces.size() << " 0\n";
-  for (const Vec3& v : world.mesh.vertices) off << fmt(v.x()) << ' ' << fmt(v.y()) << ' ' << fmt(v.z()) << '\n';
+  for (const Vec3& v : world.mesh.vertices)
+    off << fmt(v.x()) << ' ' << fmt(v.y()) << ' ' << fmt(v.z()) << '\n';
   for (const auto& f : world.mesh.faces) off << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
   write_atomically(dir / "object.off", off.str());
 }

@@ -58,8 +58,19 @@ GraphPath ShortestPaths::path_to(int v) const {
 }
 
 RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
-                           std::span<const Vec3> projected, const RoutingOptions& options)
+                           std::span<const Vec3> projected, const RoutingOptions& options,
+                           SetupProgress* progress)
     : surface_(&surface), region_(region), opt_(options), targets_(projected.size()) {
+  // Progress: a stage per phase, advance() every 64 items (the reporter throttles its output).
+  const auto begin = [&](const char* name, std::size_t total) {
+    if (progress != nullptr) progress->begin(name, total);
+  };
+  const auto advance = [&](std::size_t done) {
+    if (progress != nullptr && done % 64 == 0) progress->advance(done);
+  };
+  const auto end = [&](const std::string& counts) {
+    if (progress != nullptr) progress->end(counts);
+  };
   if (!(opt_.clearance >= 0) || !(opt_.region_inset >= 0) || !(opt_.viewpoint_reach > 0) ||
       opt_.neighbours < 1 || !(opt_.lattice_spacing >= 0) || !(opt_.max_edge >= 0)) {
     throw InputError("RoutingGraph: options: value 'clearance " + std::to_string(opt_.clearance) +
@@ -105,7 +116,9 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
   nodes_.reserve(targets_);
   valid_.reserve(targets_);
   node_clear_.reserve(targets_);
+  begin("viewpoints", targets_);
   for (const Vec3& q : projected) {
+    advance(nodes_.size());
     const Vec3 c0 = inner_.clamp(q);
     bool found = false;
     for (const auto& [reach, clearance] : tiers) {
@@ -142,6 +155,8 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
     }
     valid_.push_back(found ? 1 : 0);
   }
+  end(std::to_string(std::count(valid_.begin(), valid_.end(), 1)) + " of " +
+      std::to_string(targets_) + " targets with a viewpoint");
 
   // Free-space lattice nodes (connectivity around and over the object).
   const Vec3 isz = inner_.size();
@@ -149,9 +164,11 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
   for (int k = 0; k < 3; ++k) {
     n[k] = std::max(1, static_cast<int>(std::lround(isz[k] / opt_.lattice_spacing)));
   }
+  begin("lattice", static_cast<std::size_t>(n.x()) * n.y() * n.z());
   for (int i = 0; i < n.x(); ++i)
     for (int j = 0; j < n.y(); ++j)
       for (int k = 0; k < n.z(); ++k) {
+        advance((static_cast<std::size_t>(i) * n.y() + j) * n.z() + k);
         const Vec3 x = inner_.lo + Vec3((i + 0.5) * isz.x() / n.x(), (j + 0.5) * isz.y() / n.y(),
                                         (k + 0.5) * isz.z() / n.z());
         if (feasible(x, opt_.clearance)) {
@@ -161,21 +178,29 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
         }
       }
 
+  end(std::to_string(nodes_.size() - targets_) + " of " +
+      std::to_string(static_cast<std::size_t>(n.x()) * n.y() * n.z()) + " lattice nodes free");
   build_grid();
 
   // Candidate edges: the k nearest valid nodes within max_edge of each valid node; each pair is
   // checked for clearance once.
   std::vector<std::pair<int, int>> pairs;
   const int nn = static_cast<int>(nodes_.size());
+  begin("edge candidates", nodes_.size());
   for (int v = 0; v < nn; ++v) {
+    advance(static_cast<std::size_t>(v));
     if (!valid_[static_cast<std::size_t>(v)]) continue;
     for (const int w : edge_candidates(v)) pairs.emplace_back(std::min(v, w), std::max(v, w));
   }
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  end(std::to_string(pairs.size()) + " candidate edges");
   std::vector<std::pair<int, int>> edges;
   edges.reserve(pairs.size());
+  begin("edges", pairs.size());
+  std::size_t checked = 0;
   for (const auto& [a, b] : pairs) {
+    advance(checked++);
     // An edge keeps the planning clearance, or (to a fallback viewpoint) that of its ends.
     const double need = std::min(node_clear_[static_cast<std::size_t>(a)],
                                  node_clear_[static_cast<std::size_t>(b)]) -
@@ -201,8 +226,14 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
     adj_target_[fill[ub]] = a;
     adj_length_[fill[ub]++] = len;
   }
-  drop_patchy();
+  end(std::to_string(edges.size()) + " of " + std::to_string(pairs.size()) +
+      " candidate edges clear");
+  begin("reachability", nodes_.size());
+  drop_patchy(progress);
   drop_enclosed();
+  end(std::to_string(targets_ - unreachable_count()) + " of " + std::to_string(targets_) +
+      " targets reachable (" + std::to_string(patchy_) + " patchy, " + std::to_string(enclosed_) +
+      " enclosed)");
 }
 
 std::vector<int> RoutingGraph::edge_candidates(int v) const {
@@ -235,7 +266,7 @@ std::vector<int> RoutingGraph::edge_candidates(int v) const {
   return out;
 }
 
-void RoutingGraph::drop_patchy() {
+void RoutingGraph::drop_patchy(SetupProgress* progress) {
   // A node with any inside-W point within kPatchRadius (26 directions, two radii) lies where the
   // inside test of an open mesh is patchy (a scan's interior, under walls that stop short of the
   // ground): the safety filter would keep braking there. Such nodes are dropped.
@@ -248,6 +279,7 @@ void RoutingGraph::drop_patchy() {
     return d;
   }();
   for (std::size_t v = 0; v < nodes_.size(); ++v) {
+    if (progress != nullptr && v % 64 == 0) progress->advance(v);
     if (!valid_[v]) continue;
     bool patchy = false;
     for (const double r : {0.5 * kPatchRadius, kPatchRadius}) {

@@ -12,6 +12,7 @@
 
 #include "uavinspect/box.hpp"
 #include "uavinspect/object_model.hpp"
+#include "uavinspect/progress.hpp"
 
 namespace uavinspect {
 
@@ -56,9 +57,10 @@ struct ShortestPaths {
 class RoutingGraph {
  public:
   /// Builds viewpoints for `projected` (one per target), the free-space lattice and the edges.
-  /// `surface` must outlive the graph. Throws InputError for non-positive options.
+  /// `surface` must outlive the graph. Throws InputError for non-positive options. `progress`
+  /// (optional) is told the stages viewpoints, lattice, edges and reachability with counts.
   RoutingGraph(const SurfaceDistance& surface, const Box& region, std::span<const Vec3> projected,
-               const RoutingOptions& options);
+               const RoutingOptions& options, SetupProgress* progress = nullptr);
 
   [[nodiscard]] const RoutingOptions& options() const { return opt_; }
   [[nodiscard]] std::size_t target_count() const { return targets_; }
@@ -119,7 +121,7 @@ class RoutingGraph {
   [[nodiscard]] std::vector<int> edge_candidates(int v) const;
   [[nodiscard]] std::vector<int> nodes_near(const Vec3& x, double radius, bool lattice_only) const;
   void drop_enclosed();
-  void drop_patchy();
+  void drop_patchy(SetupProgress* progress);
   void dijkstra(std::vector<double>& dist, std::vector<int>& parent) const;
   /// The two halves of sight_clear: clearance by sphere tracing, inside() samples every 0.5 m.
   [[nodiscard]] bool keeps_clearance(const Vec3& a, const Vec3& b, double clearance) const;

@@ -7,6 +7,7 @@
 
 #include "uavinspect/config.hpp"
 #include "uavinspect/object_model.hpp"
+#include "uavinspect/progress.hpp"
 #include "uavinspect/routing.hpp"
 #include "uavinspect/tour.hpp"
 
@@ -17,10 +18,10 @@ struct World {
   SurfaceMesh mesh;
   MeshReport mesh_report;
   TargetSet targets;
-  std::vector<Vec3> projected;        ///< qbar_l, Section V-B
+  std::vector<Vec3> projected;  ///< qbar_l, Section V-B
   std::unique_ptr<SurfaceDistance> surface;
-  std::vector<Vec3> starts;           ///< one per UAV
-  double inspection_radius = 0.0;     ///< eq. (13) as a distance [m]
+  std::vector<Vec3> starts;        ///< one per UAV
+  double inspection_radius = 0.0;  ///< eq. (13) as a distance [m]
   /// Routing graph of the goal-seeking laws (complete, greedy, centralised-tour; complete_law.hpp),
   /// built by build() for those laws: static map knowledge every agent derives identically.
   std::shared_ptr<const RoutingGraph> routing;
@@ -29,7 +30,10 @@ struct World {
 
   /// Loads the object, builds targets and projections, resolves start positions, and the
   /// routing graph (and tour) when the law needs them. Throws InputError for bad input.
-  static std::shared_ptr<const World> build(const ScenarioConfig& config);
+  /// `progress` (optional) is told each stage (object, targets, surface index, routing graph's
+  /// stages, tour) with its counts; it does not change the result.
+  static std::shared_ptr<const World> build(const ScenarioConfig& config,
+                                            SetupProgress* progress = nullptr);
 };
 
 }  // namespace uavinspect
