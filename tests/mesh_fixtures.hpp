@@ -1,10 +1,11 @@
 #pragma once
 // Small meshes with known geometry, shared by the object-model and surface-distance tests.
+#include <Eigen/Geometry>
 #include <array>
+#include <cmath>
+#include <numbers>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "uavinspect/object_model.hpp"
 
@@ -42,6 +43,49 @@ inline SurfaceMesh box_mesh(const Vec3& lo, const Vec3& hi) {
     m.faces.push_back({q[0], q[1], q[2]});
     m.faces.push_back({q[0], q[2], q[3]});
   }
+  return m;
+}
+
+// UV sphere of radius r about c (outward, counter-clockwise seen from outside) with `rings` x
+// `segments` quads; quads for which `drop(ring, segment)` is true are left out (holes).
+template <class Drop>
+inline SurfaceMesh sphere(const Vec3& c, double r, int rings, int segments, Drop drop) {
+  SurfaceMesh m;
+  for (int i = 0; i <= rings; ++i) {
+    const double th = std::numbers::pi * i / rings;
+    for (int j = 0; j < segments; ++j) {
+      const double ph = 2.0 * std::numbers::pi * j / segments;
+      m.vertices.push_back(
+          c + r * Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
+    }
+  }
+  const auto id = [&](int i, int j) { return i * segments + (j % segments); };
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      if (drop(i, j)) continue;
+      if (i > 0) m.faces.push_back({id(i, j), id(i + 1, j), id(i, j + 1)});
+      if (i + 1 < rings) m.faces.push_back({id(i, j + 1), id(i + 1, j), id(i + 1, j + 1)});
+    }
+  return m;
+}
+
+inline void append(SurfaceMesh& to, const SurfaceMesh& m) {
+  const int base = static_cast<int>(to.vertices.size());
+  to.vertices.insert(to.vertices.end(), m.vertices.begin(), m.vertices.end());
+  for (const auto& f : m.faces) to.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+}
+
+// A sphere with three holes of different sizes (a cap, a side window, a slot) and a second,
+// smaller sphere with one hole inside its bounding box's reach: ~12k triangles by default.
+inline SurfaceMesh holey_spheres(int rings = 60, int segments = 100) {
+  // The holes stay at the same places for any resolution (in units of the default's quads).
+  const double ri = rings / 60.0, sj = segments / 100.0;
+  SurfaceMesh m = sphere(Vec3(0, 0, 0), 10.0, rings, segments, [=](int i, int j) {
+    const double a = i / ri, b = j / sj;
+    return a < 6 || (a > 25 && a < 35 && b > 10 && b < 22) ||
+           (a > 40 && a < 43 && b > 50 && b < 80);
+  });
+  append(m, sphere(Vec3(14, 3, -2), 3.0, 20, 30, [](int i, int j) { return i > 14 && j < 8; }));
   return m;
 }
 

@@ -8,51 +8,15 @@
 #include <random>
 #include <vector>
 
+#include "mesh_fixtures.hpp"
 #include "uavinspect/object_model.hpp"
 #include "uavinspect/winding_tree.hpp"
 
 namespace uavinspect {
 namespace {
 
-// UV sphere of radius r about c (outward, counter-clockwise seen from outside) with `rings` x
-// `segments` quads; quads for which `drop(ring, segment)` is true are left out (holes).
-template <class Drop>
-SurfaceMesh sphere(const Vec3& c, double r, int rings, int segments, Drop drop) {
-  SurfaceMesh m;
-  for (int i = 0; i <= rings; ++i) {
-    const double th = std::numbers::pi * i / rings;
-    for (int j = 0; j < segments; ++j) {
-      const double ph = 2.0 * std::numbers::pi * j / segments;
-      m.vertices.push_back(
-          c + r * Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
-    }
-  }
-  const auto id = [&](int i, int j) { return i * segments + (j % segments); };
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      if (drop(i, j)) continue;
-      if (i > 0) m.faces.push_back({id(i, j), id(i + 1, j), id(i, j + 1)});
-      if (i + 1 < rings) m.faces.push_back({id(i, j + 1), id(i + 1, j), id(i + 1, j + 1)});
-    }
-  return m;
-}
-
-void append(SurfaceMesh& to, const SurfaceMesh& m) {
-  const int base = static_cast<int>(to.vertices.size());
-  to.vertices.insert(to.vertices.end(), m.vertices.begin(), m.vertices.end());
-  for (const auto& f : m.faces) to.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
-}
-
-// A sphere with three holes of different sizes (a cap, a side window, a slot) and a second,
-// smaller sphere with one hole inside its bounding box's reach: ~12k triangles.
-SurfaceMesh holey_spheres() {
-  SurfaceMesh m = sphere(Vec3(0, 0, 0), 10.0, 60, 100, [](int i, int j) {
-    return i < 6 || (i > 25 && i < 35 && j > 10 && j < 22) ||
-           (i > 40 && i < 43 && j > 50 && j < 80);
-  });
-  append(m, sphere(Vec3(14, 3, -2), 3.0, 20, 30, [](int i, int j) { return i > 14 && j < 8; }));
-  return m;
-}
+using test::holey_spheres;
+using test::sphere;
 
 struct Agreement {
   int checked = 0, agreed = 0, skipped = 0, inside = 0;
