@@ -1,0 +1,9 @@
+# Issue 12: the airborne lidar scan of that city block (libcgal-demo's data/meshes/b9.ply,
+# 22,300 points), reconstructed from all of its points with the core's advancing front. Run
+# scripts/fetch-structures first. Schema: docs/config.md.
+region: {min: [0, 0, 0], max: [150, 170, 50]}
+object: {point_cloud: ../data/b9-scan.ply, center_in_region: true, max_points: 22300}
+control: {law: complete}
+uavs:
+  start: [[10, 20, 15], [30, 9, 14], [40, 17, 10], [15, 30, 5], [25, 20, 10]]
+simulation: {dt: 0.05, time_limit: 400}
