@@ -23,6 +23,7 @@ uavinspect_test(test_control LIBS uavinspect_core)
 uavinspect_test(test_dynamics LIBS uavinspect_core)
 uavinspect_test(test_mission LIBS uavinspect_core nlohmann_json::nlohmann_json)
 uavinspect_test(test_complete_law LIBS uavinspect_core)
+uavinspect_test(test_routing LIBS uavinspect_core)
 # Runs the built uavinspect-plot (and gnuplot) on small results directories it makes with the core.
 uavinspect_test(test_plot LIBS uavinspect_core)
 add_dependencies(test_plot uavinspect-plot)
