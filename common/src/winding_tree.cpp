@@ -27,7 +27,7 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 /// A node is taken by its expansion first only when x is at least this many box diagonals away
 /// from its box (nearer ones are opened at once: their bounds would be refined anyway).
-constexpr double kFar = 0.5;
+constexpr double kFar = 1.0;
 
 Vec3 vector_area(const std::array<Vec3, 3>& t) { return 0.5 * (t[1] - t[0]).cross(t[2] - t[0]); }
 Vec3 centroid(const std::array<Vec3, 3>& t) { return (t[0] + t[1] + t[2]) / 3.0; }
