@@ -30,10 +30,12 @@ uavinspect_component(base DEPS Eigen3::Eigen)
 uavinspect_component(geometry SOURCES polytope.cpp voronoi.cpp DEPS uavinspect_base)
 # The density (12) and the cell integrals (11).
 uavinspect_component(density SOURCES density.cpp DEPS uavinspect_geometry)
-# The object model: meshes, point clouds, targets, surface distance. CGAL stays in the three
-# cgal_*.cpp files behind the CGAL-free object_model.hpp.
+# The object model: meshes, point clouds, targets, surface distance (with the winding-number
+# tree of winding_tree.cpp). CGAL stays in the three cgal_*.cpp files behind the CGAL-free
+# object_model.hpp.
 uavinspect_component(object
   SOURCES object_model.cpp cgal_mesh_io.cpp cgal_reconstruction.cpp cgal_surface_distance.cpp
+          winding_tree.cpp
   DEPS uavinspect_geometry PRIVATE_DEPS CGAL::CGAL)
 # The scenario schema: strict YAML in, YAML out.
 uavinspect_component(config SOURCES config.cpp config_writer.cpp text.cpp

@@ -1,4 +1,4 @@
-add_executable(uavinspect-sim uavinspect_sim.cpp)
+add_executable(uavinspect-sim uavinspect_sim.cpp setup_progress.cpp)
 target_link_libraries(uavinspect-sim PRIVATE uavinspect_mission uavinspect_process uavinspect_warnings)
 
 # Reading a results directory, for the tools that draw one (plot, view). Files only: it needs

@@ -9,6 +9,8 @@
 #include "uavinspect/process/app.hpp"
 #include "uavinspect/mission/mission.hpp"
 #include "uavinspect/recorder/results.hpp"
+#include "setup_progress.hpp"
+#include "uavinspect/recorder/results.hpp"
 
 int main(int argc, char** argv) {
   using namespace uavinspect;
@@ -21,8 +23,9 @@ int main(int argc, char** argv) {
   std::string clock = "auto";
   app.add_option("config", config_file, "scenario YAML (default: the embedded paper scenario)");
   app.add_option("-o,--out", out_dir, "results directory")->capture_default_str();
-  app.add_option("--stall-window", stall_window,
-                 "stop when nothing new was inspected for this long and every UAV is slow [s]; 0 = never")
+  app.add_option(
+         "--stall-window", stall_window,
+         "stop when nothing new was inspected for this long and every UAV is slow [s]; 0 = never")
       ->capture_default_str()
       ->check(uavinspect::process::non_negative_number());
   app.add_option("--faults", faults_text,
@@ -40,8 +43,17 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
+    StderrSetupProgress progress("uavinspect-sim");
+    const auto setup_start = std::chrono::steady_clock::now();
+    progress.begin("config", 0);
     const ScenarioConfig cfg = config_file.empty() ? default_scenario() : load_config(config_file);
-    const auto world = Scenario::build(cfg);
+    progress.end(cfg.source);
+    const auto world = Scenario::build(cfg, &progress);
+    const double setup_wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
+    const long setup_rss = peak_rss_kib();
+    std::fprintf(stderr, "uavinspect-sim: set-up: %.2f s wall, peak memory %.1f MiB\n", setup_wall,
+                 static_cast<double>(setup_rss) / 1024.0);
     std::fprintf(stderr, "uavinspect-sim: %s, %d UAVs, %zu targets, law %s, rule %s, dt %.4g s\n",
                  cfg.source.c_str(), cfg.uav_count, world->targets.size(), to_string(cfg.law),
                  to_string(cfg.inspection_rule), cfg.dt);
@@ -66,9 +78,15 @@ int main(int argc, char** argv) {
                                {"dropped", run.bus.dropped},    {"partitioned", run.bus.partitioned},
                                {"duplicated", run.bus.duplicated}};
     }
+    info.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    info.setup = progress.stages();
+    info.peak_rss_kib_setup = setup_rss;
+    info.peak_rss_kib_end = peak_rss_kib();
     write_results(out_dir, *world, r, info);
     std::string reachable;
-    if (r.reachable_targets >= 0 && r.reachable_targets < static_cast<std::int64_t>(r.target_time.size())) {
+    if (r.reachable_targets >= 0 &&
+        r.reachable_targets < static_cast<std::int64_t>(r.target_time.size())) {
       reachable = " (" + std::to_string(r.reachable_inspected) + " of the " +
                   std::to_string(r.reachable_targets) + " reachable targets)";
     }
@@ -84,8 +102,8 @@ int main(int argc, char** argv) {
                  100.0 * r.completeness, reachable.c_str(),
                  r.mission_time >= 0 ? std::to_string(r.mission_time).c_str() : "-", r.end_time,
                  r.stalled ? " (stalled)" : "", r.diverged ? " (diverged)" : "",
-                 r.safety.min_clearance, separation, r.safety.peak_accel,
-                 r.safety.peak_speed, info.wall_seconds, out_dir.c_str());
+                 r.safety.min_clearance, separation, r.safety.peak_accel, r.safety.peak_speed,
+                 info.wall_seconds, out_dir.c_str());
     return r.complete ? 0 : 3;
   } catch (const InputError& e) {
     std::fprintf(stderr, "uavinspect-sim: error: %s\n", e.what());

@@ -2,14 +2,24 @@
 /// @file results.hpp The results directory every runner writes (docs/results-format.md):
 /// summary.json, timeseries.csv, targets.csv, facets.csv, cells_t0.json, cells_series.json,
 /// object.off.
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "uavinspect/recorder/recorder.hpp"
 
 namespace uavinspect {
+
+/// One set-up stage as timed by the caller (wall clock: these figures differ run to run).
+struct StageTime {
+  std::string name;
+  double wall_s = 0.0, cpu_s = 0.0;  ///< [s] wall and process CPU (user + system) time
+  std::size_t items = 0;             ///< work items of the stage (0: a single step)
+  std::string counts;                ///< what it produced, as reported
+};
 
 struct RunInfo {
   std::string runner = "in-process";  ///< or "distributed-lockstep", "distributed-realtime"
@@ -19,6 +29,11 @@ struct RunInfo {
   /// (summary.json "network"; left out when empty, so an ideal run's summary is unchanged).
   std::string network;
   std::map<std::string, std::int64_t> network_counters;
+  /// Set-up stages (Scenario::build) as the caller timed them, and the peak resident memory
+  /// (getrusage ru_maxrss) after set-up and at the end [KiB]; written to summary.json under
+  /// "wall_setup" (machine-dependent, like wall_time_s) when `setup` is not empty.
+  std::vector<StageTime> setup;
+  long peak_rss_kib_setup = 0, peak_rss_kib_end = 0;
 };
 
 /// Writes every file of the results directory (created if missing). Each file is written to a
