@@ -142,7 +142,9 @@ TEST(Mission, ResultsDirectoryHasEveryFileAndTheSummaryFields) {
   const MissionResult r = run_mission(world);
   const auto dir = std::filesystem::path(UAVINSPECT_BINARY_DIR) / "test-results" / "files";
   std::filesystem::remove_all(dir);
-  write_results(dir, *world, r, RunInfo{"in-process", 1.5, "", {}, 0, 0});
+  RunInfo info;
+  info.wall_seconds = 1.5;
+  write_results(dir, *world, r, info);
   const auto j = nlohmann::json::parse(slurp(dir / "summary.json"));
   for (const char* key : {"completeness_percent", "mission_time_s", "stalled", "peak_u_mps2",
                           "peak_v_mps", "min_surface_distance_m", "min_uav_separation_m",
