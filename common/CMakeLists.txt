@@ -63,5 +63,5 @@ uavinspect_component(world_core SOURCES world_core.cpp DEPS uavinspect_recorder)
 uavinspect_component(mission SOURCES mission.cpp DEPS uavinspect_agent_node uavinspect_world_core)
 # What every binary shares: the command line (errors exit 2), the log (spdlog), signals in a
 # thread, and run_app(). Outside the core's order: the core never logs and never sees argv.
-uavinspect_component(process SOURCES app.cpp log.cpp signals.cpp
+uavinspect_component(process SOURCES app.cpp command.cpp log.cpp signals.cpp
   DEPS uavinspect_base spdlog::spdlog CLI11::CLI11 Threads::Threads)

@@ -1,5 +1,6 @@
-add_executable(uavinspect-sim uavinspect_sim.cpp)
-target_link_libraries(uavinspect-sim PRIVATE uavinspect_mission uavinspect_process uavinspect_warnings)
+# The tools: `uavinspect sim|plot|view` (launcher/) and their aliases uavinspect-sim,
+# uavinspect-plot, uavinspect-view call the same Command of each (commands.hpp), so each option
+# list and each tool's logic exists once.
 
 # Reading a results directory, for the tools that draw one (plot, view). Files only: it needs
 # the base's headers (uavinspect::InputError) but links none of the core's libraries.
@@ -8,11 +9,27 @@ target_include_directories(uavinspect_run_files PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(uavinspect_run_files PUBLIC uavinspect_base nlohmann_json::nlohmann_json
                       PRIVATE uavinspect_warnings)
 
-# Figures from results directories (docs/figures.md).
-add_executable(uavinspect-plot uavinspect_plot.cpp)
-target_link_libraries(uavinspect-plot PRIVATE uavinspect_run_files uavinspect_process uavinspect_warnings)
-
-# The 3D viewer: one self-contained HTML page per results directory (docs/viewer.md).
+# The 3D viewer's library (docs/viewer.md): the page, for a results directory or a live run.
 add_subdirectory(viewer)
-add_executable(uavinspect-view uavinspect_view.cpp)
-target_link_libraries(uavinspect-view PRIVATE uavinspect_viewer uavinspect_process uavinspect_warnings)
+
+# The three commands (a library each, so a binary links only what it runs).
+add_library(uavinspect_sim_command STATIC sim_command.cpp)
+target_include_directories(uavinspect_sim_command PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(uavinspect_sim_command PUBLIC uavinspect_process
+                      PRIVATE uavinspect_mission uavinspect_warnings)
+# Figures from results directories (docs/figures.md).
+add_library(uavinspect_plot_command STATIC plot_command.cpp)
+target_include_directories(uavinspect_plot_command PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(uavinspect_plot_command PUBLIC uavinspect_process
+                      PRIVATE uavinspect_run_files uavinspect_warnings)
+add_library(uavinspect_view_command STATIC view_command.cpp)
+target_include_directories(uavinspect_view_command PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(uavinspect_view_command PUBLIC uavinspect_process
+                      PRIVATE uavinspect_viewer uavinspect_warnings)
+
+# The aliases: one main() (alias_main.cpp) compiled once per command.
+foreach(tool sim plot view)
+  add_executable(uavinspect-${tool} alias_main.cpp)
+  target_compile_definitions(uavinspect-${tool} PRIVATE UAVINSPECT_COMMAND=${tool}_command)
+  target_link_libraries(uavinspect-${tool} PRIVATE uavinspect_${tool}_command uavinspect_warnings)
+endforeach()

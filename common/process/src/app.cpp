@@ -8,27 +8,44 @@ namespace uavinspect::process {
 
 namespace {
 
-CLI::Validator number_check(bool allow_zero) {
-  const char* expected = allow_zero ? "a number >= 0" : "a number > 0";
+/// A validator of one value: `parse(text, used)` reads it (throwing on no number) and sets how
+/// many characters it used; `ok` judges it. Message: "value 'x': expected EXPECTED".
+template <class T, class Parse, class Ok>
+CLI::Validator value_check(const std::string& expected, const std::string& name, Parse parse,
+                           Ok ok) {
   return CLI::Validator(
-      [allow_zero, expected](std::string& text) -> std::string {
+      [expected, parse, ok](std::string& text) -> std::string {
         std::size_t used = 0;
-        double v = 0.0;
+        T v{};
         try {
-          v = std::stod(text, &used);
+          v = parse(text, used);
         } catch (const std::exception&) {
           used = 0;
         }
-        const bool ok = used == text.size() && std::isfinite(v) && (allow_zero ? v >= 0 : v > 0);
-        return ok ? std::string() : "value '" + text + "': expected " + expected;
+        const bool good = !text.empty() && used == text.size() && ok(v);
+        return good ? std::string() : "value '" + text + "': expected " + expected;
       },
-      allow_zero ? "NUMBER >= 0" : "NUMBER > 0");
+      name);
+}
+
+CLI::Validator number_check(bool allow_zero) {
+  return value_check<double>(
+      allow_zero ? "a number >= 0" : "a number > 0", allow_zero ? "NUMBER >= 0" : "NUMBER > 0",
+      [](const std::string& t, std::size_t& used) { return std::stod(t, &used); },
+      [allow_zero](double v) { return std::isfinite(v) && (allow_zero ? v >= 0 : v > 0); });
 }
 
 }  // namespace
 
 CLI::Validator positive_number() { return number_check(false); }
 CLI::Validator non_negative_number() { return number_check(true); }
+
+CLI::Validator integer_at_least(long lo) {
+  return value_check<long>(
+      "an integer >= " + std::to_string(lo), "INTEGER >= " + std::to_string(lo),
+      [](const std::string& t, std::size_t& used) { return std::stol(t, &used); },
+      [lo](long v) { return v >= lo; });
+}
 
 void add_log_level(CLI::App& app, std::string& level) {
   app.add_option("--log-level", level, std::string("log level: ") + log::kLevels)
@@ -49,7 +66,13 @@ std::optional<int> parse(CLI::App& app, int argc, char** argv, const std::string
     std::fputs((app.version() + "\n").c_str(), stdout);
     return 0;
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "%s: error: %s (run %s --help)\n", prog.c_str(), e.what(), prog.c_str());
+    // The help to read is the subcommand's, when one was named ("uavinspect run --help").
+    std::string help = prog;
+    for (const CLI::App* a = &app; !a->get_subcommands().empty();) {
+      a = a->get_subcommands().front();
+      help += " " + a->get_name();
+    }
+    std::fprintf(stderr, "%s: error: %s (run %s --help)\n", prog.c_str(), e.what(), help.c_str());
     return kExitInput;
   }
   return std::nullopt;

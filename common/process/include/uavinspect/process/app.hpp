@@ -3,7 +3,6 @@
 /// line, the log, signals handled in a thread, and one way to run an application object and map
 /// its outcome to an exit code.
 #include <CLI/CLI.hpp>
-
 #include <atomic>
 #include <memory>
 #include <optional>
@@ -26,10 +25,12 @@ void add_log_level(CLI::App& app, std::string& level);
 /// Option checks whose messages read like the config's: "value 'x': expected a number > 0".
 CLI::Validator positive_number();
 CLI::Validator non_negative_number();
+/// "value 'x': expected an integer >= lo".
+CLI::Validator integer_at_least(long lo);
 
 /// Parses the command line. Returns nothing when the program should go on; 0 after --help; 2
-/// after a bad command line, with one line "PROG: error: ... (run PROG --help)" on stderr (CLI11's
-/// own codes, 104-109, are not the documented ones).
+/// after a bad command line, with one line "PROG: error: ... (run PROG [SUBCOMMAND] --help)" on
+/// stderr (CLI11's own codes, 104-109, are not the documented ones).
 std::optional<int> parse(CLI::App& app, int argc, char** argv, const std::string& prog);
 
 /// Runs an application: `App(options)` is made after the signal thread exists (so every later

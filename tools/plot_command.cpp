@@ -1,8 +1,8 @@
-// uavinspect-plot: turns results directories (docs/architecture.md "Results directory", written by
-// common/src/results.cpp) into PNG figures like the paper's Figs. 3-6 (Section VI), drawn by
-// gnuplot. For every figure it writes NAME.gp and the NAME*.dat files it reads next to NAME.png,
-// so a user can restyle a figure and redraw it with `gnuplot NAME.gp` in that folder.
-// docs/figures.md describes every figure.
+// `uavinspect plot` (alias uavinspect-plot): turns results directories (docs/architecture.md
+// "Results directory", written by common/src/results.cpp) into PNG figures like the paper's Figs.
+// 3-6 (Section VI), drawn by gnuplot. For every figure it writes NAME.gp and the NAME*.dat files it
+// reads next to NAME.png, so a user can restyle a figure and redraw it with `gnuplot NAME.gp` in
+// that folder. docs/figures.md describes every figure.
 //
 // A missing or malformed results file is an InputError naming the file, the line or key, the
 // value and what was expected (exit 2); a gnuplot failure exits 1 with gnuplot's message.
@@ -31,9 +31,10 @@
 #include <string_view>
 #include <vector>
 
-#include "uavinspect/process/app.hpp"
+#include "commands.hpp"
 #include "run_files.hpp"
 #include "uavinspect/base/types.hpp"
+#include "uavinspect/process/app.hpp"
 
 namespace {
 
@@ -166,8 +167,8 @@ void render(Figure& fig, const std::string& gnuplot) {
   if (!ok) {
     const std::string how = WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
                                               : "signal " + std::to_string(WTERMSIG(status));
-    throw std::runtime_error("gnuplot '" + gnuplot + "' failed on " + (fig.dir() / script).string() +
-                             " (" + how + "): " + messages);
+    throw std::runtime_error("gnuplot '" + gnuplot + "' failed on " +
+                             (fig.dir() / script).string() + " (" + how + "): " + messages);
   }
   if (!fs::is_regular_file(png, ec) || fs::file_size(png, ec) == 0) {
     throw std::runtime_error("gnuplot ran " + (fig.dir() / script).string() + " but wrote no " +
@@ -182,7 +183,8 @@ void render(Figure& fig, const std::string& gnuplot) {
 // --- data helpers ---------------------------------------------------------------------------
 
 /// Polygons for `with polygons`: vertices one per line, a blank line after each polygon.
-std::string polygons(const std::vector<P3>& vertices, const std::vector<std::vector<std::size_t>>& faces) {
+std::string polygons(const std::vector<P3>& vertices,
+                     const std::vector<std::vector<std::size_t>>& faces) {
   std::string out;
   for (const auto& f : faces) {
     for (std::size_t id : f) out += pt(vertices[id]) + '\n';
@@ -246,7 +248,8 @@ void setup_3d(std::ostringstream& gp, const Run& r, const Style3D& v, bool edges
      << "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset zlabel 'z [m]' rotate parallel\n"
      << "set ztics " << num(std::max(5.0, std::round((r.hi[2] - r.lo[2]) / 20) * 10)) << "\n"
      << "set grid x y z lc rgb '#dddddd'\n"
-     << (edges ? "set pm3d depthorder border lc rgb '#6e6e6e' lw 0.5\n" : "set pm3d depthorder noborder\n")
+     << (edges ? "set pm3d depthorder border lc rgb '#6e6e6e' lw 0.5\n"
+               : "set pm3d depthorder noborder\n")
      << "unset colorbox\n"
      << "unset key\n";
 }
@@ -279,7 +282,8 @@ void key_panel(std::ostringstream& gp, const std::string& entries) {
      << "unset border\nunset tics\nunset grid\nunset xlabel\nunset ylabel\nunset title\n"
      << "set xrange [0:1]\nset yrange [0:1]\n"
      << "set key inside left center vertical Left reverse samplen 2\n"
-     << "plot 2 lc rgb 'white' notitle, \\\n  " << entries << "\n";  // y = 2: outside, draws nothing
+     << "plot 2 lc rgb 'white' notitle, \\\n  " << entries
+     << "\n";  // y = 2: outside, draws nothing
 }
 
 std::string run_title(const Run& r) {
@@ -297,7 +301,8 @@ void fig3(const Run& r, const fs::path& out, const std::string& gnuplot) {
   std::string cells, edges, uavs;
   for (std::size_t i = 0; i < r.cells.size(); ++i) {
     const Cell& c = r.cells[i];
-    cells += "# faces of the cell of UAV " + std::to_string(i) + "\n" + polygons(c.vertices, c.faces) + "\n";
+    cells += "# faces of the cell of UAV " + std::to_string(i) + "\n" +
+             polygons(c.vertices, c.faces) + "\n";
     edges += "# edges of the cell of UAV " + std::to_string(i) + " (closed loops)\n";
     for (const auto& f : c.faces) {
       for (std::size_t id : f) edges += pt(c.vertices[id]) + '\n';
@@ -314,14 +319,17 @@ void fig3(const Run& r, const fs::path& out, const std::string& gnuplot) {
   for (std::size_t i = 0; i < r.cells.size(); ++i) {
     gp << ", \\\n  " << fc << " index " << i << " with polygons fs transparent solid 0.07 fc rgb '"
        << colour(i) << "' notitle";
-    gp << ", \\\n  " << fe << " index " << i << " with lines lw 1.3 lc rgb '" << colour(i) << "' notitle";
+    gp << ", \\\n  " << fe << " index " << i << " with lines lw 1.3 lc rgb '" << colour(i)
+       << "' notitle";
   }
-  gp << ", \\\n  " << ft << " with points pt 6 ps 0.9 lw 1.2 lc rgb '" << kTargetColour << "' notitle";
+  gp << ", \\\n  " << ft << " with points pt 6 ps 0.9 lw 1.2 lc rgb '" << kTargetColour
+     << "' notitle";
   for (std::size_t i = 0; i < r.cells.size(); ++i) {
     gp << ", \\\n  " << fu << " every ::" << i << "::" << i << " with points pt 7 ps 2.2 lc rgb '"
        << colour(i) << "' notitle";
   }
-  gp << ", \\\n  " << fu << " using 1:2:3:(sprintf('%d', $4)) with labels offset 1.6,1.0 font ',11' "
+  gp << ", \\\n  " << fu
+     << " using 1:2:3:(sprintf('%d', $4)) with labels offset 1.6,1.0 font ',11' "
      << "notitle\n";
   std::string keys = object_key();
   for (std::size_t i = 0; i < r.cells.size() && r.cells.size() <= 10; ++i) {
@@ -340,8 +348,8 @@ void fig3(const Run& r, const fs::path& out, const std::string& gnuplot) {
 void fig4a(const Run& r, const fs::path& out, const std::string& gnuplot) {
   Figure fig(out, "fig4a_targets_projections", 1400, 900, r.dir.string());
   auto& gp = fig.gp();
-  begin_panels(gp, "Targets q and their projections q̄ = q + d·n (" + std::to_string(r.targets.size()) +
-                       " targets)");
+  begin_panels(gp, "Targets q and their projections q̄ = q + d·n (" +
+                       std::to_string(r.targets.size()) + " targets)");
   setup_3d(gp, r, {62, 30}, mesh_edges(r));
   std::string t;
   std::size_t unreachable = 0;
@@ -353,22 +361,27 @@ void fig4a(const Run& r, const fs::path& out, const std::string& gnuplot) {
   const std::string f =
       fig.data("targets", "# x y z px py pz is_facet_centre reachable_or_not_known\n" + t);
   gp << "splot " << object_clause(fig, r, 0.3) << ", \\\n  " << f
-     << " using 1:2:3:($4-$1):($5-$2):($6-$3) with vectors nohead lc rgb '#9e9e9e' lw 0.7 notitle, \\\n  "
-     << f << " using 1:2:3 with points pt 6 ps 0.9 lw 1.2 lc rgb '" << kTargetColour << "' notitle, \\\n  "
-     << f << " using 4:5:($8 > 0 ? $6 : NaN) with points pt 7 ps 0.6 lc rgb '" << kProjectionColour
+     << " using 1:2:3:($4-$1):($5-$2):($6-$3) with vectors nohead lc rgb '#9e9e9e' lw 0.7 notitle, "
+        "\\\n  "
+     << f << " using 1:2:3 with points pt 6 ps 0.9 lw 1.2 lc rgb '" << kTargetColour
+     << "' notitle, \\\n  " << f
+     << " using 4:5:($8 > 0 ? $6 : NaN) with points pt 7 ps 0.6 lc rgb '" << kProjectionColour
      << "' notitle";
   if (unreachable > 0) {
-    gp << ", \\\n  " << f << " using 4:5:($8 > 0 ? NaN : $6) with points pt 2 ps 0.9 lw 1.5 lc rgb '"
+    gp << ", \\\n  " << f
+       << " using 4:5:($8 > 0 ? NaN : $6) with points pt 2 ps 0.9 lw 1.5 lc rgb '"
        << kUnreachableColour << "' notitle";
   }
   gp << '\n';
-  std::string keys = object_key() + ", \\\n  keyentry with points pt 6 ps 0.9 lw 1.2 lc rgb '" +
-                     kTargetColour + "' title 'targets q', \\\n  keyentry with points pt 7 ps 0.6 lc rgb '" +
-                     kProjectionColour + "' title 'projections q̄', \\\n  "
-                     "keyentry with lines lc rgb '#9e9e9e' lw 0.7 title 'q to q̄'";
+  std::string keys =
+      object_key() + ", \\\n  keyentry with points pt 6 ps 0.9 lw 1.2 lc rgb '" + kTargetColour +
+      "' title 'targets q', \\\n  keyentry with points pt 7 ps 0.6 lc rgb '" + kProjectionColour +
+      "' title 'projections q̄', \\\n  "
+      "keyentry with lines lc rgb '#9e9e9e' lw 0.7 title 'q to q̄'";
   if (unreachable > 0) {
-    keys += ", \\\n  keyentry with points pt 2 ps 0.9 lw 1.5 lc rgb '" + std::string(kUnreachableColour) +
-            "' title " + quoted("unreachable: " + std::to_string(unreachable));
+    keys += ", \\\n  keyentry with points pt 2 ps 0.9 lw 1.5 lc rgb '" +
+            std::string(kUnreachableColour) + "' title " +
+            quoted("unreachable: " + std::to_string(unreachable));
   }
   key_panel(gp, keys);
   gp << "unset multiplot\n";
@@ -389,10 +402,13 @@ std::string marker_blocks(const Run& r, std::size_t last) {
 std::string uav_keys(std::size_t n, const std::string& end_name) {
   std::string keys;
   for (std::size_t i = 0; i < n && n <= 10; ++i) {
-    keys += "keyentry with lines lw 2 lc rgb '" + colour(i) + "' title 'UAV " + std::to_string(i) + "', \\\n  ";
+    keys += "keyentry with lines lw 2 lc rgb '" + colour(i) + "' title 'UAV " + std::to_string(i) +
+            "', \\\n  ";
   }
-  return keys + "keyentry with points pt 7 ps 1.6 lc rgb 'black' title 'start', \\\n  "
-                "keyentry with points pt 9 ps 1.9 lc rgb 'black' title " + quoted(end_name);
+  return keys +
+         "keyentry with points pt 7 ps 1.6 lc rgb 'black' title 'start', \\\n  "
+         "keyentry with points pt 9 ps 1.9 lc rgb 'black' title " +
+         quoted(end_name);
 }
 
 /// Each UAV's trajectory (traj: `index i`, columns `cols`), a ● at its first row and a ▲ at its
@@ -416,8 +432,8 @@ void fig4b(const Run& r, const fs::path& out, const std::string& gnuplot) {
   Figure fig(out, "fig4b_trajectories", 1400, 900, r.dir.string());
   auto& gp = fig.gp();
   const std::size_t last = r.series.t.size() - 1;
-  begin_panels(gp, "UAV trajectories, 0 to " + num(std::round(r.series.t[last] * 10) / 10) + " s (" +
-                       run_title(r) + ")");
+  begin_panels(gp, "UAV trajectories, 0 to " + num(std::round(r.series.t[last] * 10) / 10) +
+                       " s (" + run_title(r) + ")");
   setup_3d(gp, r, {62, 30}, mesh_edges(r));
   const std::string traj = fig.data("traj", trajectories(r, last));
   const std::string marks = fig.data("markers", marker_blocks(r, last));
@@ -469,22 +485,28 @@ void fig4d(const Run& r, const fs::path& out, const std::string& gnuplot) {
   const std::string traj = fig.data("traj", trajectories(r, last));
   const std::string marks = fig.data("markers", marker_blocks(r, last));
   const std::string obj = fig.data("object", polygons(r.mesh.vertices, r.mesh.faces));
-  gp << "set multiplot title " << quoted("Complete trajectories (" + run_title(r) + "): top and front views") << "\n"
+  gp << "set multiplot title "
+     << quoted("Complete trajectories (" + run_title(r) + "): top and front views") << "\n"
      << "set grid lc rgb '#dddddd'\n"
      << "set key inside right top samplen 2 opaque box\n"
      << "set lmargin at screen " << sx(left) << "\nset rmargin at screen " << sx(left + pw) << "\n"
      << "set xrange [" << num(r.lo[0]) << ":" << num(r.hi[0]) << "]\nset xlabel 'x [m]'\n";
   // Top view.
   const double top_b = below + front_h + gap + below;
-  gp << "set bmargin at screen " << sy(top_b) << "\nset tmargin at screen " << sy(top_b + top_h) << "\n"
+  gp << "set bmargin at screen " << sy(top_b) << "\nset tmargin at screen " << sy(top_b + top_h)
+     << "\n"
      << "set yrange [" << num(r.lo[1]) << ":" << num(r.hi[1]) << "]\nset ylabel 'y [m]'\n"
-     << "plot " << obj << " using 1:2 with polygons fs transparent solid 0.15 noborder fc rgb '#9e9e9e' notitle";
+     << "plot " << obj
+     << " using 1:2 with polygons fs transparent solid 0.15 noborder fc rgb '#9e9e9e' notitle";
   trajectory_clauses(gp, r, traj, marks, "2:3", "1:2");
-  gp << ", \\\n  " << box_key("object W", "#9e9e9e", 0.3) << ", \\\n  " << uav_keys(r.series.p.size(), "end") << "\n";
+  gp << ", \\\n  " << box_key("object W", "#9e9e9e", 0.3) << ", \\\n  "
+     << uav_keys(r.series.p.size(), "end") << "\n";
   // Front view.
-  gp << "unset key\nset bmargin at screen " << sy(below) << "\nset tmargin at screen " << sy(below + front_h) << "\n"
+  gp << "unset key\nset bmargin at screen " << sy(below) << "\nset tmargin at screen "
+     << sy(below + front_h) << "\n"
      << "set yrange [" << num(r.lo[2]) << ":" << num(r.hi[2]) << "]\nset ylabel 'z [m]'\n"
-     << "plot " << obj << " using 1:3 with polygons fs transparent solid 0.15 noborder fc rgb '#9e9e9e' notitle";
+     << "plot " << obj
+     << " using 1:3 with polygons fs transparent solid 0.15 noborder fc rgb '#9e9e9e' notitle";
   trajectory_clauses(gp, r, traj, marks, "2:4", "1:3");
   gp << "\nunset multiplot\n";
   render(fig, gnuplot);
@@ -497,7 +519,6 @@ const std::array<Style3D, 2> kTwoViews{{{60, 30, 1.3}, {60, 210, 1.3}}};
 void panel(std::ostringstream& gp, std::size_t v) {
   gp << "set origin " << (v == 0 ? "0.01" : "0.425") << ",0\nset size 0.415,0.95\n";
 }
-
 
 // Fig. 4c: inspected and uninspected facets at time T, with the trajectories up to T.
 void fig4c(const Run& r, const fs::path& out, double T, const std::string& gnuplot) {
@@ -516,13 +537,18 @@ void fig4c(const Run& r, const fs::path& out, double T, const std::string& gnupl
   }
   if (done.empty()) done = "NaN NaN NaN\n";
   if (todo.empty()) todo = "NaN NaN NaN\n";
-  const std::string fd = fig.data("inspected", "# facets inspected by t = " + num(T) + " s\n" + done);
-  const std::string fu = fig.data("uninspected", "# facets not inspected by t = " + num(T) + " s\n" + todo);
+  const std::string fd =
+      fig.data("inspected", "# facets inspected by t = " + num(T) + " s\n" + done);
+  const std::string fu =
+      fig.data("uninspected", "# facets not inspected by t = " + num(T) + " s\n" + todo);
   const std::string traj = fig.data("traj", trajectories(r, last));
   const std::string marks = fig.data("markers", marker_blocks(r, last));
-  const double pct = r.facets.empty() ? 0.0 : 100.0 * static_cast<double>(count) / static_cast<double>(r.facets.size());
+  const double pct =
+      r.facets.empty() ? 0.0
+                       : 100.0 * static_cast<double>(count) / static_cast<double>(r.facets.size());
   char head[256];
-  std::snprintf(head, sizeof head, "t = %.1f s: %zu of %zu facets inspected (%.0f %%), trajectories up to t",
+  std::snprintf(head, sizeof head,
+                "t = %.1f s: %zu of %zu facets inspected (%.0f %%), trajectories up to t",
                 r.series.t[last], count, r.facets.size(), pct);
   gp << "set multiplot title " << quoted(head) << "\n";
   for (std::size_t v = 0; v < kTwoViews.size(); ++v) {
@@ -561,20 +587,27 @@ void fig4e(const Run& r, const fs::path& out, const std::string& gnuplot) {
       never += facet_polygon(r, f);
     }
   }
-  if (timed.empty()) timed = "NaN NaN NaN NaN\nNaN NaN NaN NaN\n\nNaN NaN NaN NaN\nNaN NaN NaN NaN\n";
+  if (timed.empty())
+    timed = "NaN NaN NaN NaN\nNaN NaN NaN NaN\n\nNaN NaN NaN NaN\nNaN NaN NaN NaN\n";
   if (never.empty()) never = "NaN NaN NaN\n";
-  const std::string ft = fig.data("timed", "# x y z inspection_time; one 2x2 pm3d grid per facet\n" + timed);
+  const std::string ft =
+      fig.data("timed", "# x y z inspection_time; one 2x2 pm3d grid per facet\n" + timed);
   const std::string fn = fig.data("never", "# facets never inspected\n" + never);
   char head[200];
-  std::snprintf(head, sizeof head, "Facet inspection times (%zu of %zu facets inspected; grey: never)", done, r.facets.size());
+  std::snprintf(head, sizeof head,
+                "Facet inspection times (%zu of %zu facets inspected; grey: never)", done,
+                r.facets.size());
   gp << "set multiplot title " << quoted(head) << "\n"
-     << "set palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', 1 '#fde725')\n"
+     << "set palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', 1 "
+        "'#fde725')\n"
      << "set cbrange [0:" << num(tmax > 0 ? tmax : 1.0) << "]\n"
      << "set pm3d corners2color c1\n";
   for (std::size_t v = 0; v < kTwoViews.size(); ++v) {
     panel(gp, v);
     setup_3d(gp, r, kTwoViews[v], mesh_edges(r));
-    if (v == 1) gp << "set colorbox vertical user origin 0.9,0.25 size 0.012,0.5\nset cblabel 'inspection time [s]'\n";
+    if (v == 1)
+      gp << "set colorbox vertical user origin 0.9,0.25 size 0.012,0.5\nset cblabel 'inspection "
+            "time [s]'\n";
     gp << "unset key\n"
        << "splot " << ft << " using 1:2:3:4 with pm3d notitle, \\\n  " << fn
        << " with polygons fs solid 1 fc rgb '" << kNeverColour << "' notitle\n";
@@ -605,7 +638,8 @@ void fig4f(const Run& r, const fs::path& out, const std::string& gnuplot) {
      << "set key outside right top samplen 2\n";
   const char* names[] = {"u_x [m/s²]", "u_y [m/s²]", "u_z [m/s²]", "|u| [m/s²]"};
   for (int c = 0; c < 4; ++c) {
-    gp << "set ylabel '" << names[c] << "'\n" << (c == 3 ? "set xlabel 't [s]'\n" : "unset xlabel\n");
+    gp << "set ylabel '" << names[c] << "'\n"
+       << (c == 3 ? "set xlabel 't [s]'\n" : "unset xlabel\n");
     if (c == 1) gp << "unset key\n";
     gp << "plot ";
     for (std::size_t i = 0; i < n; ++i) {
@@ -624,10 +658,12 @@ std::string tf_text(const Run& r) {
   if (r.summary.complete && r.summary.mission_time) {
     std::snprintf(buf, sizeof buf, "t_f = %.1f s, 100 %%", *r.summary.mission_time);
   } else if (r.summary.mission_time) {
-    std::snprintf(buf, sizeof buf, "%.1f %% (last inspection at %.1f s%s)", r.summary.completeness_percent,
-                  *r.summary.mission_time, r.summary.stalled ? ", stalled" : "");
+    std::snprintf(buf, sizeof buf, "%.1f %% (last inspection at %.1f s%s)",
+                  r.summary.completeness_percent, *r.summary.mission_time,
+                  r.summary.stalled ? ", stalled" : "");
   } else {
-    std::snprintf(buf, sizeof buf, "%.1f %%%s", r.summary.completeness_percent, r.summary.stalled ? ", stalled" : "");
+    std::snprintf(buf, sizeof buf, "%.1f %%%s", r.summary.completeness_percent,
+                  r.summary.stalled ? ", stalled" : "");
   }
   return buf;
 }
@@ -645,9 +681,10 @@ void comparisons(const std::vector<Run>& runs, const fs::path& out, const std::s
     // The run stops at the step whose inspection completes it, before that step is recorded:
     // close the completeness line with summary.json's final value at end_time_s (H unknown).
     const Summary& sum = runs[k].summary;
-    if (sum.end_time >= s.t.back() && std::abs(sum.completeness_percent - 100.0 * s.completeness.back()) > 1e-9) {
-      d += "# final state (summary.json end_time_s, completeness_percent)\n" + num(sum.end_time) + ' ' +
-           num(sum.completeness_percent) + " NaN\n";
+    if (sum.end_time >= s.t.back() &&
+        std::abs(sum.completeness_percent - 100.0 * s.completeness.back()) > 1e-9) {
+      d += "# final state (summary.json end_time_s, completeness_percent)\n" + num(sum.end_time) +
+           ' ' + num(sum.completeness_percent) + " NaN\n";
     }
     const std::string file = "series_run" + std::to_string(k) + ".dat";
     write_file(out / file, d);
@@ -659,11 +696,12 @@ void comparisons(const std::vector<Run>& runs, const fs::path& out, const std::s
       "|---|---|---|---|---|---|---|---|---|\n";
   for (const Run& r : runs) {
     char row[512];
-    std::snprintf(row, sizeof row, "| %s | %s | %d | %s | %s | %.1f | %s | %.2f | %s |\n", r.dir.string().c_str(),
-                  r.label.c_str(), r.summary.uav_count, r.summary.law.c_str(), r.summary.complete ? "yes" : "no",
-                  r.summary.completeness_percent,
-                  r.summary.mission_time ? num(std::round(*r.summary.mission_time * 100) / 100).c_str() : "-",
-                  r.summary.end_time, r.summary.stalled ? "yes" : "no");
+    std::snprintf(
+        row, sizeof row, "| %s | %s | %d | %s | %s | %.1f | %s | %.2f | %s |\n",
+        r.dir.string().c_str(), r.label.c_str(), r.summary.uav_count, r.summary.law.c_str(),
+        r.summary.complete ? "yes" : "no", r.summary.completeness_percent,
+        r.summary.mission_time ? num(std::round(*r.summary.mission_time * 100) / 100).c_str() : "-",
+        r.summary.end_time, r.summary.stalled ? "yes" : "no");
     table += row;
   }
   write_file(out / "runs.md", table);
@@ -673,7 +711,10 @@ void comparisons(const std::vector<Run>& runs, const fs::path& out, const std::s
   for (int which = 0; which < 2; ++which) {
     Figure fig(out, which == 0 ? "fig5_cost" : "fig6_completeness", 1200, 800, sources);
     auto& gp = fig.gp();
-    gp << "set title " << quoted(which == 0 ? "Inspection cost H (eq. 9) over time" : "Inspection completeness over time") << "\n"
+    gp << "set title "
+       << quoted(which == 0 ? "Inspection cost H (eq. 9) over time"
+                            : "Inspection completeness over time")
+       << "\n"
        << "set xlabel 't [s]'\nset ylabel " << quoted(which == 0 ? "H" : "completeness [%]") << "\n"
        << "set grid lc rgb '#dddddd'\nset key top right Left reverse samplen 2 opaque box\n";
     if (which == 1) gp << "set yrange [0:105]\nset key bottom right\n";
@@ -683,7 +724,8 @@ void comparisons(const std::vector<Run>& runs, const fs::path& out, const std::s
     for (std::size_t k = 0; k < runs.size(); ++k) {
       if (runs[k].summary.complete && runs[k].summary.mission_time) {
         gp << "set arrow from " << num(*runs[k].summary.mission_time) << ", graph 0 to "
-           << num(*runs[k].summary.mission_time) << ", graph 1 nohead dt 2 lw 1 lc rgb '" << colour(k) << "'\n";
+           << num(*runs[k].summary.mission_time) << ", graph 1 nohead dt 2 lw 1 lc rgb '"
+           << colour(k) << "'\n";
       }
     }
     gp << "plot ";
@@ -699,76 +741,103 @@ void comparisons(const std::vector<Run>& runs, const fs::path& out, const std::s
 
 std::string folder_name(const fs::path& dir) {
   std::string base = fs::path(dir).lexically_normal().filename().string();
-  if (base.empty() || base == "." || base == "..") base = fs::absolute(dir).lexically_normal().filename().string();
+  if (base.empty() || base == "." || base == "..")
+    base = fs::absolute(dir).lexically_normal().filename().string();
   std::string out;
-  for (char c : base) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
+  for (char c : base)
+    out +=
+        (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
   return out.empty() ? "run" : out;
+}
+
+struct PlotOptions {
+  std::vector<std::string> dirs, labels;
+  std::string out_dir, gnuplot = "gnuplot";
+  std::optional<double> time;
+};
+
+void add_plot_options(CLI::App& app, PlotOptions& o) {
+  app.add_option("run_dirs", o.dirs, "results directories (uavinspect sim --out)")->required();
+  app.add_option("-o,--out", o.out_dir,
+                 "output folder (default: RUN_DIR/figures for one run, ./figures for several)");
+  app.add_option("-t,--time", o.time,
+                 "time T of Fig. 4c [s] (default: half the mission time of each run)")
+      ->check(uavinspect::process::non_negative_number());
+  app.add_option("-l,--label", o.labels, "legend text per run, in order (default: 'N UAVs, LAW')");
+  app.add_option("--gnuplot", o.gnuplot, "gnuplot executable")->capture_default_str();
+}
+
+/// The runs of `o.dirs` with their legend labels and folder names (both unique).
+std::vector<Run> read_runs(const PlotOptions& o) {
+  if (!o.labels.empty() && o.labels.size() != o.dirs.size()) {
+    throw InputError("--label: value '" + join(o.labels, "' '") +
+                     "': expected one label per results directory (" +
+                     std::to_string(o.dirs.size()) + " given, " + std::to_string(o.labels.size()) +
+                     " labels)");
+  }
+  std::vector<Run> runs;
+  for (const std::string& d : o.dirs) runs.emplace_back(read_run(d));
+  std::map<std::string, int> seen_labels, seen_names;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    Run& r = runs[k];
+    r.label = o.labels.empty() ? std::to_string(r.summary.uav_count) + " UAVs, " + r.summary.law
+                               : o.labels[k];
+    if (o.labels.empty() && seen_labels[r.label]++ > 0) r.label += " (" + r.dir.string() + ")";
+    r.name = folder_name(r.dir);
+    if (seen_names[r.name]++ > 0) r.name += "-" + std::to_string(k);
+  }
+  return runs;
+}
+
+void plot(const PlotOptions& o) {
+  const std::vector<Run> runs = read_runs(o);
+  const fs::path out =
+      o.out_dir.empty() ? (runs.size() == 1 ? fs::path(o.dirs[0]) / "figures" : fs::path("figures"))
+                        : fs::path(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw InputError(out.string() + ": cannot create the output folder: " + ec.message());
+  for (const Run& r : runs) {
+    const fs::path dir = runs.size() == 1 ? out : out / r.name;
+    fs::create_directories(dir, ec);
+    if (ec) throw InputError(dir.string() + ": cannot create the output folder: " + ec.message());
+    const double T = o.time ? *o.time : 0.5 * r.summary.mission_time.value_or(r.summary.end_time);
+    if (T > r.series.t.back()) {
+      std::cerr << "uavinspect-plot: " << r.dir.string() << ": --time " << T
+                << " s is after the run's last step (" << r.series.t.back()
+                << " s): Fig. 4c shows the end of the run\n";
+    }
+    fig3(r, dir, o.gnuplot);
+    fig4a(r, dir, o.gnuplot);
+    fig4b(r, dir, o.gnuplot);
+    fig4c(r, dir, T, o.gnuplot);
+    fig4d(r, dir, o.gnuplot);
+    fig4e(r, dir, o.gnuplot);
+    fig4f(r, dir, o.gnuplot);
+  }
+  comparisons(runs, out, o.gnuplot);
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  CLI::App app{
-      "uavinspect-plot: draws the paper's Figs. 3-6 from results directories (PNG, gnuplot).\n"
-      "One directory: every figure into --out. Several: Figs. 5 and 6 overlay them in --out,\n"
-      "and each run's Figs. 3-4 go to --out/<run directory name>/."};
-  std::vector<std::string> dirs, labels;
-  std::string out_dir, gnuplot = "gnuplot";
-  std::optional<double> time;
-  app.add_option("run_dirs", dirs, "results directories (uavinspect-sim --out)")->required();
-  app.add_option("-o,--out", out_dir,
-                 "output folder (default: RUN_DIR/figures for one run, ./figures for several)");
-  app.add_option("-t,--time", time, "time T of Fig. 4c [s] (default: half the mission time of each run)")
-      ->check(uavinspect::process::non_negative_number());
-  app.add_option("-l,--label", labels, "legend text per run, in order (default: 'N UAVs, LAW')");
-  app.add_option("--gnuplot", gnuplot, "gnuplot executable")->capture_default_str();
-  if (const auto rc = uavinspect::process::parse(app, argc, argv, "uavinspect-plot")) return *rc;
-  try {
-    if (!labels.empty() && labels.size() != dirs.size()) {
-      throw InputError("--label: value '" + join(labels, "' '") + "': expected one label per results directory (" +
-                       std::to_string(dirs.size()) + " given, " + std::to_string(labels.size()) + " labels)");
-    }
-    std::vector<Run> runs;
-    for (const std::string& d : dirs) runs.emplace_back(read_run(d));
-    // Legends and folders.
-    std::map<std::string, int> seen_labels, seen_names;
-    for (std::size_t k = 0; k < runs.size(); ++k) {
-      Run& r = runs[k];
-      r.label = labels.empty() ? std::to_string(r.summary.uav_count) + " UAVs, " + r.summary.law : labels[k];
-      if (labels.empty() && seen_labels[r.label]++ > 0) r.label += " (" + r.dir.string() + ")";
-      r.name = folder_name(r.dir);
-      if (seen_names[r.name]++ > 0) r.name += "-" + std::to_string(k);
-    }
-    const fs::path out = out_dir.empty() ? (runs.size() == 1 ? fs::path(dirs[0]) / "figures" : fs::path("figures"))
-                                         : fs::path(out_dir);
-    std::error_code ec;
-    fs::create_directories(out, ec);
-    if (ec) throw InputError(out.string() + ": cannot create the output folder: " + ec.message());
-    for (const Run& r : runs) {
-      const fs::path dir = runs.size() == 1 ? out : out / r.name;
-      fs::create_directories(dir, ec);
-      if (ec) throw InputError(dir.string() + ": cannot create the output folder: " + ec.message());
-      const double T = time ? *time : 0.5 * r.summary.mission_time.value_or(r.summary.end_time);
-      if (T > r.series.t.back()) {
-        std::cerr << "uavinspect-plot: " << r.dir.string() << ": --time " << T
-                  << " s is after the run's last step (" << r.series.t.back()
-                  << " s): Fig. 4c shows the end of the run\n";
-      }
-      fig3(r, dir, gnuplot);
-      fig4a(r, dir, gnuplot);
-      fig4b(r, dir, gnuplot);
-      fig4c(r, dir, T, gnuplot);
-      fig4d(r, dir, gnuplot);
-      fig4e(r, dir, gnuplot);
-      fig4f(r, dir, gnuplot);
-    }
-    comparisons(runs, out, gnuplot);
-    return 0;
-  } catch (const InputError& e) {
-    std::cerr << "uavinspect-plot: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "uavinspect-plot: error: " << e.what() << "\n";
-    return 1;
-  }
+namespace uavinspect::tools {
+
+process::Command plot_command() {
+  return {"plot", "uavinspect-plot",
+          "draws the paper's Figs. 3-6 from results directories (PNG, gnuplot)",
+          [](CLI::App& app) -> std::function<int()> {
+            app.footer(
+                "One directory: every figure into --out. Several: Figs. 5 and 6 overlay them in "
+                "--out,\nand each run's Figs. 3-4 go to --out/<run directory name>/.");
+            auto o = std::make_shared<PlotOptions>();
+            add_plot_options(app, *o);
+            return [o] {
+              return report_errors("uavinspect-plot", [&] {
+                plot(*o);
+                return 0;
+              });
+            };
+          }};
 }
+
+}  // namespace uavinspect::tools

@@ -1,0 +1,135 @@
+// `uavinspect sim` (alias uavinspect-sim): runs a scenario in one process (every agent core
+// stepped through the same per-agent step the agent processes use) and writes a results directory.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "uavinspect/mission/mission.hpp"
+#include "uavinspect/process/app.hpp"
+#include "uavinspect/recorder/results.hpp"
+
+namespace uavinspect::tools {
+namespace {
+
+struct SimOptions {
+  std::string config_file;
+  std::string out_dir = "results/run";
+  bool print_default = false;
+  double stall_window = 30.0;
+  std::string faults_text;
+  std::string clock = "auto";
+};
+
+void add_sim_options(CLI::App& app, SimOptions& o) {
+  app.add_option("config", o.config_file, "scenario YAML (default: the embedded paper scenario)");
+  app.add_option("-o,--out", o.out_dir, "results directory")->capture_default_str();
+  app.add_option("--stall-window", o.stall_window,
+                 "stop when nothing new was inspected for this long and every UAV is slow [s]; 0 = "
+                 "never")
+      ->capture_default_str()
+      ->check(process::non_negative_number());
+  app.add_option(
+      "--faults", o.faults_text,
+      "simulate a faulty network in process: drop=P,delay=STEPS,jitter=STEPS,"
+      "duplicate=P,seed=N,box_lag=STEPS,world,partition=FROM:TO:ID+ID (docs/runtime.md)");
+  app.add_option("--clock", o.clock,
+                 "lockstep (the world waits for every command) or realtime (zero-order hold of "
+                 "the newest command each step); auto: realtime when --faults is given")
+      ->check(CLI::IsMember({"auto", "lockstep", "realtime"}))
+      ->capture_default_str();
+  app.add_flag("--print-default-config", o.print_default,
+               "print the embedded default config and exit");
+}
+
+/// The last line: completeness, times, safety figures, wall time, where the results went.
+void print_outcome(const Scenario& world, const MissionResult& r, const RunInfo& info,
+                   const std::string& out_dir) {
+  std::string reachable;
+  if (r.reachable_targets >= 0 &&
+      r.reachable_targets < static_cast<std::int64_t>(r.target_time.size())) {
+    reachable = " (" + std::to_string(r.reachable_inspected) + " of the " +
+                std::to_string(r.reachable_targets) + " reachable targets)";
+  }
+  // One UAV has no pair: its separation is "-", as in summary.json (null).
+  char separation[32] = "-";
+  if (world.starts.size() > 1) {
+    std::snprintf(separation, sizeof separation, "%.2f m", r.safety.min_separation);
+  }
+  std::fprintf(stderr,
+               "uavinspect-sim: %.1f %% inspected%s, mission time %s s, end %.2f s%s%s; "
+               "min clearance %.2f m, min separation %s, peak |u| %.3g, peak |v| %.3g; "
+               "wall %.2f s -> %s\n",
+               100.0 * r.completeness, reachable.c_str(),
+               r.mission_time >= 0 ? std::to_string(r.mission_time).c_str() : "-", r.end_time,
+               r.stalled ? " (stalled)" : "", r.diverged ? " (diverged)" : "",
+               r.safety.min_clearance, separation, r.safety.peak_accel, r.safety.peak_speed,
+               info.wall_seconds, out_dir.c_str());
+}
+
+int simulate(const SimOptions& o) {
+  const ScenarioConfig cfg =
+      o.config_file.empty() ? default_scenario() : load_config(o.config_file);
+  const auto world = Scenario::build(cfg);
+  std::fprintf(stderr, "uavinspect-sim: %s, %d UAVs, %zu targets, law %s, rule %s, dt %.4g s\n",
+               cfg.source.c_str(), cfg.uav_count, world->targets.size(), to_string(cfg.law),
+               to_string(cfg.inspection_rule), cfg.dt);
+  MissionOptions opt;
+  opt.stall_window = o.stall_window;
+  InProcessNetwork net;
+  RunInfo info;
+  if (!o.faults_text.empty()) net.faults = runtime::parse_fault_model(o.faults_text, "--faults");
+  const bool realtime = o.clock == "realtime" || (o.clock == "auto" && !o.faults_text.empty());
+  if (realtime) net.mode = runtime::ClockMode::kRealtime;
+  if (realtime || !o.faults_text.empty()) {
+    info.network =
+        std::string(realtime ? "realtime" : "lockstep") + ", " + runtime::to_string(net.faults);
+    std::fprintf(stderr, "uavinspect-sim: in-process network: %s\n", info.network.c_str());
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const InProcessRun run = run_in_process(world, opt, net);
+  const MissionResult& r = run.result;
+  info.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!info.network.empty()) {
+    info.network_counters = {{"sent", run.bus.sent},
+                             {"delivered", run.bus.delivered},
+                             {"dropped", run.bus.dropped},
+                             {"partitioned", run.bus.partitioned},
+                             {"duplicated", run.bus.duplicated}};
+  }
+  write_results(o.out_dir, *world, r, info);
+  print_outcome(*world, r, info, o.out_dir);
+  return r.complete ? 0 : 3;
+}
+
+int run_sim(const SimOptions& o) {
+  if (o.print_default) {
+    std::cout << default_config_yaml();
+    return 0;
+  }
+  try {
+    return simulate(o);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "uavinspect-sim: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "uavinspect-sim: internal error: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace
+
+process::Command sim_command() {
+  return {"sim", "uavinspect-sim",
+          "in-process multi-UAV inspection run (the reference runner): CONFIG in, results out",
+          [](CLI::App& app) -> std::function<int()> {
+            auto o = std::make_shared<SimOptions>();
+            add_sim_options(app, *o);
+            return [o] { return run_sim(*o); };
+          }};
+}
+
+}  // namespace uavinspect::tools
