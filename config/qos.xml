@@ -455,5 +455,31 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
+
+    <!-- uavinspect/truth: world -> observers (the launcher's live view). Reliable so that a
+         reader that keeps up misses no first inspection, keep-last so that the world never
+         blocks on a slow or absent reader (the oldest sample goes), volatile: the launcher
+         subscribes before the world starts. The world writes it once per period, without
+         retry, and never waits for an acknowledgement. -->
+    <data_writer profile_name="uavinspect_truth_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="uavinspect_truth_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
   </profiles>
 </dds>

@@ -1,6 +1,7 @@
 #include "uavinspect/dds/agent_link.hpp"
 
 #include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cstdio>
 
@@ -38,8 +39,8 @@ std::uint32_t serialized_size(Sample& s) {
 }  // namespace
 
 struct DdsAgentLink::Entities {
-  explicit Entities(Wakeup& w) : state_ev(w), pos_ev(w), bits_ev(w), status_ev(w), query_ev(w),
-                                 reply_ev(w), writer_ev(w) {}
+  explicit Entities(Wakeup& w)
+      : state_ev(w), pos_ev(w), bits_ev(w), status_ev(w), query_ev(w), reply_ev(w), writer_ev(w) {}
   ReaderEvents state_ev, pos_ev, bits_ev, status_ev, query_ev, reply_ev;
   WriterEvents writer_ev;
   dds::DataWriter* pos_w = nullptr;
@@ -59,10 +60,7 @@ struct DdsAgentLink::Entities {
 
 DdsAgentLink::DdsAgentLink(Participant& p, int id, int agents, std::size_t target_count,
                            const Box& box, Wakeup& wake, std::chrono::duration<double> retry)
-    : id_(id),
-      target_count_(target_count),
-      retry_(retry),
-      e_(std::make_unique<Entities>(wake)) {
+    : id_(id), target_count_(target_count), retry_(retry), e_(std::make_unique<Entities>(wake)) {
   Entities& d = *e_;
   const auto n = static_cast<std::size_t>(agents);
   const std::string sid = std::to_string(id);
@@ -75,19 +73,19 @@ DdsAgentLink::DdsAgentLink(Participant& p, int id, int agents, std::size_t targe
                          box_params_);
   d.pos_r = p.reader(d.pos_cft, "uavinspect_position_reader", &d.pos_ev);
   d.pos_w = p.writer(p.topic(topic::kPosition), "uavinspect_position_writer", &d.writer_ev, n);
-  auto* bits_t = p.filtered("uavinspect/bitset/" + sid, p.topic(topic::kBitset), "recipient = %0",
-                            {sid});
+  auto* bits_t =
+      p.filtered("uavinspect/bitset/" + sid, p.topic(topic::kBitset), "recipient = %0", {sid});
   d.bits_r = p.reader(bits_t, "uavinspect_bitset_reader", &d.bits_ev);
   d.bits_w = p.writer(p.topic(topic::kBitset), "uavinspect_bitset_writer", &d.writer_ev, n);
-  d.query_r = p.reader(p.topic(topic::kPositionQuery), "uavinspect_position_query_reader",
-                       &d.query_ev);
-  d.query_w = p.writer(p.topic(topic::kPositionQuery), "uavinspect_position_query_writer",
-                       &d.writer_ev);
+  d.query_r =
+      p.reader(p.topic(topic::kPositionQuery), "uavinspect_position_query_reader", &d.query_ev);
+  d.query_w =
+      p.writer(p.topic(topic::kPositionQuery), "uavinspect_position_query_writer", &d.writer_ev);
   auto* reply_t = p.filtered("uavinspect/position_reply/" + sid, p.topic(topic::kPositionReply),
                              "recipient = %0", {sid});
   d.reply_r = p.reader(reply_t, "uavinspect_position_reply_reader", &d.reply_ev);
-  d.reply_w = p.writer(p.topic(topic::kPositionReply), "uavinspect_position_reply_writer",
-                       &d.writer_ev, n);
+  d.reply_w =
+      p.writer(p.topic(topic::kPositionReply), "uavinspect_position_reply_writer", &d.writer_ev, n);
 }
 
 DdsAgentLink::~DdsAgentLink() = default;
@@ -132,6 +130,7 @@ void DdsAgentLink::send(const PositionReplyMsg& m) {
 void DdsAgentLink::send(const CommandMsg& m) {
   CommandMsg c = m;
   c.stamp_ns = wall_ns();
+  c.problems += static_cast<std::uint32_t>(counters_.lost_writes + counters_.ack_timeouts);
   msgs::Command s = to_wire(c);
   put(e_->cmd_w, &s, "command", serialized_size<msgs::CommandPubSubType>(s));
 }
@@ -157,8 +156,7 @@ void DdsAgentLink::flush() {
     ++counters_.ack_timeouts;
   }
   bits_unflushed_ = false;
-  counters_.ack_s +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
+  counters_.ack_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
 }
 
 void DdsAgentLink::receive(AgentInbox& in) {

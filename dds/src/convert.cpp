@@ -148,6 +148,7 @@ msgs::Command to_wire(const CommandMsg& m) {
   s.positions_used(m.positions_used);
   s.bitsets_used(m.bitsets_used);
   s.bitset_words_used(m.bitset_words_used);
+  s.problems(m.problems);
   s.stamp_ns(m.stamp_ns);
   return s;
 }
@@ -164,6 +165,7 @@ CommandMsg from_wire(const msgs::Command& s) {
   m.positions_used = s.positions_used();
   m.bitsets_used = s.bitsets_used();
   m.bitset_words_used = s.bitset_words_used();
+  m.problems = s.problems();
   m.stamp_ns = s.stamp_ns();
   return m;
 }
@@ -221,6 +223,58 @@ AgentHello from_wire(const msgs::AgentStatus& s) {
   m.host = s.host();
   m.start_ns = s.start_ns();
   m.peers_matched = s.peers_matched();
+  m.stamp_ns = s.stamp_ns();
+  return m;
+}
+
+msgs::GroundTruth to_wire(const TruthMsg& m) {
+  msgs::GroundTruth s;
+  s.sender(kWorldSender);
+  s.seq(m.seq);
+  s.step(m.step);
+  s.t(m.t);
+  s.completeness(m.completeness);
+  s.cost(m.cost);
+  s.inspected(m.inspected);
+  s.target_count(m.target_count);
+  std::vector<double> p;
+  for (const Vec3& x : m.p) p.insert(p.end(), {x.x(), x.y(), x.z()});
+  s.p(std::move(p));
+  s.alive(m.alive);
+  s.problems(m.problems);
+  s.first_event(m.first_event);
+  std::vector<msgs::InspectionEvent> events;
+  for (std::size_t k = 0; k < m.events.size() && k < kMaxTruthEvents; ++k) {
+    msgs::InspectionEvent e;
+    e.target(m.events[k].target);
+    e.uav(m.events[k].uav);
+    e.t(m.events[k].t);
+    events.push_back(e);
+  }
+  s.events(std::move(events));
+  s.wall_elapsed(m.wall_elapsed);
+  s.stamp_ns(m.stamp_ns);
+  return s;
+}
+
+TruthMsg from_wire(const msgs::GroundTruth& s) {
+  TruthMsg m;
+  m.seq = s.seq();
+  m.step = s.step();
+  m.t = s.t();
+  m.completeness = s.completeness();
+  m.cost = s.cost();
+  m.inspected = s.inspected();
+  m.target_count = s.target_count();
+  for (std::size_t k = 0; k + 2 < s.p().size(); k += 3) {
+    m.p.emplace_back(s.p()[k], s.p()[k + 1], s.p()[k + 2]);
+  }
+  m.alive = s.alive();
+  m.problems = s.problems();
+  m.first_event = s.first_event();
+  for (const msgs::InspectionEvent& e : s.events())
+    m.events.push_back({e.target(), e.uav(), e.t()});
+  m.wall_elapsed = s.wall_elapsed();
   m.stamp_ns = s.stamp_ns();
   return m;
 }

@@ -1,8 +1,9 @@
 #include "uavinspect/dds/participant.hpp"
 
-#include <spdlog/spdlog.h>
 #include <arpa/inet.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <netinet/in.h>
+#include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -10,11 +11,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <mutex>
 #include <stdexcept>
-
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 #include "uavinspect/transport/messages.hpp"
 #include "uavinspect_msgsPubSubTypes.h"
@@ -38,7 +37,7 @@ std::string fmt_mm(double v, bool up) {
 }  // namespace
 
 std::vector<std::string> box_parameters(const Box& b) {
-  return {fmt_mm(b.lo.x(), false), fmt_mm(b.hi.x(), true), fmt_mm(b.lo.y(), false),
+  return {fmt_mm(b.lo.x(), false), fmt_mm(b.hi.x(), true),  fmt_mm(b.lo.y(), false),
           fmt_mm(b.hi.y(), true),  fmt_mm(b.lo.z(), false), fmt_mm(b.hi.z(), true)};
 }
 
@@ -83,7 +82,8 @@ Participant::Participant(const TransportOptions& o, const std::string& name) {
   // Every participant of a run on one host must be within the initial-peer probe range.
   const auto wanted = static_cast<std::uint32_t>(std::max(4, o.expected_participants + 8));
   for (auto& t : q.transport().user_transports) {
-    if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+    if (auto udp =
+            std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
       if (udp->maxInitialPeersRange < wanted) {
         auto copy = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
         copy->maxInitialPeersRange = wanted;
@@ -107,14 +107,16 @@ Participant::Participant(const TransportOptions& o, const std::string& name) {
         {topic::kClock, dds::TypeSupport(new msgs::ClockPubSubType())},
         {topic::kStatus, dds::TypeSupport(new msgs::MissionStatusPubSubType())},
         {topic::kAgent, dds::TypeSupport(new msgs::AgentStatusPubSubType())},
+        {topic::kTruth, dds::TypeSupport(new msgs::GroundTruthPubSubType())},
     };
     for (const auto& [topic_name, type] : types) {
       if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
         throw std::runtime_error(std::string("could not register the type of ") + topic_name);
       }
-      dds::Topic* t = participant_->create_topic(topic_name, type.get_type_name(),
-                                                 dds::TOPIC_QOS_DEFAULT);
-      if (t == nullptr) throw std::runtime_error(std::string("could not create topic ") + topic_name);
+      dds::Topic* t =
+          participant_->create_topic(topic_name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+      if (t == nullptr)
+        throw std::runtime_error(std::string("could not create topic ") + topic_name);
       topics_.emplace_back(topic_name, t);
     }
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
@@ -167,7 +169,12 @@ dds::DataWriter* Participant::writer(dds::Topic* t, const std::string& profile,
   }
   {
     const auto& tm = q.reliable_writer_qos().times;
-    spdlog::debug("qos {}: reliability {} durability {} depth {} hb-period {}.{:09} s nack-response {}.{:09} s", profile, static_cast<int>(q.reliability().kind), static_cast<int>(q.durability().kind), q.history().depth, tm.heartbeatPeriod.seconds, tm.heartbeatPeriod.nanosec, tm.nackResponseDelay.seconds, tm.nackResponseDelay.nanosec);
+    spdlog::debug(
+        "qos {}: reliability {} durability {} depth {} hb-period {}.{:09} s nack-response {}.{:09} "
+        "s",
+        profile, static_cast<int>(q.reliability().kind), static_cast<int>(q.durability().kind),
+        q.history().depth, tm.heartbeatPeriod.seconds, tm.heartbeatPeriod.nanosec,
+        tm.nackResponseDelay.seconds, tm.nackResponseDelay.nanosec);
   }
   dds::DataWriter* w = publisher_->create_datawriter(t, q, listener, dds::StatusMask::all());
   if (w == nullptr) throw std::runtime_error("could not create the writer of " + t->get_name());
@@ -182,7 +189,10 @@ dds::DataReader* Participant::reader(dds::TopicDescription* t, const std::string
   }
   {
     const auto& tm = q.reliable_reader_qos().times;
-    spdlog::debug("qos {}: reliability {} history {} depth {} hb-response {}.{:09} s", profile, static_cast<int>(q.reliability().kind), static_cast<int>(q.history().kind), q.history().depth, tm.heartbeatResponseDelay.seconds, tm.heartbeatResponseDelay.nanosec);
+    spdlog::debug("qos {}: reliability {} history {} depth {} hb-response {}.{:09} s", profile,
+                  static_cast<int>(q.reliability().kind), static_cast<int>(q.history().kind),
+                  q.history().depth, tm.heartbeatResponseDelay.seconds,
+                  tm.heartbeatResponseDelay.nanosec);
   }
   dds::DataReader* r = subscriber_->create_datareader(t, q, listener, dds::StatusMask::all());
   if (r == nullptr) throw std::runtime_error("could not create the reader of " + t->get_name());

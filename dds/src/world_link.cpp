@@ -16,6 +16,7 @@ struct DdsWorldLink::Entities {
   dds::DataWriter* state_w = nullptr;
   dds::DataWriter* status_w = nullptr;
   dds::DataWriter* clock_w = nullptr;
+  dds::DataWriter* truth_w = nullptr;
   dds::DataReader* cmd_r = nullptr;
   dds::DataReader* hello_r = nullptr;
 };
@@ -26,6 +27,7 @@ DdsWorldLink::DdsWorldLink(Participant& p, int agents, Wakeup& wake,
   Entities& d = *e_;
   d.status_w = p.writer(p.topic(topic::kStatus), "uavinspect_mission_status_writer");
   d.clock_w = p.writer(p.topic(topic::kClock), "uavinspect_clock_writer");
+  d.truth_w = p.writer(p.topic(topic::kTruth), "uavinspect_truth_writer");
   d.hello_r = p.reader(p.topic(topic::kAgent), "uavinspect_agent_status_reader", &d.hello_ev);
   d.cmd_r = p.reader(p.topic(topic::kCommand), "uavinspect_command_reader", &d.cmd_ev);
   d.state_w = p.writer(p.topic(topic::kState), "uavinspect_state_writer", &d.writer_ev,
@@ -62,6 +64,12 @@ void DdsWorldLink::send_clock(std::int64_t step, double t, double dt, ClockMode 
   c.wall_elapsed(wall_elapsed);
   c.stamp_ns(stamp_ns);
   put(e_->clock_w, &c, "clock");
+}
+
+void DdsWorldLink::send_truth(const TruthMsg& m) {
+  msgs::GroundTruth w = to_wire(m);
+  // Once, without the retry of put(): an observer's sample must never hold up the step loop.
+  if (e_->truth_w->write(&w, dds::HANDLE_NIL) != ReturnCode_t::RETCODE_OK) ++truth_refusals_;
 }
 
 void DdsWorldLink::receive(WorldInbox& in) {

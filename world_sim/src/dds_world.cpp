@@ -1,10 +1,10 @@
 #include "dds_world.hpp"
 
 #include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 #include "uavinspect/recorder/results.hpp"
@@ -65,6 +65,14 @@ void WorldApp::publish_status(Phase phase, const std::string& message, bool forc
   link_->send(s);
   link_->send_clock(core_->step(), core_->time(), world_->config.dt, opt_.world.mode, opt_.rate,
                     s.wall_elapsed, s.stamp_ns);
+  publish_truth(s.wall_elapsed, s.stamp_ns);
+}
+
+void WorldApp::publish_truth(double wall_elapsed, std::int64_t stamp_ns) {
+  runtime::TruthMsg m = core_->take_truth();
+  m.wall_elapsed = wall_elapsed;
+  m.stamp_ns = stamp_ns;
+  link_->send_truth(m);
 }
 
 void WorldApp::pump() {
@@ -74,7 +82,8 @@ void WorldApp::pump() {
   for (const runtime::AgentLoss& loss : in.agents_lost) {
     if (!core_->alive(loss.id)) continue;
     core_->declare_dead(loss.id, loss.reason);
-    spdlog::warn("agent {} declared dead at step {} (t = {:.2f} s): {}", loss.id, core_->step(), core_->time(), loss.reason);
+    spdlog::warn("agent {} declared dead at step {} (t = {:.2f} s): {}", loss.id, core_->step(),
+                 core_->time(), loss.reason);
     publish_status(Phase::kRunning, "agent " + std::to_string(loss.id) + " dead", true);
   }
 }
@@ -97,7 +106,8 @@ bool WorldApp::wait_for_agents() {
     const bool matched = link_->all_matched(static_cast<std::size_t>(n));
     if (static_cast<int>(link_->ready_agents()) == n && matched) break;
     if (seconds_since(wait0) > opt_.startup_timeout) {
-      spdlog::warn("start-up timeout: {} of {} agents ready; {}", link_->ready_agents(), n, link_->matched_summary());
+      spdlog::warn("start-up timeout: {} of {} agents ready; {}", link_->ready_agents(), n,
+                   link_->matched_summary());
       break;
     }
     wake_.wait(seen, std::chrono::milliseconds(20));
@@ -105,7 +115,8 @@ bool WorldApp::wait_for_agents() {
   for (int i = 0; i < n; ++i) {
     if (!link_->ready(i)) {
       core_->declare_dead(i, "not ready within the start-up timeout");
-      spdlog::warn("agent {} not ready after {:.0f} s; starting without it", i, opt_.startup_timeout);
+      spdlog::warn("agent {} not ready after {:.0f} s; starting without it", i,
+                   opt_.startup_timeout);
     }
   }
   return !stop_.load();
@@ -120,7 +131,8 @@ void WorldApp::await_commands() {
     if (seconds_since(step0) > opt_.step_timeout) {
       for (int uav : core_->unanswered()) {
         core_->declare_dead(uav, "no command within the lock-step timeout");
-        spdlog::warn("agent {} declared dead at step {} (t = {:.2f} s): no command within {:.1f} s", uav, core_->step(), core_->time(), opt_.step_timeout);
+        spdlog::warn("agent {} declared dead at step {} (t = {:.2f} s): no command within {:.1f} s",
+                     uav, core_->step(), core_->time(), opt_.step_timeout);
       }
       publish_status(Phase::kRunning, "agent dead", true);
       return;
@@ -137,7 +149,8 @@ void WorldApp::await_tick(std::int64_t& overruns) {
   if (Clock::now() > deadline) ++overruns;
   while (!stop_.load() && Clock::now() < deadline) {
     pump();
-    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
     if (left.count() > 0) wake_.wait(seen, std::min(left, std::chrono::microseconds(5000)));
   }
   pump();
@@ -181,6 +194,7 @@ void WorldApp::write_runtime_json(const MissionResult& r, double wall,
   j["alive_at_end"] = core_->alive_count();
   j["world_write_refusals"] = link_->write_refusals();
   j["world_lost_writes"] = link_->lost_writes();
+  j["world_truth_refusals"] = link_->truth_refusals();
   std::ofstream f(opt_.out_dir / "runtime.json");
   f << j.dump(2) << "\n";
 }
@@ -191,7 +205,12 @@ int WorldApp::run_checked() {
   participant_ = std::make_unique<runtime::Participant>(opt_.transport, "uavinspect-world");
   link_ = std::make_unique<runtime::DdsWorldLink>(
       *participant_, n, wake_, std::chrono::duration<double>(0.5 * opt_.step_timeout));
-  spdlog::info("{}, {} UAVs, {} targets, law {}, {}, {} dynamics, domain {}; waiting for the agents", world_->config.source, n, world_->targets.size(), to_string(world_->config.law), lockstep ? "lock-step" : "real time", opt_.world.dynamics == Dynamics::kQuadrotor ? "quadrotor" : "double-integrator", opt_.transport.domain);
+  spdlog::info(
+      "{}, {} UAVs, {} targets, law {}, {}, {} dynamics, domain {}; waiting for the agents",
+      world_->config.source, n, world_->targets.size(), to_string(world_->config.law),
+      lockstep ? "lock-step" : "real time",
+      opt_.world.dynamics == Dynamics::kQuadrotor ? "quadrotor" : "double-integrator",
+      opt_.transport.domain);
 
   // 1. Wait until every agent is ready (or the start-up timeout passes); 2. the clock.
   std::string error;
@@ -212,16 +231,25 @@ int WorldApp::run_checked() {
   info.error = error.empty() ? core_->alive_count() == 0 ? "every agent died" : "" : error;
   write_results(opt_.out_dir, *world_, r, info);
   write_runtime_json(r, wall, overruns);
-  const Phase phase = !error.empty() ? Phase::kAborted
-                      : r.complete   ? Phase::kComplete
+  const Phase phase = !error.empty()              ? Phase::kAborted
+                      : r.complete                ? Phase::kComplete
                       : core_->alive_count() == 0 ? Phase::kAborted
                                                   : Phase::kEnded;
-  std::string message = r.complete ? "complete" : r.stalled ? "stalled" : r.diverged ? "diverged"
-                                                                          : "time limit";
+  std::string message = r.complete   ? "complete"
+                        : r.stalled  ? "stalled"
+                        : r.diverged ? "diverged"
+                                     : "time limit";
   if (!info.error.empty()) message = info.error;
   publish_status(phase, message, true);
+  while (core_->truth_pending()) publish_truth(seconds_since(t0_), runtime::wall_ns());
   link_->flush_status(std::chrono::seconds(1));
-  spdlog::info("{}: {:.1f} % inspected, mission time {:.2f} s, end {:.2f} s, {} steps, wall {:.2f} s ({:.3f} wall s per simulated s), {} of {} agents alive, write refusals {}, lost writes {} -> {}", message, 100.0 * r.completeness, r.mission_time, r.end_time, r.steps, wall, r.end_time > 0 ? wall / r.end_time : 0.0, core_->alive_count(), n, link_->write_refusals(), link_->lost_writes(), opt_.out_dir.string());
+  spdlog::info(
+      "{}: {:.1f} % inspected, mission time {:.2f} s, end {:.2f} s, {} steps, wall {:.2f} s "
+      "({:.3f} wall s per simulated s), {} of {} agents alive, write refusals {}, lost writes {} "
+      "-> {}",
+      message, 100.0 * r.completeness, r.mission_time, r.end_time, r.steps, wall,
+      r.end_time > 0 ? wall / r.end_time : 0.0, core_->alive_count(), n, link_->write_refusals(),
+      link_->lost_writes(), opt_.out_dir.string());
   if (!error.empty()) return kExitInternal;
   if (core_->alive_count() == 0) return kExitNoAgents;
   return r.complete ? kExitComplete : kExitIncomplete;

@@ -16,22 +16,22 @@ namespace uavinspect::worldsim {
 
 struct WorldAppOptions {
   std::string config_file;
-  int agents = 0;                       ///< > 0 overrides uavs.count
+  int agents = 0;  ///< > 0 overrides uavs.count
   runtime::TransportOptions transport;
   std::filesystem::path out_dir = "results/run";
   WorldOptions world;
-  double rate = 1.0;                    ///< real time: simulated seconds per wall second
-  double step_timeout = 10.0;           ///< [s] wall: lock-step wait for one step's commands
-  double startup_timeout = 60.0;        ///< [s] wall: waiting for the agents to be ready
-  double status_period = 0.1;           ///< [s] wall: status and clock publication period
+  double rate = 1.0;              ///< real time: simulated seconds per wall second
+  double step_timeout = 10.0;     ///< [s] wall: lock-step wait for one step's commands
+  double startup_timeout = 60.0;  ///< [s] wall: waiting for the agents to be ready
+  double status_period = 0.1;     ///< [s] wall: status and clock publication period
 };
 
 enum ExitCode : int {
-  kExitComplete = 0,     ///< every target inspected
+  kExitComplete = 0,  ///< every target inspected
   kExitInternal = 1,
   kExitInput = 2,
-  kExitIncomplete = 3,   ///< time limit, stall or divergence before 100 %
-  kExitNoAgents = 4,     ///< no agent became ready, or all died
+  kExitIncomplete = 3,  ///< time limit, stall or divergence before 100 %
+  kExitNoAgents = 4,    ///< no agent became ready, or all died
 };
 
 class WorldApp {
@@ -47,6 +47,8 @@ class WorldApp {
   void pump();
   void publish_states();
   void publish_status(runtime::Phase phase, const std::string& message, bool force);
+  /// The ground truth for observers (uavinspect/truth), with the status.
+  void publish_truth(double wall_elapsed, std::int64_t stamp_ns);
   /// Waits until every agent is ready (or the start-up timeout passes); false when stopped.
   bool wait_for_agents();
   /// Lock-step: waits for every live agent's command of the step (or declares the missing dead).

@@ -2,9 +2,8 @@
 
 namespace uavinspect::agent {
 
-AgentDriver::AgentDriver(std::shared_ptr<const Scenario> scenario, int id,
-                         runtime::AgentLink& link, BoxPolicy policy,
-                         std::function<double()> clock)
+AgentDriver::AgentDriver(std::shared_ptr<const Scenario> scenario, int id, runtime::AgentLink& link,
+                         BoxPolicy policy, std::function<double()> clock)
     : id_(id), link_(link), node_(std::move(scenario), id, policy), clock_(std::move(clock)) {}
 
 void AgentDriver::start() {
@@ -81,7 +80,12 @@ void AgentDriver::publish(const StepResult& r, runtime::ClockMode mode) {
   // Lock-step: every step-k sample must be in its readers' caches before the command lets the
   // world publish state k+1.
   if (mode == runtime::ClockMode::kLockstep) link_.flush();
-  link_.send(r.command);
+  // What the node counted that can break a lock-step run (the link adds its own), for observers.
+  runtime::CommandMsg c = r.command;
+  const NodeCounters& n = node_.counters();
+  c.problems =
+      static_cast<std::uint32_t>(n.query_timeouts + n.unverified_steps + n.certain_box_misses);
+  link_.send(c);
 }
 
 }  // namespace uavinspect::agent

@@ -15,6 +15,8 @@ WorldCore::WorldCore(std::shared_ptr<const Scenario> world, WorldOptions options
   }
   cmd_.resize(n);
   alive_.assign(n, 1);
+  problems_.assign(n, 0);
+  truth_queued_.assign(world_->targets.size(), 0);
   // The cells of step 0: every agent builds its first cell from all announcements (its filter
   // starts as all of Q), which is this exact call (generators sorted by id).
   cells_t0_.resize(n);
@@ -23,7 +25,8 @@ WorldCore::WorldCore(std::shared_ptr<const Scenario> world, WorldOptions options
     for (std::size_t j = 0; j < n; ++j) {
       if (j != i) others.push_back({static_cast<int>(j), world_->starts[j]});
     }
-    cells_t0_[i] = voronoi_cell(world_->config.region, world_->starts[i], static_cast<int>(i), others);
+    cells_t0_[i] =
+        voronoi_cell(world_->config.region, world_->starts[i], static_cast<int>(i), others);
   }
 }
 
@@ -82,6 +85,7 @@ void WorldCore::on_command(const runtime::CommandMsg& c) {
   if (c.sender < 0 || c.sender >= static_cast<int>(alive_.size())) return;
   const auto i = static_cast<std::size_t>(c.sender);
   if (!alive_[i]) return;
+  problems_[i] = std::max(problems_[i], c.problems);
   if (opt_.mode == runtime::ClockMode::kLockstep) {
     if (c.step == k_) cmd_[i] = c;
   } else if (c.step <= k_ && (!cmd_[i] || c.step > cmd_[i]->step)) {
@@ -173,6 +177,45 @@ runtime::StatusMsg WorldCore::status(runtime::Phase phase, const std::string& me
   s.alive = alive_;
   s.message = message;
   return s;
+}
+
+runtime::TruthMsg WorldCore::take_truth() {
+  const MissionResult& r = rec_.partial();
+  runtime::TruthMsg m;
+  m.seq = truth_seq_++;
+  m.step = k_;
+  m.t = time();
+  m.completeness = rec_.truth().fraction();
+  if (!r.series.empty()) m.cost = r.series.back().cost;
+  m.inspected = static_cast<std::uint32_t>(rec_.truth().count());
+  m.target_count = static_cast<std::uint32_t>(world_->targets.size());
+  for (std::size_t i = 0; i < alive_.size(); ++i) m.p.push_back(kinematic(i).p);
+  m.alive = alive_;
+  m.problems = problems_;
+  // Queue the targets first inspected since the last call, earliest first.
+  if (rec_.truth().count() != truth_seen_) {
+    truth_seen_ = rec_.truth().count();
+    std::vector<runtime::InspectionEvent> fresh;
+    for (std::size_t l = 0; l < r.target_time.size(); ++l) {
+      if (r.target_time[l] < 0 || truth_queued_[l]) continue;
+      truth_queued_[l] = 1;
+      fresh.push_back({static_cast<std::uint32_t>(l), r.target_by[l], r.target_time[l]});
+    }
+    std::stable_sort(fresh.begin(), fresh.end(),
+                     [](const auto& a, const auto& b) { return a.t < b.t; });
+    truth_queue_.insert(truth_queue_.end(), fresh.begin(), fresh.end());
+  }
+  const std::size_t take = std::min(truth_queue_.size(), runtime::kMaxTruthEvents);
+  m.first_event = truth_taken_;
+  m.events.assign(truth_queue_.begin(), truth_queue_.begin() + static_cast<std::ptrdiff_t>(take));
+  truth_queue_.erase(truth_queue_.begin(),
+                     truth_queue_.begin() + static_cast<std::ptrdiff_t>(take));
+  truth_taken_ += static_cast<std::uint32_t>(take);
+  return m;
+}
+
+bool WorldCore::truth_pending() const {
+  return !truth_queue_.empty() || rec_.truth().count() != truth_seen_;
 }
 
 }  // namespace uavinspect::worldsim

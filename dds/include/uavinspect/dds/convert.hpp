@@ -33,6 +33,10 @@ CommandMsg from_wire(const msgs::Command& s);
 msgs::MissionStatus to_wire(const StatusMsg& m);
 StatusMsg from_wire(const msgs::MissionStatus& s);
 
+/// At most kMaxTruthEvents events (the caller sends the rest later).
+msgs::GroundTruth to_wire(const TruthMsg& m);
+TruthMsg from_wire(const msgs::GroundTruth& s);
+
 msgs::AgentStatus to_wire(const AgentHello& m);
 AgentHello from_wire(const msgs::AgentStatus& s);
 

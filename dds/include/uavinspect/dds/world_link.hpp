@@ -31,6 +31,10 @@ class DdsWorldLink : public WorldLink {
   /// The clock topic (docs/topics.md): step, t, dt, mode, rate, wall time.
   void send_clock(std::int64_t step, double t, double dt, ClockMode mode, double rate,
                   double wall_elapsed, std::int64_t stamp_ns);
+  /// The ground-truth topic for observers (docs/topics.md): written once, never retried or
+  /// waited for; a refused write is only counted (truth_refusals()).
+  void send_truth(const TruthMsg& m);
+  [[nodiscard]] std::int64_t truth_refusals() const { return truth_refusals_; }
   /// From now on a lost agent is reported; before, it is forgotten (it may start again).
   void start() { started_ = true; }
   /// Agents that said they were ready (or running).
@@ -52,10 +56,10 @@ class DdsWorldLink : public WorldLink {
   std::chrono::duration<double> retry_;
   std::unique_ptr<Entities> e_;
   std::map<eprosima::fastdds::dds::InstanceHandle_t, int> writer_uav_;  ///< accepted writers
-  std::map<int, AgentHello> hello_;                                      ///< accepted agents
+  std::map<int, AgentHello> hello_;                                     ///< accepted agents
   std::map<int, eprosima::fastdds::dds::InstanceHandle_t> hello_writer_;
   bool started_ = false;
-  std::int64_t write_refusals_ = 0, lost_writes_ = 0;
+  std::int64_t write_refusals_ = 0, lost_writes_ = 0, truth_refusals_ = 0;
 };
 
 }  // namespace uavinspect::runtime

@@ -21,7 +21,13 @@ using uavinspect::kMaxUavs;
 inline constexpr std::size_t kMaxBitsetWords = 4096;
 
 /// Mission phases (MissionStatus::phase).
-enum class Phase : std::uint8_t { kWaiting = 0, kRunning = 1, kComplete = 2, kEnded = 3, kAborted = 4 };
+enum class Phase : std::uint8_t {
+  kWaiting = 0,
+  kRunning = 1,
+  kComplete = 2,
+  kEnded = 3,
+  kAborted = 4
+};
 /// Agent phases (AgentStatus::phase).
 enum class AgentPhase : std::uint8_t { kStarting = 0, kReady = 1, kRunning = 2, kStopping = 3 };
 /// Clock modes.
@@ -31,11 +37,13 @@ enum class ClockMode : std::uint8_t { kLockstep = 0, kRealtime = 1 };
 struct StateMsg {
   int uav = 0;
   std::int64_t step = 0;
-  double t = 0.0;                       ///< [s] simulated time
-  KinematicState s;                     ///< p [m], v [m/s], frame E
-  Vec3 attitude = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());  ///< roll, pitch, yaw [rad]; NaN under eq. (6)
-  Vec3 omega = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());     ///< body rates [rad/s]; NaN under eq. (6)
-  std::vector<std::uint8_t> alive;      ///< alive[j] = 1: UAV j alive in the world's view
+  double t = 0.0;    ///< [s] simulated time
+  KinematicState s;  ///< p [m], v [m/s], frame E
+  Vec3 attitude = Vec3::Constant(
+      std::numeric_limits<double>::quiet_NaN());  ///< roll, pitch, yaw [rad]; NaN under eq. (6)
+  Vec3 omega = Vec3::Constant(
+      std::numeric_limits<double>::quiet_NaN());  ///< body rates [rad/s]; NaN under eq. (6)
+  std::vector<std::uint8_t> alive;                ///< alive[j] = 1: UAV j alive in the world's view
   ClockMode mode = ClockMode::kLockstep;
   std::int64_t stamp_ns = 0;
 };
@@ -45,31 +53,34 @@ struct CommandMsg {
   int sender = 0;
   std::int64_t step = 0;
   double t = 0.0;
-  Vec3 u = Vec3::Zero();        ///< [m/s^2] frame E, eq. (18)
-  double cell_cost = 0.0;       ///< H_i of eq. (9)
-  double cell_volume = 0.0;     ///< [m^3]
+  Vec3 u = Vec3::Zero();     ///< [m/s^2] frame E, eq. (18)
+  double cell_cost = 0.0;    ///< H_i of eq. (9)
+  double cell_volume = 0.0;  ///< [m^3]
   bool radius_sufficient = true;
   std::uint32_t positions_used = 0, bitsets_used = 0, bitset_words_used = 0;
+  /// Message problems of the agent so far (lost writes, acknowledgement and query timeouts,
+  /// unverified steps, certain-box misses), for observers; the mission does not read it.
+  std::uint32_t problems = 0;
   std::int64_t stamp_ns = 0;
 };
 
 /// Topic uavinspect/position_query: `sender` asks every live peer for its position of `step`
 /// (lock-step, when the box certainly in force at the writers did not cover its request).
 struct PositionQueryMsg {
-  int sender = 0;               ///< the requester
-  std::int64_t step = -1;       ///< step of the positions asked for (-1: the announcements)
-  PositionFilter filter;        ///< the requester's AgentCore::filter(): centre +- half_width [m]
+  int sender = 0;          ///< the requester
+  std::int64_t step = -1;  ///< step of the positions asked for (-1: the announcements)
+  PositionFilter filter;   ///< the requester's AgentCore::filter(): centre +- half_width [m]
   std::int64_t stamp_ns = 0;
 };
 
 /// Topic uavinspect/position_reply: `sender`'s answer to `recipient`'s query. The position
 /// travels only when it passes the query's filter; otherwise only inside = false does.
 struct PositionReplyMsg {
-  int sender = 0;               ///< the responder
-  int recipient = 0;            ///< the requester
+  int sender = 0;     ///< the responder
+  int recipient = 0;  ///< the requester
   std::int64_t step = -1;
   bool inside = false;
-  PositionMsg position;         ///< meaningful only when inside (sender, step, t, p)
+  PositionMsg position;  ///< meaningful only when inside (sender, step, t, p)
   std::int64_t stamp_ns = 0;
 };
 
@@ -83,6 +94,32 @@ struct StatusMsg {
   std::vector<std::uint8_t> alive;
   double wall_elapsed = 0.0;  ///< [s]
   std::string message;
+  std::int64_t stamp_ns = 0;
+};
+
+/// One first inspection (ground truth): target id, the UAV, the simulated time [s].
+struct InspectionEvent {
+  std::uint32_t target = 0;
+  int uav = -1;
+  double t = 0.0;
+};
+/// Bound of TruthMsg::events per sample (the IDL's MAX_TRUTH_EVENTS).
+inline constexpr std::size_t kMaxTruthEvents = 2048;
+
+/// Topic uavinspect/truth: the world's ground truth for observers (the live view).
+struct TruthMsg {
+  std::uint64_t seq = 0;  ///< 0, 1, 2, ... per sample
+  std::int64_t step = 0;
+  double t = 0.0;                                          ///< [s]
+  double completeness = 0.0;                               ///< 0..1
+  double cost = std::numeric_limits<double>::quiet_NaN();  ///< H of eq. (9), last recorded step
+  std::uint32_t inspected = 0, target_count = 0;
+  std::vector<Vec3> p;  ///< [m] true positions, by UAV id
+  std::vector<std::uint8_t> alive;
+  std::vector<std::uint32_t> problems;  ///< per UAV, from its newest command
+  std::uint32_t first_event = 0;        ///< index of events[0] among the run's first inspections
+  std::vector<InspectionEvent> events;  ///< first inspections not sent before, by time
+  double wall_elapsed = 0.0;            ///< [s]
   std::int64_t stamp_ns = 0;
 };
 

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "uavinspect/recorder/recorder.hpp"
 #include "uavinspect/paper/quadrotor.hpp"
+#include "uavinspect/recorder/recorder.hpp"
 #include "uavinspect/transport/messages.hpp"
 
 namespace uavinspect::worldsim {
@@ -73,6 +73,13 @@ class WorldCore {
   [[nodiscard]] double peak_tilt() const;
   /// The status message for `phase`.
   [[nodiscard]] runtime::StatusMsg status(runtime::Phase phase, const std::string& message) const;
+  /// The ground truth now, for observers (topic uavinspect/truth): every UAV's true position,
+  /// the alive mask, each agent's newest reported message problems, completeness, H, and the
+  /// first inspections not taken before (earliest first, at most runtime::kMaxTruthEvents; the
+  /// rest come with the next calls). Only this bookkeeping changes: the mission does not.
+  runtime::TruthMsg take_truth();
+  /// First inspections not yet taken by take_truth().
+  [[nodiscard]] bool truth_pending() const;
 
  private:
   [[nodiscard]] KinematicState kinematic(std::size_t i) const;
@@ -80,8 +87,8 @@ class WorldCore {
   std::shared_ptr<const Scenario> world_;
   WorldOptions opt_;
   MissionRecorder rec_;
-  std::vector<KinematicState> di_;      ///< double-integrator states
-  std::vector<Quadrotor> quad_;         ///< quadrotor states (Dynamics::kQuadrotor)
+  std::vector<KinematicState> di_;  ///< double-integrator states
+  std::vector<Quadrotor> quad_;     ///< quadrotor states (Dynamics::kQuadrotor)
   std::vector<std::optional<runtime::CommandMsg>> cmd_;  ///< per UAV: this step's / newest
   std::vector<std::uint8_t> alive_;
   std::vector<Death> deaths_;
@@ -89,6 +96,13 @@ class WorldCore {
   std::int64_t k_ = 0;
   bool begun_ = false;
   std::int64_t radius_misses_ = 0, positions_ = 0, bitsets_ = 0, words_ = 0;
+  std::vector<std::uint32_t> problems_;  ///< per UAV, from its newest command
+  // take_truth(): its sample count, the targets already queued, the queue, the events taken.
+  std::uint64_t truth_seq_ = 0;
+  std::size_t truth_seen_ = 0;
+  std::vector<std::uint8_t> truth_queued_;
+  std::vector<runtime::InspectionEvent> truth_queue_;
+  std::uint32_t truth_taken_ = 0;
 };
 
 }  // namespace uavinspect::worldsim
