@@ -36,7 +36,7 @@ uavinspect_test(mission test_mission LIBS uavinspect_mission nlohmann_json::nloh
 # The process logic without DDS: AgentNode and WorldCore over the in-memory bus.
 uavinspect_test(nodes test_agent_node LIBS uavinspect_mission)
 # What the launcher adds to runtime.json (no DDS in the library itself).
-uavinspect_test(launcher test_launcher_report LIBS uavinspect_launcher_report)
+uavinspect_test(launcher test_launcher_report LIBS uavinspect_launcher_core)
 # Runs the built uavinspect-plot (and gnuplot) on small results directories it makes with the core.
 uavinspect_test(tools test_plot LIBS uavinspect_mission)
 add_dependencies(test_plot uavinspect-plot)
@@ -64,8 +64,19 @@ target_compile_definitions(test_viewer_browser PRIVATE
 gtest_discover_tests(test_viewer_browser DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 300 LABELS browser)
 
+# The launcher's DDS-free pieces and its live server (cpp-httplib, also the test's client).
+uavinspect_test(launcher test_launcher_live LIBS uavinspect_launcher_core uavinspect_live_server
+                PkgConfig::HTTPLIB)
+
 # The distributed runtime over real DDS: only with the Fast DDS processes.
 if(UAVINSPECT_BUILD_DDS)
+  # The `uavinspect` command line: subcommands, aliases, and the table of bad invocations.
+  uavinspect_test(launcher test_launcher_cli)
+  add_dependencies(test_launcher_cli uavinspect uavinspect-sim uavinspect-view)
+  target_compile_definitions(test_launcher_cli PRIVATE
+    UAVINSPECT_LAUNCHER_BIN="$<TARGET_FILE:uavinspect>"
+    UAVINSPECT_SIM_EXE="$<TARGET_FILE:uavinspect-sim>"
+    UAVINSPECT_VIEW_EXE="$<TARGET_FILE:uavinspect-view>")
   add_subdirectory(integration)
 endif()
 

@@ -1,10 +1,12 @@
 #include "uavinspect/launcher/report.hpp"
 
 #include <array>
+#include <cstdio>
 
 namespace uavinspect::launcher {
 
-nlohmann::json merge_agent_stats(nlohmann::json runtime, const std::vector<nlohmann::json>& agents) {
+nlohmann::json merge_agent_stats(nlohmann::json runtime,
+                                 const std::vector<nlohmann::json>& agents) {
   // The counters that must be zero, with what a non-zero value means.
   static constexpr std::array<std::pair<const char*, const char*>, 5> kMustBeZero{{
       {"lost_writes", "writes given up after the retry (samples never sent)"},
@@ -41,6 +43,35 @@ nlohmann::json merge_agent_stats(nlohmann::json runtime, const std::vector<nlohm
   runtime["messages_complete"] = problems.empty();
   runtime["message_problems"] = problems;
   return runtime;
+}
+
+namespace {
+std::string fixed(const char* format, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, x);
+  return buf;
+}
+}  // namespace
+
+std::string summary_line(const nlohmann::json& summary, double wall_s) {
+  const bool complete = summary.value("complete", false);
+  const auto tf = summary.find("mission_time_s");
+  return std::string(complete ? "inspection complete" : "inspection incomplete") + ": " +
+         fixed("%.1f", summary.value("completeness_percent", 0.0)) + " % inspected" +
+         (tf != summary.end() && tf->is_number()
+              ? ", mission time " + fixed("%.2f", tf->get<double>()) + " s"
+              : "") +
+         ", wall " + fixed("%.1f", wall_s) + " s";
+}
+
+std::vector<std::string> dead_agent_lines(const nlohmann::json& runtime) {
+  std::vector<std::string> lines;
+  for (const auto& d : runtime.at("dead_agents")) {
+    lines.push_back("dead agent: " + std::to_string(d.at("uav").get<int>()) +
+                    " at t = " + fixed("%.2f", d.at("t_s").get<double>()) + " s (" +
+                    d.at("reason").get<std::string>() + ")");
+  }
+  return lines;
 }
 
 }  // namespace uavinspect::launcher

@@ -12,3 +12,24 @@ add_dependencies(test_runtime uavinspect uavinspect-world uavinspect-agent)
 # sharing the 2 cores of CI at once, which would only make them slower.
 gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS integration)
+
+# `uavinspect run --view`: byte-identical lock-step results with and without watching, the server
+# on 127.0.0.1 only, the stream's content (test_live_view); the live page in headless chromium
+# against a running mission (test_live_browser, label browser; skips without chromium).
+add_executable(test_live_view test_live_view.cpp)
+target_link_libraries(test_live_view PRIVATE uavinspect_dds PkgConfig::HTTPLIB
+  nlohmann_json::nlohmann_json GTest::gtest_main uavinspect_warnings)
+add_executable(test_live_browser test_live_browser.cpp)
+target_link_libraries(test_live_browser PRIVATE uavinspect_dds uavinspect_test_browser
+  nlohmann_json::nlohmann_json GTest::gtest_main uavinspect_warnings)
+foreach(t test_live_view test_live_browser)
+  target_compile_definitions(${t} PRIVATE
+    UAVINSPECT_LAUNCHER_BIN="$<TARGET_FILE:uavinspect>"
+    UAVINSPECT_WORLD_BIN="$<TARGET_FILE:uavinspect-world>"
+    UAVINSPECT_AGENT_BIN="$<TARGET_FILE:uavinspect-agent>")
+  add_dependencies(${t} uavinspect uavinspect-world uavinspect-agent)
+endforeach()
+gtest_discover_tests(test_live_view DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS integration)
+gtest_discover_tests(test_live_browser DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS "integration;browser")

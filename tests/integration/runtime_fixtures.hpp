@@ -3,11 +3,10 @@
 // written with only the keys a test changes, temporary directories, started processes that are
 // always killed, free DDS domains, and readers for the results and the agents' --stats files.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <chrono>
 #include <cstdio>
@@ -37,7 +36,8 @@ inline std::string paper_yaml(double time_limit) {
 // A half-size stand-in (78 x 39 x 13 m, centred) with the complete law: short enough to finish.
 inline std::string small_complete_yaml(double time_limit) {
   return "object:\n  scale: 0.5\n  center_in_region: true\ncontrol:\n  law: complete\n"
-         "simulation:\n  time_limit: " + std::to_string(time_limit) + "\n";
+         "simulation:\n  time_limit: " +
+         std::to_string(time_limit) + "\n";
 }
 
 class TempDir {
@@ -69,8 +69,9 @@ inline std::string slurp(const fs::path& p) {
 
 // A domain of its own for each test: derived from the pid and the test's index, then probed.
 inline int test_domain(int index) {
-  int d = 1 + static_cast<int>((static_cast<unsigned>(getpid()) * 7u + static_cast<unsigned>(index) * 53u) %
-                               static_cast<unsigned>(runtime::kMaxDomain));
+  int d = 1 + static_cast<int>(
+                  (static_cast<unsigned>(getpid()) * 7u + static_cast<unsigned>(index) * 53u) %
+                  static_cast<unsigned>(runtime::kMaxDomain));
   for (int i = 0; i < runtime::kMaxDomain && !runtime::domain_free_locally(d); ++i) {
     d = d % runtime::kMaxDomain + 1;
   }
@@ -168,6 +169,22 @@ inline double progress_time(const std::string& log) {
   const auto at = log.rfind("[launcher] t = ");
   if (at == std::string::npos) return -1.0;
   return std::stod(log.substr(at + 15));
+}
+
+// The live view's port from the launcher's log ("live view: http://127.0.0.1:PORT/"); waits at
+// most `timeout_s`; -1 when it never came.
+inline int live_view_port(const fs::path& log, double timeout_s) {
+  const std::string mark = "live view: http://127.0.0.1:";
+  const auto t0 = Clock::now();
+  while (std::chrono::duration<double>(Clock::now() - t0).count() < timeout_s) {
+    const std::string text = slurp(log);
+    const auto at = text.find(mark);
+    if (at != std::string::npos && text.find('/', at + mark.size()) != std::string::npos) {
+      return std::stoi(text.substr(at + mark.size()));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return -1;
 }
 
 // The world's summary.json, or null.

@@ -169,6 +169,40 @@ void check_cell(const json& c, const fs::path& file, const std::string& at) {
   }
 }
 
+/// A JSON document as text to put inside a <script> element: '<' can only be inside a JSON
+/// string, and escaping it keeps "</script>" out of the page.
+std::string script_safe(const json& data) {
+  const std::string text = data.dump();
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    if (c == '<') {
+      out += "\\u003c";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+/// The page: the template with three.js from `three_dir`, `data` in the data element, and
+/// `connect` as the policy's connect-src.
+std::string page(const std::string& title, const std::string& data, const std::string& connect,
+                 const fs::path& three_dir) {
+  const std::string three_what =
+      "three.js r111 (Debian package libjs-three, installed by scripts/setup; or --three DIR)";
+  const std::string three = read_script(three_dir / "build" / "three.min.js", three_what);
+  const std::string orbit =
+      read_script(three_dir / "examples" / "js" / "controls" / "OrbitControls.js", three_what);
+  return fill(web_html(), {{"TITLE", html_escaped(title)},
+                           {"CSS", web_css()},
+                           {"CONNECT", connect},
+                           {"THREE", three},
+                           {"ORBIT_CONTROLS", orbit},
+                           {"DATA", data},
+                           {"VIEWER_JS", web_js()}});
+}
+
 }  // namespace
 
 json read_cells_series(const fs::path& dir, int uav_count, std::size_t rows) {
@@ -229,38 +263,17 @@ std::string page_data_json(const runfiles::RunFiles& run, const json& summary,
       {"series", series_json(run.series)},
       {"cells",
        {{"stride_s", cells_series.value("stride_s", 0.0)}, {"frames", cells_series.at("frames")}}}};
-  std::string text = data.dump();
-  // '<' can only be inside a JSON string: escaping it keeps "</script>" out of the page.
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    if (c == '<') {
-      out += "\\u003c";
-    } else {
-      out += c;
-    }
-  }
-  return out;
+  return script_safe(data);
 }
 
 std::string viewer_html(const ViewOptions& o) {
   const runfiles::RunFiles run = runfiles::read_run(o.run_dir);
   const json summary = runfiles::read_json(o.run_dir / "summary.json", "the run summary");
   const json cells = read_cells_series(o.run_dir, run.summary.uav_count, run.series.t.size());
-  const std::string three_what =
-      "three.js r111 (Debian package libjs-three, installed by scripts/setup; or --three DIR)";
-  const std::string three = read_script(o.three_dir / "build" / "three.min.js", three_what);
-  const std::string orbit =
-      read_script(o.three_dir / "examples" / "js" / "controls" / "OrbitControls.js", three_what);
   const std::string title = fs::path(o.run_dir).lexically_normal().filename().string() + " (" +
                             std::to_string(run.summary.uav_count) + " UAVs, law " +
                             run.summary.law + ")";
-  return fill(web_html(), {{"TITLE", html_escaped(title)},
-                           {"CSS", web_css()},
-                           {"THREE", three},
-                           {"ORBIT_CONTROLS", orbit},
-                           {"DATA", page_data_json(run, summary, cells)},
-                           {"VIEWER_JS", web_js()}});
+  return page(title, page_data_json(run, summary, cells), "'none'", o.three_dir);
 }
 
 fs::path write_viewer(const ViewOptions& o) {
@@ -273,6 +286,21 @@ fs::path write_viewer(const ViewOptions& o) {
   f.close();
   if (!f) throw InputError(out.string() + ": write failed (disk full?)");
   return out;
+}
+
+std::string live_viewer_html(const std::string& title, const std::string& origin,
+                             const fs::path& three_dir) {
+  const json data = {{"format", "uavinspect-live/1"}, {"events", origin + "/events"}};
+  return page(title, script_safe(data), origin, three_dir);
+}
+
+std::string live_init_json(const json& meta, const runfiles::Mesh& mesh,
+                           const std::vector<runfiles::Target>& targets) {
+  const json data = {{"format", "uavinspect-view/1"},
+                     {"meta", meta},
+                     {"mesh", mesh_json(mesh)},
+                     {"targets", targets_json(targets)}};
+  return data.dump();
 }
 
 }  // namespace uavinspect::viewer

@@ -39,4 +39,16 @@ std::string viewer_html(const ViewOptions& options);
 /// Writes viewer_html() to options.out (default RUN_DIR/view.html) and returns that path.
 fs::path write_viewer(const ViewOptions& options);
 
+/// The live page (docs/viewer.md, "Live"): the same page, whose data names the event stream
+/// ORIGIN/events and whose Content-Security-Policy allows connections to `origin` only
+/// ("http://127.0.0.1:PORT"). Throws InputError when three.js is missing.
+std::string live_viewer_html(const std::string& title, const std::string& origin,
+                             const fs::path& three_dir = kDefaultThreeDir);
+
+/// The live stream's `init` event: the `uavinspect-view/1` document without "series" and
+/// "cells": `meta` as page_data_json() writes it, the mesh and the targets (whose times and
+/// inspectors the frames fill in).
+std::string live_init_json(const nlohmann::json& meta, const runfiles::Mesh& mesh,
+                           const std::vector<runfiles::Target>& targets);
+
 }  // namespace uavinspect::viewer

@@ -2,6 +2,9 @@
 // embedded in the page (docs/viewer.md) and draws it with three.js (r111, Debian libjs-three):
 // the object, the targets (one THREE.Points), each UAV's trajectory, position, Voronoi cell and
 // inspection radius at the slider's time, and the completeness and H curves with a cursor.
+// Live (`uavinspect run --view`): the embedded document names a Server-Sent-Events stream
+// instead; its `init` event is the document without series and cells, each `frame` event
+// appends one row (and first inspections, cells, agents' status), `end` brings summary.json.
 // window.uavinspectViewer is a small read-only interface for tests (stats(), setTime(), play()).
 (function () {
   'use strict';
@@ -52,6 +55,44 @@
     for (let l = 0; l < m.targetCount; ++l) if (m.time[l] >= 0) m.order.push(l);
     m.order.sort((a, b) => m.time[a] - m.time[b]);
     return m;
+  }
+
+  /** A live run's model from the stream's init event: no rows yet, every target not yet. */
+  function liveModel(doc) {
+    if (doc.format !== 'uavinspect-view/1') throw new Error('init: format ' + doc.format + ', expected uavinspect-view/1');
+    const meta = doc.meta, n = meta.uav_count, cap = 1024;
+    return {
+      meta: meta, n: n, live: true, rows: 0, cap: cap,
+      t: new Float64Array(cap), completeness: new Float64Array(cap), cost: new Float64Array(cap),
+      p: new Float32Array(3 * n * cap),
+      targetCount: doc.targets.count,
+      q: decode(doc.targets.q), time: decode(doc.targets.time), by: decode(doc.targets.by),
+      reachable: decode(doc.targets.reachable), centre: decode(doc.targets.centre),
+      meshVertices: decode(doc.mesh.vertices), meshTriangles: decode(doc.mesh.triangles),
+      frames: [], order: [], endTime: 0, agents: [], rtf: 0, step: 0, missed: null, ended: false,
+    };
+  }
+
+  function grown(a, size) { const b = new a.constructor(size); b.set(a); return b; }
+
+  /** Appends one frame event of the live stream to the model (docs/viewer.md, "Live frames"). */
+  function appendFrame(m, f) {
+    if (m.rows === m.cap) {
+      m.cap *= 2;
+      m.t = grown(m.t, m.cap); m.completeness = grown(m.completeness, m.cap); m.cost = grown(m.cost, m.cap);
+      m.p = grown(m.p, 3 * m.n * m.cap);
+    }
+    const k = m.rows;
+    m.t[k] = f.t; m.completeness[k] = f.completeness; m.cost[k] = f.H === null ? NaN : f.H;
+    f.p.forEach((x, i) => m.p.set(x, 3 * (k * m.n + i)));
+    m.rows = k + 1;
+    for (const [l, i, t] of f.inspected) {
+      if (m.time[l] >= 0) continue;
+      m.time[l] = t; m.by[l] = i; m.order.push(l);  // events come in time order
+    }
+    if (f.cells) m.frames.push({ t: f.t, row: k, cells: f.cells });
+    m.endTime = Math.max(m.endTime, f.t);
+    m.agents = f.agents || m.agents; m.rtf = f.rtf || 0; m.step = f.step; m.missed = f.missed;
   }
 
   /** The largest k with xs[k] <= x (0 when x is before xs[0]); xs increasing. */
@@ -128,16 +169,18 @@
   }
 
   function uavObjects(m, diag) {
-    const rows = drawnRows(m.rows);
+    const rows = m.live ? [0] : drawnRows(m.rows);
+    const capacity = m.live ? MAX_TRAJECTORY_POINTS + 1 : rows.length;  // live: room to grow
     const uavs = [];
     for (let i = 0; i < m.n; ++i) {
       const colour = new THREE.Color(uavColour(i));
-      const full = new Float32Array(3 * rows.length);
+      const full = new Float32Array(3 * capacity);
       rows.forEach((k, j) => full.set(m.p.subarray(3 * (k * m.n + i), 3 * (k * m.n + i) + 3), 3 * j));
       const fullGeom = new THREE.BufferGeometry();
       fullGeom.setAttribute('position', new THREE.BufferAttribute(full, 3));
+      fullGeom.setDrawRange(0, rows.length);
       const whole = new THREE.Line(fullGeom, new THREE.LineBasicMaterial({ color: colour, transparent: true, opacity: 0.25 }));
-      const past = new Float32Array(3 * (rows.length + 1));  // + the interpolated current position
+      const past = new Float32Array(3 * (capacity + 1));  // + the interpolated current position
       past.set(full);
       const pastGeom = new THREE.BufferGeometry();
       pastGeom.setAttribute('position', new THREE.BufferAttribute(past, 3));
@@ -197,15 +240,16 @@
     this.w = w; this.h = h; this.dpr = dpr;
     this.left = 58; this.right = w - 8; this.top = 16; this.bottom = h - 18;
     let lo = Infinity, hi = -Infinity;
-    for (let k = 0; k < this.m.rows; ++k) { const y = this.ys[k]; if (y < lo) lo = y; if (y > hi) hi = y; }
+    for (let k = 0; k < this.m.rows; ++k) { const y = this.ys(k); if (y < lo) lo = y; if (y > hi) hi = y; }
     if (this.label.startsWith('completeness')) { lo = 0; hi = 100; }
+    if (!isFinite(lo) || !isFinite(hi)) { lo = 0; hi = 1; }  // live: no value yet
     if (!(hi > lo)) { hi = lo + 1; }
     this.lo = lo; this.hi = hi;
     this.base = document.createElement('canvas');
     this.base.width = this.canvas.width; this.base.height = this.canvas.height;
     this.drawBase(this.base.getContext('2d'));
   };
-  Chart.prototype.x = function (t) { return this.left + (this.right - this.left) * t / this.m.endTime; };
+  Chart.prototype.x = function (t) { return this.left + (this.right - this.left) * t / (this.m.endTime || 1); };
   Chart.prototype.y = function (v) { return this.bottom - (this.bottom - this.top) * (v - this.lo) / (this.hi - this.lo); };
   Chart.prototype.drawBase = function (g) {
     g.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
@@ -229,7 +273,8 @@
       g.lineTo(col, this.y(hi));
     };
     for (let k = 0; k < this.m.rows; ++k) {
-      const x = Math.round(this.x(this.m.t[k])), v = this.ys[k];
+      const x = Math.round(this.x(this.m.t[k])), v = this.ys(k);
+      if (!isFinite(v)) continue;
       if (x !== col) { flush(); col = x; lo = hi = v; } else { lo = Math.min(lo, v); hi = Math.max(hi, v); }
     }
     flush();
@@ -245,7 +290,7 @@
     g.strokeStyle = '#d62728'; g.lineWidth = 1;
     g.beginPath(); g.moveTo(x, this.top); g.lineTo(x, this.bottom); g.stroke();
     g.fillStyle = '#d62728';
-    g.beginPath(); g.arc(x, this.y(this.ys[k]), 3, 0, 2 * Math.PI); g.fill();
+    if (isFinite(this.ys(k))) { g.beginPath(); g.arc(x, this.y(this.ys(k)), 3, 0, 2 * Math.PI); g.fill(); }
   };
   Chart.prototype.timeAt = function (clientX) {
     const r = this.canvas.getBoundingClientRect();
@@ -271,13 +316,17 @@
     const lo = m.meta.region.lo, hi = m.meta.region.hi;
     this.diag = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);  // of Q: sizes, clipping
     // The views frame what there is to see: the object and the trajectories (Q can be far larger).
-    const content = new THREE.Box3().setFromArray(m.meshVertices).union(new THREE.Box3().setFromArray(m.p));
+    const content = new THREE.Box3().setFromArray(m.meshVertices)
+      .union(new THREE.Box3().setFromArray(m.p.subarray(0, 3 * m.n * m.rows)));
     this.centre = content.getCenter(new THREE.Vector3());
     this.fitDiag = content.getSize(new THREE.Vector3()).length();
+    this.follow = !!m.live;    // live: the time follows the newest frame until the user moves it
+    this.pending = [];         // live frames not yet applied
+    this.drawStride = 1;       // live: every drawStride-th row is a trajectory point
     this.buildScene();
     this.buildUi();
     this.setView('reset');
-    this.setTime(0);
+    this.setTime(m.live ? m.endTime : 0);
   }
 
   Viewer.prototype.buildScene = function () {
@@ -332,7 +381,10 @@
     speed.value = this.speed;
     speed.addEventListener('change', () => { this.speed = Number(speed.value); });
     $('play').addEventListener('click', () => (this.playing ? this.pause() : this.play()));
-    $('slider').addEventListener('input', (e) => this.setTime(Number(e.target.value) / 10000 * m.endTime, true));
+    $('slider').addEventListener('input', (e) => {
+      this.follow = !!m.live && Number(e.target.value) >= 10000;
+      this.setTime(Number(e.target.value) / 10000 * m.endTime, true);
+    });
     for (const b of document.querySelectorAll('#cameras button')) {
       b.addEventListener('click', () => this.setView(b.dataset.view));
     }
@@ -346,8 +398,8 @@
       apply();
     }
     this.charts = [
-      new Chart($('chart-completeness'), m, m.completeness.map((c) => 100 * c), 'completeness [%]', (v) => v.toFixed(0)),
-      new Chart($('chart-cost'), m, m.cost, 'H (eq. 9)', (v) => v.toPrecision(3)),
+      new Chart($('chart-completeness'), m, (k) => 100 * m.completeness[k], 'completeness [%]', (v) => v.toFixed(0)),
+      new Chart($('chart-cost'), m, (k) => m.cost[k], 'H (eq. 9)', (v) => v.toPrecision(3)),
     ];
     for (const c of this.charts) {
       const seek = (e) => { if (e.buttons & 1) this.setTime(c.timeAt(e.clientX)); };
@@ -358,11 +410,8 @@
       '<span><i style="background:#' + NOT_YET.getHexString() + '"></i>not yet</span>' +
       '<span><i style="background:#' + INSPECTED.getHexString() + '"></i>inspected</span>' +
       '<span><i style="border:2px solid #111;border-radius:50%;width:8px;height:8px"></i>no safe viewpoint (' + this.unreachableCount + ')</span>';
-    const meta = m.meta;
-    $('about').textContent = [meta.runner, 'law ' + meta.law, 'rule ' + meta.inspection_rule + ', r = ' + meta.inspection_distance_m + ' m',
-      'dt ' + meta.dt_s + ' s', m.rows + ' rows, ' + m.frames.length + ' cell frames',
-      meta.complete ? 'complete at ' + meta.mission_time_s.toFixed(2) + ' s' : (meta.stalled ? 'stalled' : 'incomplete') + ' at ' + meta.end_time_s.toFixed(2) + ' s',
-      'three.js r' + THREE.REVISION].join(' \u00b7 ');
+    this.updateAbout();
+    if (m.live) { $('live').hidden = false; this.updateLive(); }
     const canvas = this.renderer.domElement;
     canvas.addEventListener('pointermove', (e) => { this.hover = { x: e.offsetX, y: e.offsetY, click: false }; });
     canvas.addEventListener('pointerleave', () => { this.hover = null; $('tooltip').hidden = true; });
@@ -391,6 +440,72 @@
     for (const c of this.charts) c.base = null;
     this.drawCharts();
     this.dirty = true;
+  };
+
+  Viewer.prototype.updateAbout = function () {
+    const m = this.m, meta = m.meta;
+    const state = meta.live && !m.ended ? 'live, ' + m.endTime.toFixed(2) + ' s so far'
+      : meta.complete ? 'complete at ' + meta.mission_time_s.toFixed(2) + ' s'
+        : (meta.stalled ? 'stalled' : 'incomplete') + ' at ' + meta.end_time_s.toFixed(2) + ' s';
+    $('about').textContent = [meta.runner, 'law ' + meta.law,
+      'rule ' + meta.inspection_rule + ', r = ' + meta.inspection_distance_m + ' m',
+      'dt ' + meta.dt_s + ' s', m.rows + ' rows, ' + m.frames.length + ' cell frames', state,
+      'three.js r' + THREE.REVISION].join(' \u00b7 ');
+  };
+
+  /** The live panel: the stream's state, real-time factor, agents alive and messages lost. */
+  Viewer.prototype.updateLive = function () {
+    const m = this.m, alive = m.agents.filter((a) => a.alive).length;
+    const lost = m.agents.reduce((s, a) => s + a.lost, 0);
+    $('live-state').textContent = this.liveState || 'connecting';
+    $('live-time').textContent = m.endTime.toFixed(2);
+    $('live-rtf').textContent = m.rtf.toFixed(2);
+    $('live-alive').textContent = alive + '/' + m.n;
+    $('live-lost').textContent = lost;
+    const missed = m.missed ? m.missed.samples + m.missed.inspections : 0;
+    $('live-missed').textContent = missed ? ' \u00b7 the view missed ' + m.missed.samples + ' samples, ' + m.missed.inspections + ' inspections' : '';
+    $('live-agents').innerHTML = m.agents.map((a, i) => '<span class="' + (a.alive ? 'alive' : 'dead') + '"><i style="background:' +
+      uavColour(i) + '"></i>UAV ' + i + ' ' + (a.alive ? 'alive' : 'dead') + (a.lost ? ', ' + a.lost + ' lost' : '') + '</span>').join('');
+  };
+
+  /** Applies the live frames that arrived since the last animation frame. */
+  Viewer.prototype.applyLive = function (now) {
+    const m = this.m;
+    if (!this.pending.length) return;
+    for (const f of this.pending) {
+      appendFrame(m, f);
+      const k = m.rows - 1;
+      if (k % this.drawStride === 0) this.drawn.push(k);
+      if (this.drawn.length > MAX_TRAJECTORY_POINTS) {  // thin the drawing, never the data
+        this.drawn = this.drawn.filter((r) => r % (2 * this.drawStride) === 0);
+        this.drawStride *= 2;
+      }
+    }
+    this.pending = [];
+    this.uavs.forEach((o, i) => {
+      const whole = o.whole.geometry.attributes.position, past = o.sofar.geometry.attributes.position;
+      this.drawn.forEach((k, j) => {
+        whole.array.set(m.p.subarray(3 * (k * m.n + i), 3 * (k * m.n + i) + 3), 3 * j);
+        past.array.set(m.p.subarray(3 * (k * m.n + i), 3 * (k * m.n + i) + 3), 3 * j);
+      });
+      whole.needsUpdate = true;
+      o.whole.geometry.setDrawRange(0, this.drawn.length);
+      o.whole.geometry.computeBoundingSphere();
+      o.sofar.geometry.computeBoundingSphere();
+    });
+    if (m.frames.length !== this.framesSeen) {  // a new cell frame: show it if it is the time's
+      this.framesSeen = m.frames.length;
+      this._frameTimes = null;
+      this.frame = -2;
+    }
+    if (!this.chartsAt || now - this.chartsAt > 500) {  // the curves' scale follows the run
+      for (const c of this.charts) c.base = null;
+      this.chartsAt = now;
+    }
+    $('end-time').textContent = m.endTime.toFixed(2);
+    if (this.follow) this.setTime(m.endTime); else this.setTime(this.time);
+    this.updateLive();
+    this.updateAbout();
   };
 
   Viewer.prototype.setView = function (name) {
@@ -571,11 +686,12 @@
   };
 
   Viewer.prototype.tick = function (now) {
+    if (this.m.live) this.applyLive(now);
     if (this.playing) {
       if (this.last !== null) {
         const t = this.time + (now - this.last) / 1000 * this.speed;
         this.setTime(t);
-        if (t >= this.m.endTime) this.pause();
+        if (t >= this.m.endTime) { this.pause(); this.follow = !!this.m.live; }
       }
       this.last = now;
     }
@@ -614,6 +730,15 @@
       pixelRatio: this.renderer.getPixelRatio(),
       loadMs: this.loadMs,
       threeRevision: THREE.REVISION,
+      live: !!m.live,
+      liveState: this.liveState || '',
+      follow: this.follow,
+      agentsAlive: m.live ? m.agents.filter((a) => a.alive).length : null,
+      agentsAliveText: m.live ? $('live-alive').textContent : null,
+      messagesLost: m.live ? m.agents.reduce((s, a) => s + a.lost, 0) : null,
+      realTimeFactor: m.live ? m.rtf : null,
+      step: m.live ? m.step : null,
+      ended: !!m.ended,
     };
   };
 
@@ -626,12 +751,8 @@
     console.error('uavinspect-view:', e);
   }
 
-  try {
-    const model = loadModel(JSON.parse($('uavinspect-data').textContent));
-    const viewer = new Viewer(model);
-    viewer.renderer.render(viewer.scene, viewer.camera);
-    viewer.loadMs = performance.now();
-    requestAnimationFrame((n) => viewer.tick(n));
+  /** The interface the tests use (read-only but for the time, the camera and the layers). */
+  function expose(viewer) {
     window.uavinspectViewer = Object.freeze({
       stats: () => viewer.stats(),
       setTime: (t) => viewer.setTime(t),
@@ -645,6 +766,56 @@
       },
       show: (layer, on) => { const b = $('show-' + layer); b.checked = on; b.dispatchEvent(new Event('change')); },
     });
+  }
+
+  function start(model) {
+    const viewer = new Viewer(model);
+    viewer.renderer.render(viewer.scene, viewer.camera);
+    viewer.loadMs = performance.now();
+    requestAnimationFrame((n) => viewer.tick(n));
+    expose(viewer);
+    return viewer;
+  }
+
+  /** Live: the stream's init makes the model, its first frame the viewer; later frames queue
+   *  until the next animation frame; end brings summary.json and closes the stream. */
+  function startLive(url) {
+    const source = new EventSource(url);
+    let model = null, viewer = null;
+    const state = (text) => { if (viewer) { viewer.liveState = text; viewer.updateLive(); } };
+    source.addEventListener('init', (e) => {
+      try { if (!model) model = liveModel(JSON.parse(e.data)); } catch (err) { fail(err); source.close(); }
+    });
+    source.addEventListener('frame', (e) => {
+      try {
+        const f = JSON.parse(e.data);
+        if (!model) return;
+        if (viewer) { viewer.pending.push(f); return; }
+        appendFrame(model, f);
+        viewer = start(model);
+        state('receiving');
+      } catch (err) { fail(err); source.close(); }
+    });
+    source.addEventListener('end', (e) => {
+      source.close();
+      const summary = JSON.parse(e.data);
+      if (!model) return;
+      model.ended = true;
+      if (summary) {
+        Object.assign(model.meta, { complete: summary.complete, mission_time_s: summary.mission_time_s,
+          stalled: summary.stalled, end_time_s: summary.end_time_s, completeness_percent: summary.completeness_percent });
+      }
+      state(summary ? (summary.complete ? 'ended: complete' : 'ended: incomplete') + ' at ' + summary.end_time_s.toFixed(2) + ' s' : 'ended: no summary');
+      if (viewer) viewer.updateAbout();
+    });
+    source.addEventListener('open', () => state('receiving'));
+    // A lost connection: EventSource retries by itself (with Last-Event-ID, so no frame twice).
+    source.addEventListener('error', () => { if (!model || !model.ended) state('disconnected, retrying'); });
+  }
+
+  try {
+    const doc = JSON.parse($('uavinspect-data').textContent);
+    if (doc.format === 'uavinspect-live/1') startLive(doc.events); else start(loadModel(doc));
   } catch (e) {
     fail(e);
   }

@@ -2,10 +2,9 @@
 /// @file report.hpp What the launcher adds to the world simulator's runtime.json after a run:
 /// each agent's end-of-run counters (uavinspect-agent --stats) and whether every message of the
 /// run arrived (docs/runtime.md, "runtime.json"). No DDS here, so it is tested on its own.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace uavinspect::launcher {
 
@@ -22,5 +21,12 @@ namespace uavinspect::launcher {
 /// A counter missing from an agent's object counts as a problem (the file is not what the agent
 /// writes).
 nlohmann::json merge_agent_stats(nlohmann::json runtime, const std::vector<nlohmann::json>& agents);
+
+/// The launcher's last line from summary.json: "inspection complete: 100.0 % inspected, mission
+/// time 36.84 s, wall 61.0 s" (or "inspection incomplete: ..."; no mission time when null).
+std::string summary_line(const nlohmann::json& summary, double wall_s);
+
+/// One line per entry of runtime.json's dead_agents: "dead agent: 2 at t = 4.20 s (REASON)".
+std::vector<std::string> dead_agent_lines(const nlohmann::json& runtime);
 
 }  // namespace uavinspect::launcher

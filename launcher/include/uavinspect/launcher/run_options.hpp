@@ -1,0 +1,53 @@
+#pragma once
+/// @file run_options.hpp The command line of `uavinspect run` (docs/runtime.md) and what the
+/// launcher derives from it without DDS: the checks made before anything starts, and the command
+/// lines of the world simulator and of each agent. Tested on its own (tests/launcher).
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace uavinspect::launcher {
+
+struct RunOptions {
+  std::string config;
+  int agents = 0;  ///< > 0 overrides uavs.count; 0: the config's
+  std::string mode = "lockstep";
+  std::string out = "results/run";
+  int domain = -1;  ///< -1: a free one
+  double rate = 1.0;
+  std::string dynamics = "double-integrator";
+  double step_timeout = 10.0;
+  double startup_timeout = 60.0;
+  double stall_window = 30.0;
+  double kill_timeout = 5.0;
+  double agent_grace = 10.0;
+  double progress_interval = 5.0;
+  bool agent_debug = false;
+  std::string qos, profile = "uavinspect_loopback";
+  std::string world_bin, agent_bin;
+  std::vector<std::string> world_args;
+  bool view = false;  ///< --view given: serve the live page (docs/viewer.md, "Live")
+  int view_port = 0;  ///< its port; 0: a free one
+  std::string log_level = "info";
+};
+
+/// Adds run's options to `app` (the `run` subcommand); `o` holds the defaults and receives the
+/// values. `--view` is read through `view_option` (its count tells whether it was given).
+void add_run_options(CLI::App& app, RunOptions& o, CLI::Option*& view_option);
+
+/// The checks that need neither the config nor DDS, made before anything starts; throws
+/// InputError naming the option, the value and what was expected. The results directory and its
+/// logs/ folder are created (and a file written and removed there) so that an unwritable --out is
+/// found now, not after the mission.
+void check_run_options(const RunOptions& o);
+
+/// Where each child writes its end-of-run counters (uavinspect-agent --stats).
+std::filesystem::path agent_stats_file(const RunOptions& o, int id);
+
+/// The world simulator's command line for a run on `domain`.
+std::vector<std::string> world_command(const RunOptions& o, int domain);
+/// Agent `id`'s command line for a run on `domain`.
+std::vector<std::string> agent_command(const RunOptions& o, int domain, int id);
+
+}  // namespace uavinspect::launcher

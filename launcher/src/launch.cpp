@@ -1,0 +1,233 @@
+#include "launch.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "live_view.hpp"
+#include "observer.hpp"
+#include "uavinspect/dds/participant.hpp"
+#include "uavinspect/launcher/report.hpp"
+
+namespace uavinspect::launcher {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string find_in_path(const std::string& prog) {
+  const char* path = std::getenv("PATH");
+  const std::string p = path ? path : "/usr/bin:/bin";
+  std::size_t start = 0;
+  while (start <= p.size()) {
+    const std::size_t end = p.find(':', start);
+    const std::string dir =
+        p.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    const fs::path cand = fs::path(dir.empty() ? "." : dir) / prog;
+    if (access(cand.c_str(), X_OK) == 0) return cand.string();
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return "";
+}
+
+double seconds(std::chrono::steady_clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+}  // namespace
+
+Launch::Launch(RunOptions options)
+    : o_(std::move(options)), out_(isatty(STDERR_FILENO) != 0), watch_(0) {
+  // Every check before anything starts: the options, the config, the domain, the QoS file.
+  check_run_options(o_);
+  const ScenarioConfig cfg = runtime::load_runtime_config(o_.config, o_.agents);
+  world_ = Scenario::build(cfg);
+  runtime::check_runtime_limits(*world_);
+  n_ = cfg.uav_count;
+  watch_ = MissionWatch(n_);
+  if (o_.domain >= 0) runtime::check_domain(o_.domain);
+  runtime::TransportOptions t;
+  t.qos_file = o_.qos;
+  t.profile = o_.profile;
+  runtime::load_qos(t);
+}
+
+Launch::~Launch() = default;
+
+int Launch::run() {
+  sup_ = std::make_unique<Supervisor>();  // blocks the signals before any thread starts
+  domain_ =
+      o_.domain >= 0 ? o_.domain : runtime::pick_free_domain(static_cast<std::uint64_t>(getpid()));
+  std::error_code ec;
+  fs::remove(fs::path(o_.out) / "summary.json", ec);
+  if (o_.view) live_ = std::make_unique<LiveView>(world_, o_);  // binds its port, or exit 2
+  out_.info(world_->config.source + ": " + std::to_string(n_) + " agents, " + o_.mode +
+            ", DDS domain " + std::to_string(domain_) + ", results in " + o_.out);
+  if (live_) out_.info("live view: " + live_->url());
+  observer_ = std::make_unique<Observer>(o_, domain_, n_);
+  start_children();
+  const auto t0 = Clock::now();
+  supervise();
+  out_.clear();
+  const double wall = seconds(Clock::now() - t0);
+  clean_shared_memory();
+  const bool complete = report_summary(wall);
+  report_runtime();
+  if (live_) live_->finish(fs::path(o_.out) / "summary.json");
+  return exit_code(complete);
+}
+
+void Launch::start_children() {
+  sup_->start("world", world_command(o_, domain_),
+              (fs::path(o_.out) / "logs" / "world.log").string());
+  for (int i = 0; i < n_; ++i) {
+    std::error_code ec;
+    fs::remove(agent_stats_file(o_, i), ec);  // a stale file must not stand in for a crashed agent
+    const fs::path log = fs::path(o_.out) / "logs" / ("agent-" + std::to_string(i) + ".log");
+    sup_->start("agent " + std::to_string(i), agent_command(o_, domain_, i), log.string());
+  }
+  reported_exit_.assign(static_cast<std::size_t>(n_) + 1, false);
+  last_line_ = Clock::now();
+}
+
+void Launch::supervise() {
+  const auto sink = [this](const Child& c, const std::string& line) { out_.child(c.name, line); };
+  while (!sup_->all_exited()) {
+    const int sig = sup_->poll(std::chrono::milliseconds(100), sink);
+    if (sig != 0) on_signal(sig);
+    report_exits();
+    take_observations();
+    show_progress();
+    stop_when_due();
+  }
+}
+
+void Launch::on_signal(int sig) {
+  if (stopping_) return;
+  signal_received_ = sig;
+  stop_all(std::string(strsignal(sig)) + ": stopping every process");
+}
+
+void Launch::stop_all(const std::string& why) {
+  stopping_ = true;
+  stop_since_ = Clock::now();
+  out_.info(why);
+  sup_->terminate_all();
+}
+
+void Launch::report_exits() {
+  std::size_t idx = 0;
+  for (Child& c : sup_->children()) {
+    if (c.exited && !reported_exit_[idx]) {
+      reported_exit_[idx] = true;
+      out_.info(c.name + " exited: " + describe_status(c.status));
+      if (c.name == "world") {
+        world_done_ = true;
+        world_exit_at_ = Clock::now();
+      }
+    }
+    ++idx;
+  }
+}
+
+void Launch::take_observations() {
+  std::vector<runtime::StatusMsg> status;
+  std::vector<runtime::TruthMsg> truth;
+  observer_->take(status, truth);
+  for (const runtime::StatusMsg& s : status) {
+    for (const std::string& line : watch_.on_status(s)) out_.info(line);
+  }
+  if (live_) {
+    for (const runtime::TruthMsg& m : truth) live_->on_truth(m);
+  }
+}
+
+void Launch::show_progress() {
+  if (!watch_.has_status()) return;
+  const bool periodic = seconds(Clock::now() - last_line_) > o_.progress_interval;
+  if (periodic) last_line_ = Clock::now();
+  out_.progress(watch_.progress_line(), periodic);
+}
+
+void Launch::stop_when_due() {
+  // After the world, the agents get a grace period to leave on their own.
+  if (world_done_ && !stopping_ && seconds(Clock::now() - world_exit_at_) > o_.agent_grace) {
+    stop_all("agents still running after the world ended: stopping them");
+  }
+  if (stopping_ && seconds(Clock::now() - stop_since_) > o_.kill_timeout) sup_->kill_all();
+}
+
+void Launch::clean_shared_memory() {
+  // Stale shared-memory segments of processes that died (fastdds shm clean removes only those).
+  const std::string fastdds = find_in_path("fastdds");
+  if (fastdds.empty()) return;
+  const fs::path log = fs::path(o_.out) / "logs" / "shm-clean.log";
+  const int st = run_and_wait({fastdds, "shm", "clean"}, log.string(), std::chrono::seconds(20));
+  if (st != 0) out_.warn("fastdds shm clean: " + describe_status(st));
+}
+
+bool Launch::report_summary(double wall_s) {
+  const fs::path file = fs::path(o_.out) / "summary.json";
+  std::ifstream sf(file);
+  if (!sf) {
+    out_.warn("no results were written (" + file.string() + ")");
+    return false;
+  }
+  try {
+    const nlohmann::json j = nlohmann::json::parse(sf);
+    out_.info(summary_line(j, wall_s));
+    return j.value("complete", false);
+  } catch (const std::exception& e) {
+    out_.warn(std::string("cannot read summary.json: ") + e.what());
+    return false;
+  }
+}
+
+void Launch::report_runtime() {
+  const fs::path file = fs::path(o_.out) / "runtime.json";
+  std::ifstream rf(file);
+  if (!rf) return;
+  try {
+    nlohmann::json j = nlohmann::json::parse(rf);
+    rf.close();
+    for (const std::string& line : dead_agent_lines(j)) out_.info(line);
+    // Every agent's end-of-run counters, and whether any message was lost (report.hpp).
+    std::vector<nlohmann::json> agents;
+    for (int i = 0; i < n_; ++i) {
+      nlohmann::json a;  // null: no file
+      std::ifstream af(agent_stats_file(o_, i));
+      try {
+        if (af) a = nlohmann::json::parse(af);
+      } catch (const std::exception& e) {
+        out_.warn(agent_stats_file(o_, i).string() + ": unreadable (" + e.what() + ")");
+      }
+      agents.push_back(std::move(a));
+    }
+    j = merge_agent_stats(std::move(j), agents);
+    if (!j["messages_complete"].get<bool>()) {
+      out_.warn(
+          std::string("warning: messages were lost") +
+          (o_.mode == "lockstep" ? "; this lock-step run may differ from uavinspect sim's:" : ":"));
+      for (const auto& line : j["message_problems"]) out_.warn("  " + line.get<std::string>());
+    }
+    std::ofstream wf(file);
+    wf << j.dump(2) << "\n";
+    if (!wf) out_.warn("cannot rewrite " + file.string());
+  } catch (const std::exception& e) {
+    out_.warn(std::string("cannot read runtime.json: ") + e.what());
+  }
+}
+
+int Launch::exit_code(bool complete) const {
+  if (signal_received_ != 0) return 128 + signal_received_;
+  const Child* w = sup_->find("world");
+  const int status = w ? w->status : -1;
+  if (!WIFEXITED(status)) return 1;
+  return complete && WEXITSTATUS(status) == 0 ? 0 : std::max(1, WEXITSTATUS(status));
+}
+
+}  // namespace uavinspect::launcher

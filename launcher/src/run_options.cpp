@@ -1,0 +1,161 @@
+#include "uavinspect/launcher/run_options.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+
+#include "uavinspect/base/types.hpp"
+#include "uavinspect/process/app.hpp"
+
+namespace uavinspect::launcher {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+void add_timing_options(CLI::App& r, RunOptions& o) {
+  r.add_option("--rate", o.rate, "real time: simulated seconds per wall second")
+      ->capture_default_str()
+      ->check(process::positive_number());
+  r.add_option("--step-timeout", o.step_timeout, "lock-step: an agent silent this long is dead [s]")
+      ->capture_default_str()
+      ->check(process::positive_number());
+  r.add_option("--startup-timeout", o.startup_timeout, "wait this long for every process [s]")
+      ->capture_default_str()
+      ->check(process::positive_number());
+  r.add_option("--stall-window", o.stall_window,
+               "stop a settled run after this long without progress [s]; 0 = never")
+      ->capture_default_str()
+      ->check(process::non_negative_number());
+  r.add_option("--kill-timeout", o.kill_timeout, "SIGKILL a child this long after SIGTERM [s]")
+      ->capture_default_str()
+      ->check(process::non_negative_number());
+  r.add_option("--agent-grace", o.agent_grace,
+               "after the world ended, wait this long for agents to leave [s]")
+      ->capture_default_str()
+      ->check(process::non_negative_number());
+  r.add_option("--progress-interval", o.progress_interval,
+               "without a terminal, print the progress line this often [s]")
+      ->capture_default_str()
+      ->check(process::positive_number());
+}
+
+void check_executable(const std::string& option, const std::string& file) {
+  if (access(file.c_str(), X_OK) != 0) {
+    throw InputError(option + ": value '" + file + "': expected an executable file (" +
+                     std::strerror(errno) + ")");
+  }
+}
+
+}  // namespace
+
+void add_run_options(CLI::App& r, RunOptions& o, CLI::Option*& view_option) {
+  if (o.world_bin.empty()) o.world_bin = UAVINSPECT_WORLD_BIN;
+  if (o.agent_bin.empty()) o.agent_bin = UAVINSPECT_AGENT_BIN;
+  r.add_option("config", o.config, "scenario YAML (docs/config.md)")->required();
+  r.add_option("--agents", o.agents, "number of agents (default: uavs.count of the config)")
+      ->check(process::integer_at_least(1));
+  r.add_option("--mode", o.mode, "clock: lockstep or realtime")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  r.add_option("-o,--out", o.out, "results directory (logs in DIR/logs)")->capture_default_str();
+  r.add_option("--domain", o.domain, "DDS domain id (default: a free one)")
+      ->check(process::integer_at_least(0));
+  r.add_option("--dynamics", o.dynamics, "double-integrator or quadrotor")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"double-integrator", "quadrotor"}));
+  add_timing_options(r, o);
+  r.add_flag("--agent-debug", o.agent_debug,
+             "agents write their cells and received bitsets to DIR/logs/agent-I.debug.csv");
+  r.add_option("--qos", o.qos,
+               "Fast DDS XML profile file (default: the compiled-in config/qos.xml)");
+  r.add_option("--profile", o.profile, "participant profile")->capture_default_str();
+  r.add_option("--world-bin", o.world_bin, "uavinspect-world executable")->capture_default_str();
+  r.add_option("--agent-bin", o.agent_bin, "uavinspect-agent executable")->capture_default_str();
+  r.add_option(
+      "--world-arg", o.world_args,
+      "extra argument for uavinspect-world (repeatable), e.g. --world-arg=--max-tilt-deg=30");
+  view_option = r.add_option("--view", o.view_port,
+                             "serve the live 3D view on http://127.0.0.1:PORT/ while the mission "
+                             "runs (default PORT: a free one; docs/viewer.md)")
+                    ->expected(0, 1)
+                    ->check(CLI::Range(0, 65535));
+  process::add_log_level(r, o.log_level);
+}
+
+void check_run_options(const RunOptions& o) {
+  check_executable("--world-bin", o.world_bin);
+  check_executable("--agent-bin", o.agent_bin);
+  // A missing file here, before Fast DDS would print its own three lines about it.
+  if (!o.qos.empty() && access(o.qos.c_str(), R_OK) != 0) {
+    throw InputError("--qos: value '" + o.qos +
+                     "': expected a readable Fast DDS XML profile file (" + std::strerror(errno) +
+                     ")");
+  }
+  const fs::path logs = fs::path(o.out) / "logs";
+  const std::string expected = "': expected a writable directory (";
+  std::error_code ec;
+  fs::create_directories(logs, ec);
+  if (ec) throw InputError("--out: value '" + o.out + expected + ec.message() + ")");
+  const fs::path probe = logs / (".write-test-" + std::to_string(getpid()));
+  {
+    std::ofstream f(probe);
+    f << "x\n";
+    if (!f.flush()) {
+      throw InputError("--out: value '" + o.out + expected + "cannot write " + probe.string() +
+                       ")");
+    }
+  }
+  fs::remove(probe, ec);
+}
+
+fs::path agent_stats_file(const RunOptions& o, int id) {
+  return fs::path(o.out) / "logs" / ("agent-" + std::to_string(id) + ".stats.json");
+}
+
+namespace {
+/// What the world and every agent are given alike.
+std::vector<std::string> shared_arguments(const RunOptions& o, int domain) {
+  std::vector<std::string> a = {"--config", o.config, "--domain", std::to_string(domain)};
+  if (o.agents > 0) a.insert(a.end(), {"--agents", std::to_string(o.agents)});
+  if (!o.qos.empty()) a.insert(a.end(), {"--qos", o.qos});
+  a.insert(a.end(), {"--profile", o.profile, "--log-level", o.log_level});
+  return a;
+}
+}  // namespace
+
+std::vector<std::string> world_command(const RunOptions& o, int domain) {
+  std::vector<std::string> a = {o.world_bin};
+  const std::vector<std::string> shared = shared_arguments(o, domain);
+  a.insert(a.end(), shared.begin(), shared.end());
+  a.insert(a.end(), {"--mode", o.mode, "--out", o.out, "--rate", number(o.rate), "--dynamics",
+                     o.dynamics, "--step-timeout", number(o.step_timeout), "--startup-timeout",
+                     number(o.startup_timeout), "--stall-window", number(o.stall_window)});
+  a.insert(a.end(), o.world_args.begin(), o.world_args.end());
+  return a;
+}
+
+std::vector<std::string> agent_command(const RunOptions& o, int domain, int id) {
+  std::vector<std::string> a = {o.agent_bin};
+  const std::vector<std::string> shared = shared_arguments(o, domain);
+  a.insert(a.end(), shared.begin(), shared.end());
+  a.insert(a.end(), {"--id", std::to_string(id), "--startup-timeout", number(o.startup_timeout),
+                     "--stats", agent_stats_file(o, id).string()});
+  if (o.agent_debug) {
+    const fs::path debug =
+        fs::path(o.out) / "logs" / ("agent-" + std::to_string(id) + ".debug.csv");
+    a.insert(a.end(), {"--debug-log", debug.string()});
+  }
+  return a;
+}
+
+}  // namespace uavinspect::launcher
