@@ -26,7 +26,8 @@ foreach(t test_live_view test_live_browser)
   target_compile_definitions(${t} PRIVATE
     UAVINSPECT_LAUNCHER_BIN="$<TARGET_FILE:uavinspect>"
     UAVINSPECT_WORLD_BIN="$<TARGET_FILE:uavinspect-world>"
-    UAVINSPECT_AGENT_BIN="$<TARGET_FILE:uavinspect-agent>")
+    UAVINSPECT_AGENT_BIN="$<TARGET_FILE:uavinspect-agent>"
+    UAVINSPECT_BINARY_DIR="${PROJECT_BINARY_DIR}")
   add_dependencies(${t} uavinspect uavinspect-world uavinspect-agent)
 endforeach()
 gtest_discover_tests(test_live_view DISCOVERY_TIMEOUT 60

@@ -84,7 +84,10 @@ TEST(LiveViewBrowser, ThePageFollowsARunningLockstepMission) {
   const json m = measure(b);
   EXPECT_GT(m["fps"].get<double>(), 0.0);
   const std::string png = b.screenshot_png();
-  test::write_file(tmp.path() / "live.png", png);
+  // Kept for a look (build/test-results/live-browser/live.png), like the viewer test's pictures.
+  const fs::path shots = fs::path(UAVINSPECT_BINARY_DIR) / "test-results" / "live-browser";
+  fs::create_directories(shots);
+  test::write_file(shots / "live.png", png);
   const test::PngContent c = test::png_content(png, 0xf4f5f7, 8, 0, 0, 950, 756);
   EXPECT_GT(c.distinct_colours, 100U);
   EXPECT_TRUE(b.errors().empty()) << json(b.errors()).dump(1);

@@ -163,7 +163,15 @@ TEST(LiveView, WatchingChangesNothingAndTheServerListensOn127001Only) {
   EXPECT_EQ(last["missed"]["inspections"], 0);
   // Every first inspection of targets.csv reached the viewer once.
   std::size_t inspected_csv = 0;
-  for (const auto& row : read_csv(viewed / "targets.csv")) inspected_csv += row[11] >= 0 ? 1 : 0;
+  std::istringstream rows(slurp(viewed / "targets.csv"));
+  std::string row;
+  std::getline(rows, row);  // header; column 11 is inspected_time
+  while (std::getline(rows, row)) {
+    std::stringstream cells(row);
+    std::string cell;
+    for (int c = 0; c <= 11; ++c) std::getline(cells, cell, ',');
+    inspected_csv += std::stod(cell) >= 0 ? 1 : 0;
+  }
   EXPECT_EQ(inspected, inspected_csv);
   ASSERT_TRUE(s.ended);
   EXPECT_EQ(s.end["completeness_percent"], sum["completeness_percent"]);

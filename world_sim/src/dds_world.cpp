@@ -65,7 +65,9 @@ void WorldApp::publish_status(Phase phase, const std::string& message, bool forc
   link_->send(s);
   link_->send_clock(core_->step(), core_->time(), world_->config.dt, opt_.world.mode, opt_.rate,
                     s.wall_elapsed, s.stamp_ns);
-  publish_truth(s.wall_elapsed, s.stamp_ns);
+  // The ground truth from the start of the clock on: while the world waits for the agents there
+  // is nothing to see, and an observer is matched by then (it would miss the first samples).
+  if (started_) publish_truth(s.wall_elapsed, s.stamp_ns);
 }
 
 void WorldApp::publish_truth(double wall_elapsed, std::int64_t stamp_ns) {
