@@ -32,7 +32,8 @@ set(allow_process base)
 set(allow_dds transport scenario process)
 set(allow_agent_exe agent_node dds)
 set(allow_world_exe world_core dds)
-set(allow_launcher_lib "")
+# The launcher's DDS-free core (run options, mission watch, live feed and server, report).
+set(allow_launcher_lib recorder process)
 
 # Folder of each component's files.
 foreach(c IN LISTS order)
@@ -50,7 +51,8 @@ set(inc_agent_exe agent_exe)
 set(inc_world_exe world_exe)
 set(inc_launcher_lib launcher)
 set(components ${order} dds agent_exe world_exe launcher_lib)
-# The launcher's binary (src/main.cpp, src/supervisor.cpp) may use the DDS transport as well.
+# The launcher's binary (src/main.cpp, supervisor, launch, observer, live_view, console) may use
+# the DDS transport as well.
 set(exe_launcher_lib dds)
 
 # Transitive closure of allow_*.
@@ -78,7 +80,7 @@ foreach(c IN LISTS components)
     file(STRINGS ${ROOT}/${f} lines REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"]")
     # Files in a process folder's src/ other than the node library belong to its executable.
     set(allowed ${closure_${c}})
-    if(DEFINED exe_${c} AND f MATCHES "/src/(dds_|main|supervisor)")
+    if(DEFINED exe_${c} AND f MATCHES "/src/(dds_|main|supervisor|launch|observer|live_view|console)")
       list(APPEND allowed ${exe_${c}} ${closure_dds})
     endif()
     foreach(line IN LISTS lines)
