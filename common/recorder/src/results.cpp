@@ -69,6 +69,28 @@ json cells_frame(const Box& region, const StepRecord& row, std::size_t k) {
   return {{"t", row.t}, {"row", k}, {"cells", cells_of(region, row.p)}};
 }
 
+/// cells_t0.json: each UAV's cell at step 0 with its generator, neighbours, volume and faces.
+std::string cells_t0_json(const Scenario& world, const MissionResult& r) {
+  json cells = json::array();
+  for (std::size_t i = 0; i < r.cells_t0.size(); ++i) {
+    const VoronoiCell& cell = r.cells_t0[i];
+    json jc;
+    jc["uav"] = i;
+    jc["generator"] = vec(world.starts[i]);
+    jc["neighbours"] = cell.neighbours;
+    jc["volume_m3"] = cell.polytope.volume();
+    json verts = json::array();
+    for (const Vec3& v : cell.polytope.vertices) verts.push_back(vec(v));
+    jc["vertices"] = verts;
+    json faces = json::array();
+    for (const PolytopeFace& f : cell.polytope.faces)
+      faces.push_back({{"vertices", f.vertices}, {"source", f.source}});
+    jc["faces"] = faces;
+    cells.push_back(jc);
+  }
+  return cells.dump(1) + "\n";
+}
+
 }  // namespace
 
 std::string cells_series_json(const Scenario& world, const MissionResult& r) {
@@ -216,24 +238,7 @@ void write_results(const std::filesystem::path& dir, const Scenario& world, cons
   }
   write_atomically(dir / "facets.csv", fc.str());
 
-  json cells = json::array();
-  for (std::size_t i = 0; i < r.cells_t0.size(); ++i) {
-    const VoronoiCell& cell = r.cells_t0[i];
-    json jc;
-    jc["uav"] = i;
-    jc["generator"] = vec(world.starts[i]);
-    jc["neighbours"] = cell.neighbours;
-    jc["volume_m3"] = cell.polytope.volume();
-    json verts = json::array();
-    for (const Vec3& v : cell.polytope.vertices) verts.push_back(vec(v));
-    jc["vertices"] = verts;
-    json faces = json::array();
-    for (const PolytopeFace& f : cell.polytope.faces)
-      faces.push_back({{"vertices", f.vertices}, {"source", f.source}});
-    jc["faces"] = faces;
-    cells.push_back(jc);
-  }
-  write_atomically(dir / "cells_t0.json", cells.dump(1) + "\n");
+  write_atomically(dir / "cells_t0.json", cells_t0_json(world, r));
   write_atomically(dir / "cells_series.json", cells_series_json(world, r));
 
   std::ostringstream off;
