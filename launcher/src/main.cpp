@@ -25,8 +25,8 @@ process::Command run_command() {
             launcher::add_run_options(app, *o, *view);
             return [o, view] {
               o->view = (*view)->count() > 0;
-              log::init("uavinspect", o->log_level);
               try {
+                log::init("uavinspect", o->log_level);
                 launcher::Launch launch(*o);
                 return launch.run();
               } catch (const InputError& e) {

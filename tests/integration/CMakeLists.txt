@@ -15,7 +15,7 @@ gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60
 
 # `uavinspect run --view`: byte-identical lock-step results with and without watching, the server
 # on 127.0.0.1 only, the stream's content (test_live_view); the live page in headless chromium
-# against a running mission (test_live_browser, label browser; skips without chromium).
+# against a running mission (test_live_browser, label browser, run serially like the integration tests; skips without chromium).
 add_executable(test_live_view test_live_view.cpp)
 target_link_libraries(test_live_view PRIVATE uavinspect_dds PkgConfig::HTTPLIB
   nlohmann_json::nlohmann_json GTest::gtest_main uavinspect_warnings)
@@ -33,4 +33,4 @@ endforeach()
 gtest_discover_tests(test_live_view DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS integration)
 gtest_discover_tests(test_live_browser DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS "integration;browser")
+  PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS browser)

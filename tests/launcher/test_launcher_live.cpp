@@ -14,6 +14,7 @@
 #include "uavinspect/launcher/live_server.hpp"
 #include "uavinspect/launcher/run_options.hpp"
 #include "uavinspect/launcher/watch.hpp"
+#include "uavinspect/process/log.hpp"
 // After Eigen (in the headers above): <resolv.h>, which httplib.h brings, defines `_res`.
 #include <httplib.h>
 
@@ -42,6 +43,16 @@ TEST(MissionWatch, ReportsEachDeathOnceAndIgnoresTheMaskWhileWaiting) {
   EXPECT_DOUBLE_EQ(w.real_time_factor(), 2.0);
   EXPECT_EQ(w.progress_line(),
             "[launcher] t = 4.20 s | 50.0 % inspected | agents alive 2/3 | real-time factor 2.00x");
+}
+
+// Every level --log-level offers (log::kLevels) is accepted: "warn" used to be refused (spdlog
+// spells it "warning"), which aborted a launcher started with --log-level warn.
+TEST(Log, EveryLevelOfTheOptionIsAccepted) {
+  for (const char* level : {"trace", "debug", "info", "warn", "error", "off"}) {
+    EXPECT_NO_THROW(log::init("test", level)) << level;
+    spdlog::drop("uavinspect");
+  }
+  EXPECT_THROW(log::init("test", "loud"), InputError);
 }
 
 TEST(RunOptions, ChildrenGetTheSameConfigDomainAndProfile) {

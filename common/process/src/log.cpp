@@ -11,7 +11,10 @@ spdlog::level::level_enum level_of(const std::string& name) {
   for (const auto l : {spdlog::level::trace, spdlog::level::debug, spdlog::level::info,
                        spdlog::level::warn, spdlog::level::err, spdlog::level::off}) {
     const auto text = spdlog::level::to_string_view(l);
-    if (name == std::string(text.data(), text.size()) || (l == spdlog::level::err && name == "error")) {
+    // kLevels' names: spdlog calls two of them "warning" and "error" in its own text.
+    if (name == std::string(text.data(), text.size()) ||
+        (l == spdlog::level::err && name == "error") ||
+        (l == spdlog::level::warn && name == "warn")) {
       return l;
     }
   }
