@@ -56,7 +56,8 @@ uavinspect_component(transport SOURCES memory_bus.cpp fault_model.cpp DEPS uavin
 uavinspect_component(recorder SOURCES recorder.cpp results.cpp
   DEPS uavinspect_transport PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # The agent process's logic without DDS (the node and its driver over the seam).
-uavinspect_component(agent_node SOURCES agent_node.cpp agent_driver.cpp DEPS uavinspect_transport)
+uavinspect_component(agent_node SOURCES agent_node.cpp agent_driver.cpp plausibility.cpp
+  DEPS uavinspect_transport)
 # The world simulator's logic without DDS (dynamics, clock bookkeeping, the recorder).
 uavinspect_component(world_core SOURCES world_core.cpp DEPS uavinspect_recorder)
 # The in-process runner: the world core and the agent drivers over the in-memory bus.

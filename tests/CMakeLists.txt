@@ -35,6 +35,7 @@ uavinspect_test(transport test_memory_bus LIBS uavinspect_transport)
 uavinspect_test(mission test_mission LIBS uavinspect_mission nlohmann_json::nlohmann_json)
 # The process logic without DDS: AgentNode and WorldCore over the in-memory bus.
 uavinspect_test(nodes test_agent_node LIBS uavinspect_mission)
+uavinspect_test(nodes test_plausibility LIBS uavinspect_mission)
 # What the launcher adds to runtime.json (no DDS in the library itself).
 uavinspect_test(launcher test_launcher_report LIBS uavinspect_launcher_report)
 # Runs the built uavinspect-plot (and gnuplot) on small results directories it makes with the core.

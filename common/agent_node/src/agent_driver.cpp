@@ -17,7 +17,7 @@ void AgentDriver::take(runtime::AgentInbox& in) {
   // States first, then what the peers sent (the Fast DDS adapter reads its readers in this
   // order: everything of step k-1 was in the caches before the world wrote state k).
   for (runtime::StateMsg& s : in.states) {
-    if (s.uav != id_) continue;
+    if (s.uav != id_ || !node_.plausibility().accept_state(s)) continue;  // counted there
     if (s.mode == runtime::ClockMode::kRealtime) pending_.clear();  // the newest only
     pending_.push_back(std::move(s));
   }

@@ -40,7 +40,7 @@ std::string fmt17(double x) {
 }  // namespace
 
 AgentNode::AgentNode(std::shared_ptr<const Scenario> world, int id, BoxPolicy policy)
-    : world_(world), id_(id), policy_(policy), core_(std::move(world), id) {}
+    : world_(world), id_(id), policy_(policy), core_(world, id), plausible_(std::move(world), id) {}
 
 Box AgentNode::first_box() const {
   // The core's first request is all of Q (AgentCore::announce()).
@@ -64,6 +64,7 @@ PositionMsg AgentNode::announce() {
 void AgentNode::on_position(const PositionMsg& m) {
   if (m.sender == id_ || m.sender < 0 || m.sender >= world_->config.uav_count) return;
   ++counters_.positions_received;
+  if (!plausible_.accept_position(m)) return;  // counted there
   auto& per = positions_[m.sender];
   per[m.step] = m;
   // Keep the few newest steps: lock-step needs k-1 while k may already have arrived.
@@ -78,6 +79,7 @@ void AgentNode::on_bitset(const BitsetMsg& m, int recipient) {
             << '\n';
   }
   if (recipient != id_) return;  // the filter should make this impossible; never use it
+  if (!plausible_.accept_bitset(m, last_step_, mode_ == Mode::kRealtime)) return;  // counted there
   auto& per = bitsets_[m.sender];
   per[m.step] = m;
   while (per.size() > 4) per.erase(per.begin());
@@ -152,6 +154,7 @@ void AgentNode::on_reply(const runtime::PositionReplyMsg& r) {
   if (!pending_ || r.recipient != id_ || r.step != pending_->query.step) return;
   if (!pending_->awaited.count(r.sender) || pending_->replies.count(r.sender)) return;
   if (r.inside && (r.position.sender != r.sender || r.position.step != r.step)) return;
+  if (r.inside && !plausible_.accept_position(r.position)) return;  // counted there
   ++counters_.replies_received;
   if (r.inside) ++counters_.reply_positions;
   pending_->replies.emplace(r.sender, r);
@@ -284,6 +287,10 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state, double
     if (m != nullptr && filter.passes(m->position)) in.positions.push_back(*m);
   }
   pending_.reset();
+  // Bitsets held by the checks until the positions of their step were in: those that pass now.
+  for (BitsetMsg& b : plausible_.release(k, mode_ == Mode::kRealtime)) {
+    bitsets_[b.sender].try_emplace(b.step, std::move(b));
+  }
   for (auto& [sender, per] : bitsets_) {
     if (dropped_.count(sender)) continue;
     if (mode_ == Mode::kLockstep) {
@@ -328,6 +335,7 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state, double
     *debug_ << ',' << fmt17(g.x()) << ',' << fmt17(g.y()) << ',' << fmt17(g.z()) << '\n';
   }
   generator_of_step_ = state.s.p;
+  plausible_.own_position(k, state.s.p);  // explains this UAV's own inspections to the checks
 
   published_[k] = r.out.position;
   while (published_.size() > 8) published_.erase(published_.begin());

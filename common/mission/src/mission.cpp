@@ -76,7 +76,10 @@ InProcessRun run_in_process(const std::shared_ptr<const Scenario>& scenario,
   }
   InProcessRun run;
   run.result = world.finish();
-  for (const agent::AgentDriver& a : agents) run.agents.push_back(a.node().counters());
+  for (const agent::AgentDriver& a : agents) {
+    run.agents.push_back(a.node().counters());
+    run.rejected.push_back(a.node().plausibility().total());
+  }
   run.bus = bus.counters();
   return run;
 }

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "uavinspect/agent/agent_core.hpp"
+#include "uavinspect/agent_node/plausibility.hpp"
 #include "uavinspect/geometry/box.hpp"
 #include "uavinspect/transport/messages.hpp"
 
@@ -132,6 +133,9 @@ class AgentNode {
   [[nodiscard]] int id() const { return id_; }
   [[nodiscard]] const NodeCounters& counters() const { return counters_; }
   [[nodiscard]] const std::set<int>& dropped() const { return dropped_; }
+  /// The checks of every peer sample and state before use (plausibility.hpp), and their counts.
+  [[nodiscard]] const Plausibility& plausibility() const { return plausible_; }
+  Plausibility& plausibility() { return plausible_; }
   [[nodiscard]] std::int64_t last_step() const { return last_step_; }
   /// Debug log (CSV lines, docs/runtime.md): "cell,k,volume,n1;n2;..,gx,gy,gz" per step and
   /// "bitset,k,sender,sent_step,recipient" per received bitset. nullptr disables.
@@ -150,6 +154,7 @@ class AgentNode {
   Mode mode_ = Mode::kLockstep;
   BoxPolicy policy_;
   AgentCore core_;
+  Plausibility plausible_;
   Box box_;
   struct BoxEntry {
     std::int64_t set_at;  ///< step at whose end the box was set (the first box: before step 0)

@@ -44,6 +44,7 @@ using StepObserver = std::function<void(std::int64_t k, const std::vector<AgentI
 struct InProcessRun {
   MissionResult result;
   std::vector<agent::NodeCounters> agents;
+  std::vector<std::int64_t> rejected;  ///< samples each agent's plausibility checks dropped
   runtime::BusCounters bus;
 };
 
