@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "uavinspect/dds/convert.hpp"
+#include "uavinspect/dds/security.hpp"
 #include "uavinspect_msgsPubSubTypes.h"
 
 namespace uavinspect::agent {
@@ -23,6 +24,19 @@ double seconds_since(Clock::time_point t0) {
 }
 double wall_seconds() {
   return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
+// Per sender: {sender, positions_invalid, positions_jump, bitsets_malformed, ...}.
+nlohmann::json plausibility_json(const Plausibility& p) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& [sender, r] : p.rejections()) {
+    out.push_back({{"sender", sender},
+                   {"positions_invalid", r.positions_invalid},
+                   {"positions_jump", r.positions_jump},
+                   {"bitsets_malformed", r.bitsets_malformed},
+                   {"bitsets_unexplained", r.bitsets_unexplained},
+                   {"states_invalid", r.states_invalid}});
+  }
+  return out;
 }
 void sleep_for(double s, const std::atomic<bool>& stop) {
   const auto t0 = Clock::now();
@@ -66,6 +80,7 @@ AgentApp::AgentApp(AgentOptions options) : opt_(std::move(options)) {
     }
   }
   opt_.transport.expected_participants = cfg.uav_count + 2;
+  opt_.transport.identity = runtime::uav_identity(opt_.id);
   runtime::load_qos(opt_.transport);
 }
 
@@ -112,7 +127,7 @@ bool AgentApp::id_is_free(std::string& who) {
   while (d.hello_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
     // Samples come only from writers that are matched; the instance is ALIVE while one of them
     // still asserts liveliness (this agent has not written its own hello yet at the first check).
-    if (info.valid_data) {
+    if (info.valid_data && d.p->senders().accept("agent", s.sender(), info.publication_handle)) {
       d.hellos.push_back({runtime::from_wire(s), info.publication_handle,
                           info.instance_state == dds::ALIVE_INSTANCE_STATE});
     }
@@ -275,6 +290,9 @@ void AgentApp::print_figures(double stepping_s) const {
   spdlog::info("wall {:.3f} s stepping ({:.3f} ms per step: core {:.3f} ms, waiting for acknowledgements {:.3f} ms, for position replies {:.3f} ms); sent {} samples, {} bytes", stepping_s, 1e3 * stepping_s / steps, 1e3 * dc.compute_s / steps, 1e3 * lc.ack_s / steps, 1e3 * dc.query_s / steps, lc.sent_samples, lc.sent_bytes);
   spdlog::info("{} steps; positions received {}, used {}; bitsets received {}, used {}; box changes {}, box uncovered {}, radius misses {}, ack timeouts {}, write refusals {}, lost writes {}, dropped peers {}", c.steps, c.positions_received, c.positions_used, c.bitsets_received, c.bitsets_used, c.box_changes, c.box_uncovered, c.radius_misses, lc.ack_timeouts, lc.write_refusals + hello_refusals_, lc.lost_writes + hello_lost_, driver_->node().dropped().size());
   spdlog::info("position queries {}, replies received {} (with a position {}), replies sent {}, query timeouts {}, unverified steps {}, certain-box misses {}", c.queries, c.replies_received, c.reply_positions, c.replies_sent, c.query_timeouts, c.unverified_steps, c.certain_box_misses);
+  spdlog::info(
+      "samples dropped: {} whose sender was not the identity they came through, {} implausible",
+      dds_->p->senders().total(), driver_->node().plausibility().total());
 }
 
 void AgentApp::write_stats(const char* outcome) const {
@@ -301,6 +319,10 @@ void AgentApp::write_stats(const char* outcome) const {
       {"dropped_peers", driver_->node().dropped().size()},
       {"sent_samples", lc.sent_samples},
       {"sent_bytes", lc.sent_bytes},
+      {"sender_mismatches", dds_->p->senders().total()},
+      {"sender_mismatch_detail", dds_->p->senders().to_json()},
+      {"plausibility_rejections", driver_->node().plausibility().total()},
+      {"plausibility_detail", plausibility_json(driver_->node().plausibility())},
   };
   std::ofstream f(opt_.stats_file);
   f << j.dump(2) << "\n";

@@ -18,6 +18,9 @@ int main(int argc, char** argv) {
   app.add_option("--qos", o.transport.qos_file,
                  "Fast DDS XML profile file (default: the compiled-in config/qos.xml)");
   app.add_option("--profile", o.transport.profile, "participant profile")->capture_default_str();
+  app.add_option("--secure", o.transport.secure_dir,
+                 "run with DDS Security from this fleet directory (uavinspect keys init; "
+                 "docs/security.md)");
   app.add_option("--debug-log", o.debug_log,
                  "write each step's cell and every received bitset to this CSV file");
   app.add_option("--stats", o.stats_file,

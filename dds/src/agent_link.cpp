@@ -59,7 +59,8 @@ struct DdsAgentLink::Entities {
 
 DdsAgentLink::DdsAgentLink(Participant& p, int id, int agents, std::size_t target_count,
                            const Box& box, Wakeup& wake, std::chrono::duration<double> retry)
-    : id_(id),
+    : p_(p),
+      id_(id),
       target_count_(target_count),
       retry_(retry),
       e_(std::make_unique<Entities>(wake)) {
@@ -163,26 +164,32 @@ void DdsAgentLink::flush() {
 
 void DdsAgentLink::receive(AgentInbox& in) {
   Entities& d = *e_;
+  SenderCheck& who = p_.senders();
+  // Every sample must come through a writer of the identity it claims (sender_check.hpp).
+  const auto from = [&](const char* topic, int sender, const dds::SampleInfo& info) {
+    return who.accept(topic, sender, info.publication_handle);
+  };
   // States first: everything of step k-1 was acknowledged before the world wrote state k, so
   // what is taken after them is complete for the step.
-  take_all<msgs::MeasuredState>(d.state_r, [&](const msgs::MeasuredState& s, const auto&) {
-    if (s.uav() == id_) in.states.push_back(from_wire(s));
+  take_all<msgs::MeasuredState>(d.state_r, [&](const msgs::MeasuredState& s, const auto& info) {
+    if (s.uav() == id_ && from("state", kWorldSender, info)) in.states.push_back(from_wire(s));
   });
   take_all<msgs::PositionSample>(d.pos_r, [&](const msgs::PositionSample& s, const auto& info) {
+    if (!from("position", s.sender(), info)) return;
     d.pos_writer_sender[info.publication_handle] = s.sender();
     in.positions.push_back(from_wire(s));
   });
-  take_all<msgs::BitsetSample>(d.bits_r, [&](const msgs::BitsetSample& s, const auto&) {
-    in.bitsets.push_back(from_wire(s));
+  take_all<msgs::BitsetSample>(d.bits_r, [&](const msgs::BitsetSample& s, const auto& info) {
+    if (from("bitset", s.sender(), info)) in.bitsets.push_back(from_wire(s));
   });
-  take_all<msgs::PositionQuery>(d.query_r, [&](const msgs::PositionQuery& s, const auto&) {
-    in.queries.push_back(from_wire(s));
+  take_all<msgs::PositionQuery>(d.query_r, [&](const msgs::PositionQuery& s, const auto& info) {
+    if (from("position_query", s.sender(), info)) in.queries.push_back(from_wire(s));
   });
-  take_all<msgs::PositionReply>(d.reply_r, [&](const msgs::PositionReply& s, const auto&) {
-    in.replies.push_back(from_wire(s));
+  take_all<msgs::PositionReply>(d.reply_r, [&](const msgs::PositionReply& s, const auto& info) {
+    if (from("position_reply", s.sender(), info)) in.replies.push_back(from_wire(s));
   });
-  take_all<msgs::MissionStatus>(d.status_r, [&](const msgs::MissionStatus& s, const auto&) {
-    in.status.push_back(from_wire(s));
+  take_all<msgs::MissionStatus>(d.status_r, [&](const msgs::MissionStatus& s, const auto& info) {
+    if (from("status", kWorldSender, info)) in.status.push_back(from_wire(s));
   });
   for (const auto& loss : d.pos_ev.take_lost()) {
     const auto it = d.pos_writer_sender.find(loss.writer);

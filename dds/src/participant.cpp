@@ -16,6 +16,8 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
+#include "fleet_documents.hpp"
+#include "uavinspect/dds/security.hpp"
 #include "uavinspect/transport/messages.hpp"
 #include "uavinspect_msgsPubSubTypes.h"
 
@@ -24,6 +26,7 @@ namespace uavinspect::runtime {
 void register_type_objects();  // type_objects.cpp
 
 namespace dds = eprosima::fastdds::dds;
+void add_security(dds::DomainParticipantQos& q, const TransportOptions& o);  // secure_qos.cpp
 using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
@@ -66,8 +69,8 @@ void load_qos(const TransportOptions& o) {
   dds::DomainParticipantQos q;
   if (factory->get_participant_qos_from_profile(o.profile, q) != ReturnCode_t::RETCODE_OK) {
     throw InputError("--profile: value '" + o.profile +
-                     "': expected a participant profile of the QoS file (uavinspect_loopback or "
-                     "uavinspect_multihost in config/qos.xml)");
+                     "': expected a participant profile of the QoS file (uavinspect_loopback, "
+                     "uavinspect_loopback_udp or uavinspect_multihost in config/qos.xml)");
   }
 }
 
@@ -91,11 +94,15 @@ Participant::Participant(const TransportOptions& o, const std::string& name) {
       }
     }
   }
-  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), q);
+  if (!o.secure_dir.empty()) add_security(q, o);  // checks the identity first (InputError)
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), q, &registry_,
+                                             dds::StatusMask::none());
   if (participant_ == nullptr) {
-    throw std::runtime_error("could not create the DDS participant on domain " +
-                             std::to_string(o.domain));
+    throw std::runtime_error(
+        "could not create the DDS participant on domain " + std::to_string(o.domain) +
+        (o.secure_dir.empty() ? "" : " with DDS Security (see Fast DDS's log)"));
   }
+  senders_ = std::make_unique<SenderCheck>(registry_, participant_->guid().guidPrefix, o.identity);
   try {
     const std::vector<std::pair<const char*, dds::TypeSupport>> types = {
         {topic::kState, dds::TypeSupport(new msgs::MeasuredStatePubSubType())},
@@ -117,9 +124,16 @@ Participant::Participant(const TransportOptions& o, const std::string& name) {
       if (t == nullptr) throw std::runtime_error(std::string("could not create topic ") + topic_name);
       topics_.emplace_back(topic_name, t);
     }
-    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    // The identity's partitions (security.hpp): its writers in its own, its readers in those of
+    // the identities it listens to. Under --secure its permissions allow no others.
+    const Grant grant = grant_of(o.identity);
+    dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
+    for (const auto& part : grant.write_partitions) pq.partition().push_back(part.c_str());
+    dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
+    for (const auto& part : grant.read_partitions) sq.partition().push_back(part.c_str());
+    publisher_ = participant_->create_publisher(pq);
     if (publisher_ == nullptr) throw std::runtime_error("could not create the publisher");
-    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(sq);
     if (subscriber_ == nullptr) throw std::runtime_error("could not create the subscriber");
   } catch (...) {
     participant_->delete_contained_entities();

@@ -22,7 +22,7 @@ struct DdsWorldLink::Entities {
 
 DdsWorldLink::DdsWorldLink(Participant& p, int agents, Wakeup& wake,
                            std::chrono::duration<double> retry)
-    : agents_(agents), retry_(retry), e_(std::make_unique<Entities>(wake)) {
+    : p_(p), agents_(agents), retry_(retry), e_(std::make_unique<Entities>(wake)) {
   Entities& d = *e_;
   d.status_w = p.writer(p.topic(topic::kStatus), "uavinspect_mission_status_writer");
   d.clock_w = p.writer(p.topic(topic::kClock), "uavinspect_clock_writer");
@@ -66,6 +66,7 @@ void DdsWorldLink::send_clock(std::int64_t step, double t, double dt, ClockMode 
 
 void DdsWorldLink::receive(WorldInbox& in) {
   Entities& d = *e_;
+  SenderCheck& who = p_.senders();
   {
     msgs::AgentStatus s;
     dds::SampleInfo info;
@@ -73,6 +74,7 @@ void DdsWorldLink::receive(WorldInbox& in) {
       if (!info.valid_data) continue;
       const AgentHello h = from_wire(s);
       if (h.sender < 0 || h.sender >= agents_) continue;
+      if (!who.accept("agent", h.sender, info.publication_handle)) continue;
       if (h.phase != AgentPhase::kReady && h.phase != AgentPhase::kRunning) continue;
       // The first writer that became ready for an id is the agent; a refused duplicate never
       // gets here (it exits before it says ready).
@@ -91,6 +93,13 @@ void DdsWorldLink::receive(WorldInbox& in) {
       if (!info.valid_data) continue;
       const CommandMsg c = from_wire(s);
       if (!hello_.count(c.sender)) continue;  // not an accepted agent
+      if (!who.accept("command", c.sender, info.publication_handle)) continue;
+      // Also from the participant whose hello was accepted for that id: unsecured, a second
+      // process in the same partition cannot command the UAV either.
+      if (!same_participant(info.publication_handle, hello_writer_[c.sender])) {
+        who.count("command", c.sender, "(not the participant of the agent's hello)");
+        continue;
+      }
       writer_uav_.emplace(info.publication_handle, c.sender);
       in.commands.push_back(c);
     }

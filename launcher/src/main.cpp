@@ -17,6 +17,7 @@
 #include "supervisor.hpp"
 #include "uavinspect/dds/convert.hpp"
 #include "uavinspect/dds/participant.hpp"
+#include "uavinspect/dds/security.hpp"
 
 namespace {
 
@@ -40,6 +41,7 @@ struct Options {
   double progress_interval = 5.0;
   bool agent_debug = false;
   std::string qos, profile = "uavinspect_loopback";
+  std::string secure;  ///< empty: unsecured; else the fleet directory (docs/security.md)
   std::string world_bin = UAVINSPECT_WORLD_BIN, agent_bin = UAVINSPECT_AGENT_BIN;
   std::vector<std::string> world_args;
 };
@@ -113,7 +115,11 @@ int run(const Options& o) {
   t.qos_file = o.qos;
   t.profile = o.profile;
   t.expected_participants = n + 2;
+  t.identity = runtime::kLauncherIdentity;
+  t.secure_dir = o.secure;
   runtime::load_qos(t);
+  // --secure: every identity of the run is checked before anything starts (bad ones exit 2).
+  if (!o.secure.empty()) runtime::check_fleet(o.secure, n);
 
   Progress progress(isatty(STDERR_FILENO) != 0);
   progress.line("[launcher] " + cfg.source + ": " + std::to_string(n) + " agents, " + o.mode +
@@ -134,6 +140,10 @@ int run(const Options& o) {
   }
   common.push_back("--profile");
   common.push_back(o.profile);
+  if (!o.secure.empty()) {
+    common.push_back("--secure");
+    common.push_back(o.secure);
+  }
   std::vector<std::string> wargs = {o.world_bin};
   wargs.insert(wargs.end(), common.begin(), common.end());
   for (const std::string& a : std::vector<std::string>{
@@ -297,6 +307,11 @@ int run(const Options& o) {
                       (o.mode == "lockstep" ? "; this lock-step run may differ from uavinspect-sim's:" : ":"));
         for (const auto& line : j["message_problems"]) progress.line("[launcher]   " + line.get<std::string>());
       }
+      if (!j["security_warnings"].empty()) {
+        progress.line("[launcher] warning: samples were dropped (forged sender or implausible):");
+        for (const auto& line : j["security_warnings"])
+          progress.line("[launcher]   " + line.get<std::string>());
+      }
       std::ofstream wf(out / "runtime.json");
       wf << j.dump(2) << "\n";
       if (!wf) progress.line("[launcher] cannot rewrite " + (out / "runtime.json").string());
@@ -335,6 +350,9 @@ int main(int argc, char** argv) {
   r->add_flag("--agent-debug", o.agent_debug, "agents write their cells and received bitsets to DIR/logs/agent-I.debug.csv");
   r->add_option("--qos", o.qos, "Fast DDS XML profile file (default: the compiled-in config/qos.xml)");
   r->add_option("--profile", o.profile, "participant profile")->capture_default_str();
+  r->add_option("--secure", o.secure,
+                "run every process with DDS Security from this fleet directory (uavinspect keys "
+                "init; docs/security.md)");
   r->add_option("--world-bin", o.world_bin, "uavinspect-world executable")->capture_default_str();
   r->add_option("--agent-bin", o.agent_bin, "uavinspect-agent executable")->capture_default_str();
   r->add_option("--world-arg", o.world_args, "extra argument for uavinspect-world (repeatable), e.g. --world-arg=--max-tilt-deg=30");

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "uavinspect/dds/security.hpp"
 #include "uavinspect/recorder/results.hpp"
 
 namespace uavinspect::worldsim {
@@ -30,6 +31,7 @@ WorldApp::WorldApp(WorldAppOptions options) : opt_(std::move(options)) {
   }
   core_ = std::make_unique<WorldCore>(world_, opt_.world);
   opt_.transport.expected_participants = cfg.uav_count + 2;
+  opt_.transport.identity = runtime::kWorldIdentity;
   runtime::load_qos(opt_.transport);
 }
 
@@ -181,6 +183,8 @@ void WorldApp::write_runtime_json(const MissionResult& r, double wall,
   j["alive_at_end"] = core_->alive_count();
   j["world_write_refusals"] = link_->write_refusals();
   j["world_lost_writes"] = link_->lost_writes();
+  j["sender_mismatches"] = participant_->senders().total();
+  j["sender_mismatch_detail"] = participant_->senders().to_json();
   std::ofstream f(opt_.out_dir / "runtime.json");
   f << j.dump(2) << "\n";
 }

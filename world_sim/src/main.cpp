@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
                  "attitude loop natural frequency [rad/s]")->capture_default_str();
   app.add_option("--qos", o.transport.qos_file, "Fast DDS XML profile file (default: the compiled-in config/qos.xml)");
   app.add_option("--profile", o.transport.profile, "participant profile")->capture_default_str();
+  app.add_option("--secure", o.transport.secure_dir,
+                 "run with DDS Security from this fleet directory (uavinspect keys init; "
+                 "docs/security.md)");
   std::string level = "info";
   process::add_log_level(app, level);
   if (const auto rc = process::parse(app, argc, argv, "uavinspect-world")) return *rc;

@@ -61,6 +61,7 @@ class DdsAgentLink : public AgentLink {
   void put(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what,
            std::uint32_t bytes);
 
+  Participant& p_;
   int id_;
   std::size_t target_count_ = 0;
   std::chrono::duration<double> retry_;

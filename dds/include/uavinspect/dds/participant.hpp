@@ -9,6 +9,7 @@
 
 // The core (Eigen) first: Fast DDS 2.9's ReturnCode_t comparison templates make Eigen's
 // internal enum comparisons ambiguous when they are declared before Eigen.
+#include "uavinspect/dds/sender_check.hpp"
 #include "uavinspect/geometry/box.hpp"
 #include "uavinspect/scenario/scenario.hpp"
 
@@ -54,6 +55,12 @@ struct TransportOptions {
   std::string qos_file;                       ///< empty: the compiled-in config/qos.xml
   std::string profile = "uavinspect_loopback";  ///< participant profile name
   int expected_participants = 8;  ///< participants on one host; maxInitialPeersRange >= this + 8
+  /// "uav-<i>", "world" or "launcher" (security.hpp): the partition this process writes into and
+  /// the partitions it reads; with secure_dir also its certificate. Empty: no partitions (tests).
+  std::string identity;
+  /// Empty: unsecured. Else the fleet directory (keys_init()) whose `identity` this process uses
+  /// with DDS Security (authentication, encryption, access control; docs/security.md).
+  std::string secure_dir;
 };
 
 /// Loads Fast DDS's own default profile file first (DomainParticipantFactory::load_profiles(),
@@ -90,8 +97,14 @@ class Participant {
   eprosima::fastdds::dds::DataReader* reader(eprosima::fastdds::dds::TopicDescription* t,
                                              const std::string& profile,
                                              eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
+  /// The check of every sample's sender against the identity of its writer (sender_check.hpp).
+  SenderCheck& senders() { return *senders_; }
+  [[nodiscard]] const SenderCheck& senders() const { return *senders_; }
+  [[nodiscard]] const WriterRegistry& writers() const { return registry_; }
 
  private:
+  WriterRegistry registry_;  // the participant's listener: outlives the participant
+  std::unique_ptr<SenderCheck> senders_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

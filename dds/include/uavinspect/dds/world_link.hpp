@@ -48,6 +48,7 @@ class DdsWorldLink : public WorldLink {
   struct Entities;
   void put(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what);
 
+  Participant& p_;
   int agents_;
   std::chrono::duration<double> retry_;
   std::unique_ptr<Entities> e_;
