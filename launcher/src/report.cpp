@@ -4,6 +4,62 @@
 
 namespace uavinspect::launcher {
 
+namespace {
+
+long long integer(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number_integer() ? it->get<long long>() : 0;
+}
+
+// "dropped N samples whose sender was not the identity they came through (position claiming 3
+// via 'uav-2': N, ...)", or "" when none.
+std::string mismatch_line(const nlohmann::json& process) {
+  const long long n = integer(process, "sender_mismatches");
+  if (n == 0) return "";
+  std::string detail;
+  const auto it = process.find("sender_mismatch_detail");
+  if (it != process.end() && it->is_array()) {
+    for (const auto& d : *it) {
+      detail += (detail.empty() ? "" : ", ") + d.value("topic", std::string("?")) + " claiming " +
+                std::to_string(d.value("sender", 0)) + " via '" +
+                d.value("partition", std::string()) + "': " + std::to_string(d.value("count", 0));
+    }
+  }
+  return "dropped " + std::to_string(n) +
+         " samples whose sender was not the identity they came through (" + detail + ")";
+}
+
+// "rejected N implausible samples (from 2: 3 positions jumping, 1 bitsets claiming ...)".
+std::string plausibility_line(const nlohmann::json& agent) {
+  const long long n = integer(agent, "plausibility_rejections");
+  if (n == 0) return "";
+  static constexpr std::array<std::pair<const char*, const char*>, 5> kReasons{{
+      {"positions_invalid", "invalid positions"},
+      {"positions_jump", "positions farther than a UAV can fly"},
+      {"bitsets_malformed", "malformed bitsets"},
+      {"bitsets_unexplained", "bitsets claiming targets no UAV could have reached"},
+      {"states_invalid", "invalid states"},
+  }};
+  std::string detail;
+  const auto it = agent.find("plausibility_detail");
+  if (it != agent.end() && it->is_array()) {
+    for (const auto& d : *it) {
+      std::string parts;
+      for (const auto& [key, meaning] : kReasons) {
+        if (const long long k = integer(d, key); k != 0) {
+          parts += (parts.empty() ? "" : ", ") + std::to_string(k) + " " + meaning;
+        }
+      }
+      const int sender = d.value("sender", 0);
+      detail += std::string(detail.empty() ? "" : "; ") +
+                (sender < 0 ? "from the world" : "from " + std::to_string(sender)) + ": " + parts;
+    }
+  }
+  return "rejected " + std::to_string(n) + " implausible samples (" + detail + ")";
+}
+
+}  // namespace
+
 nlohmann::json merge_agent_stats(nlohmann::json runtime, const std::vector<nlohmann::json>& agents) {
   // The counters that must be zero, with what a non-zero value means.
   static constexpr std::array<std::pair<const char*, const char*>, 5> kMustBeZero{{
@@ -40,6 +96,20 @@ nlohmann::json merge_agent_stats(nlohmann::json runtime, const std::vector<nlohm
   runtime["agents"] = list;
   runtime["messages_complete"] = problems.empty();
   runtime["message_problems"] = problems;
+  // Samples dropped on purpose: a forged sender or an implausible content (docs/security.md).
+  std::vector<std::string> warnings;
+  long long rejected = integer(runtime, "sender_mismatches");
+  if (const std::string l = mismatch_line(runtime); !l.empty()) warnings.push_back("world: " + l);
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    if (!agents[i].is_object()) continue;
+    rejected +=
+        integer(agents[i], "sender_mismatches") + integer(agents[i], "plausibility_rejections");
+    for (const std::string& l : {mismatch_line(agents[i]), plausibility_line(agents[i])}) {
+      if (!l.empty()) warnings.push_back("agent " + std::to_string(i) + ": " + l);
+    }
+  }
+  runtime["samples_rejected"] = rejected;
+  runtime["security_warnings"] = warnings;
   return runtime;
 }
 

@@ -57,5 +57,30 @@ TEST(LauncherReport, MissingCountersOrAMissingFileOrTheWorldsLostWritesBreakIt) 
   EXPECT_EQ(j["message_problems"][0].get<std::string>().rfind("world: 1 ", 0), 0u);
 }
 
+TEST(LauncherReport, DroppedSamplesAreCountedAndWarnedAboutWithoutBreakingCompleteness) {
+  nlohmann::json w = world();
+  w["sender_mismatches"] = 7;
+  w["sender_mismatch_detail"] = {{{"topic", "command"}, {"sender", 3}, {"partition", "uav-2"},
+                                  {"count", 7}}};
+  nlohmann::json a = clean_agent(1);
+  a["sender_mismatches"] = 0;
+  a["plausibility_rejections"] = 5;
+  a["plausibility_detail"] = {{{"sender", 2}, {"positions_jump", 4}, {"bitsets_unexplained", 1}}};
+  const nlohmann::json j = merge_agent_stats(w, {clean_agent(0), a});
+  EXPECT_TRUE(j["messages_complete"].get<bool>());
+  EXPECT_EQ(j["samples_rejected"], 12);
+  ASSERT_EQ(j["security_warnings"].size(), 2u);
+  EXPECT_EQ(j["security_warnings"][0],
+            "world: dropped 7 samples whose sender was not the identity they came through "
+            "(command claiming 3 via 'uav-2': 7)");
+  EXPECT_EQ(j["security_warnings"][1],
+            "agent 1: rejected 5 implausible samples (from 2: 4 positions farther than a UAV can "
+            "fly, 1 bitsets claiming targets no UAV could have reached)");
+  // Nothing dropped: no warning, and the counters' absence (older agents) counts as 0.
+  const nlohmann::json clean = merge_agent_stats(world(), {clean_agent(0)});
+  EXPECT_EQ(clean["samples_rejected"], 0);
+  EXPECT_TRUE(clean["security_warnings"].empty());
+}
+
 }  // namespace
 }  // namespace uavinspect::launcher

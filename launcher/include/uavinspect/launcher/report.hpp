@@ -18,7 +18,12 @@ namespace uavinspect::launcher {
 ///    query was abandoned (query_timeouts) and no step was taken on a position box that was not
 ///    certainly in force (unverified_steps, certain_box_misses). A lock-step run with it true
 ///    equals the in-process run of the same config (tests/integration/test_runtime.cpp);
-///  - "message_problems": one line per counter that broke it, naming the agent.
+///  - "message_problems": one line per counter that broke it, naming the agent;
+///  - "samples_rejected": samples the world and the agents dropped on purpose: their sender was
+///    not the identity they came through (sender_mismatches), or their content was implausible
+///    (plausibility_rejections; docs/security.md). Dropping them does not break
+///    messages_complete: an honest lock-step run drops none;
+///  - "security_warnings": one line per process that dropped any, with the detail.
 /// A counter missing from an agent's object counts as a problem (the file is not what the agent
 /// writes).
 nlohmann::json merge_agent_stats(nlohmann::json runtime, const std::vector<nlohmann::json>& agents);
