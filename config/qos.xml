@@ -16,6 +16,13 @@
     uavinspect_multihost  (opt-in, `- -profile uavinspect_multihost`) the builtin UDPv4 transport on
                           every interface with multicast discovery, for processes on several
                           hosts of one domain.
+  Readers of the topics every agent writes (position, bitset, position_query, position_reply,
+  agent, command) keep ALL samples up to a per-instance limit instead of the last few: a writer
+  that claims another agent's key (a forged sender, which the reader drops when it takes it) can
+  then delay that agent's samples but never push them out of the reader's cache before they are
+  taken (docs/security.md). Honest runs take every sample at once (at most 2 per instance wait).
+  Fast DDS needs max_samples >= max_instances * max_samples_per_instance.
+
   The runtime raises maxInitialPeersRange of the UDPv4 transport to at least N + 8 at start-up,
   so every participant of an N-UAV run on one host is probed.
 -->
@@ -150,10 +157,10 @@
     </data_writer>
     <data_reader profile_name="uavinspect_command_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>1030</max_samples><max_instances>257</max_instances>
-          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>64</allocated_samples>
+          <max_samples>4112</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -199,10 +206,10 @@
     </data_writer>
     <data_reader profile_name="uavinspect_position_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>1030</max_samples><max_instances>257</max_instances>
-          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>64</allocated_samples>
+          <max_samples>4112</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -247,10 +254,10 @@
     </data_writer>
     <data_reader profile_name="uavinspect_bitset_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>1030</max_samples><max_instances>257</max_instances>
-          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>16</allocated_samples>
+          <max_samples>2056</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance><allocated_samples>16</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -296,10 +303,10 @@
     </data_writer>
     <data_reader profile_name="uavinspect_position_query_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>1030</max_samples><max_instances>257</max_instances>
-          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>16</allocated_samples>
+          <max_samples>4112</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance><allocated_samples>16</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -344,10 +351,10 @@
     </data_writer>
     <data_reader profile_name="uavinspect_position_reply_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>1030</max_samples><max_instances>257</max_instances>
-          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>16</allocated_samples>
+          <max_samples>4112</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance><allocated_samples>16</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -386,7 +393,7 @@
          the first one's hello must stay visible next to it. -->
     <data_reader profile_name="uavinspect_agent_status_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
           <max_samples>2400</max_samples><max_instances>300</max_instances>
           <max_samples_per_instance>8</max_samples_per_instance><allocated_samples>16</allocated_samples>
