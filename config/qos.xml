@@ -13,6 +13,9 @@
     uavinspect_loopback   (default) DDS traffic never leaves the host: no builtin transports,
                           shared memory plus UDPv4 whitelisted to 127.0.0.1, discovery by unicast
                           to initial peers on 127.0.0.1 (no multicast).
+    uavinspect_loopback_udp  as uavinspect_loopback without shared memory: every sample crosses
+                          127.0.0.1 by UDP, where a capture on lo sees it (docs/security.md
+                          checks with it that --secure sends no plaintext).
     uavinspect_multihost  (opt-in, `- -profile uavinspect_multihost`) the builtin UDPv4 transport on
                           every interface with multicast discovery, for processes on several
                           hosts of one domain.
@@ -56,6 +59,28 @@
             <!-- A participant killed with SIGKILL is removed after at most 3 s, which unmatches
                  its readers, so reliable writers stop waiting for their acknowledgements. Shorter
                  leases (1 s) lost live participants on a 2-core machine under load. -->
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <participant profile_name="uavinspect_loopback_udp">
+      <rtps>
+        <name>uavinspect</name>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>uavinspect_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
             <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>

@@ -12,3 +12,20 @@ add_dependencies(test_runtime uavinspect uavinspect-world uavinspect-agent)
 # sharing the 2 cores of CI at once, which would only make them slower.
 gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS integration)
+
+# The attacker of the security tests (issue 13): forges and eavesdrops on a mission's domain.
+add_executable(uavinspect-rogue rogue.cpp)
+target_link_libraries(uavinspect-rogue PRIVATE uavinspect_dds CLI11::CLI11
+  nlohmann_json::nlohmann_json uavinspect_warnings)
+# DDS Security, the sender check and the plausibility checks over real processes (test_security).
+add_executable(test_security test_security.cpp)
+target_link_libraries(test_security PRIVATE uavinspect_dds uavinspect_mission
+  nlohmann_json::nlohmann_json GTest::gtest_main uavinspect_warnings)
+target_compile_definitions(test_security PRIVATE
+  UAVINSPECT_LAUNCHER_BIN="$<TARGET_FILE:uavinspect>"
+  UAVINSPECT_WORLD_BIN="$<TARGET_FILE:uavinspect-world>"
+  UAVINSPECT_AGENT_BIN="$<TARGET_FILE:uavinspect-agent>"
+  UAVINSPECT_ROGUE_BIN="$<TARGET_FILE:uavinspect-rogue>")
+add_dependencies(test_security uavinspect uavinspect-world uavinspect-agent uavinspect-rogue)
+gtest_discover_tests(test_security DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE LABELS integration)
