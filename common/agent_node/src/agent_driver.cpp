@@ -2,9 +2,8 @@
 
 namespace uavinspect::agent {
 
-AgentDriver::AgentDriver(std::shared_ptr<const Scenario> scenario, int id,
-                         runtime::AgentLink& link, BoxPolicy policy,
-                         std::function<double()> clock)
+AgentDriver::AgentDriver(std::shared_ptr<const Scenario> scenario, int id, runtime::AgentLink& link,
+                         BoxPolicy policy, std::function<double()> clock)
     : id_(id), link_(link), node_(std::move(scenario), id, policy), clock_(std::move(clock)) {}
 
 void AgentDriver::start() {
@@ -18,7 +17,7 @@ void AgentDriver::take(runtime::AgentInbox& in) {
   // order: everything of step k-1 was in the caches before the world wrote state k).
   for (runtime::StateMsg& s : in.states) {
     if (s.uav != id_ || !node_.plausibility().accept_state(s)) continue;  // counted there
-    if (s.mode == runtime::ClockMode::kRealtime) pending_.clear();  // the newest only
+    if (s.mode == runtime::ClockMode::kRealtime) pending_.clear();        // the newest only
     pending_.push_back(std::move(s));
   }
   for (const PositionMsg& m : in.positions) node_.on_position(m);

@@ -9,10 +9,6 @@
 
 // The core (Eigen) first: Fast DDS 2.9's ReturnCode_t comparison templates make Eigen's
 // internal enum comparisons ambiguous when they are declared before Eigen.
-#include "uavinspect/dds/sender_check.hpp"
-#include "uavinspect/geometry/box.hpp"
-#include "uavinspect/scenario/scenario.hpp"
-
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -22,6 +18,10 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+
+#include "uavinspect/dds/sender_check.hpp"
+#include "uavinspect/geometry/box.hpp"
+#include "uavinspect/scenario/scenario.hpp"
 
 namespace uavinspect::runtime {
 
@@ -51,8 +51,8 @@ const char* embedded_qos_xml();
 inline constexpr int kMaxDomain = 232;
 
 struct TransportOptions {
-  int domain = 0;                             ///< 0..kMaxDomain
-  std::string qos_file;                       ///< empty: the compiled-in config/qos.xml
+  int domain = 0;                               ///< 0..kMaxDomain
+  std::string qos_file;                         ///< empty: the compiled-in config/qos.xml
   std::string profile = "uavinspect_loopback";  ///< participant profile name
   int expected_participants = 8;  ///< participants on one host; maxInitialPeersRange >= this + 8
   /// "uav-<i>", "world" or "launcher" (security.hpp): the partition this process writes into and
@@ -84,19 +84,18 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* get() { return participant_; }
   eprosima::fastdds::dds::Topic* topic(const char* name);
   /// A content-filtered topic over `base` with `expression` and `parameters`.
-  eprosima::fastdds::dds::ContentFilteredTopic* filtered(const std::string& name,
-                                                         eprosima::fastdds::dds::Topic* base,
-                                                         const std::string& expression,
-                                                         const std::vector<std::string>& parameters);
+  eprosima::fastdds::dds::ContentFilteredTopic* filtered(
+      const std::string& name, eprosima::fastdds::dds::Topic* base, const std::string& expression,
+      const std::vector<std::string>& parameters);
   /// A data writer with the XML profile `profile`; `reader_filters` raises the number of
   /// content-filtered readers the writer can filter for (Fast DDS's default is 32).
-  eprosima::fastdds::dds::DataWriter* writer(eprosima::fastdds::dds::Topic* t,
-                                             const std::string& profile,
-                                             eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
-                                             std::size_t reader_filters = 32);
-  eprosima::fastdds::dds::DataReader* reader(eprosima::fastdds::dds::TopicDescription* t,
-                                             const std::string& profile,
-                                             eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
+  eprosima::fastdds::dds::DataWriter* writer(
+      eprosima::fastdds::dds::Topic* t, const std::string& profile,
+      eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
+      std::size_t reader_filters = 32);
+  eprosima::fastdds::dds::DataReader* reader(
+      eprosima::fastdds::dds::TopicDescription* t, const std::string& profile,
+      eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
   /// The check of every sample's sender against the identity of its writer (sender_check.hpp).
   SenderCheck& senders() { return *senders_; }
   [[nodiscard]] const SenderCheck& senders() const { return *senders_; }

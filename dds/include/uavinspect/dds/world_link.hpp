@@ -53,7 +53,7 @@ class DdsWorldLink : public WorldLink {
   std::chrono::duration<double> retry_;
   std::unique_ptr<Entities> e_;
   std::map<eprosima::fastdds::dds::InstanceHandle_t, int> writer_uav_;  ///< accepted writers
-  std::map<int, AgentHello> hello_;                                      ///< accepted agents
+  std::map<int, AgentHello> hello_;                                     ///< accepted agents
   std::map<int, eprosima::fastdds::dds::InstanceHandle_t> hello_writer_;
   bool started_ = false;
   std::int64_t write_refusals_ = 0, lost_writes_ = 0;
