@@ -162,7 +162,11 @@ TEST(AgentNode, LockstepQueriesWhenTheRequestLeavesTheCertainBoxAndStepsOnTheRep
   tight.grow_fraction = 0.0;
   tight.keep_fraction = 0.0;
   tight.shrink_ratio = 1.0;
-  agent::AgentNode a(world, 0, tight);
+  // The peers are placed around the boxes by hand, farther in one step than a UAV can fly: the
+  // plausibility checks (tested in test_plausibility.cpp) would drop them.
+  agent::PlausibilityLimits anywhere;
+  anywhere.speed_factor = 1e9;
+  agent::AgentNode a(world, 0, tight, anywhere);
   AgentCore ref(world, 0);
   a.announce();
   KinematicState s0;
@@ -205,7 +209,10 @@ TEST(AgentNode, LockstepQueriesWhenTheRequestLeavesTheCertainBoxAndStepsOnTheRep
 
   // The step 1 positions: peer 1 inside b0 but outside the request (a writer still on b0 sends
   // it), peer 2 outside b0 but inside the request (a writer still on b0 withholds it).
-  for (auto& m : peers) m.step = 1;
+  for (auto& m : peers) {
+    m.step = 1;
+    m.t = world->config.dt;  // the time of its step (the plausibility checks reject any other)
+  }
   peers[0].position.x() = 0.5 * (b0.lo.x() + req.lo.x());
   peers[1].position.x() = 0.5 * (b0.hi.x() + req.hi.x());
   for (const auto& m : peers) {
@@ -295,7 +302,11 @@ TEST(AgentNode, AbandonedQueryStepsAndCountsAnUnverifiedStep) {
   agent::AgentNode a(world, 0, tight);
   a.announce();
   for (std::int64_t k = 0; k < 3; ++k) {
-    for (int j = 1; j < n; ++j) a.on_position({j, k - 1, 0.0, world->starts[static_cast<std::size_t>(j)]});
+    // Each sample carries its step's time (the plausibility checks reject any other).
+    const double t_prev = static_cast<double>(std::max<std::int64_t>(k - 1, 0)) * world->config.dt;
+    for (int j = 1; j < n; ++j) {
+      a.on_position({j, k - 1, t_prev, world->starts[static_cast<std::size_t>(j)]});
+    }
     const auto st = lockstep_state(*world, k, world->starts[0] + Vec3(static_cast<double>(k), 0, 0));
     auto r = a.step(st, 10.0 * static_cast<double>(k));
     if (k < 2) {

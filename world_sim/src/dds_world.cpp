@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "uavinspect/dds/security.hpp"
 #include "uavinspect/recorder/results.hpp"
 
 namespace uavinspect::worldsim {
@@ -21,6 +22,7 @@ double seconds_since(Clock::time_point t0) {
 }  // namespace
 
 WorldApp::WorldApp(WorldAppOptions options) : opt_(std::move(options)) {
+  opt_.transport.identity = runtime::kWorldIdentity;  // --secure: the world's files
   world_ = runtime::load_runtime_scenario(opt_.config_file, opt_.agents, opt_.transport);
   if (opt_.world.dynamics == Dynamics::kQuadrotor) validate(opt_.world.quadrotor, "--quadrotor");
   if (!(opt_.rate > 0)) {
@@ -193,6 +195,8 @@ void WorldApp::write_runtime_json(const MissionResult& r, double wall,
   j["world_write_refusals"] = link_->write_refusals();
   j["world_lost_writes"] = link_->lost_writes();
   j["world_truth_refusals"] = link_->truth_refusals();
+  j["sender_mismatches"] = participant_->senders().total();
+  j["sender_mismatch_detail"] = participant_->senders().to_json();
   std::ofstream f(opt_.out_dir / "runtime.json");
   f << j.dump(2) << "\n";
 }

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "uavinspect/agent/agent_core.hpp"
+#include "uavinspect/agent_node/plausibility.hpp"
 #include "uavinspect/geometry/box.hpp"
 #include "uavinspect/transport/messages.hpp"
 
@@ -85,7 +86,9 @@ struct StepResult {
 class AgentNode {
  public:
   /// Precondition: 0 <= id < world->config.uav_count (AgentCore throws otherwise).
-  AgentNode(std::shared_ptr<const Scenario> world, int id, BoxPolicy policy = {});
+  /// `limits`: the plausibility checks of the peers' samples (plausibility.hpp).
+  AgentNode(std::shared_ptr<const Scenario> world, int id, BoxPolicy policy = {},
+            PlausibilityLimits limits = {});
 
   /// The announcement (step -1) at the start position; call once before anything else.
   PositionMsg announce();
@@ -132,6 +135,9 @@ class AgentNode {
   [[nodiscard]] int id() const { return id_; }
   [[nodiscard]] const NodeCounters& counters() const { return counters_; }
   [[nodiscard]] const std::set<int>& dropped() const { return dropped_; }
+  /// The checks of every peer sample and state before use (plausibility.hpp), and their counts.
+  [[nodiscard]] const Plausibility& plausibility() const { return plausible_; }
+  Plausibility& plausibility() { return plausible_; }
   [[nodiscard]] std::int64_t last_step() const { return last_step_; }
   /// Debug log (CSV lines, docs/runtime.md): "cell,k,volume,n1;n2;..,gx,gy,gz" per step and
   /// "bitset,k,sender,sent_step,recipient" per received bitset. nullptr disables.
@@ -150,6 +156,7 @@ class AgentNode {
   Mode mode_ = Mode::kLockstep;
   BoxPolicy policy_;
   AgentCore core_;
+  Plausibility plausible_;
   Box box_;
   struct BoxEntry {
     std::int64_t set_at;  ///< step at whose end the box was set (the first box: before step 0)
