@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
-#include "uavinspect/planning/complete_law.hpp"
 #include "uavinspect/paper/control.hpp"
+#include "uavinspect/planning/complete_law.hpp"
 
 namespace uavinspect {
 
@@ -35,7 +35,8 @@ AgentCore::AgentCore(std::shared_ptr<const Scenario> world, int id)
     };
     integration_.exclude = &exclusion_;
   }
-  if (uses_goal_layer(c.law)) complete_ = std::make_unique<CompleteLaw>(world_->planning_view(), id);
+  if (uses_goal_layer(c.law))
+    complete_ = std::make_unique<CompleteLaw>(world_->planning_view(), id);
 }
 
 AgentCore::~AgentCore() = default;
@@ -107,17 +108,16 @@ AgentOutput AgentCore::step(const AgentInput& in) {
   for (std::size_t l = 0; l < field_.weights.size(); ++l) field_.weights[l] = bits_.weight(l);
   if (complete_) complete_->shape_weights(bits_, field_.weights);
   d.integrals = integrate_cell(d.cell.polytope, field_, generator_, integration_);
-  d.centroid = d.integrals.centroid(d.cell.polytope.empty() ? generator_
-                                                            : d.cell.polytope.centroid());
+  d.centroid =
+      d.integrals.centroid(d.cell.polytope.empty() ? generator_ : d.cell.polytope.centroid());
 
   // Line 6: the command, eq. (18).
   out.u = command(in, d);
 
   // Outgoing messages.
   const bool new_neighbour = std::any_of(
-      d.cell.neighbours.begin(), d.cell.neighbours.end(), [&](int j) {
-        return !std::binary_search(neighbours_.begin(), neighbours_.end(), j);
-      });
+      d.cell.neighbours.begin(), d.cell.neighbours.end(),
+      [&](int j) { return !std::binary_search(neighbours_.begin(), neighbours_.end(), j); });
   neighbours_ = d.cell.neighbours;
   out.position = PositionMsg{id_, in.step, in.t, in.measured.p};
   const bool changed = d.newly_inspected + d.merged > 0;
@@ -141,8 +141,7 @@ AgentOutput AgentCore::step(const AgentInput& in) {
   const double speed = std::max(c.v_max, in.measured.v.norm());
   const double margin = std::max(5.0, 0.25 * d.needed_radius) + 4.0 * speed * c.dt;
   filter_.centre = in.measured.p;
-  filter_.half_width =
-      d.radius_sufficient ? d.needed_radius + margin : c.region.diameter();
+  filter_.half_width = d.radius_sufficient ? d.needed_radius + margin : c.region.diameter();
   out.filter = filter_;
   generator_ = in.measured.p;
   return out;
@@ -163,7 +162,7 @@ Vec3 AgentCore::command(const AgentInput& in, AgentDiagnostics& d) {
   }
   d.attraction = centroidal_control(c.law, c.kp, c.kd, d.integrals.mass, d.centroid, p, v);
   d.repulsion = obstacle_control(p, world_->targets.points, c.mu_o, c.d_o);  // over Q_T, eq. (19)
-  return d.attraction + d.repulsion;  // eq. (18)
+  return d.attraction + d.repulsion;                                         // eq. (18)
 }
 
 }  // namespace uavinspect

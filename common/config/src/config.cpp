@@ -5,8 +5,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "uavinspect/config/text.hpp"
-
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -19,6 +17,8 @@
 #include <string_view>
 #include <system_error>
 #include <utility>
+
+#include "uavinspect/config/text.hpp"
 
 namespace uavinspect {
 namespace {
@@ -223,8 +223,8 @@ class Parser {
     }
     if (const auto* n = top.find("complete")) {
       const Section s(source_, *n, "complete",
-                      {"stall_speed", "stall_time", "plan_buffer", "guard_buffer",
-                       "brake_fraction", "claim_weight", "replan_period"});
+                      {"stall_speed", "stall_time", "plan_buffer", "guard_buffer", "brake_fraction",
+                       "claim_weight", "replan_period"});
       real(s, "stall_speed", kPositive, c.stall_speed);
       real(s, "stall_time", kPositive, c.stall_time);
       real(s, "plan_buffer", kNonNegative, c.plan_buffer);

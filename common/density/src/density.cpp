@@ -9,15 +9,14 @@
 // to its children.
 #include "uavinspect/density/density.hpp"
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <sstream>
 #include <string>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 namespace uavinspect {
 namespace {
@@ -158,8 +157,8 @@ class Integrator {
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < nodes_; ++j) {
         const auto& lam = rule.nodes[j];
-        const Vec3 x = lam[0] * tets[i][0] + lam[1] * tets[i][1] + lam[2] * tets[i][2] +
-                       lam[3] * tets[i][3];
+        const Vec3 x =
+            lam[0] * tets[i][0] + lam[1] * tets[i][1] + lam[2] * tets[i][2] + lam[3] * tets[i][3];
         px_[i * nodes_ + j] = x.x(), py_[i * nodes_ + j] = x.y(), pz_[i * nodes_ + j] = x.z();
       }
     }
@@ -171,8 +170,8 @@ class Integrator {
       excluded_.assign(np, 0);
       (*o_.exclude)(batch_, excluded_);
       excluded_.resize(np, 0);  // tolerate a callee that resizes `out`
-      all_excluded = std::all_of(excluded_.begin(), excluded_.begin() + np,
-                                 [](char e) { return e != 0; });
+      all_excluded =
+          std::all_of(excluded_.begin(), excluded_.begin() + np, [](char e) { return e != 0; });
     }
     if (!all_excluded) {
       // The hot loop: one vectorised exp over the batch per Gaussian.
@@ -1109,8 +1108,8 @@ CellIntegrals integrate_tetrahedra(const std::vector<Tetrahedron>& tetrahedra,
   for (const Moments& m : own) first_pass += m;
   regions.reserve(4 * tets.size());
   for (std::size_t i = 0; i < tets.size(); ++i) {
-    make_region(tets[i], 0, own[i], integ.cull(all, tet_sphere(tets[i]), cull_budget(first_pass[0])),
-                0.0);
+    make_region(tets[i], 0, own[i],
+                integ.cull(all, tet_sphere(tets[i]), cull_budget(first_pass[0])), 0.0);
   }
 
   const std::size_t split_cost =
@@ -1140,8 +1139,8 @@ CellIntegrals integrate_tetrahedra(const std::vector<Tetrahedron>& tetrahedra,
     // `parent` may dangle from here on: make_region grows `regions`.
     const auto children = subdivide(tet);
     for (int c = 0; c < kChildren; ++c) {
-      make_region(children[c], depth + 1, child_own[c], integ.cull(g, tet_sphere(children[c]), budget),
-                  dropped);
+      make_region(children[c], depth + 1, child_own[c],
+                  integ.cull(g, tet_sphere(children[c]), budget), dropped);
     }
   }
 
@@ -1167,9 +1166,9 @@ CellIntegrals integrate_cell(const ConvexPolytope& cell, const GaussianField& fi
   validate(field, options);
   if (cell.empty()) return {};
   const bool wide = wide_gaussians(field.beta, cell.diameter(), options.rel_tol);
-  const bool analytic = !wide && (options.method == IntegrationMethod::kAnalytic ||
-                                  (options.method == IntegrationMethod::kAuto &&
-                                   options.exclude == nullptr));
+  const bool analytic =
+      !wide && (options.method == IntegrationMethod::kAnalytic ||
+                (options.method == IntegrationMethod::kAuto && options.exclude == nullptr));
   if (analytic) return analytic_cell(cell, field, p, options);
   IntegrationOptions cubature = options;
   cubature.method = IntegrationMethod::kCubature;

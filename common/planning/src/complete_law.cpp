@@ -57,9 +57,9 @@ CompleteLaw::CompleteLaw(const PlanningView& view, int id)
   if (view_.routing != nullptr) {
     graph_ = view_.routing;
   } else {
-    own_graph_ = std::make_unique<RoutingGraph>(
-        view_.surface, view_.config.region, view_.projected,
-        routing_options(view_.config, view_.inspection_radius));
+    own_graph_ =
+        std::make_unique<RoutingGraph>(view_.surface, view_.config.region, view_.projected,
+                                       routing_options(view_.config, view_.inspection_radius));
     graph_ = own_graph_.get();
   }
   if (law_ == LawVariant::kCentralisedTour) {
@@ -122,7 +122,8 @@ void CompleteLaw::choose_goal(const LawInput& in, const InspectionBits& bits) {
   next_ = -1;
 
   if (law_ == LawVariant::kCentralisedTour) {
-    while (route_pos_ < route_.size() && bits.inspected(static_cast<std::size_t>(route_[route_pos_])))
+    while (route_pos_ < route_.size() &&
+           bits.inspected(static_cast<std::size_t>(route_[route_pos_])))
       ++route_pos_;
     for (std::size_t k = route_pos_; k < route_.size(); ++k) {
       if (!open(static_cast<std::size_t>(route_[k]))) continue;
@@ -183,7 +184,8 @@ void CompleteLaw::choose_goal(const LawInput& in, const InspectionBits& bits) {
       ranked.reserve(own.size());
       for (const int l : own) ranked.emplace_back(flight_time(static_cast<std::size_t>(l)), l);
       const std::size_t m = std::min<std::size_t>(ranked.size(), kCellTour);
-      std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(m), ranked.end());
+      std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(m),
+                        ranked.end());
       std::vector<int> cand(m);
       std::vector<double> start(m);
       for (std::size_t k = 0; k < m; ++k) {
@@ -206,7 +208,8 @@ void CompleteLaw::choose_goal(const LawInput& in, const InspectionBits& bits) {
         const auto path_cost = [&](const std::vector<int>& ord) {
           double cost = start[static_cast<std::size_t>(ord[0])];
           for (std::size_t k = 1; k < ord.size(); ++k)
-            cost += table[static_cast<std::size_t>(ord[k - 1]) * m + static_cast<std::size_t>(ord[k])];
+            cost +=
+                table[static_cast<std::size_t>(ord[k - 1]) * m + static_cast<std::size_t>(ord[k])];
           return cost;
         };
         std::vector<int> alt{static_cast<int>(pk)};
@@ -225,7 +228,8 @@ void CompleteLaw::choose_goal(const LawInput& in, const InspectionBits& bits) {
         if (!open(l) || !std::isfinite(sp.dist[l])) continue;
         any_path = true;
         double owner = kInf;
-        for (const auto& [j, nb] : neighbours_) owner = std::min(owner, (nb.p - g.viewpoint(l)).norm());
+        for (const auto& [j, nb] : neighbours_)
+          owner = std::min(owner, (nb.p - g.viewpoint(l)).norm());
         if (!std::isfinite(owner)) owner = 0.0;
         if (owner > 0.0 && owner < kLeaveToOwner * (g.viewpoint(l) - p).norm()) continue;
         const double s = flight_time(l) - c.claim_weight * owner / c.v_max;
@@ -269,9 +273,11 @@ void CompleteLaw::choose_goal(const LawInput& in, const InspectionBits& bits) {
     // own-cell target to the goal (the greedy rule applied from there).
     double bn = kInf;
     for (std::size_t l = 0; l < nt; ++l) {
-      if (static_cast<int>(l) == goal_ || !open(l) || !in.cell.polytope.contains(g.viewpoint(l), 1e-6))
+      if (static_cast<int>(l) == goal_ || !open(l) ||
+          !in.cell.polytope.contains(g.viewpoint(l), 1e-6))
         continue;
-      const double dist = (g.viewpoint(l) - g.viewpoint(static_cast<std::size_t>(goal_))).squaredNorm();
+      const double dist =
+          (g.viewpoint(l) - g.viewpoint(static_cast<std::size_t>(goal_))).squaredNorm();
       if (dist < bn) {
         bn = dist;
         next_ = static_cast<int>(l);
@@ -285,7 +291,8 @@ void CompleteLaw::choose_goal(const LawInput& in, const InspectionBits& bits) {
   if (goal_ >= 0 && next_ >= 0) {
     const auto gl = static_cast<std::size_t>(goal_);
     const Vec3 w = g.viewpoint(gl);
-    const double rho = 0.7 * std::max(0.0, view_.inspection_radius - (w - view_.projected[gl]).norm());
+    const double rho =
+        0.7 * std::max(0.0, view_.inspection_radius - (w - view_.projected[gl]).norm());
     const Vec3 prev = waypoints_.size() >= 2 ? waypoints_[waypoints_.size() - 2] : p;
     const Vec3 h = g.viewpoint(static_cast<std::size_t>(next_));
     const Vec3 seg = h - prev;
@@ -342,7 +349,8 @@ Vec3 CompleteLaw::track(const Vec3& p, const Vec3& v) {
       break;
     }
   }
-  if (aim == 0 && waypoints_.size() > 1 && (waypoints_.front() - p).norm() < kWaypointReached) aim = 1;
+  if (aim == 0 && waypoints_.size() > 1 && (waypoints_.front() - p).norm() < kWaypointReached)
+    aim = 1;
   if (aim > 0) {
     waypoints_.erase(waypoints_.begin(), waypoints_.begin() + static_cast<std::ptrdiff_t>(aim));
     waypoint_clear_.erase(waypoint_clear_.begin(),
@@ -350,7 +358,8 @@ Vec3 CompleteLaw::track(const Vec3& p, const Vec3& v) {
   }
   const Vec3 carrot = waypoints_.front();
   double remaining = (carrot - p).norm();
-  for (std::size_t k = 1; k < waypoints_.size(); ++k) remaining += (waypoints_[k] - waypoints_[k - 1]).norm();
+  for (std::size_t k = 1; k < waypoints_.size(); ++k)
+    remaining += (waypoints_[k] - waypoints_[k - 1]).norm();
   progress_ = remaining;
 
   // Speed at the goal: full speed through when the next target lies straight ahead, slower for
@@ -362,7 +371,8 @@ Vec3 CompleteLaw::track(const Vec3& p, const Vec3& v) {
                                               : Vec3(goal_pt - p);
     const Vec3 out_dir = g.viewpoint(static_cast<std::size_t>(next_)) - goal_pt;
     double cosang = 1.0;
-    if (in_dir.norm() > 1e-6 && out_dir.norm() > 1e-6) cosang = in_dir.normalized().dot(out_dir.normalized());
+    if (in_dir.norm() > 1e-6 && out_dir.norm() > 1e-6)
+      cosang = in_dir.normalized().dot(out_dir.normalized());
     v_end = c.v_max * std::max(0.2, 0.5 * (1.0 + cosang));
   }
   // The target is inspected within the inspection distance of its projected point, before the
@@ -472,10 +482,10 @@ std::vector<VelocityConstraint> CompleteLaw::constraints(const LawInput& in,
     }
     const double room = dist - floor_u - (speed + vj.norm()) * c.dt - c.a_max * c.dt * c.dt;
     const double b_rel = -approach_limit(room, decel);
-    const double g0 = n.dot(v - vj) - b_rel;  // >= 0: the pair is within its envelope
+    const double g0 = n.dot(v - vj) - b_rel;            // >= 0: the pair is within its envelope
     const double mine = -n.dot(v), theirs = n.dot(vj);  // speeds towards each other
-    const double share =
-        std::clamp(0.5 + 0.5 * (mine - theirs) / (std::abs(mine) + std::abs(theirs) + 1.0), 0.1, 0.9);
+    const double share = std::clamp(
+        0.5 + 0.5 * (mine - theirs) / (std::abs(mine) + std::abs(theirs) + 1.0), 0.1, 0.9);
     VelocityConstraint k{n, n.dot(v) - share * g0, false, share};
     if (k.bound > never) out.push_back(k);
   }
@@ -484,9 +494,10 @@ std::vector<VelocityConstraint> CompleteLaw::constraints(const LawInput& in,
   const auto first_soft = std::stable_partition(out.begin(), out.end(),
                                                 [](const VelocityConstraint& k) { return k.hard; });
   const auto slack = [&](const VelocityConstraint& k) { return k.normal.dot(v) - k.bound; };
-  std::stable_sort(first_soft, out.end(), [&](const VelocityConstraint& a, const VelocityConstraint& b) {
-    return slack(a) < slack(b);
-  });
+  std::stable_sort(first_soft, out.end(),
+                   [&](const VelocityConstraint& a, const VelocityConstraint& b) {
+                     return slack(a) < slack(b);
+                   });
   const auto n_hard = static_cast<std::size_t>(first_soft - out.begin());
   if (out.size() > n_hard + 6) out.resize(n_hard + 6);
   return out;
@@ -521,9 +532,11 @@ LawOutput CompleteLaw::command(const LawInput& in, const InspectionBits& bits) {
 
   // Goal layer.
   const bool goal_done = goal_ >= 0 && bits.inspected(static_cast<std::size_t>(goal_));
-  const bool left_cell = law_ != LawVariant::kCentralisedTour && goal_ >= 0 &&
-                         !in.cell.polytope.contains(graph_->viewpoint(static_cast<std::size_t>(goal_)), 1e-6);
-  if (goal_ < 0 || goal_done || in.t >= next_replan_ || (left_cell && law_ == LawVariant::kGreedy)) {
+  const bool left_cell =
+      law_ != LawVariant::kCentralisedTour && goal_ >= 0 &&
+      !in.cell.polytope.contains(graph_->viewpoint(static_cast<std::size_t>(goal_)), 1e-6);
+  if (goal_ < 0 || goal_done || in.t >= next_replan_ ||
+      (left_cell && law_ == LawVariant::kGreedy)) {
     choose_goal(in, bits);
   }
   Vec3 v_des = track(p, v);
@@ -542,8 +555,8 @@ LawOutput CompleteLaw::command(const LawInput& in, const InspectionBits& bits) {
   if (goal_ < 0) {
     // Nothing left that this UAV can reach: the paper's centroidal behaviour (eq. (15),
     // normalised) as a velocity reference, so it still spreads over the remaining density.
-    const Vec3 uc = centroidal_control(LawVariant::kPaperNormalised, c.kp, c.kd,
-                                       in.mass, in.centroid, p, Vec3::Zero());
+    const Vec3 uc = centroidal_control(LawVariant::kPaperNormalised, c.kp, c.kd, in.mass,
+                                       in.centroid, p, Vec3::Zero());
     v_des = uc / c.kd;
     if (v_des.norm() > c.v_max) v_des *= c.v_max / v_des.norm();
   }
@@ -597,7 +610,9 @@ LawOutput CompleteLaw::command(const LawInput& in, const InspectionBits& bits) {
       const double a = e.squaredNorm(), b = 2.0 * to_safe.dot(e),
                    cc = to_safe.squaredNorm() - reach * reach;
       double sl = 1.0;
-      if (a > 1e-18) sl = std::clamp((-b + std::sqrt(std::max(0.0, b * b - 4.0 * a * cc))) / (2.0 * a), 0.0, 1.0);
+      if (a > 1e-18)
+        sl =
+            std::clamp((-b + std::sqrt(std::max(0.0, b * b - 4.0 * a * cc))) / (2.0 * a), 0.0, 1.0);
       v_next = v_safe + sl * e;
     }
   }

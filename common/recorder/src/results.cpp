@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "uavinspect/paper/inspection.hpp"
 #include "uavinspect/geometry/voronoi.hpp"
+#include "uavinspect/paper/inspection.hpp"
 
 namespace uavinspect {
 namespace {
@@ -106,10 +106,10 @@ std::string summary_json(const Scenario& world, const MissionResult& r, const Ru
   j["stalled"] = r.stalled;
   if (r.reachable_targets >= 0) {
     j["reachable_targets"] = r.reachable_targets;
-    j["reachable_completeness_percent"] =
-        r.reachable_targets > 0 ? 100.0 * static_cast<double>(r.reachable_inspected) /
-                                      static_cast<double>(r.reachable_targets)
-                                : 100.0;
+    j["reachable_completeness_percent"] = r.reachable_targets > 0
+                                              ? 100.0 * static_cast<double>(r.reachable_inspected) /
+                                                    static_cast<double>(r.reachable_targets)
+                                              : 100.0;
     j["reachable_mission_time_s"] =
         r.reachable_mission_time >= 0 ? json(r.reachable_mission_time) : json(nullptr);
   } else {
@@ -121,18 +121,18 @@ std::string summary_json(const Scenario& world, const MissionResult& r, const Ru
   j["peak_u_mps2"] = s.peak_accel;
   j["peak_v_mps"] = s.peak_speed;
   j["min_surface_distance_m"] = finite_or(s.min_clearance, 0.0);
-  j["min_uav_separation_m"] = c.uav_count > 1 ? json(finite_or(s.min_separation, 0.0)) : json(nullptr);
+  j["min_uav_separation_m"] =
+      c.uav_count > 1 ? json(finite_or(s.min_separation, 0.0)) : json(nullptr);
   j["entered_object"] = s.entered_object;
   j["max_penetration_m"] = s.max_penetration;
   j["left_region"] = s.left_region;
-  j["violations"] = {{"clearance", s.clearance_violations},
-                     {"separation", s.separation_violations},
-                     {"speed", s.speed_violations},
-                     {"accel", s.accel_violations},
-                     {"region", s.region_violations},
-                     {"any", s.any_violation()}};
-  j["limits"] = {{"clearance_margin_m", c.clearance_margin}, {"separation_m", c.separation},
-                 {"v_max_mps", c.v_max}, {"a_max_mps2", c.a_max}};
+  j["violations"] = {{"clearance", s.clearance_violations}, {"separation", s.separation_violations},
+                     {"speed", s.speed_violations},         {"accel", s.accel_violations},
+                     {"region", s.region_violations},       {"any", s.any_violation()}};
+  j["limits"] = {{"clearance_margin_m", c.clearance_margin},
+                 {"separation_m", c.separation},
+                 {"v_max_mps", c.v_max},
+                 {"a_max_mps2", c.a_max}};
   j["path_length_m"] = r.path_length;
   j["radius_misses"] = r.radius_misses;
   j["messages"] = {{"positions_delivered", r.positions_delivered},
@@ -219,7 +219,8 @@ void write_results(const std::filesystem::path& dir, const Scenario& world, cons
     for (const Vec3& v : cell.polytope.vertices) verts.push_back(vec(v));
     jc["vertices"] = verts;
     json faces = json::array();
-    for (const PolytopeFace& f : cell.polytope.faces) faces.push_back({{"vertices", f.vertices}, {"source", f.source}});
+    for (const PolytopeFace& f : cell.polytope.faces)
+      faces.push_back({{"vertices", f.vertices}, {"source", f.source}});
     jc["faces"] = faces;
     cells.push_back(jc);
   }
@@ -228,7 +229,8 @@ void write_results(const std::filesystem::path& dir, const Scenario& world, cons
 
   std::ostringstream off;
   off << "OFF\n" << world.mesh.vertices.size() << ' ' << world.mesh.faces.size() << " 0\n";
-  for (const Vec3& v : world.mesh.vertices) off << fmt(v.x()) << ' ' << fmt(v.y()) << ' ' << fmt(v.z()) << '\n';
+  for (const Vec3& v : world.mesh.vertices)
+    off << fmt(v.x()) << ' ' << fmt(v.y()) << ' ' << fmt(v.z()) << '\n';
   for (const auto& f : world.mesh.faces) off << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
   write_atomically(dir / "object.off", off.str());
 }

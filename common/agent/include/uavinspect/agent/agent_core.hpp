@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "uavinspect/density/density.hpp"
-#include "uavinspect/planning/complete_law.hpp"
+#include "uavinspect/geometry/voronoi.hpp"
 #include "uavinspect/paper/dynamics.hpp"
 #include "uavinspect/paper/inspection.hpp"
-#include "uavinspect/geometry/voronoi.hpp"
+#include "uavinspect/planning/complete_law.hpp"
 #include "uavinspect/scenario/scenario.hpp"
 
 namespace uavinspect {
@@ -25,8 +25,8 @@ namespace uavinspect {
 /// A UAV's shared position (topic "position"): sender id, the step it was measured at, position.
 struct PositionMsg {
   int sender = 0;
-  std::int64_t step = -1;  ///< -1: the announcement before step 0
-  double t = 0.0;          ///< [s] simulated time of the measurement
+  std::int64_t step = -1;        ///< -1: the announcement before step 0
+  double t = 0.0;                ///< [s] simulated time of the measurement
   Vec3 position = Vec3::Zero();  ///< [m] earth frame
 };
 
@@ -61,22 +61,22 @@ struct PositionFilter {
 };
 
 struct AgentDiagnostics {
-  VoronoiCell cell;                ///< V_i used this step (built from step-1 positions)
-  CellIntegrals integrals;         ///< M_V, first moment, cost of eq. (9) for this cell
-  Vec3 centroid = Vec3::Zero();    ///< C_V (or the fallback when M_V ~ 0)
-  Vec3 attraction = Vec3::Zero();  ///< u_c, eq. (15)
-  Vec3 repulsion = Vec3::Zero();   ///< u_o, eq. (19)
-  std::size_t newly_inspected = 0; ///< by this agent's own flight this step
-  std::size_t merged = 0;          ///< new bits learned from neighbours this step
-  double needed_radius = 0.0;      ///< 2 max |p_i - vertex|: generators beyond cannot cut V_i
-  bool radius_sufficient = true;   ///< the filter in force covered needed_radius
+  VoronoiCell cell;                 ///< V_i used this step (built from step-1 positions)
+  CellIntegrals integrals;          ///< M_V, first moment, cost of eq. (9) for this cell
+  Vec3 centroid = Vec3::Zero();     ///< C_V (or the fallback when M_V ~ 0)
+  Vec3 attraction = Vec3::Zero();   ///< u_c, eq. (15)
+  Vec3 repulsion = Vec3::Zero();    ///< u_o, eq. (19)
+  std::size_t newly_inspected = 0;  ///< by this agent's own flight this step
+  std::size_t merged = 0;           ///< new bits learned from neighbours this step
+  double needed_radius = 0.0;       ///< 2 max |p_i - vertex|: generators beyond cannot cut V_i
+  bool radius_sufficient = true;    ///< the filter in force covered needed_radius
 };
 
 struct AgentOutput {
-  Vec3 u = Vec3::Zero();                 ///< command [m/s^2], earth frame, eq. (18)
-  PositionMsg position;                  ///< always published
-  std::optional<BitsetMsg> bitset;       ///< published when changed, on a new neighbour, or periodically
-  PositionFilter filter;                 ///< positions wanted at the next step
+  Vec3 u = Vec3::Zero();            ///< command [m/s^2], earth frame, eq. (18)
+  PositionMsg position;             ///< always published
+  std::optional<BitsetMsg> bitset;  ///< published when changed, on a new neighbour, or periodically
+  PositionFilter filter;            ///< positions wanted at the next step
   AgentDiagnostics diag;
 };
 
@@ -114,14 +114,14 @@ class AgentCore {
   IntegrationOptions integration_;
   ExclusionFn exclusion_;
   PositionFilter filter_;
-  Vec3 generator_ = Vec3::Zero();   ///< own position published at the previous step
+  Vec3 generator_ = Vec3::Zero();  ///< own position published at the previous step
   Vec3 last_position_ = Vec3::Zero();
   bool have_last_ = false;
   std::uint32_t version_ = 0;
   std::int64_t last_bitset_step_ = -1000000;
-  std::vector<int> neighbours_;     ///< N_i of the previous step
+  std::vector<int> neighbours_;  ///< N_i of the previous step
   std::vector<int> dropped_;
-  std::vector<Generator> others_;   ///< generators of the current step
+  std::vector<Generator> others_;  ///< generators of the current step
   std::size_t malformed_ = 0;
   std::unique_ptr<CompleteLaw> complete_;  ///< set for complete, greedy, centralised-tour
   std::vector<PeerFix> peers_;             ///< the delivered positions as the law sees them

@@ -41,8 +41,8 @@ RoutingOptions routing_options(const ScenarioConfig& config, double inspection_d
 /// A peer's published position as the law sees it (the agent's PositionMsg, converted).
 struct PeerFix {
   int id = 0;
-  double t = 0.0;                ///< [s] simulated time of the fix
-  Vec3 p = Vec3::Zero();         ///< [m] earth frame
+  double t = 0.0;         ///< [s] simulated time of the fix
+  Vec3 p = Vec3::Zero();  ///< [m] earth frame
 };
 
 /// What one step of the law is given: all local (own state, own cell, the positions delivered).
@@ -105,16 +105,16 @@ class CompleteLaw {
   std::vector<int> route_;                   ///< centralised-tour: this UAV's targets in order
   std::size_t route_pos_ = 0;
   int goal_ = -1;
-  int next_ = -1;                 ///< expected target after the goal (speed at the goal)
-  std::vector<Vec3> waypoints_;   ///< path to the goal's viewpoint
+  int next_ = -1;                ///< expected target after the goal (speed at the goal)
+  std::vector<Vec3> waypoints_;  ///< path to the goal's viewpoint
   /// [m] per waypoint, the clearance the routing graph kept on the edge into it (lower for a
   /// fallback viewpoint, RoutingGraph::node_clearance); the tracker's line-of-sight test uses it.
   std::vector<double> waypoint_clear_;
-  double next_replan_ = -1.0;     ///< [s]
-  double progress_ = 0.0;         ///< [m] remaining path length to the goal
-  double progress_best_ = 1e300;  ///< [m] shortest remaining path length seen for this goal
-  double progress_time_ = 0.0;    ///< [s] when it last improved by 1 m
-  std::map<int, double> blocked_; ///< target -> time until which it is not chosen
+  double next_replan_ = -1.0;      ///< [s]
+  double progress_ = 0.0;          ///< [m] remaining path length to the goal
+  double progress_best_ = 1e300;   ///< [m] shortest remaining path length seen for this goal
+  double progress_time_ = 0.0;     ///< [s] when it last improved by 1 m
+  std::map<int, double> blocked_;  ///< target -> time until which it is not chosen
   std::map<int, Neighbour> neighbours_;
   double t_ = 0.0;
   std::size_t infeasible_ = 0;
