@@ -42,7 +42,8 @@ uavinspect_component(config SOURCES config.cpp config_writer.cpp text.cpp
 uavinspect_component(paper SOURCES inspection.cpp control.cpp dynamics.cpp quadrotor.cpp
   DEPS uavinspect_base)
 # The goal-seeking laws: routing graph, tours, the velocity safety filter, the complete law.
-uavinspect_component(planning SOURCES routing.cpp tour.cpp velocity_filter.cpp complete_law.cpp
+uavinspect_component(planning
+  SOURCES routing.cpp tour.cpp velocity_filter.cpp goal_policy.cpp complete_law.cpp
   DEPS uavinspect_paper uavinspect_config uavinspect_object)
 # A scenario built from a config: the object, targets, projections, starts, routing graph.
 uavinspect_component(scenario SOURCES scenario.cpp load_object.cpp start_positions.cpp

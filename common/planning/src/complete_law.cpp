@@ -7,22 +7,18 @@
 #include <limits>
 
 #include "uavinspect/paper/control.hpp"
-#include "uavinspect/planning/tour.hpp"
+#include "uavinspect/planning/goal_policy.hpp"
 
 namespace uavinspect {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-/// Own-cell targets (nearest by flight time) ordered into the cell tour at each re-choice.
-constexpr std::size_t kCellTour = 32;
 /// Fraction of a_max the safety filter's braking envelopes assume.
 constexpr double kGuardBrake = 0.5;
 /// [m] spacing of the inside() probes ahead of the UAV.
 constexpr double kInsideProbe = 0.5;
 /// [m] the next-step check wants at least this much beyond the clearance margin.
 constexpr double kGuardSlack = 0.05;
-/// An idle UAV leaves a target to an owner closer than this fraction of its own distance.
-constexpr double kLeaveToOwner = 0.5;
 /// [m] a waypoint this close is passed even when the next one is not yet in clear sight.
 constexpr double kWaypointReached = 1.0;
 
@@ -31,6 +27,45 @@ Vec3 right_of(const Vec3& n) {
   Vec3 r = n.cross(Vec3::UnitZ());
   if (r.norm() < 1e-6) r = n.cross(Vec3::UnitX());
   return r.normalized();
+}
+
+/// Adds n . v >= bound unless it can never bind (bound <= never); a hard constraint on the same
+/// plane as one already there is merged into it (the stricter bound is kept).
+void add_constraint(std::vector<VelocityConstraint>& out, const Vec3& n, double bound, bool hard,
+                    double never) {
+  if (bound <= never) return;
+  for (auto& e : out) {
+    if (e.hard == hard && e.normal.dot(n) > 0.9999) {  // the same plane: keep the stricter
+      e.bound = std::max(e.bound, bound);
+      return;
+    }
+  }
+  out.push_back({n, bound, hard});
+}
+
+/// Keeps every hard constraint and, of the UAV ones, the six tightest at the current velocity
+/// (the QP enumerates subsets of three, so its cost grows with the cube of the count).
+void keep_tightest(const Vec3& v, std::vector<VelocityConstraint>& out) {
+  const auto first_soft = std::stable_partition(out.begin(), out.end(),
+                                                [](const VelocityConstraint& k) { return k.hard; });
+  const auto slack = [&](const VelocityConstraint& k) { return k.normal.dot(v) - k.bound; };
+  std::stable_sort(first_soft, out.end(),
+                   [&](const VelocityConstraint& a, const VelocityConstraint& b) {
+                     return slack(a) < slack(b);
+                   });
+  const auto n_hard = static_cast<std::size_t>(first_soft - out.begin());
+  if (out.size() > n_hard + 6) out.resize(n_hard + 6);
+}
+
+/// Head-on meetings: a UAV constraint that binds gets a small "keep right" bias so that two
+/// UAVs whose paths cross slide past each other instead of stopping nose to nose.
+void keep_right(const std::vector<VelocityConstraint>& cs, double v_max, Vec3& v_des) {
+  for (const auto& k : cs) {
+    if (!k.hard && k.normal.dot(v_des) < k.bound) {
+      v_des += 0.15 * v_max * right_of(k.normal);
+      break;
+    }
+  }
 }
 
 }  // namespace
@@ -52,8 +87,7 @@ RoutingOptions routing_options(const ScenarioConfig& c, double inspection_distan
   return o;
 }
 
-CompleteLaw::CompleteLaw(const PlanningView& view, int id)
-    : view_(view), id_(id), law_(view.config.law) {
+CompleteLaw::CompleteLaw(const PlanningView& view, int id) : view_(view), id_(id) {
   if (view_.routing != nullptr) {
     graph_ = view_.routing;
   } else {
@@ -62,15 +96,10 @@ CompleteLaw::CompleteLaw(const PlanningView& view, int id)
                                        routing_options(view_.config, view_.inspection_radius));
     graph_ = own_graph_.get();
   }
-  if (law_ == LawVariant::kCentralisedTour) {
-    if (view_.tour != nullptr) {
-      route_ = view_.tour->routes.at(static_cast<std::size_t>(id));
-    } else {
-      const TourPlan plan = plan_centralised_tours(*graph_, view_.starts);
-      route_ = plan.routes.at(static_cast<std::size_t>(id));
-    }
-  }
+  policy_ = make_goal_policy(view_, *graph_, id);
 }
+
+CompleteLaw::~CompleteLaw() = default;
 
 void CompleteLaw::shape_weights(const InspectionBits& /*bits*/, std::vector<double>& /*w*/) const {}
 
@@ -107,211 +136,51 @@ void CompleteLaw::update_neighbours(const LawInput& in) {
 }
 
 void CompleteLaw::choose_goal(const LawInput& in, const InspectionBits& bits) {
-  const ScenarioConfig& c = view_.config;
-  const Vec3& p = in.measured.p;
-  const Vec3& v = in.measured.v;
-  const RoutingGraph& g = *graph_;
-  const std::size_t nt = g.target_count();
-  const auto open = [&](std::size_t l) {
-    if (bits.inspected(l) || !g.reachable(l)) return false;
-    const auto b = blocked_.find(static_cast<int>(l));
-    return b == blocked_.end() || b->second <= in.t;
-  };
+  const OpenTargets open(*graph_, bits, blocked_, in.t);
+  std::vector<Vec3> others;
+  others.reserve(neighbours_.size());
+  for (const auto& [j, nb] : neighbours_) others.push_back(nb.p);
   const int previous = goal_;
-  goal_ = -1;
-  next_ = -1;
-
-  if (law_ == LawVariant::kCentralisedTour) {
-    while (route_pos_ < route_.size() &&
-           bits.inspected(static_cast<std::size_t>(route_[route_pos_])))
-      ++route_pos_;
-    for (std::size_t k = route_pos_; k < route_.size(); ++k) {
-      if (!open(static_cast<std::size_t>(route_[k]))) continue;
-      if (goal_ < 0) {
-        goal_ = route_[k];
-      } else {
-        next_ = route_[k];
-        break;
-      }
-    }
-  } else if (law_ == LawVariant::kGreedy) {
-    // Nearest uninspected projected target (straight-line distance) in the own cell; with none
-    // there, the nearest anywhere.
-    double best_in = kInf, best_any = kInf;
-    int in_cell = -1, any = -1;
-    for (std::size_t l = 0; l < nt; ++l) {
-      if (!open(l)) continue;
-      const double dist = (g.viewpoint(l) - p).squaredNorm();
-      if (dist < best_any) {
-        best_any = dist;
-        any = static_cast<int>(l);
-      }
-      if (dist < best_in && in.cell.polytope.contains(g.viewpoint(l), 1e-6)) {
-        best_in = dist;
-        in_cell = static_cast<int>(l);
-      }
-    }
-    goal_ = in_cell >= 0 ? in_cell : any;
-  } else {
-    // Complete: estimated flight time along the routing graph, with the turn the current
-    // velocity needs; own-cell targets first; with none, the target this UAV can claim soonest
-    // relative to its current (Voronoi) owner.
-    const ShortestPaths sp = g.from_point(p);
-    const auto first_leg = [&](std::size_t l) {
-      int x = static_cast<int>(l);
-      for (int guard = 0; guard < 100000 && sp.parent[static_cast<std::size_t>(x)] >= 0; ++guard)
-        x = sp.parent[static_cast<std::size_t>(x)];
-      const Vec3 dir = g.node(x) - p;
-      const double n = dir.norm();
-      return n > 1e-9 ? Vec3(dir / n) : Vec3::Zero();
-    };
-    const auto flight_time = [&](std::size_t l) {
-      const Vec3 dir = first_leg(l);
-      return sp.dist[l] / c.v_max + (c.v_max * dir - v).norm() / c.a_max;
-    };
-    std::vector<int> own;
-    bool any_path = false;
-    for (std::size_t l = 0; l < nt; ++l) {
-      if (open(l) && std::isfinite(sp.dist[l]) && in.cell.polytope.contains(g.viewpoint(l), 1e-6))
-        own.push_back(static_cast<int>(l));
-    }
-    double best = kInf;
-    if (!own.empty()) {
-      // Order the own cell's targets (the kCellTour nearest by flight time) as an open path from
-      // here: nearest neighbour + 2-opt + Or-opt on routing-graph distances. The first target of
-      // that path is the goal; the second shapes the speed through it.
-      std::vector<std::pair<double, int>> ranked;
-      ranked.reserve(own.size());
-      for (const int l : own) ranked.emplace_back(flight_time(static_cast<std::size_t>(l)), l);
-      const std::size_t m = std::min<std::size_t>(ranked.size(), kCellTour);
-      std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(m),
-                        ranked.end());
-      std::vector<int> cand(m);
-      std::vector<double> start(m);
-      for (std::size_t k = 0; k < m; ++k) {
-        cand[k] = ranked[k].second;
-        start[k] = ranked[k].first * c.v_max;  // flight time back to metres
-      }
-      std::vector<float> table(m * m, 0.0F);
-      for (std::size_t a = 0; a < m; ++a) {
-        const std::vector<double> da = g.distances_to(cand[a], cand);
-        for (std::size_t b = 0; b < m; ++b)
-          table[a * m + b] = static_cast<float>(std::isfinite(da[b]) ? da[b] : 1e7);
-      }
-      const std::vector<int> order = order_open_path(table, start, 20);
-      goal_ = cand[static_cast<std::size_t>(order[0])];
-      if (order.size() > 1) next_ = cand[static_cast<std::size_t>(order[1])];
-      // Hysteresis: keep the previous goal while visiting it first costs little more.
-      const auto it = std::find(cand.begin(), cand.end(), previous);
-      if (previous >= 0 && previous != goal_ && it != cand.end()) {
-        const auto pk = static_cast<std::size_t>(it - cand.begin());
-        const auto path_cost = [&](const std::vector<int>& ord) {
-          double cost = start[static_cast<std::size_t>(ord[0])];
-          for (std::size_t k = 1; k < ord.size(); ++k)
-            cost +=
-                table[static_cast<std::size_t>(ord[k - 1]) * m + static_cast<std::size_t>(ord[k])];
-          return cost;
-        };
-        std::vector<int> alt{static_cast<int>(pk)};
-        for (const int o : order)
-          if (o != static_cast<int>(pk)) alt.push_back(o);
-        if (path_cost(alt) <= path_cost(order) + c.v_max * c.replan_period) {
-          goal_ = previous;
-          next_ = alt.size() > 1 ? cand[static_cast<std::size_t>(alt[1])] : -1;
-        }
-      }
-    } else {
-      // Nothing in the own cell: help where this UAV can claim a target soonest relative to its
-      // owner (the nearest other UAV known), but leave a target to an owner at least twice as
-      // close (it will be there first; crowding round the last targets only blocks everyone).
-      for (std::size_t l = 0; l < nt; ++l) {
-        if (!open(l) || !std::isfinite(sp.dist[l])) continue;
-        any_path = true;
-        double owner = kInf;
-        for (const auto& [j, nb] : neighbours_)
-          owner = std::min(owner, (nb.p - g.viewpoint(l)).norm());
-        if (!std::isfinite(owner)) owner = 0.0;
-        if (owner > 0.0 && owner < kLeaveToOwner * (g.viewpoint(l) - p).norm()) continue;
-        const double s = flight_time(l) - c.claim_weight * owner / c.v_max;
-        if (s < best) {
-          best = s;
-          goal_ = static_cast<int>(l);
-        }
-      }
-    }
-    if (goal_ < 0 && !any_path && own.empty()) {
-      // Open targets remain but none is connected to here in the graph (the UAV was pushed into
-      // a pocket the graph does not reach): fly straight at the nearest one; the safety filter
-      // keeps the flight clear, and the stuck rule moves on if it cannot get there.
-      double bd = kInf;
-      for (std::size_t l = 0; l < nt; ++l) {
-        if (!open(l)) continue;
-        const double dist = (g.viewpoint(l) - p).squaredNorm();
-        if (dist < bd) {
-          bd = dist;
-          goal_ = static_cast<int>(l);
-        }
-      }
-    }
-    clear_waypoints();
-    if (goal_ >= 0) {
-      const GraphPath path = sp.path_to(goal_);
-      for (const int x : path.nodes) push_waypoint(x);
-    }
-  }
-  if (law_ != LawVariant::kComplete) {
-    clear_waypoints();
-    if (goal_ >= 0) {
-      const ShortestPaths sp = g.from_point(p);
-      const GraphPath path = sp.path_to(goal_);
-      for (const int x : path.nodes) push_waypoint(x);
-    }
-  }
+  const GoalChoice choice = policy_->choose(
+      GoalQuery{in.measured.p, in.measured.v, in.cell.polytope, others, previous, open});
+  goal_ = choice.goal;
+  next_ = choice.next;
+  clear_waypoints();
+  for (const int x : choice.path) push_waypoint(x);
   if (goal_ >= 0 && waypoints_.empty()) push_waypoint(goal_);
-  if (law_ == LawVariant::kGreedy && goal_ >= 0) {
-    // The tracker's speed through the goal needs the target expected next: the nearest open
-    // own-cell target to the goal (the greedy rule applied from there).
-    double bn = kInf;
-    for (std::size_t l = 0; l < nt; ++l) {
-      if (static_cast<int>(l) == goal_ || !open(l) ||
-          !in.cell.polytope.contains(g.viewpoint(l), 1e-6))
-        continue;
-      const double dist =
-          (g.viewpoint(l) - g.viewpoint(static_cast<std::size_t>(goal_))).squaredNorm();
-      if (dist < bn) {
-        bn = dist;
-        next_ = static_cast<int>(l);
-      }
-    }
-  }
-  // Corner cut: the target counts once the UAV is within the inspection distance of its
-  // projected point, so the path need not touch the viewpoint. Aim at the point of a ball around
-  // the viewpoint (radius 0.7 of the inspection distance left over) nearest to the straight line
-  // from the previous waypoint to the next target, when that point is clear.
-  if (goal_ >= 0 && next_ >= 0) {
-    const auto gl = static_cast<std::size_t>(goal_);
-    const Vec3 w = g.viewpoint(gl);
-    const double rho =
-        0.7 * std::max(0.0, view_.inspection_radius - (w - view_.projected[gl]).norm());
-    const Vec3 prev = waypoints_.size() >= 2 ? waypoints_[waypoints_.size() - 2] : p;
-    const Vec3 h = g.viewpoint(static_cast<std::size_t>(next_));
-    const Vec3 seg = h - prev;
-    const double len2 = seg.squaredNorm();
-    const double s = len2 > 1e-12 ? std::clamp((w - prev).dot(seg) / len2, 0.0, 1.0) : 0.0;
-    const Vec3 m = prev + s * seg;
-    const Vec3 off = m - w;
-    const Vec3 a = off.norm() <= rho ? m : Vec3(w + off * (rho / off.norm()));
-    if (rho > 0 && g.sight_clear(prev, a, g.options().clearance) &&
-        g.sight_clear(a, h, 0.5 * g.options().clearance) &&
-        c.region.contains(a, -g.options().region_inset)) {
-      waypoints_.back() = a;
-    }
-  }
+  cut_corner(in.measured.p);
   if (goal_ != previous) {
     progress_best_ = kInf;
     progress_time_ = in.t;
   }
-  next_replan_ = in.t + c.replan_period;
+  next_replan_ = in.t + view_.config.replan_period;
+}
+
+void CompleteLaw::cut_corner(const Vec3& p) {
+  // Corner cut: the target counts once the UAV is within the inspection distance of its
+  // projected point, so the path need not touch the viewpoint. Aim at the point of a ball around
+  // the viewpoint (radius 0.7 of the inspection distance left over) nearest to the straight line
+  // from the previous waypoint to the next target, when that point is clear.
+  if (goal_ < 0 || next_ < 0) return;
+  const ScenarioConfig& c = view_.config;
+  const RoutingGraph& g = *graph_;
+  const auto gl = static_cast<std::size_t>(goal_);
+  const Vec3 w = g.viewpoint(gl);
+  const double rho =
+      0.7 * std::max(0.0, view_.inspection_radius - (w - view_.projected[gl]).norm());
+  const Vec3 prev = waypoints_.size() >= 2 ? waypoints_[waypoints_.size() - 2] : p;
+  const Vec3 h = g.viewpoint(static_cast<std::size_t>(next_));
+  const Vec3 seg = h - prev;
+  const double len2 = seg.squaredNorm();
+  const double s = len2 > 1e-12 ? std::clamp((w - prev).dot(seg) / len2, 0.0, 1.0) : 0.0;
+  const Vec3 m = prev + s * seg;
+  const Vec3 off = m - w;
+  const Vec3 a = off.norm() <= rho ? m : Vec3(w + off * (rho / off.norm()));
+  if (rho > 0 && g.sight_clear(prev, a, g.options().clearance) &&
+      g.sight_clear(a, h, 0.5 * g.options().clearance) &&
+      c.region.contains(a, -g.options().region_inset)) {
+    waypoints_.back() = a;
+  }
 }
 
 void CompleteLaw::clear_waypoints() {
@@ -395,40 +264,41 @@ Vec3 CompleteLaw::track(const Vec3& p, const Vec3& v) {
 std::vector<VelocityConstraint> CompleteLaw::constraints(const LawInput& in,
                                                          const Vec3& v_des) const {
   const ScenarioConfig& c = view_.config;
-  const Vec3& p = in.measured.p;
-  const Vec3& v = in.measured.v;
+  Envelope e;
   // The envelopes brake with half of a_max: two orthogonal constraints braking at once need
   // a_max / sqrt(2), three a_max * sqrt(3) / 2, so the filter never asks for more than a_max.
-  const double decel = kGuardBrake * c.a_max;
-  const double speed = v.norm();
+  e.decel = kGuardBrake * c.a_max;
+  e.speed = in.measured.v.norm();
   // Approach speeds this fast or faster can never bind below v_max: leave such constraints out.
-  const double never = -(c.v_max + 1.0);
+  e.never = -(c.v_max + 1.0);
+  e.step_travel = e.speed * c.dt + 0.5 * c.a_max * c.dt * c.dt;  // the most of one step
   std::vector<VelocityConstraint> out;
-  const auto add = [&](const Vec3& n, double bound, bool hard) {
-    if (bound <= never) return;
-    for (auto& e : out) {
-      if (e.hard == hard && e.normal.dot(n) > 0.9999) {  // the same plane: keep the stricter
-        e.bound = std::max(e.bound, bound);
-        return;
-      }
-    }
-    out.push_back({n, bound, hard});
-  };
+  surface_constraints(in.measured, v_des, e, out);
+  region_constraints(in.measured.p, e, out);
+  uav_constraints(in, e, out);
+  keep_tightest(in.measured.v, out);
+  return out;
+}
 
+void CompleteLaw::surface_constraints(const KinematicState& state, const Vec3& v_des,
+                                      const Envelope& e,
+                                      std::vector<VelocityConstraint>& out) const {
+  const ScenarioConfig& c = view_.config;
+  const Vec3& p = state.p;
+  const Vec3& v = state.v;
   // The real surface: the closest point to p, and to points ahead along the current and the
   // desired velocity (so a wall met at an angle, or a concave corner, is seen before the
   // closest-point normal turns towards it).
   const double floor_s = c.clearance_margin + c.guard_buffer;
-  const double step_travel = speed * c.dt + 0.5 * c.a_max * c.dt * c.dt;  // the most of one step
   const double d0 = view_.surface.distance(p);
   std::vector<Vec3> probes{p};
-  const double reach = (c.v_max * c.v_max) / (2.0 * decel) + 2.0;
-  if (d0 < floor_s + reach + step_travel) {
+  const double reach = (c.v_max * c.v_max) / (2.0 * e.decel) + 2.0;
+  if (d0 < floor_s + reach + e.step_travel) {
     for (const Vec3& dir : {v, v_des}) {
       const double s = dir.norm();
       if (s < 1e-6) continue;
       const Vec3 u = dir / s;
-      const double ahead = std::min(reach, s * s / (2.0 * decel) + 2.0 + s * c.dt);
+      const double ahead = std::min(reach, s * s / (2.0 * e.decel) + 2.0 + s * c.dt);
       for (const double f : {0.35, 0.7, 1.0}) probes.push_back(p + f * ahead * u);
     }
   }
@@ -442,7 +312,7 @@ std::vector<VelocityConstraint> CompleteLaw::constraints(const LawInput& in,
       n = -n;
       dist = -dist;
     }
-    add(n, -approach_limit(dist - floor_s - step_travel, decel), true);
+    add_constraint(out, n, -approach_limit(dist - floor_s - e.step_travel, e.decel), true, e.never);
   }
 
   // Open meshes (scans with openings): the inside of W is not enclosed by triangles, so the
@@ -451,19 +321,34 @@ std::vector<VelocityConstraint> CompleteLaw::constraints(const LawInput& in,
   if (!view_.surface.inside(p)) {
     for (const Vec3& dir : {v, v_des}) {
       VelocityConstraint k;
-      if (inside_constraint(p, dir, speed, k)) add(k.normal, k.bound, true);
+      if (inside_constraint(p, dir, e.speed, k))
+        add_constraint(out, k.normal, k.bound, true, e.never);
     }
   }
+}
 
+void CompleteLaw::region_constraints(const Vec3& p, const Envelope& e,
+                                     std::vector<VelocityConstraint>& out) const {
+  const ScenarioConfig& c = view_.config;
   // Q's faces (positions inside Q, with a 0.5 m buffer).
   const double floor_q = 0.5;
   for (int k = 0; k < 3; ++k) {
-    Vec3 e = Vec3::Zero();
-    e[k] = 1.0;
-    add(e, -approach_limit(p[k] - c.region.lo[k] - floor_q - step_travel, decel), true);
-    add(-e, -approach_limit(c.region.hi[k] - p[k] - floor_q - step_travel, decel), true);
+    Vec3 n = Vec3::Zero();
+    n[k] = 1.0;
+    add_constraint(out, n,
+                   -approach_limit(p[k] - c.region.lo[k] - floor_q - e.step_travel, e.decel), true,
+                   e.never);
+    add_constraint(out, -n,
+                   -approach_limit(c.region.hi[k] - p[k] - floor_q - e.step_travel, e.decel), true,
+                   e.never);
   }
+}
 
+void CompleteLaw::uav_constraints(const LawInput& in, const Envelope& e,
+                                  std::vector<VelocityConstraint>& out) const {
+  const ScenarioConfig& c = view_.config;
+  const Vec3& p = in.measured.p;
+  const Vec3& v = in.measured.v;
   // Other UAVs, from their last published positions moved on by their estimated velocity to
   // now. The pair's constraint on the relative velocity, n.(v_i - v_j) >= -sqrt(2 a room), is
   // shared (reciprocally, as in ORCA): each UAV corrects its share of the pair's error, and the
@@ -480,27 +365,15 @@ std::vector<VelocityConstraint> CompleteLaw::constraints(const LawInput& in,
     } else {
       n /= dist;
     }
-    const double room = dist - floor_u - (speed + vj.norm()) * c.dt - c.a_max * c.dt * c.dt;
-    const double b_rel = -approach_limit(room, decel);
+    const double room = dist - floor_u - (e.speed + vj.norm()) * c.dt - c.a_max * c.dt * c.dt;
+    const double b_rel = -approach_limit(room, e.decel);
     const double g0 = n.dot(v - vj) - b_rel;            // >= 0: the pair is within its envelope
     const double mine = -n.dot(v), theirs = n.dot(vj);  // speeds towards each other
     const double share = std::clamp(
         0.5 + 0.5 * (mine - theirs) / (std::abs(mine) + std::abs(theirs) + 1.0), 0.1, 0.9);
     VelocityConstraint k{n, n.dot(v) - share * g0, false, share};
-    if (k.bound > never) out.push_back(k);
+    if (k.bound > e.never) out.push_back(k);
   }
-  // Every hard constraint is kept; of the UAV ones, the six tightest at the current velocity
-  // (the QP enumerates subsets of three, so its cost grows with the cube of the count).
-  const auto first_soft = std::stable_partition(out.begin(), out.end(),
-                                                [](const VelocityConstraint& k) { return k.hard; });
-  const auto slack = [&](const VelocityConstraint& k) { return k.normal.dot(v) - k.bound; };
-  std::stable_sort(first_soft, out.end(),
-                   [&](const VelocityConstraint& a, const VelocityConstraint& b) {
-                     return slack(a) < slack(b);
-                   });
-  const auto n_hard = static_cast<std::size_t>(first_soft - out.begin());
-  if (out.size() > n_hard + 6) out.resize(n_hard + 6);
-  return out;
 }
 
 bool CompleteLaw::inside_constraint(const Vec3& p, const Vec3& dir, double speed,
@@ -525,52 +398,72 @@ bool CompleteLaw::inside_constraint(const Vec3& p, const Vec3& dir, double speed
 
 LawOutput CompleteLaw::command(const LawInput& in, const InspectionBits& bits) {
   const ScenarioConfig& c = view_.config;
-  const Vec3& p = in.measured.p;
   const Vec3& v = in.measured.v;
   t_ = in.t;
   update_neighbours(in);
+  Vec3 v_des = desired_velocity(in, bits);
+  // Safety filter.
+  std::vector<VelocityConstraint> cs = constraints(in, v_des);
+  keep_right(cs, c.v_max, v_des);
+  const Vec3 v_cmd = filtered_velocity(in.measured, v_des, cs);
+  const Vec3 u = guarded_command(in.measured, step_towards(v, v_cmd, cs), cs);
+  const Vec3 u_track = (v_des - v) / c.dt;
+  LawOutput out;
+  out.u = u;
+  out.attraction = limit_command(u_track, v, c.v_max, c.a_max, c.dt);
+  out.repulsion = u - out.attraction;
+  return out;
+}
 
+Vec3 CompleteLaw::desired_velocity(const LawInput& in, const InspectionBits& bits) {
+  const ScenarioConfig& c = view_.config;
+  const Vec3& p = in.measured.p;
+  const Vec3& v = in.measured.v;
   // Goal layer.
   const bool goal_done = goal_ >= 0 && bits.inspected(static_cast<std::size_t>(goal_));
   const bool left_cell =
-      law_ != LawVariant::kCentralisedTour && goal_ >= 0 &&
+      policy_->rechoose_outside_cell() && goal_ >= 0 &&
       !in.cell.polytope.contains(graph_->viewpoint(static_cast<std::size_t>(goal_)), 1e-6);
-  if (goal_ < 0 || goal_done || in.t >= next_replan_ ||
-      (left_cell && law_ == LawVariant::kGreedy)) {
-    choose_goal(in, bits);
-  }
+  if (goal_ < 0 || goal_done || in.t >= next_replan_ || left_cell) choose_goal(in, bits);
   Vec3 v_des = track(p, v);
-  // Stuck: the remaining path has not shrunk by 1 m for a while -> leave this goal for a while.
-  if (goal_ >= 0) {
-    if (progress_ < progress_best_ - 1.0) {
-      progress_best_ = progress_;
-      progress_time_ = in.t;
-    } else if ((in.t - progress_time_ >= c.stall_time && v.norm() < c.stall_speed) ||
-               in.t - progress_time_ >= 4.0 * c.stall_time) {
-      blocked_[goal_] = in.t + 10.0 * c.stall_time;
-      choose_goal(in, bits);
-      v_des = track(p, v);
-    }
+  if (stalled(in.t, v)) {
+    blocked_[goal_] = in.t + 10.0 * c.stall_time;
+    choose_goal(in, bits);
+    v_des = track(p, v);
   }
-  if (goal_ < 0) {
-    // Nothing left that this UAV can reach: the paper's centroidal behaviour (eq. (15),
-    // normalised) as a velocity reference, so it still spreads over the remaining density.
-    const Vec3 uc = centroidal_control(LawVariant::kPaperNormalised, c.kp, c.kd, in.mass,
-                                       in.centroid, p, Vec3::Zero());
-    v_des = uc / c.kd;
-    if (v_des.norm() > c.v_max) v_des *= c.v_max / v_des.norm();
-  }
+  if (goal_ < 0) v_des = centroidal_reference(in);
+  return v_des;
+}
 
-  // Safety filter.
-  std::vector<VelocityConstraint> cs = constraints(in, v_des);
-  // Head-on meetings: a UAV constraint that binds gets a small "keep right" bias so that two
-  // UAVs whose paths cross slide past each other instead of stopping nose to nose.
-  for (const auto& k : cs) {
-    if (!k.hard && k.normal.dot(v_des) < k.bound) {
-      v_des += 0.15 * c.v_max * right_of(k.normal);
-      break;
-    }
+bool CompleteLaw::stalled(double t, const Vec3& v) {
+  // Stuck: the remaining path has not shrunk by 1 m for a while -> leave this goal for a while.
+  const ScenarioConfig& c = view_.config;
+  if (goal_ < 0) return false;
+  if (progress_ < progress_best_ - 1.0) {
+    progress_best_ = progress_;
+    progress_time_ = t;
+    return false;
   }
+  return (t - progress_time_ >= c.stall_time && v.norm() < c.stall_speed) ||
+         t - progress_time_ >= 4.0 * c.stall_time;
+}
+
+Vec3 CompleteLaw::centroidal_reference(const LawInput& in) const {
+  // Nothing left that this UAV can reach: the paper's centroidal behaviour (eq. (15),
+  // normalised) as a velocity reference, so it still spreads over the remaining density.
+  const ScenarioConfig& c = view_.config;
+  const Vec3 uc = centroidal_control(LawVariant::kPaperNormalised, c.kp, c.kd, in.mass, in.centroid,
+                                     in.measured.p, Vec3::Zero());
+  Vec3 v_des = uc / c.kd;
+  if (v_des.norm() > c.v_max) v_des *= c.v_max / v_des.norm();
+  return v_des;
+}
+
+Vec3 CompleteLaw::filtered_velocity(const KinematicState& state, const Vec3& v_des,
+                                    std::vector<VelocityConstraint>& cs) {
+  const ScenarioConfig& c = view_.config;
+  const Vec3& p = state.p;
+  const Vec3& v = state.v;
   bool feasible = true;
   Vec3 v_cmd = project_velocity(v_des, cs, c.v_max, &feasible);
   // The filtered velocity may point elsewhere than v and v_des: probe it too (a few rounds).
@@ -583,6 +476,12 @@ LawOutput CompleteLaw::command(const LawInput& in, const InspectionBits& bits) {
     }
   }
   if (!feasible) ++infeasible_;
+  return v_cmd;
+}
+
+Vec3 CompleteLaw::step_towards(const Vec3& v, const Vec3& v_cmd,
+                               const std::vector<VelocityConstraint>& cs) const {
+  const ScenarioConfig& c = view_.config;
   // PD tracking (eq. (15) with the position error shaped by the speed profile): the velocity
   // error removed in one step, within |u| <= a_max. When the whole change is not possible in one
   // step, the safe part comes first: v_safe is the smallest change that satisfies the
@@ -616,6 +515,15 @@ LawOutput CompleteLaw::command(const LawInput& in, const InspectionBits& bits) {
       v_next = v_safe + sl * e;
     }
   }
+  return v_next;
+}
+
+Vec3 CompleteLaw::guarded_command(const KinematicState& state, const Vec3& v_next,
+                                  const std::vector<VelocityConstraint>& cs) {
+  const ScenarioConfig& c = view_.config;
+  const Vec3& p = state.p;
+  const Vec3& v = state.v;
+  const double reach = c.a_max * c.dt;
   // Last line of defence, exact for the double integrator (6) the world integrates: the position
   // this command leads to at the next step must be inside Q, outside W and clear of the surface
   // by the margin. If it is not, try the smallest safe change, full braking, and a push away from
@@ -648,12 +556,7 @@ LawOutput CompleteLaw::command(const LawInput& in, const InspectionBits& bits) {
     }
     ++guard_steps_;
   }
-  const Vec3 u_track = (v_des - v) / c.dt;
-  LawOutput out;
-  out.u = u;
-  out.attraction = limit_command(u_track, v, c.v_max, c.a_max, c.dt);
-  out.repulsion = u - out.attraction;
-  return out;
+  return u;
 }
 
 }  // namespace uavinspect

@@ -7,10 +7,11 @@
 ///
 /// Layers, per step, for one UAV (all inputs local: own state, own cell, own bitset, and the
 /// positions its transport delivered):
-///  1. goal: a projected target to inspect (complete: own-cell targets by estimated flight time,
-///     or, with none in the cell, the target where this UAV's claim beats its owner's most;
-///     greedy: the nearest own-cell target; tour: the next one of the precomputed route),
-///     reached along a shortest path of the RoutingGraph (clear of the real surface);
+///  1. goal: a projected target to inspect, chosen by the law's GoalPolicy (goal_policy.hpp;
+///     complete: own-cell targets by estimated flight time, or, with none in the cell, the target
+///     where this UAV's claim beats its owner's most; greedy: the nearest own-cell target; tour:
+///     the next one of the precomputed route), reached along a shortest path of the RoutingGraph
+///     (clear of the real surface); shared by the laws: the stall rule and the corner cut;
 ///  2. tracking: a desired velocity along the path (speed profile that brakes with a fraction
 ///     of a_max before the goal), followed by u = (v_cmd - v) / dt, the PD law of eq. (15) with
 ///     the position error shaped by the profile;
@@ -61,11 +62,17 @@ struct LawOutput {
   Vec3 repulsion = Vec3::Zero();   ///< what the safety filter changed
 };
 
+class GoalPolicy;
+
 class CompleteLaw {
  public:
-  /// Builds (or takes from the view) the routing graph and, for centralised-tour, this UAV's
-  /// route. Precondition: uses_goal_layer(view.config.law). `view` must outlive the law.
+  /// Builds (or takes from the view) the routing graph and the goal policy of view.config.law
+  /// (make_goal_policy). Precondition: uses_goal_layer(view.config.law). `view` must outlive the
+  /// law.
   CompleteLaw(const PlanningView& view, int id);
+  ~CompleteLaw();
+  CompleteLaw(const CompleteLaw&) = delete;
+  CompleteLaw& operator=(const CompleteLaw&) = delete;
   /// Re-weights b_l before the density integrals (hook for density shaping; the complete law
   /// keeps the paper's b_l, see docs/algorithm.md).
   void shape_weights(const InspectionBits& bits, std::vector<double>& weights) const;
@@ -86,24 +93,56 @@ class CompleteLaw {
     Vec3 v = Vec3::Zero();
     bool has_v = false;
   };
+  /// The braking envelopes of one step's constraints.
+  struct Envelope {
+    double decel = 0.0;        ///< [m/s^2] the deceleration the envelopes assume
+    double speed = 0.0;        ///< [m/s] |v|
+    double never = 0.0;        ///< [m/s] bounds at or below this can never bind below v_max
+    double step_travel = 0.0;  ///< [m] the most the UAV moves in one step
+  };
   void update_neighbours(const LawInput& in);
+
+  // Goal layer and tracking (the goal itself comes from policy_).
+  /// The velocity the tracker asks for: re-chooses the goal when due, applies the stall rule,
+  /// and falls back to the centroidal law with no goal.
+  [[nodiscard]] Vec3 desired_velocity(const LawInput& in, const InspectionBits& bits);
   void choose_goal(const LawInput& in, const InspectionBits& bits);
+  /// Moves the last waypoint towards the line to the next target (the corner cut).
+  void cut_corner(const Vec3& p);
+  /// The stall rule: true when the goal should be given up (updates the progress record).
+  [[nodiscard]] bool stalled(double t, const Vec3& v);
+  [[nodiscard]] Vec3 centroidal_reference(const LawInput& in) const;
   [[nodiscard]] Vec3 track(const Vec3& p, const Vec3& v);
   void clear_waypoints();
   void push_waypoint(int node);
+
+  // Safety filter and limits.
   [[nodiscard]] std::vector<VelocityConstraint> constraints(const LawInput& in,
                                                             const Vec3& v_des) const;
+  void surface_constraints(const KinematicState& state, const Vec3& v_des, const Envelope& e,
+                           std::vector<VelocityConstraint>& out) const;
+  void region_constraints(const Vec3& p, const Envelope& e,
+                          std::vector<VelocityConstraint>& out) const;
+  void uav_constraints(const LawInput& in, const Envelope& e,
+                       std::vector<VelocityConstraint>& out) const;
   /// Braking constraint for the first inside-W point along `dir` within the braking horizon.
   bool inside_constraint(const Vec3& p, const Vec3& dir, double speed,
                          VelocityConstraint& out) const;
+  /// v_cmd: the nearest velocity to v_des within `cs`, which gains the inside() probes along it.
+  [[nodiscard]] Vec3 filtered_velocity(const KinematicState& state, const Vec3& v_des,
+                                       std::vector<VelocityConstraint>& cs);
+  /// The velocity one step of at most a_max reaches from v towards v_cmd, safe part first.
+  [[nodiscard]] Vec3 step_towards(const Vec3& v, const Vec3& v_cmd,
+                                  const std::vector<VelocityConstraint>& cs) const;
+  /// The command to v_next, unless the next-step check finds a safer one.
+  [[nodiscard]] Vec3 guarded_command(const KinematicState& state, const Vec3& v_next,
+                                     const std::vector<VelocityConstraint>& cs);
 
   PlanningView view_;
   int id_;
-  LawVariant law_;
   const RoutingGraph* graph_ = nullptr;
   std::unique_ptr<RoutingGraph> own_graph_;  ///< when the view carries none (hand-built scenarios)
-  std::vector<int> route_;                   ///< centralised-tour: this UAV's targets in order
-  std::size_t route_pos_ = 0;
+  std::unique_ptr<GoalPolicy> policy_;       ///< the goal layer of view_.config.law
   int goal_ = -1;
   int next_ = -1;                ///< expected target after the goal (speed at the goal)
   std::vector<Vec3> waypoints_;  ///< path to the goal's viewpoint
