@@ -53,11 +53,10 @@ PositionMsg AgentCore::announce(const KinematicState& initial) {
 }
 
 void AgentCore::drop_neighbour(int id) {
-  if (std::find(dropped_.begin(), dropped_.end(), id) == dropped_.end()) dropped_.push_back(id);
+  if (!dropped(id)) dropped_.push_back(id);
 }
 
 AgentOutput AgentCore::step(const AgentInput& in) {
-  const ScenarioConfig& c = world_->config;
   AgentOutput out;
   AgentDiagnostics& d = out.diag;
   if (!have_last_) announce(in.measured);
@@ -66,25 +65,42 @@ AgentOutput AgentCore::step(const AgentInput& in) {
   d.newly_inspected = inspect_segment(world_->projected, last_position_, in.measured.p,
                                       world_->inspection_radius, bits_, nullptr);
   last_position_ = in.measured.p;
+  merge_bitsets(in, d);  // lines 2-3
+  build_cell(in, d);     // line 4
+  integrate(d);          // line 5
+  // Line 6: the command, eq. (18).
+  out.u = command(in, d);
+  publish(in, out);
+  adapt_filter(in, d);
+  out.filter = filter_;
+  generator_ = in.measured.p;
+  return out;
+}
 
+bool AgentCore::dropped(int id) const {
+  return std::find(dropped_.begin(), dropped_.end(), id) != dropped_.end();
+}
+
+void AgentCore::merge_bitsets(const AgentInput& in, AgentDiagnostics& d) {
   // Lines 2-3: merge the neighbours' sets. The transport delivers only bitsets addressed to us;
   // a malformed one (wrong size, stray bits) is skipped.
   for (const BitsetMsg& m : in.bitsets) {
-    if (m.sender == id_) continue;
-    if (std::find(dropped_.begin(), dropped_.end(), m.sender) != dropped_.end()) continue;
+    if (m.sender == id_ || dropped(m.sender)) continue;
     try {
       d.merged += bits_.merge(InspectionBits::from_words(bits_.size(), m.words));
     } catch (const std::invalid_argument&) {
       ++malformed_;
     }
   }
+}
 
+void AgentCore::build_cell(const AgentInput& in, AgentDiagnostics& d) {
+  const ScenarioConfig& c = world_->config;
   // Line 4: V_i from the positions published at the previous step (latest per sender).
   std::unordered_map<int, std::size_t> latest;
   others_.clear();
   for (const PositionMsg& m : in.positions) {
-    if (m.sender == id_) continue;
-    if (std::find(dropped_.begin(), dropped_.end(), m.sender) != dropped_.end()) continue;
+    if (m.sender == id_ || dropped(m.sender)) continue;
     if (!m.position.allFinite()) continue;
     auto it = latest.find(m.sender);
     if (it == latest.end()) {
@@ -103,18 +119,22 @@ AgentOutput AgentCore::step(const AgentInput& in) {
   // it reaches that far around the generator (the box was centred on it), or it covers all of Q.
   const bool covers_region = filter_.passes(c.region.lo) && filter_.passes(c.region.hi);
   d.radius_sufficient = covers_region || d.needed_radius <= filter_.half_width;
+}
 
+void AgentCore::integrate(AgentDiagnostics& d) {
   // Line 5: M_V and C_V of eq. (11) under the current inspection status (b_l of eq. (12)).
   for (std::size_t l = 0; l < field_.weights.size(); ++l) field_.weights[l] = bits_.weight(l);
   if (complete_) complete_->shape_weights(bits_, field_.weights);
   d.integrals = integrate_cell(d.cell.polytope, field_, generator_, integration_);
   d.centroid =
       d.integrals.centroid(d.cell.polytope.empty() ? generator_ : d.cell.polytope.centroid());
+}
 
-  // Line 6: the command, eq. (18).
-  out.u = command(in, d);
-
-  // Outgoing messages.
+void AgentCore::publish(const AgentInput& in, AgentOutput& out) {
+  // Outgoing messages: the position always; the bitset when it changed, on a new neighbour, or
+  // once a period.
+  const ScenarioConfig& c = world_->config;
+  const AgentDiagnostics& d = out.diag;
   const bool new_neighbour = std::any_of(
       d.cell.neighbours.begin(), d.cell.neighbours.end(),
       [&](int j) { return !std::binary_search(neighbours_.begin(), neighbours_.end(), j); });
@@ -134,7 +154,10 @@ AgentOutput AgentCore::step(const AgentInput& in) {
     out.bitset = std::move(b);
     last_bitset_step_ = in.step;
   }
+}
 
+void AgentCore::adapt_filter(const AgentInput& in, const AgentDiagnostics& d) {
+  const ScenarioConfig& c = world_->config;
   // Adaptive radius (Cortes et al.): the next cell is exact if every generator within
   // 2 max|p_i - v| is known. The margin covers how far the cell can grow in one step; if the
   // filter in force was too small, listen to all of Q for one step to recover.
@@ -142,9 +165,6 @@ AgentOutput AgentCore::step(const AgentInput& in) {
   const double margin = std::max(5.0, 0.25 * d.needed_radius) + 4.0 * speed * c.dt;
   filter_.centre = in.measured.p;
   filter_.half_width = d.radius_sufficient ? d.needed_radius + margin : c.region.diameter();
-  out.filter = filter_;
-  generator_ = in.measured.p;
-  return out;
 }
 
 Vec3 AgentCore::command(const AgentInput& in, AgentDiagnostics& d) {

@@ -105,7 +105,15 @@ class AgentCore {
   void drop_neighbour(int id);
 
  private:
+  // The parts of step(), in their order (Algorithm 1's line numbers in agent_core.cpp).
+  [[nodiscard]] bool dropped(int id) const;
+  void merge_bitsets(const AgentInput& in, AgentDiagnostics& d);
+  void build_cell(const AgentInput& in, AgentDiagnostics& d);
+  void integrate(AgentDiagnostics& d);
   Vec3 command(const AgentInput& in, AgentDiagnostics& d);
+  void publish(const AgentInput& in, AgentOutput& out);
+  /// The position filter for the next step (adaptive radius).
+  void adapt_filter(const AgentInput& in, const AgentDiagnostics& d);
 
   std::shared_ptr<const Scenario> world_;
   int id_;
