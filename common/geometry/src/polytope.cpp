@@ -211,52 +211,55 @@ ConvexPolytope make_box_polytope(const Box& box) {
   return p;
 }
 
-ClipResult clip_into(const ConvexPolytope& p, const HalfSpace& h, int source, ConvexPolytope& out,
-                     double tol) {
-  assert(&out != &p);
-  const double nn = h.normal.norm();
-  if (!(std::abs(nn - 1.0) <= 1e-6) || !std::isfinite(h.offset) || !(tol >= 0.0)) {
-    std::ostringstream msg;
-    msg << "clip: half-space normal [" << h.normal.transpose() << "] (length " << nn << "), offset "
-        << h.offset << ", tol " << tol << "; expected a unit normal, a finite offset and tol >= 0";
-    throw InputError(msg.str());
-  }
-  if (p.empty()) {
-    clear(out);
-    return ClipResult::kEmpty;
-  }
-  ClipScratch& s = scratch();
-  const std::size_t nv = p.vertices.size();
-  s.dist.resize(nv);
-  s.cls.resize(nv);
-  bool any_out = false;
-  bool any_in = false;
-  for (std::size_t i = 0; i < nv; ++i) {
-    const double d = h.signed_distance(p.vertices[i]);
-    s.dist[i] = d;
-    s.cls[i] = d > tol ? 1 : (d < -tol ? -1 : 0);
-    any_out = any_out || s.cls[i] > 0;
-    any_in = any_in || s.cls[i] < 0;
-  }
-  if (!any_out) return ClipResult::kUnchanged;
-  if (!any_in) {
-    clear(out);
-    return ClipResult::kEmpty;
+namespace {
+
+/// One call of clip_into(): its input, the plane, and the scratch buffers it works in. The steps
+/// run in the order clip_into() calls them; each reads what the earlier ones left in `s`.
+struct Clipper {
+  const ConvexPolytope& p;
+  const HalfSpace& h;
+  double tol;
+  ClipScratch& s;
+  ConvexPolytope& out;
+
+  /// Signed distance and class (outside / on / inside) of every vertex. kUnchanged when none is
+  /// outside, kEmpty when none is inside, else kClipped (the cut goes on).
+  ClipResult classify() {
+    const std::size_t nv = p.vertices.size();
+    s.dist.resize(nv);
+    s.cls.resize(nv);
+    bool any_out = false;
+    bool any_in = false;
+    for (std::size_t i = 0; i < nv; ++i) {
+      const double d = h.signed_distance(p.vertices[i]);
+      s.dist[i] = d;
+      s.cls[i] = d > tol ? 1 : (d < -tol ? -1 : 0);
+      any_out = any_out || s.cls[i] > 0;
+      any_in = any_in || s.cls[i] < 0;
+    }
+    if (!any_out) return ClipResult::kUnchanged;
+    if (!any_in) return ClipResult::kEmpty;
+    return ClipResult::kClipped;
   }
 
-  // Kept vertices (inside or on), in their old order.
-  out.vertices.clear();
-  s.on_plane.clear();
-  s.remap.assign(nv, -1);
-  for (std::size_t i = 0; i < nv; ++i) {
-    if (s.cls[i] <= 0) {
-      s.remap[i] = static_cast<int>(out.vertices.size());
-      out.vertices.push_back(p.vertices[i]);
-      s.on_plane.push_back(s.cls[i] == 0 ? 1 : 0);
+  /// Kept vertices (inside or on), in their old order.
+  void keep_vertices() {
+    const std::size_t nv = p.vertices.size();
+    out.vertices.clear();
+    s.on_plane.clear();
+    s.remap.assign(nv, -1);
+    for (std::size_t i = 0; i < nv; ++i) {
+      if (s.cls[i] <= 0) {
+        s.remap[i] = static_cast<int>(out.vertices.size());
+        out.vertices.push_back(p.vertices[i]);
+        s.on_plane.push_back(s.cls[i] == 0 ? 1 : 0);
+      }
     }
+    s.edge_vertex.clear();
   }
-  s.edge_vertex.clear();
-  auto crossing_vertex = [&](int a, int b) -> int {
+
+  /// The new vertex where edge a-b crosses the plane, made once and shared by the edge's faces.
+  int crossing_vertex(int a, int b) {
     if (a > b) std::swap(a, b);
     const std::uint64_t key = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
                               static_cast<std::uint32_t>(b);
@@ -273,84 +276,102 @@ ClipResult clip_into(const ConvexPolytope& p, const HalfSpace& h, int source, Co
     s.on_plane.push_back(1);
     s.edge_vertex.emplace_back(key, id);
     return id;
-  };
+  }
 
-  // Clip every face; collect the cap boundary from the on-plane edges of the kept faces.
-  s.cap_edges.clear();
-  std::size_t nf = 0;
-  for (const PolytopeFace& f : p.faces) {
-    const std::size_t m = f.vertices.size();
-    bool has_in = false;
-    for (int a : f.vertices) has_in = has_in || s.cls[static_cast<std::size_t>(a)] < 0;
-    if (!has_in) continue;  // entirely outside, or outside and touching the plane
-    s.poly.clear();
-    for (std::size_t k = 0; k < m; ++k) {
-      const int a = f.vertices[k];
-      const int b = f.vertices[(k + 1) % m];
-      const int ca = s.cls[static_cast<std::size_t>(a)];
-      const int cb = s.cls[static_cast<std::size_t>(b)];
-      if (ca <= 0) s.poly.push_back(s.remap[static_cast<std::size_t>(a)]);
-      if (ca * cb < 0) s.poly.push_back(crossing_vertex(a, b));
-    }
-    const std::size_t n = s.poly.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      const int u = s.poly[k];
-      const int w = s.poly[(k + 1) % n];
-      // The face runs u -> w along the plane, so the cap (its neighbour there) runs w -> u.
-      if (s.on_plane[static_cast<std::size_t>(u)] && s.on_plane[static_cast<std::size_t>(w)]) {
-        s.cap_edges.emplace_back(w, u);
+  /// Clips every face into out.faces; collects the cap boundary from the on-plane edges of the
+  /// kept faces. Returns the number of faces kept.
+  std::size_t clip_faces() {
+    s.cap_edges.clear();
+    std::size_t nf = 0;
+    for (const PolytopeFace& f : p.faces) {
+      const std::size_t m = f.vertices.size();
+      bool has_in = false;
+      for (int a : f.vertices) has_in = has_in || s.cls[static_cast<std::size_t>(a)] < 0;
+      if (!has_in) continue;  // entirely outside, or outside and touching the plane
+      s.poly.clear();
+      for (std::size_t k = 0; k < m; ++k) {
+        const int a = f.vertices[k];
+        const int b = f.vertices[(k + 1) % m];
+        const int ca = s.cls[static_cast<std::size_t>(a)];
+        const int cb = s.cls[static_cast<std::size_t>(b)];
+        if (ca <= 0) s.poly.push_back(s.remap[static_cast<std::size_t>(a)]);
+        if (ca * cb < 0) s.poly.push_back(crossing_vertex(a, b));
       }
+      const std::size_t n = s.poly.size();
+      for (std::size_t k = 0; k < n; ++k) {
+        const int u = s.poly[k];
+        const int w = s.poly[(k + 1) % n];
+        // The face runs u -> w along the plane, so the cap (its neighbour there) runs w -> u.
+        if (s.on_plane[static_cast<std::size_t>(u)] && s.on_plane[static_cast<std::size_t>(w)]) {
+          s.cap_edges.emplace_back(w, u);
+        }
+      }
+      add_face(nf, s.poly, f.plane, f.source);
     }
+    return nf;
+  }
+
+  /// Sets face nf (reusing out's storage) to `vertices` on `plane`, from `source` (kSliverFace
+  /// for a sliver of a generator's face), and counts it.
+  void add_face(std::size_t& nf, const std::vector<int>& vertices, const HalfSpace& plane,
+                int source) {
     if (nf == out.faces.size()) out.faces.emplace_back();
     PolytopeFace& g = out.faces[nf++];
-    g.vertices.assign(s.poly.begin(), s.poly.end());
-    g.plane = f.plane;
-    g.source = f.source >= 0 && is_sliver(out.vertices, s.poly, tol) ? kSliverFace : f.source;
+    g.vertices.assign(vertices.begin(), vertices.end());
+    g.plane = plane;
+    g.source = source >= 0 && is_sliver(out.vertices, vertices, tol) ? kSliverFace : source;
   }
 
-  // An on-plane edge shared by two kept faces (seen in both directions) lies between them, not on
-  // the cap: possible when an edge shorter than tol has both ends within tol of the plane.
-  std::size_t a = 0;
-  while (a < s.cap_edges.size()) {
-    const auto twin =
-        std::find(s.cap_edges.begin() + static_cast<std::ptrdiff_t>(a) + 1, s.cap_edges.end(),
-                  std::make_pair(s.cap_edges[a].second, s.cap_edges[a].first));
-    if (twin == s.cap_edges.end()) {
-      ++a;
-      continue;
+  /// An on-plane edge shared by two kept faces (seen in both directions) lies between them, not
+  /// on the cap: possible when an edge shorter than tol has both ends within tol of the plane.
+  void drop_shared_cap_edges() {
+    std::size_t a = 0;
+    while (a < s.cap_edges.size()) {
+      const auto twin =
+          std::find(s.cap_edges.begin() + static_cast<std::ptrdiff_t>(a) + 1, s.cap_edges.end(),
+                    std::make_pair(s.cap_edges[a].second, s.cap_edges[a].first));
+      if (twin == s.cap_edges.end()) {
+        ++a;
+        continue;
+      }
+      *twin = s.cap_edges.back();  // remove both, then look at what moved into slot a
+      s.cap_edges.pop_back();
+      s.cap_edges[a] = s.cap_edges.back();
+      s.cap_edges.pop_back();
     }
-    *twin = s.cap_edges.back();  // remove both, then look at what moved into slot a
-    s.cap_edges.pop_back();
-    s.cap_edges[a] = s.cap_edges.back();
-    s.cap_edges.pop_back();
   }
 
-  // Chain the cap boundary. Each cap vertex must have exactly one successor, forming one cycle.
-  s.cap.clear();
-  s.cap_next.assign(out.vertices.size(), -1);
-  bool chained = !s.cap_edges.empty();
-  std::size_t distinct = 0;
-  for (const auto& [from, to] : s.cap_edges) {
-    int& nx = s.cap_next[static_cast<std::size_t>(from)];
-    if (nx == -1) {
-      nx = to;
-      ++distinct;
-    } else if (nx != to) {
-      chained = false;
+  /// Chains the cap boundary into s.cap. False unless each cap vertex has exactly one successor
+  /// and they form one cycle.
+  bool chain_cap() {
+    s.cap.clear();
+    s.cap_next.assign(out.vertices.size(), -1);
+    bool chained = !s.cap_edges.empty();
+    std::size_t distinct = 0;
+    for (const auto& [from, to] : s.cap_edges) {
+      int& nx = s.cap_next[static_cast<std::size_t>(from)];
+      if (nx == -1) {
+        nx = to;
+        ++distinct;
+      } else if (nx != to) {
+        chained = false;
+      }
     }
+    if (chained) {
+      const int start = s.cap_edges.front().first;
+      int cur = start;
+      do {
+        s.cap.push_back(cur);
+        cur = s.cap_next[static_cast<std::size_t>(cur)];
+      } while (cur != -1 && cur != start && s.cap.size() <= distinct);
+      chained = cur == start && s.cap.size() == distinct;
+    }
+    return chained;
   }
-  if (chained) {
-    const int start = s.cap_edges.front().first;
-    int cur = start;
-    do {
-      s.cap.push_back(cur);
-      cur = s.cap_next[static_cast<std::size_t>(cur)];
-    } while (cur != -1 && cur != start && s.cap.size() <= distinct);
-    chained = cur == start && s.cap.size() == distinct;
-  }
-  if (!chained) {
-    // Inconsistent topology from near-degenerate input: order the on-plane vertices of the kept
-    // faces by angle around the plane normal instead (counter-clockwise seen from outside).
+
+  /// Inconsistent topology from near-degenerate input: the cap as the on-plane vertices of the
+  /// first nf faces ordered by angle around the plane normal (counter-clockwise seen from outside).
+  void cap_by_angle(std::size_t nf) {
     s.cap.clear();
     s.used.assign(out.vertices.size(), 0);
     for (std::size_t k = 0; k < nf; ++k) {
@@ -361,51 +382,80 @@ ClipResult clip_into(const ConvexPolytope& p, const HalfSpace& h, int source, Co
         }
       }
     }
-    if (s.cap.size() >= 3) {
-      Vec3 c = Vec3::Zero();
-      for (int v : s.cap) c += out.vertices[static_cast<std::size_t>(v)];
-      c /= static_cast<double>(s.cap.size());
-      const Vec3 u = h.normal.unitOrthogonal();
-      const Vec3 w = h.normal.cross(u);
-      s.angle.clear();
-      for (int v : s.cap) {
-        const Vec3 r = out.vertices[static_cast<std::size_t>(v)] - c;
-        s.angle.emplace_back(std::atan2(r.dot(w), r.dot(u)), v);
+    if (s.cap.size() < 3) return;
+    Vec3 c = Vec3::Zero();
+    for (int v : s.cap) c += out.vertices[static_cast<std::size_t>(v)];
+    c /= static_cast<double>(s.cap.size());
+    const Vec3 u = h.normal.unitOrthogonal();
+    const Vec3 w = h.normal.cross(u);
+    s.angle.clear();
+    for (int v : s.cap) {
+      const Vec3 r = out.vertices[static_cast<std::size_t>(v)] - c;
+      s.angle.emplace_back(std::atan2(r.dot(w), r.dot(u)), v);
+    }
+    std::sort(s.angle.begin(), s.angle.end());
+    for (std::size_t k = 0; k < s.cap.size(); ++k) s.cap[k] = s.angle[k].second;
+  }
+
+  /// Drops vertices no face uses any more (e.g. on-plane vertices of removed parts).
+  void drop_unused_vertices() {
+    s.used.assign(out.vertices.size(), -1);
+    for (const PolytopeFace& g : out.faces) {
+      for (int v : g.vertices) s.used[static_cast<std::size_t>(v)] = 0;
+    }
+    int next = 0;
+    for (std::size_t i = 0; i < out.vertices.size(); ++i) {
+      if (s.used[i] == 0) {
+        s.used[i] = next;
+        out.vertices[static_cast<std::size_t>(next)] = out.vertices[i];
+        ++next;
       }
-      std::sort(s.angle.begin(), s.angle.end());
-      for (std::size_t k = 0; k < s.cap.size(); ++k) s.cap[k] = s.angle[k].second;
+    }
+    out.vertices.resize(static_cast<std::size_t>(next));
+    for (PolytopeFace& g : out.faces) {
+      for (int& v : g.vertices) v = s.used[static_cast<std::size_t>(v)];
     }
   }
-  if (s.cap.size() >= 3) {
-    if (nf == out.faces.size()) out.faces.emplace_back();
-    PolytopeFace& g = out.faces[nf++];
-    g.vertices.assign(s.cap.begin(), s.cap.end());
-    g.plane = h;
-    g.source = source >= 0 && is_sliver(out.vertices, s.cap, tol) ? kSliverFace : source;
+};
+
+void check_clip_input(const HalfSpace& h, double tol) {
+  const double nn = h.normal.norm();
+  if (!(std::abs(nn - 1.0) <= 1e-6) || !std::isfinite(h.offset) || !(tol >= 0.0)) {
+    std::ostringstream msg;
+    msg << "clip: half-space normal [" << h.normal.transpose() << "] (length " << nn << "), offset "
+        << h.offset << ", tol " << tol << "; expected a unit normal, a finite offset and tol >= 0";
+    throw InputError(msg.str());
   }
+}
+
+}  // namespace
+
+ClipResult clip_into(const ConvexPolytope& p, const HalfSpace& h, int source, ConvexPolytope& out,
+                     double tol) {
+  assert(&out != &p);
+  check_clip_input(h, tol);
+  if (p.empty()) {
+    clear(out);
+    return ClipResult::kEmpty;
+  }
+  Clipper c{p, h, tol, scratch(), out};
+  const ClipResult cut = c.classify();
+  if (cut == ClipResult::kUnchanged) return cut;
+  if (cut == ClipResult::kEmpty) {
+    clear(out);
+    return cut;
+  }
+  c.keep_vertices();
+  std::size_t nf = c.clip_faces();
+  c.drop_shared_cap_edges();
+  if (!c.chain_cap()) c.cap_by_angle(nf);
+  if (c.s.cap.size() >= 3) c.add_face(nf, c.s.cap, h, source);
   out.faces.resize(nf);
   if (nf < 4) {  // a closed polytope has at least four faces
     clear(out);
     return ClipResult::kEmpty;
   }
-
-  // Drop vertices no face uses any more (e.g. on-plane vertices of removed parts).
-  s.used.assign(out.vertices.size(), -1);
-  for (const PolytopeFace& g : out.faces) {
-    for (int v : g.vertices) s.used[static_cast<std::size_t>(v)] = 0;
-  }
-  int next = 0;
-  for (std::size_t i = 0; i < out.vertices.size(); ++i) {
-    if (s.used[i] == 0) {
-      s.used[i] = next;
-      out.vertices[static_cast<std::size_t>(next)] = out.vertices[i];
-      ++next;
-    }
-  }
-  out.vertices.resize(static_cast<std::size_t>(next));
-  for (PolytopeFace& g : out.faces) {
-    for (int& v : g.vertices) v = s.used[static_cast<std::size_t>(v)];
-  }
+  c.drop_unused_vertices();
   return ClipResult::kClipped;
 }
 
