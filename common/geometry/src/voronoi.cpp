@@ -77,10 +77,9 @@ std::string position_text(const Vec3& p) {
   return s.str();
 }
 
-}  // namespace
-
-VoronoiCell voronoi_cell(const Box& region, const Vec3& self, int self_id,
-                         std::span<const Generator> others) {
+// Throws InputError unless self and every other generator are finite and the ids are unique and
+// different from self_id.
+void check_generators(const Vec3& self, int self_id, std::span<const Generator> others) {
   if (!self.allFinite()) {
     throw InputError("voronoi_cell: generator " + std::to_string(self_id) + " position " +
                      position_text(self) + "; expected finite coordinates");
@@ -100,37 +99,39 @@ VoronoiCell voronoi_cell(const Box& region, const Vec3& self, int self_id,
     throw InputError("voronoi_cell: others holds id " + std::to_string(*dup) +
                      " twice; expected unique generator ids");
   }
+}
 
-  VoronoiCell cell;
-  ConvexPolytope cur = make_box_polytope(region);  // throws InputError for a bad region
+// A generator handled by the bisector pass, and the group representative it was merged into
+// (itself when clipped).
+struct Handled {
+  int order_pos;
+  int rep;  // order_pos of the representative
+};
+
+// The cell being cut: Q cut by half-spaces, nearest generators first. `order` holds the other
+// generators by distance from self (ties by id); the steps run in the order voronoi_cell() calls
+// them.
+struct CellCut {
+  const Vec3& self;
+  int self_id;
+  std::span<const Generator> others;
+  const std::vector<Candidate>& order;
+  ConvexPolytope cur;
   ConvexPolytope next;
-  const auto make_empty = [&cell]() {
-    cell.polytope = ConvexPolytope{};
-    cell.neighbours.clear();
-    cell.status = CellStatus::kEmpty;
-    return cell;
-  };
 
-  thread_local std::vector<Candidate> order;
-  order.clear();
-  for (std::size_t k = 0; k < others.size(); ++k) {
-    order.push_back({(others[k].position - self).norm(), static_cast<int>(k), others[k].id});
-  }
-  std::sort(order.begin(), order.end(), [](const Candidate& a, const Candidate& b) {
-    return a.dist != b.dist ? a.dist < b.dist : a.id < b.id;
-  });
-
-  // Apply one half-space; the cell is in `cur` afterwards unless the result is kEmpty.
-  const auto cut = [&](const HalfSpace& h, int source) {
+  // Applies one half-space; the cell is in `cur` afterwards unless the result is kEmpty.
+  ClipResult cut(const HalfSpace& h, int source) {
     const ClipResult r = clip_into(cur, h, source, next, kClipTol);
     if (r == ClipResult::kClipped) std::swap(cur, next);
     return r;
-  };
+  }
 
   // Generators coincident with self: axis planes by the rank rule (they come first in `order`).
-  std::size_t first = 0;
-  while (first < order.size() && order[first].dist < kCoincident) ++first;
-  if (first > 0) {
+  // Sets `first` past them; false when the cell is empty.
+  bool cut_coincident(std::size_t& first) {
+    first = 0;
+    while (first < order.size() && order[first].dist < kCoincident) ++first;
+    if (first == 0) return true;
     thread_local std::vector<int> group;  // ids of self and its coincident generators
     group.clear();
     group.push_back(self_id);
@@ -145,64 +146,56 @@ VoronoiCell voronoi_cell(const Box& region, const Vec3& self, int self_id,
       bool lost = false;
       if (tie_halfspace(self, mine, rank_of(order[k].id), &h, &lost) &&
           cut(h, order[k].id) == ClipResult::kEmpty) {
-        return make_empty();
+        return false;
       }
-      if (lost) return make_empty();
+      if (lost) return false;
     }
+    return true;
   }
 
-  // Bisectors, nearest first. `handled` records the generators handled so far (in order of
-  // distance) and the group representative each was merged into (itself when clipped).
-  struct Handled {
-    int order_pos;
-    int rep;  // order_pos of the representative
-  };
-  thread_local std::vector<Handled> handled;
-  handled.clear();
-  double reach = cur.max_distance_from(self);
-  for (std::size_t k = first; k < order.size(); ++k) {
-    const Candidate& c = order[k];
-    if (c.dist > 2.0 * (reach + kClipTol)) break;  // this and all farther bisectors miss the cell
-    const Vec3& pj = others[static_cast<std::size_t>(c.index)].position;
-    int rep = -1;
-    for (auto it = handled.rbegin(); it != handled.rend(); ++it) {
-      const Candidate& o = order[static_cast<std::size_t>(it->order_pos)];
-      if (c.dist - o.dist >= kCoincident) break;
-      if ((others[static_cast<std::size_t>(o.index)].position - pj).norm() < kCoincident) {
-        rep = it->rep;
-        break;
+  // Bisectors, nearest first, from order[first] on, until no farther bisector can reach the
+  // cell. `handled` records the generators handled (in order of distance) and the group
+  // representative each was merged into. False when the cell is empty.
+  bool cut_bisectors(std::size_t first, std::vector<Handled>& handled) {
+    handled.clear();
+    double reach = cur.max_distance_from(self);
+    for (std::size_t k = first; k < order.size(); ++k) {
+      const Candidate& c = order[k];
+      if (c.dist > 2.0 * (reach + kClipTol)) break;  // this and all farther bisectors miss the cell
+      const Vec3& pj = others[static_cast<std::size_t>(c.index)].position;
+      int rep = -1;
+      for (auto it = handled.rbegin(); it != handled.rend(); ++it) {
+        const Candidate& o = order[static_cast<std::size_t>(it->order_pos)];
+        if (c.dist - o.dist >= kCoincident) break;
+        if ((others[static_cast<std::size_t>(o.index)].position - pj).norm() < kCoincident) {
+          rep = it->rep;
+          break;
+        }
       }
+      if (rep >= 0) {  // coincident with a generator already clipped: same bisector
+        handled.push_back({static_cast<int>(k), rep});
+        continue;
+      }
+      handled.push_back({static_cast<int>(k), static_cast<int>(k)});
+      HalfSpace h;
+      h.normal = (pj - self) / c.dist;
+      h.offset = h.normal.dot(0.5 * (pj + self));
+      const ClipResult r = cut(h, c.id);
+      if (r == ClipResult::kEmpty) return false;
+      if (r == ClipResult::kClipped) reach = cur.max_distance_from(self);
     }
-    if (rep >= 0) {  // coincident with a generator already clipped: same bisector
-      handled.push_back({static_cast<int>(k), rep});
-      continue;
-    }
-    handled.push_back({static_cast<int>(k), static_cast<int>(k)});
-    HalfSpace h;
-    h.normal = (pj - self) / c.dist;
-    h.offset = h.normal.dot(0.5 * (pj + self));
-    const ClipResult r = cut(h, c.id);
-    if (r == ClipResult::kEmpty) return make_empty();
-    if (r == ClipResult::kClipped) reach = cur.max_distance_from(self);
+    return true;
   }
 
-  // Share the faces of coincident others among their group members.
-  thread_local std::vector<int> extra;
-  extra.clear();
-  for (std::size_t a = 0; a < handled.size(); ++a) {
-    const int rep = handled[a].rep;
-    if (handled[a].order_pos != rep) continue;
-    thread_local std::vector<int> members;  // order positions
-    members.clear();
-    for (std::size_t b = a; b < handled.size(); ++b) {
-      if (handled[b].rep == rep) members.push_back(handled[b].order_pos);
-    }
-    if (members.size() < 2) continue;
+  // Shares the face of a group of coincident others (order positions `members`, the
+  // representative `rep` first clipped) among the members: the face goes to the member with the
+  // largest share of it; every member with a share of positive area is added to `extra`.
+  void share_face(int rep, std::vector<int>& members, std::vector<int>& extra) {
     const int rep_id = order[static_cast<std::size_t>(rep)].id;
     auto face = std::find_if(cur.faces.begin(), cur.faces.end(),
                              [rep_id](const PolytopeFace& f) { return f.source == rep_id; });
-    if (face == cur.faces.end()) continue;
-    std::sort(members.begin(), members.end(), [](int x, int y) {
+    if (face == cur.faces.end()) return;
+    std::sort(members.begin(), members.end(), [this](int x, int y) {
       return order[static_cast<std::size_t>(x)].id < order[static_cast<std::size_t>(y)].id;
     });
     const std::size_t rep_index =
@@ -235,13 +228,57 @@ VoronoiCell voronoi_cell(const Box& region, const Vec3& self, int self_id,
     face->source = best_id;
   }
 
-  cell.neighbours = cur.neighbour_ids();
+  // Share the faces of coincident others among their group members; the ids given a share are
+  // added to `extra`.
+  void share_coincident_faces(const std::vector<Handled>& handled, std::vector<int>& extra) {
+    extra.clear();
+    for (std::size_t a = 0; a < handled.size(); ++a) {
+      const int rep = handled[a].rep;
+      if (handled[a].order_pos != rep) continue;
+      thread_local std::vector<int> members;  // order positions
+      members.clear();
+      for (std::size_t b = a; b < handled.size(); ++b) {
+        if (handled[b].rep == rep) members.push_back(handled[b].order_pos);
+      }
+      if (members.size() < 2) continue;
+      share_face(rep, members, extra);
+    }
+  }
+};
+
+}  // namespace
+
+VoronoiCell voronoi_cell(const Box& region, const Vec3& self, int self_id,
+                         std::span<const Generator> others) {
+  check_generators(self, self_id, others);
+  thread_local std::vector<Candidate> order;
+  order.clear();
+  for (std::size_t k = 0; k < others.size(); ++k) {
+    order.push_back({(others[k].position - self).norm(), static_cast<int>(k), others[k].id});
+  }
+  std::sort(order.begin(), order.end(), [](const Candidate& a, const Candidate& b) {
+    return a.dist != b.dist ? a.dist < b.dist : a.id < b.id;
+  });
+
+  // make_box_polytope throws InputError for a bad region.
+  CellCut cut{self, self_id, others, order, make_box_polytope(region), ConvexPolytope{}};
+  VoronoiCell cell;
+  std::size_t first = 0;
+  thread_local std::vector<Handled> handled;
+  if (!cut.cut_coincident(first) || !cut.cut_bisectors(first, handled)) {
+    cell.status = CellStatus::kEmpty;
+    return cell;
+  }
+  thread_local std::vector<int> extra;
+  cut.share_coincident_faces(handled, extra);
+
+  cell.neighbours = cut.cur.neighbour_ids();
   cell.neighbours.insert(cell.neighbours.end(), extra.begin(), extra.end());
   std::sort(cell.neighbours.begin(), cell.neighbours.end());
   cell.neighbours.erase(std::unique(cell.neighbours.begin(), cell.neighbours.end()),
                         cell.neighbours.end());
   cell.status = region.contains(self) ? CellStatus::kOk : CellStatus::kOutsideRegion;
-  cell.polytope = std::move(cur);
+  cell.polytope = std::move(cut.cur);
   return cell;
 }
 
