@@ -29,7 +29,8 @@ uavinspect_component(base DEPS Eigen3::Eigen)
 # Box, convex polytopes and their clipping, Voronoi cells (eq. (8)).
 uavinspect_component(geometry SOURCES polytope.cpp voronoi.cpp DEPS uavinspect_base)
 # The density (12) and the cell integrals (11).
-uavinspect_component(density SOURCES density.cpp DEPS uavinspect_geometry)
+uavinspect_component(density SOURCES density.cpp density_analytic.cpp density_cubature.cpp
+  DEPS uavinspect_geometry)
 # The object model: meshes, point clouds, targets, surface distance. CGAL stays in the three
 # cgal_*.cpp files behind the CGAL-free object_model.hpp.
 uavinspect_component(object
