@@ -36,6 +36,19 @@ constexpr std::size_t kMaxMaxPoints = 100'000'000;
 const std::array<Vec3, 5> kPaperStarts = {Vec3{10, 20, 15}, Vec3{30, 9, 14}, Vec3{40, 17, 10},
                                           Vec3{15, 30, 5}, Vec3{25, 20, 10}};
 
+/// The items of a sequence or map node, each as `item` renders it, between `open` and `close`.
+template <typename Item>
+std::string joined(const YAML::Node& n, const char* open, const char* close, Item item) {
+  std::string s = open;
+  bool first = true;
+  for (const auto& child : n) {
+    if (!first) s += ", ";
+    s += item(child);
+    first = false;
+  }
+  return s + close;
+}
+
 /// YAML text of a node, flow style, for messages (long values are shortened).
 std::string render(const YAML::Node& n) {
   std::string s;
@@ -43,28 +56,13 @@ std::string render(const YAML::Node& n) {
     case YAML::NodeType::Scalar:
       s = n.Scalar();
       break;
-    case YAML::NodeType::Sequence: {
-      s = "[";
-      bool first = true;
-      for (const auto& child : n) {
-        if (!first) s += ", ";
-        s += render(child);
-        first = false;
-      }
-      s += "]";
+    case YAML::NodeType::Sequence:
+      s = joined(n, "[", "]", [](const auto& child) { return render(child); });
       break;
-    }
-    case YAML::NodeType::Map: {
-      s = "{";
-      bool first = true;
-      for (const auto& kv : n) {
-        if (!first) s += ", ";
-        s += render(kv.first) + ": " + render(kv.second);
-        first = false;
-      }
-      s += "}";
+    case YAML::NodeType::Map:
+      s = joined(n, "{", "}",
+                 [](const auto& kv) { return render(kv.first) + ": " + render(kv.second); });
       break;
-    }
     case YAML::NodeType::Null:
     case YAML::NodeType::Undefined:
       s = "null";
@@ -168,80 +166,13 @@ class Parser {
     // Q first: later checks (starts, random box) need it, whatever the order in the file.
     if (const auto* n = top.find("region")) c.region = box(*n, "region", "region Q", c.region);
     if (const auto* n = top.find("object")) parse_object(*n, c.object);
-    if (const auto* n = top.find("targets")) {
-      const Section s(source_, *n, "targets", {"projection_offset"});
-      real(s, "projection_offset", kNonNegative, c.projection_offset);
-    }
-    if (const auto* n = top.find("density")) {
-      const Section s(source_, *n, "density", {"alpha", "beta", "exclude_object"});
-      real(s, "alpha", kPositive, c.alpha);  // eq. (12): alpha, beta > 0
-      real(s, "beta", kPositive, c.beta);
-      boolean(s, "exclude_object", c.exclude_object_from_density);
-    }
-    if (const auto* n = top.find("inspection")) {
-      const Section s(source_, *n, "inspection", {"rule", "r"});
-      if (const auto* v = s.find("rule")) {
-        const std::string name = text(*v, s.path("rule"));
-        if (name == to_string(InspectionRule::kRadius)) {
-          c.inspection_rule = InspectionRule::kRadius;
-        } else if (name == to_string(InspectionRule::kPaperHalfSquare)) {
-          c.inspection_rule = InspectionRule::kPaperHalfSquare;
-        } else {
-          fail(source_, s.path("rule"), name, "one of radius, paper-half-square");
-        }
-      }
-      real(s, "r", kPositive, c.inspection_r);  // eq. (13)
-    }
-    if (const auto* n = top.find("control")) {
-      const Section s(source_, *n, "control", {"law", "kp", "kd", "mu_o", "d_o"});
-      if (const auto* v = s.find("law")) {
-        const std::string name = text(*v, s.path("law"));
-        bool known = false;
-        for (const LawVariant law :
-             {LawVariant::kPaperLiteral, LawVariant::kPaperNormalised, LawVariant::kComplete,
-              LawVariant::kGreedy, LawVariant::kCentralisedTour}) {
-          if (name == to_string(law)) {
-            c.law = law;
-            known = true;
-          }
-        }
-        if (!known)
-          fail(source_, s.path("law"), name,
-               "one of paper-literal, paper-normalised, complete, greedy, centralised-tour");
-      }
-      real(s, "kp", kPositive, c.kp);  // eq. (15): k_p, k_d > 0
-      real(s, "kd", kPositive, c.kd);
-      real(s, "mu_o", kNonNegative, c.mu_o);  // eq. (19); 0 switches avoidance off
-      real(s, "d_o", kPositive, c.d_o);
-    }
-    if (const auto* n = top.find("limits")) {
-      const Section s(source_, *n, "limits", {"v_max", "a_max", "clearance_margin", "separation"});
-      real(s, "v_max", kPositive, c.v_max);
-      real(s, "a_max", kPositive, c.a_max);
-      real(s, "clearance_margin", kNonNegative, c.clearance_margin);
-      real(s, "separation", kNonNegative, c.separation);
-    }
-    if (const auto* n = top.find("complete")) {
-      const Section s(source_, *n, "complete",
-                      {"stall_speed", "stall_time", "plan_buffer", "guard_buffer", "brake_fraction",
-                       "claim_weight", "replan_period"});
-      real(s, "stall_speed", kPositive, c.stall_speed);
-      real(s, "stall_time", kPositive, c.stall_time);
-      real(s, "plan_buffer", kNonNegative, c.plan_buffer);
-      real(s, "guard_buffer", kNonNegative, c.guard_buffer);
-      real(s, "brake_fraction", Range{0.0, 1.0, true, false}, c.brake_fraction);
-      real(s, "claim_weight", Range{0.0, 10.0, false, false}, c.claim_weight);
-      real(s, "replan_period", kPositive, c.replan_period);
-    }
-    if (const auto* n = top.find("simulation")) {
-      const Section s(source_, *n, "simulation", {"dt", "time_limit"});
-      real(s, "dt", Range{0.0, 1.0, true, false}, c.dt);
-      real(s, "time_limit", kPositive, c.time_limit);
-      if (c.time_limit < c.dt) {
-        fail(source_, s.path("time_limit"), fmt(c.time_limit),
-             "a number >= simulation.dt (" + fmt(c.dt) + ")");
-      }
-    }
+    if (const auto* n = top.find("targets")) parse_targets(*n, c);
+    if (const auto* n = top.find("density")) parse_density(*n, c);
+    if (const auto* n = top.find("inspection")) parse_inspection(*n, c);
+    if (const auto* n = top.find("control")) parse_control(*n, c);
+    if (const auto* n = top.find("limits")) parse_limits(*n, c);
+    if (const auto* n = top.find("complete")) parse_complete(*n, c);
+    if (const auto* n = top.find("simulation")) parse_simulation(*n, c);
     parse_uavs(top.find("uavs"), c);
     return c;
   }
@@ -388,6 +319,87 @@ class Parser {
     boolean(s, "center_in_region", o.center_in_region);
     if (const auto* v = s.find("max_points")) {
       o.max_points = integer<std::size_t>(*v, s.path("max_points"), kMinMaxPoints, kMaxMaxPoints);
+    }
+  }
+
+  void parse_targets(const YAML::Node& n, ScenarioConfig& c) const {
+    const Section s(source_, n, "targets", {"projection_offset"});
+    real(s, "projection_offset", kNonNegative, c.projection_offset);
+  }
+
+  void parse_density(const YAML::Node& n, ScenarioConfig& c) const {
+    const Section s(source_, n, "density", {"alpha", "beta", "exclude_object"});
+    real(s, "alpha", kPositive, c.alpha);  // eq. (12): alpha, beta > 0
+    real(s, "beta", kPositive, c.beta);
+    boolean(s, "exclude_object", c.exclude_object_from_density);
+  }
+
+  void parse_inspection(const YAML::Node& n, ScenarioConfig& c) const {
+    const Section s(source_, n, "inspection", {"rule", "r"});
+    if (const auto* v = s.find("rule")) {
+      const std::string name = text(*v, s.path("rule"));
+      if (name == to_string(InspectionRule::kRadius)) {
+        c.inspection_rule = InspectionRule::kRadius;
+      } else if (name == to_string(InspectionRule::kPaperHalfSquare)) {
+        c.inspection_rule = InspectionRule::kPaperHalfSquare;
+      } else {
+        fail(source_, s.path("rule"), name, "one of radius, paper-half-square");
+      }
+    }
+    real(s, "r", kPositive, c.inspection_r);  // eq. (13)
+  }
+
+  void parse_control(const YAML::Node& n, ScenarioConfig& c) const {
+    const Section s(source_, n, "control", {"law", "kp", "kd", "mu_o", "d_o"});
+    if (const auto* v = s.find("law")) {
+      const std::string name = text(*v, s.path("law"));
+      bool known = false;
+      for (const LawVariant law :
+           {LawVariant::kPaperLiteral, LawVariant::kPaperNormalised, LawVariant::kComplete,
+            LawVariant::kGreedy, LawVariant::kCentralisedTour}) {
+        if (name == to_string(law)) {
+          c.law = law;
+          known = true;
+        }
+      }
+      if (!known)
+        fail(source_, s.path("law"), name,
+             "one of paper-literal, paper-normalised, complete, greedy, centralised-tour");
+    }
+    real(s, "kp", kPositive, c.kp);  // eq. (15): k_p, k_d > 0
+    real(s, "kd", kPositive, c.kd);
+    real(s, "mu_o", kNonNegative, c.mu_o);  // eq. (19); 0 switches avoidance off
+    real(s, "d_o", kPositive, c.d_o);
+  }
+
+  void parse_limits(const YAML::Node& n, ScenarioConfig& c) const {
+    const Section s(source_, n, "limits", {"v_max", "a_max", "clearance_margin", "separation"});
+    real(s, "v_max", kPositive, c.v_max);
+    real(s, "a_max", kPositive, c.a_max);
+    real(s, "clearance_margin", kNonNegative, c.clearance_margin);
+    real(s, "separation", kNonNegative, c.separation);
+  }
+
+  void parse_complete(const YAML::Node& n, ScenarioConfig& c) const {
+    const Section s(source_, n, "complete",
+                    {"stall_speed", "stall_time", "plan_buffer", "guard_buffer", "brake_fraction",
+                     "claim_weight", "replan_period"});
+    real(s, "stall_speed", kPositive, c.stall_speed);
+    real(s, "stall_time", kPositive, c.stall_time);
+    real(s, "plan_buffer", kNonNegative, c.plan_buffer);
+    real(s, "guard_buffer", kNonNegative, c.guard_buffer);
+    real(s, "brake_fraction", Range{0.0, 1.0, true, false}, c.brake_fraction);
+    real(s, "claim_weight", Range{0.0, 10.0, false, false}, c.claim_weight);
+    real(s, "replan_period", kPositive, c.replan_period);
+  }
+
+  void parse_simulation(const YAML::Node& n, ScenarioConfig& c) const {
+    const Section s(source_, n, "simulation", {"dt", "time_limit"});
+    real(s, "dt", Range{0.0, 1.0, true, false}, c.dt);
+    real(s, "time_limit", kPositive, c.time_limit);
+    if (c.time_limit < c.dt) {
+      fail(source_, s.path("time_limit"), fmt(c.time_limit),
+           "a number >= simulation.dt (" + fmt(c.dt) + ")");
     }
   }
 
