@@ -64,6 +64,99 @@ json cells_frame(const Box& region, const StepRecord& row, std::size_t k) {
   return {{"t", row.t}, {"row", k}, {"cells", cells}};
 }
 
+/// timeseries.csv: one row per recorded step, t, completeness, H, then p, v, u of every UAV.
+std::string timeseries_csv(const Scenario& world, const MissionResult& r) {
+  const int n = world.config.uav_count;
+  std::ostringstream ts;
+  ts << "t,completeness,H";
+  for (int i = 0; i < n; ++i) {
+    for (const char* q : {"p", "v", "u"}) {
+      for (const char* a : {"x", "y", "z"}) ts << ',' << q << a << i;
+    }
+  }
+  ts << '\n';
+  for (const StepRecord& row : r.series) {
+    ts << fmt(row.t) << ',' << fmt(row.completeness) << ',' << fmt(row.cost);
+    for (int i = 0; i < n; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      for (const Vec3* v : {&row.p[ui], &row.v[ui], &row.u[ui]}) {
+        ts << ',' << fmt(v->x()) << ',' << fmt(v->y()) << ',' << fmt(v->z());
+      }
+    }
+    ts << '\n';
+  }
+  return ts.str();
+}
+
+/// targets.csv: one row per target.
+std::string targets_csv(const Scenario& world, const MissionResult& r) {
+  std::ostringstream tg;
+  tg << "id,kind,x,y,z,nx,ny,nz,px,py,pz,inspected_time,inspected_by,reachable\n";
+  const TargetSet& T = world.targets;
+  for (std::size_t l = 0; l < T.size(); ++l) {
+    const Vec3& q = T.points[l];
+    const Vec3& nn = T.normals[l];
+    const Vec3& pp = world.projected[l];
+    tg << l << ',' << (l < T.vertex_count ? "vertex" : "centre") << ',' << fmt(q.x()) << ','
+       << fmt(q.y()) << ',' << fmt(q.z()) << ',' << fmt(nn.x()) << ',' << fmt(nn.y()) << ','
+       << fmt(nn.z()) << ',' << fmt(pp.x()) << ',' << fmt(pp.y()) << ',' << fmt(pp.z()) << ','
+       << fmt(r.target_time[l]) << ',' << r.target_by[l] << ','
+       << (world.routing ? (world.routing->reachable(l) ? 1 : 0) : -1) << '\n';
+  }
+  return tg.str();
+}
+
+/// facets.csv: one row per facet, inspected when all its targets are.
+std::string facets_csv(const Scenario& world, const MissionResult& r) {
+  std::ostringstream fc;
+  fc << "facet,v0,v1,v2,centre,inspected_time\n";
+  for (std::size_t f = 0; f < world.targets.facets.size(); ++f) {
+    double tmax = 0.0;
+    bool done = true;
+    for (int id : world.targets.facets[f]) {
+      const double tt = r.target_time[static_cast<std::size_t>(id)];
+      if (tt < 0) done = false;
+      tmax = std::max(tmax, tt);
+    }
+    const auto& fa = world.targets.facets[f];
+    fc << f << ',' << fa[0] << ',' << fa[1] << ',' << fa[2] << ',' << fa[3] << ','
+       << fmt(done ? tmax : -1.0) << '\n';
+  }
+  return fc.str();
+}
+
+/// cells_t0.json: the cells of the first step.
+std::string cells_t0_json(const Scenario& world, const MissionResult& r) {
+  json cells = json::array();
+  for (std::size_t i = 0; i < r.cells_t0.size(); ++i) {
+    const VoronoiCell& cell = r.cells_t0[i];
+    json jc;
+    jc["uav"] = i;
+    jc["generator"] = vec(world.starts[i]);
+    jc["neighbours"] = cell.neighbours;
+    jc["volume_m3"] = cell.polytope.volume();
+    json verts = json::array();
+    for (const Vec3& v : cell.polytope.vertices) verts.push_back(vec(v));
+    jc["vertices"] = verts;
+    json faces = json::array();
+    for (const PolytopeFace& f : cell.polytope.faces)
+      faces.push_back({{"vertices", f.vertices}, {"source", f.source}});
+    jc["faces"] = faces;
+    cells.push_back(jc);
+  }
+  return cells.dump(1) + "\n";
+}
+
+/// object.off: the real surface.
+std::string object_off(const Scenario& world) {
+  std::ostringstream off;
+  off << "OFF\n" << world.mesh.vertices.size() << ' ' << world.mesh.faces.size() << " 0\n";
+  for (const Vec3& v : world.mesh.vertices)
+    off << fmt(v.x()) << ' ' << fmt(v.y()) << ' ' << fmt(v.z()) << '\n';
+  for (const auto& f : world.mesh.faces) off << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
+  return off.str();
+}
+
 }  // namespace
 
 std::string cells_series_json(const Scenario& world, const MissionResult& r) {
@@ -152,87 +245,13 @@ void write_results(const std::filesystem::path& dir, const Scenario& world, cons
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(dir.string() + ": cannot create results directory: " + ec.message());
-  const int n = world.config.uav_count;
-
   write_atomically(dir / "summary.json", summary_json(world, r, info));
-
-  std::ostringstream ts;
-  ts << "t,completeness,H";
-  for (int i = 0; i < n; ++i) {
-    for (const char* q : {"p", "v", "u"}) {
-      for (const char* a : {"x", "y", "z"}) ts << ',' << q << a << i;
-    }
-  }
-  ts << '\n';
-  for (const StepRecord& row : r.series) {
-    ts << fmt(row.t) << ',' << fmt(row.completeness) << ',' << fmt(row.cost);
-    for (int i = 0; i < n; ++i) {
-      const auto ui = static_cast<std::size_t>(i);
-      for (const Vec3* v : {&row.p[ui], &row.v[ui], &row.u[ui]}) {
-        ts << ',' << fmt(v->x()) << ',' << fmt(v->y()) << ',' << fmt(v->z());
-      }
-    }
-    ts << '\n';
-  }
-  write_atomically(dir / "timeseries.csv", ts.str());
-
-  std::ostringstream tg;
-  tg << "id,kind,x,y,z,nx,ny,nz,px,py,pz,inspected_time,inspected_by,reachable\n";
-  const TargetSet& T = world.targets;
-  for (std::size_t l = 0; l < T.size(); ++l) {
-    const Vec3& q = T.points[l];
-    const Vec3& nn = T.normals[l];
-    const Vec3& pp = world.projected[l];
-    tg << l << ',' << (l < T.vertex_count ? "vertex" : "centre") << ',' << fmt(q.x()) << ','
-       << fmt(q.y()) << ',' << fmt(q.z()) << ',' << fmt(nn.x()) << ',' << fmt(nn.y()) << ','
-       << fmt(nn.z()) << ',' << fmt(pp.x()) << ',' << fmt(pp.y()) << ',' << fmt(pp.z()) << ','
-       << fmt(r.target_time[l]) << ',' << r.target_by[l] << ','
-       << (world.routing ? (world.routing->reachable(l) ? 1 : 0) : -1) << '\n';
-  }
-  write_atomically(dir / "targets.csv", tg.str());
-
-  std::ostringstream fc;
-  fc << "facet,v0,v1,v2,centre,inspected_time\n";
-  for (std::size_t f = 0; f < T.facets.size(); ++f) {
-    double tmax = 0.0;
-    bool done = true;
-    for (int id : T.facets[f]) {
-      const double tt = r.target_time[static_cast<std::size_t>(id)];
-      if (tt < 0) done = false;
-      tmax = std::max(tmax, tt);
-    }
-    const auto& fa = T.facets[f];
-    fc << f << ',' << fa[0] << ',' << fa[1] << ',' << fa[2] << ',' << fa[3] << ','
-       << fmt(done ? tmax : -1.0) << '\n';
-  }
-  write_atomically(dir / "facets.csv", fc.str());
-
-  json cells = json::array();
-  for (std::size_t i = 0; i < r.cells_t0.size(); ++i) {
-    const VoronoiCell& cell = r.cells_t0[i];
-    json jc;
-    jc["uav"] = i;
-    jc["generator"] = vec(world.starts[i]);
-    jc["neighbours"] = cell.neighbours;
-    jc["volume_m3"] = cell.polytope.volume();
-    json verts = json::array();
-    for (const Vec3& v : cell.polytope.vertices) verts.push_back(vec(v));
-    jc["vertices"] = verts;
-    json faces = json::array();
-    for (const PolytopeFace& f : cell.polytope.faces)
-      faces.push_back({{"vertices", f.vertices}, {"source", f.source}});
-    jc["faces"] = faces;
-    cells.push_back(jc);
-  }
-  write_atomically(dir / "cells_t0.json", cells.dump(1) + "\n");
+  write_atomically(dir / "timeseries.csv", timeseries_csv(world, r));
+  write_atomically(dir / "targets.csv", targets_csv(world, r));
+  write_atomically(dir / "facets.csv", facets_csv(world, r));
+  write_atomically(dir / "cells_t0.json", cells_t0_json(world, r));
   write_atomically(dir / "cells_series.json", cells_series_json(world, r));
-
-  std::ostringstream off;
-  off << "OFF\n" << world.mesh.vertices.size() << ' ' << world.mesh.faces.size() << " 0\n";
-  for (const Vec3& v : world.mesh.vertices)
-    off << fmt(v.x()) << ' ' << fmt(v.y()) << ' ' << fmt(v.z()) << '\n';
-  for (const auto& f : world.mesh.faces) off << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
-  write_atomically(dir / "object.off", off.str());
+  write_atomically(dir / "object.off", object_off(world));
 }
 
 }  // namespace uavinspect
