@@ -38,18 +38,22 @@ void BM_AgentStep(benchmark::State& state) {
   in.positions = others;
   agent.announce(in.measured);
   std::int64_t k = 1;
+  AgentOutput out;
   for (auto _ : state) {
     in.step = k++;
     in.t = static_cast<double>(in.step) * world->config.dt;
-    AgentOutput out = agent.step(in);
+    out = agent.step(in);
     benchmark::DoNotOptimize(out.u);
   }
   state.counters["targets"] = static_cast<double>(world->targets.size());
+  state.counters["points"] = static_cast<double>(out.diag.integrals.points);
+  state.counters["mass"] = out.diag.integrals.mass;
 }
 BENCHMARK(BM_AgentStep)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // The integrals of that first cell (all weights 1): the default choice (kAuto), the semi-analytic
-// method, and the adaptive cubature at two tolerances, in the same run.
+// method, the adaptive cubature at two tolerances, and kAuto with the tail cut (tail_tol), in
+// the same run.
 void BM_CellIntegrals(benchmark::State& state) {
   const auto world = scenario(static_cast<int>(state.range(0)));
   std::vector<Generator> others;
@@ -62,17 +66,21 @@ void BM_CellIntegrals(benchmark::State& state) {
   field.beta = world->config.beta;
   IntegrationOptions opt;
   const int mode = static_cast<int>(state.range(1));
-  opt.method = mode == 0   ? IntegrationMethod::kAuto
-               : mode == 1 ? IntegrationMethod::kAnalytic
-                           : IntegrationMethod::kCubature;
+  opt.method = mode == 1                ? IntegrationMethod::kAnalytic
+               : mode == 2 || mode == 3 ? IntegrationMethod::kCubature
+                                        : IntegrationMethod::kAuto;
   opt.rel_tol = mode == 3 ? 1e-5 : 1e-3;  // 1e-3: what AgentCore uses
+  if (mode == 4) opt.tail_tol = 1e-4;
+  CellIntegrals r;
   for (auto _ : state) {
-    CellIntegrals r = integrate_cell(cell.polytope, field, world->starts[4], opt);
+    r = integrate_cell(cell.polytope, field, world->starts[4], opt);
     benchmark::DoNotOptimize(r.mass);
   }
+  state.counters["points"] = static_cast<double>(r.points);
+  state.counters["mass"] = r.mass;
 }
 BENCHMARK(BM_CellIntegrals)
-    ->ArgsProduct({{0, 1}, {0, 1, 2, 3}})
+    ->ArgsProduct({{0, 1}, {0, 1, 2, 3, 4}})
     ->ArgNames({"config", "method"})
     ->Unit(benchmark::kMicrosecond);
 

@@ -897,6 +897,38 @@ TEST(AnalyticCell, GaussiansWiderThanTheCellStayAccurate) {
   }
 }
 
+// The tail cut (IntegrationOptions::tail_tol) on the 10^4 Gaussians of the test above: the
+// skipped mass is at most tail_tol |M| against the exact erf products, the error estimate covers
+// it, fewer nodes are used, and a negative tail_tol is refused.
+TEST(AnalyticCell, TailCutSkipsAtMostItsShareOfTheMass) {
+  GaussianField f;
+  for (int i = 0; i < 10000; ++i) {
+    const double u = std::fmod(i * 0.6180339887498949, 1.0);
+    const double v = std::fmod(i * 0.7548776662466927, 1.0);
+    const double w = std::fmod(i * 0.5698402909980532, 1.0);
+    f.centers.emplace_back(180 * u, 180 * v, 40 * w);
+    f.weights.push_back(i % 3 == 0 ? 0.0 : 1.0);
+  }
+  const Box box{Vec3(60, 60, 0), Vec3(120, 120, 40)};
+  const Vec3 p(75, 100, 20);
+  const Reference ref = box_reference(box, f, p);
+  IntegrationOptions o = analytic(1e-3);
+  const CellIntegrals all = integrate_cell(make_box_polytope(box), f, p, o);
+  for (double tail : {1e-6, 1e-4, 1e-2}) {
+    o.tail_tol = tail;
+    const CellIntegrals r = integrate_cell(make_box_polytope(box), f, p, o);
+    const double em = std::abs(r.mass - ref.mass) / ref.mass;
+    const double ec = (r.centroid(Vec3::Zero()) - ref.first / ref.mass).norm() / box.diameter();
+    // The analytic method's own error at rel_tol 1e-3 is ~1e-8 (density.hpp): tail + 1e-6.
+    EXPECT_LT(em, tail + 1e-6) << "tail_tol " << tail;
+    EXPECT_LT(ec, tail + 1e-6) << "tail_tol " << tail;
+    EXPECT_GE(r.error_estimate, std::abs(r.mass - ref.mass)) << "tail_tol " << tail;
+    EXPECT_LE(r.points, all.points) << "tail_tol " << tail;
+  }
+  o.tail_tol = -1.0;
+  EXPECT_THROW(integrate_cell(make_box_polytope(box), f, p, o), InputError);
+}
+
 TEST(AnalyticCell, IsTheDefaultWithoutExclusionAndRejectsOne) {
   const GaussianField f = mixed_field();
   const ConvexPolytope cell = make_box_polytope(kBox);

@@ -39,6 +39,7 @@ void validate(const GaussianField& field, const IntegrationOptions& o) {
   if (o.max_depth < 1 || o.max_depth > 12) {
     bad_input("IntegrationOptions.max_depth", o.max_depth, "an integer in [1, 12]");
   }
+  if (!(o.tail_tol >= 0.0)) bad_input("IntegrationOptions.tail_tol", o.tail_tol, ">= 0");
   if (!(o.cutoff_sigmas > 0.0)) {
     bad_input("IntegrationOptions.cutoff_sigmas", o.cutoff_sigmas, "> 0");
   }

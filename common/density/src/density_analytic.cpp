@@ -304,6 +304,23 @@ class AnalyticIntegrator {
 
   GaussianMoments integrate(const Vec3& c);
 
+  /// How far c lies beyond the cell's farthest face plane (0 when inside every plane): a lower
+  /// bound on its distance to the cell, computed as integrate() does.
+  [[nodiscard]] double outside_distance(const Vec3& c) const {
+    double max_out = 0.0;
+    for (const CellFace& f : g_.faces) max_out = std::max(max_out, -(f.offset - f.n.dot(c)));
+    return max_out;
+  }
+  /// A bound on a unit Gaussian's mass over the cell from outside_distance: the mass of the
+  /// half-space beyond that plane, the error integrate() reports for a Gaussian it skips.
+  [[nodiscard]] double mass_bound(double max_out) const {
+    return max_out > 0.0 ? 0.5 * full_mass_ * std::erfc(sqrt_beta_ * max_out) : full_mass_;
+  }
+  /// True when integrate() returns no integral for a Gaussian this far out (only its error).
+  [[nodiscard]] bool beyond_cutoff(double max_out) const { return max_out > cutoff_; }
+  [[nodiscard]] double sigma() const { return sigma_; }
+  [[nodiscard]] double cutoff() const { return cutoff_; }
+
  private:
   static constexpr double kSafety = 100.0;
   // In-plane distance from the polygon's edge lines, in sigma, beyond which the foot point is
@@ -693,6 +710,71 @@ ConvexPolytope tetrahedron_polytope(Tetrahedron t) {
   return p;
 }
 
+namespace {
+
+// The Gaussians' integrals over the cell, per Gaussian. `skipped` marks those not integrated,
+// whose `moments[l].error` is then their bound on the cell (unit weight).
+struct PerGaussian {
+  std::vector<GaussianMoments> moments;
+  std::vector<char> skipped;
+};
+
+// Every Gaussian of nonzero weight integrated, in their order (tail_tol = 0).
+PerGaussian integrate_all(AnalyticIntegrator& integ, const GaussianField& field) {
+  const std::size_t n = field.centers.size();
+  PerGaussian out{std::vector<GaussianMoments>(n), std::vector<char>(n, 0)};
+  for (std::size_t l = 0; l < n; ++l) {
+    if (field.weights[l] != 0.0) out.moments[l] = integ.integrate(field.centers[l]);
+  }
+  return out;
+}
+
+// The tail cut of IntegrationOptions::tail_tol: Gaussians in bins of outside_distance (sigma / 2
+// wide, nearest first) are integrated until the mass bounds of those left add up to at most
+// tail_tol times |the mass integrated so far|; the rest are skipped with their bound as error.
+PerGaussian integrate_nearest(AnalyticIntegrator& integ, const GaussianField& field,
+                              double tail_tol) {
+  const std::size_t n = field.centers.size();
+  PerGaussian out{std::vector<GaussianMoments>(n), std::vector<char>(n, 0)};
+  const double width = 0.5 * integ.sigma();
+  const int bins = static_cast<int>(std::ceil(integ.cutoff() / width)) + 1;
+  std::vector<int> bin(n, -1), start(static_cast<std::size_t>(bins) + 1, 0);
+  std::vector<double> tail(static_cast<std::size_t>(bins) + 1, 0.0);  // bounds of bins >= b
+  for (std::size_t l = 0; l < n; ++l) {
+    const double w = field.weights[l];
+    if (w == 0.0) continue;
+    const double max_out = integ.outside_distance(field.centers[l]);
+    out.moments[l].error = integ.mass_bound(max_out);
+    if (integ.beyond_cutoff(max_out)) {
+      out.skipped[l] = 1;
+      continue;
+    }
+    bin[l] = std::min(bins - 1, static_cast<int>(max_out / width));
+    tail[bin[l]] += std::abs(w) * out.moments[l].error;
+    ++start[bin[l] + 1];
+  }
+  for (int b = bins - 1; b >= 0; --b) tail[b] += tail[b + 1];
+  for (int b = 0; b < bins; ++b) start[b + 1] += start[b];
+  std::vector<int> order(static_cast<std::size_t>(start[bins]));
+  std::vector<int> next(start.begin(), start.end() - 1);
+  for (std::size_t l = 0; l < n; ++l) {
+    if (bin[l] >= 0) order[next[bin[l]]++] = static_cast<int>(l);
+  }
+  double mass = 0.0;
+  int b = 0;
+  for (; b < bins && tail[b] > tail_tol * std::abs(mass); ++b) {
+    for (int k = start[b]; k < start[b + 1]; ++k) {
+      const auto l = static_cast<std::size_t>(order[k]);
+      out.moments[l] = integ.integrate(field.centers[l]);
+      mass += field.weights[l] * out.moments[l].mass;
+    }
+  }
+  for (int k = start[b]; k < start[bins]; ++k) out.skipped[order[k]] = 1;
+  return out;
+}
+
+}  // namespace
+
 // Integrals of the field over the cell by the semi-analytic method.
 CellIntegrals analytic_cell(const ConvexPolytope& cell, const GaussianField& field, const Vec3& p,
                             const IntegrationOptions& options) {
@@ -706,15 +788,18 @@ CellIntegrals analytic_cell(const ConvexPolytope& cell, const GaussianField& fie
   const double tolerance = std::clamp(kAnalyticShare * options.rel_tol, 1e-14, 1e-3) *
                            std::min(1.0, cell.volume() / full_mass);
   AnalyticIntegrator integ(geometry, field.beta, options.cutoff_sigmas, std::max(tolerance, 1e-15));
+  const PerGaussian per = options.tail_tol > 0.0 ? integrate_nearest(integ, field, options.tail_tol)
+                                                 : integrate_all(integ, field);
+  // Summed in the Gaussians' order, whichever order they were integrated in.
   double mass = 0.0, cost = 0.0, error = 0.0;
   Vec3 first = Vec3::Zero();
   for (std::size_t l = 0; l < field.centers.size(); ++l) {
     const double w = field.weights[l];
     if (w == 0.0) continue;
     const Vec3& c = field.centers[l];
-    const GaussianMoments m = integ.integrate(c);
+    const GaussianMoments& m = per.moments[l];
     result.points += m.nodes;
-    if (m.mass == 0.0 && m.second == 0.0) {
+    if (per.skipped[l] || (m.mass == 0.0 && m.second == 0.0)) {
       error += std::abs(w) * m.error;
       continue;
     }

@@ -89,6 +89,14 @@ struct IntegrationOptions {
   /// per Gaussian, integrands below min(exp(-cutoff_sigmas^2 / 2), tolerance / 10) times their
   /// largest value on the cell, which is relative and costs no accuracy on nearly empty cells.
   double cutoff_sigmas = 7.5;
+  /// Analytic: the tail cut. Gaussians are taken nearest first (by their distance beyond the
+  /// cell's farthest face plane, in steps of sigma / 2), and the rest are skipped once their
+  /// bounds on their mass over the cell (the mass of the half-space beyond that plane) add up to
+  /// at most tail_tol times |the mass of those taken|; each skipped bound goes into
+  /// error_estimate. So the skipped mass is at most tail_tol |M| (for weights of one sign), and
+  /// C_V moves by at most ~tail_tol times the cell's diameter. 0: none skipped before the cutoff
+  /// above (the sums are then those of every Gaussian, in their order). Must be >= 0.
+  double tail_tol = 0.0;
   const ExclusionFn* exclude = nullptr;  ///< nullptr: integrate over the whole cell (Q, the paper)
   /// Cubature: budget of quadrature points per cell; refinement stops (with the best estimate so
   /// far) when the next split would exceed it. Bounds the work when exclude makes the tolerance
