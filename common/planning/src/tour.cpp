@@ -19,12 +19,14 @@ constexpr float kUnreachable = 1e7F;  // [m] stands for "no path" in the table
 /// Path lengths between the routed targets and from each start.
 struct Table {
   std::size_t n = 0;
-  std::vector<float> d;                 // n x n
-  std::vector<std::vector<double>> s;   // start i -> target
+  std::vector<float> d;                // n x n
+  std::vector<std::vector<double>> s;  // start i -> target
   [[nodiscard]] double operator()(int a, int b) const {
     return d[static_cast<std::size_t>(a) * n + static_cast<std::size_t>(b)];
   }
-  [[nodiscard]] double start(std::size_t i, int b) const { return s[i][static_cast<std::size_t>(b)]; }
+  [[nodiscard]] double start(std::size_t i, int b) const {
+    return s[i][static_cast<std::size_t>(b)];
+  }
 };
 
 // ---- open routes with a fixed start ---------------------------------------------------------
@@ -90,8 +92,9 @@ bool or_opt_open(const Table& t, std::size_t uav, std::vector<int>& r, int round
             for (std::size_t k = 1; k < len; ++k) inner += t(seg[k - 1], seg[k]);
             const double into = pos == 0 ? t.start(uav, first) : t(rest[pos - 1], first);
             const double out = pos < rest.size() ? t(last, rest[pos]) : 0.0;
-            const double removed = pos == 0 ? (rest.empty() ? 0.0 : t.start(uav, rest[0]))
-                                            : (pos < rest.size() ? t(rest[pos - 1], rest[pos]) : 0.0);
+            const double removed = pos == 0
+                                       ? (rest.empty() ? 0.0 : t.start(uav, rest[0]))
+                                       : (pos < rest.size() ? t(rest[pos - 1], rest[pos]) : 0.0);
             const double c = rest_cost - removed + into + inner + out;
             if (c < best) {
               best = c;
@@ -223,7 +226,8 @@ std::vector<int> giant_tour(const Table& t, int rounds) {
         const int nx = tour[(i + len) % n];
         const double gain = t(p, s0) + t(sl, nx) - t(p, nx);
         std::vector<char> inseg(n, 0);
-        for (std::size_t k = 0; k < len; ++k) inseg[static_cast<std::size_t>(tour[(i + k) % n])] = 1;
+        for (std::size_t k = 0; k < len; ++k)
+          inseg[static_cast<std::size_t>(tour[(i + k) % n])] = 1;
         double best_c = gain - kEps;
         int best_at = -1;
         bool best_rev = false;
@@ -459,8 +463,9 @@ TourPlan plan_centralised_tours(const RoutingGraph& g, std::span<const Vec3> sta
       // The largest cost among the routes other than L and k, in O(1): keep the top three.
       std::vector<std::size_t> order(nu);
       std::iota(order.begin(), order.end(), std::size_t{0});
-      std::sort(order.begin(), order.end(),
-                [&](std::size_t a, std::size_t b) { return cost[a] > cost[b] || (cost[a] == cost[b] && a < b); });
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return cost[a] > cost[b] || (cost[a] == cost[b] && a < b);
+      });
       const auto max_except = [&](std::size_t a, std::size_t b) {
         for (const std::size_t u : order)
           if (u != a && u != b) return cost[u];
@@ -474,9 +479,8 @@ TourPlan plan_centralised_tours(const RoutingGraph& g, std::span<const Vec3> sta
         const int x = rl[p];
         const double in = p == 0 ? t.start(L, x) : t(rl[p - 1], x);
         const double out = p + 1 < rl.size() ? t(x, rl[p + 1]) : 0.0;
-        const double bridge = p + 1 < rl.size()
-                                  ? (p == 0 ? t.start(L, rl[p + 1]) : t(rl[p - 1], rl[p + 1]))
-                                  : 0.0;
+        const double bridge =
+            p + 1 < rl.size() ? (p == 0 ? t.start(L, rl[p + 1]) : t(rl[p - 1], rl[p + 1])) : 0.0;
         const double cl = cost[L] - in - out + bridge;
         if (cl >= best_new) continue;
         for (std::size_t k = 0; k < nu; ++k) {
