@@ -127,11 +127,10 @@ void improve_route(const Table& t, std::size_t uav, std::vector<int>& r, int rou
 
 // ---- the giant closed tour ------------------------------------------------------------------
 
-std::vector<int> giant_tour(const Table& t, int rounds) {
+/// Nearest neighbour from the target nearest to the starts overall.
+std::vector<int> nearest_neighbour_tour(const Table& t) {
   const std::size_t n = t.n;
   std::vector<int> tour;
-  if (n == 0) return tour;
-  // Start at the target nearest to the starts overall; then nearest neighbour.
   int first = 0;
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t l = 0; l < n; ++l) {
@@ -158,10 +157,12 @@ std::vector<int> giant_tour(const Table& t, int rounds) {
     used[static_cast<std::size_t>(next)] = 1;
     tour.push_back(next);
   }
-  if (n < 4) return tour;
+  return tour;
+}
 
-  // 2-opt with neighbour lists on the closed tour.
-  const std::size_t kn = std::min<std::size_t>(16, n - 1);
+/// The kn nearest other targets of each target, nearest first (ties by id).
+std::vector<std::vector<int>> neighbour_lists(const Table& t, std::size_t kn) {
+  const std::size_t n = t.n;
   std::vector<std::vector<int>> nbr(n);
   for (std::size_t a = 0; a < n; ++a) {
     std::vector<int> all;
@@ -175,12 +176,20 @@ std::vector<int> giant_tour(const Table& t, int rounds) {
                       });
     nbr[a].assign(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(kn));
   }
-  std::vector<std::size_t> pos(n);
-  const auto reindex = [&]() {
-    for (std::size_t k = 0; k < n; ++k) pos[static_cast<std::size_t>(tour[k])] = k;
-  };
-  // Reverses tour positions i..j (cyclic, inclusive).
-  const auto reverse_cyclic = [&](std::size_t i, std::size_t j) {
+  return nbr;
+}
+
+/// A closed tour with the position of each target in it.
+struct ClosedTour {
+  std::vector<int> tour;
+  std::vector<std::size_t> pos;
+
+  void reindex() {
+    for (std::size_t k = 0; k < tour.size(); ++k) pos[static_cast<std::size_t>(tour[k])] = k;
+  }
+  /// Reverses tour positions i..j (cyclic, inclusive).
+  void reverse_cyclic(std::size_t i, std::size_t j) {
+    const std::size_t n = tour.size();
     std::size_t len = (j + n - i) % n + 1;
     if (2 * len > n) {  // reversing the complement gives the same cycle, cheaper
       const std::size_t ni = (j + 1) % n, nj = (i + n - 1) % n;
@@ -194,8 +203,14 @@ std::vector<int> giant_tour(const Table& t, int rounds) {
       pos[static_cast<std::size_t>(tour[a])] = a;
       pos[static_cast<std::size_t>(tour[b])] = b;
     }
-  };
-  reindex();
+  }
+};
+
+/// 2-opt with neighbour lists on the closed tour, first improvement, up to `rounds` passes.
+void two_opt_closed(const Table& t, const std::vector<std::vector<int>>& nbr, ClosedTour& ct,
+                    int rounds) {
+  const std::size_t n = ct.tour.size();
+  const std::vector<int>& tour = ct.tour;
   for (int pass = 0; pass < rounds; ++pass) {
     bool improved = false;
     for (std::size_t i = 0; i < n; ++i) {
@@ -203,12 +218,12 @@ std::vector<int> giant_tour(const Table& t, int rounds) {
       const int b = tour[(i + 1) % n];
       for (const int c : nbr[static_cast<std::size_t>(a)]) {
         if (t(a, c) >= t(a, b)) break;
-        const std::size_t j = pos[static_cast<std::size_t>(c)];
+        const std::size_t j = ct.pos[static_cast<std::size_t>(c)];
         const int d = tour[(j + 1) % n];
         if (c == b || d == a) continue;
         const double delta = t(a, c) + t(b, d) - t(a, b) - t(c, d);
         if (delta < -kEps) {
-          reverse_cyclic((pos[static_cast<std::size_t>(a)] + 1) % n, j);
+          ct.reverse_cyclic((ct.pos[static_cast<std::size_t>(a)] + 1) % n, j);
           improved = true;
           break;
         }
@@ -216,58 +231,86 @@ std::vector<int> giant_tour(const Table& t, int rounds) {
     }
     if (!improved) break;
   }
-  // Or-opt on the closed tour (segments of 1-3), by rebuilding the array for each move.
+}
+
+/// The best place, by the neighbour lists, to put the segment of `len` targets at tour position
+/// i back into the rest of the tour: after target *at, reversed or not; false when none gains.
+bool best_reinsertion(const Table& t, const std::vector<std::vector<int>>& nbr,
+                      const ClosedTour& ct, std::size_t i, std::size_t len,
+                      const std::vector<char>& inseg, int* at, bool* reversed) {
+  const std::vector<int>& tour = ct.tour;
+  const std::size_t n = tour.size();
+  const int p = tour[(i + n - 1) % n];
+  const int s0 = tour[i], sl = tour[(i + len - 1) % n];
+  const int nx = tour[(i + len) % n];
+  const double gain = t(p, s0) + t(sl, nx) - t(p, nx);
+  double best_c = gain - kEps;
+  *at = -1;
+  *reversed = false;
+  for (const int end : {s0, sl}) {
+    for (const int c : nbr[static_cast<std::size_t>(end)]) {
+      if (inseg[static_cast<std::size_t>(c)] || c == p) continue;
+      const int e = tour[(ct.pos[static_cast<std::size_t>(c)] + 1) % n];
+      if (inseg[static_cast<std::size_t>(e)]) continue;
+      const double fwd = t(c, s0) + t(sl, e) - t(c, e);
+      const double rev = t(c, sl) + t(s0, e) - t(c, e);
+      if (fwd < best_c) {
+        best_c = fwd;
+        *at = c;
+        *reversed = false;
+      }
+      if (rev < best_c) {
+        best_c = rev;
+        *at = c;
+        *reversed = true;
+      }
+    }
+  }
+  return *at >= 0;
+}
+
+/// Or-opt on the closed tour (segments of 1-3), by rebuilding the array for each move.
+void or_opt_closed(const Table& t, const std::vector<std::vector<int>>& nbr, ClosedTour& ct,
+                   int rounds) {
+  const std::size_t n = ct.tour.size();
   for (int pass = 0; pass < rounds; ++pass) {
     bool improved = false;
     for (std::size_t len = 1; len <= 3 && len + 2 < n; ++len) {
       for (std::size_t i = 0; i < n; ++i) {
-        const int p = tour[(i + n - 1) % n];
-        const int s0 = tour[i], sl = tour[(i + len - 1) % n];
-        const int nx = tour[(i + len) % n];
-        const double gain = t(p, s0) + t(sl, nx) - t(p, nx);
         std::vector<char> inseg(n, 0);
         for (std::size_t k = 0; k < len; ++k)
-          inseg[static_cast<std::size_t>(tour[(i + k) % n])] = 1;
-        double best_c = gain - kEps;
+          inseg[static_cast<std::size_t>(ct.tour[(i + k) % n])] = 1;
         int best_at = -1;
         bool best_rev = false;
-        for (const int end : {s0, sl}) {
-          for (const int c : nbr[static_cast<std::size_t>(end)]) {
-            if (inseg[static_cast<std::size_t>(c)] || c == p) continue;
-            const int e = tour[(pos[static_cast<std::size_t>(c)] + 1) % n];
-            if (inseg[static_cast<std::size_t>(e)]) continue;
-            const double fwd = t(c, s0) + t(sl, e) - t(c, e);
-            const double rev = t(c, sl) + t(s0, e) - t(c, e);
-            if (fwd < best_c) {
-              best_c = fwd;
-              best_at = c;
-              best_rev = false;
-            }
-            if (rev < best_c) {
-              best_c = rev;
-              best_at = c;
-              best_rev = true;
-            }
-          }
-        }
-        if (best_at < 0) continue;
+        if (!best_reinsertion(t, nbr, ct, i, len, inseg, &best_at, &best_rev)) continue;
         std::vector<int> seg;
-        for (std::size_t k = 0; k < len; ++k) seg.push_back(tour[(i + k) % n]);
+        for (std::size_t k = 0; k < len; ++k) seg.push_back(ct.tour[(i + k) % n]);
         if (best_rev) std::reverse(seg.begin(), seg.end());
         std::vector<int> rest;
         rest.reserve(n);
         for (std::size_t k = 0; k < n; ++k)
-          if (!inseg[static_cast<std::size_t>(tour[k])]) rest.push_back(tour[k]);
+          if (!inseg[static_cast<std::size_t>(ct.tour[k])]) rest.push_back(ct.tour[k]);
         const auto at = std::find(rest.begin(), rest.end(), best_at);
         rest.insert(at + 1, seg.begin(), seg.end());
-        tour = std::move(rest);
-        reindex();
+        ct.tour = std::move(rest);
+        ct.reindex();
         improved = true;
       }
     }
     if (!improved) break;
   }
-  return tour;
+}
+
+std::vector<int> giant_tour(const Table& t, int rounds) {
+  const std::size_t n = t.n;
+  if (n == 0) return {};
+  ClosedTour ct{nearest_neighbour_tour(t), std::vector<std::size_t>(n)};
+  if (n < 4) return ct.tour;
+  const std::vector<std::vector<int>> nbr = neighbour_lists(t, std::min<std::size_t>(16, n - 1));
+  ct.reindex();
+  two_opt_closed(t, nbr, ct, rounds);
+  or_opt_closed(t, nbr, ct, rounds);
+  return ct.tour;
 }
 
 // ---- bottleneck assignment of chunks to UAVs ------------------------------------------------
@@ -297,6 +340,212 @@ std::vector<int> match_under(const std::vector<std::vector<double>>& cost, doubl
     if (!augment(c, seen)) return {};
   }
   return chunk_uav;
+}
+
+/// The path table over the routed targets `ids` and from each start; "no path" is kUnreachable.
+Table path_table(const RoutingGraph& g, const std::vector<int>& ids, std::span<const Vec3> starts) {
+  const std::size_t nu = starts.size();
+  Table t;
+  t.n = ids.size();
+  t.d.assign(t.n * t.n, kUnreachable);
+  for (std::size_t a = 0; a < t.n; ++a) {
+    const std::vector<double> dist = g.from_node(ids[a]);
+    for (std::size_t b = 0; b < t.n; ++b) {
+      const double x = dist[static_cast<std::size_t>(ids[b])];
+      if (std::isfinite(x)) t.d[a * t.n + b] = static_cast<float>(x);
+    }
+  }
+  // Symmetrise (float rounding of the two directions).
+  for (std::size_t a = 0; a < t.n; ++a)
+    for (std::size_t b = a + 1; b < t.n; ++b) {
+      const float m = std::min(t.d[a * t.n + b], t.d[b * t.n + a]);
+      t.d[a * t.n + b] = t.d[b * t.n + a] = m;
+    }
+  t.s.resize(nu);
+  for (std::size_t i = 0; i < nu; ++i) {
+    const ShortestPaths sp = g.from_point(starts[i]);
+    t.s[i].resize(t.n);
+    for (std::size_t b = 0; b < t.n; ++b) {
+      const double x = sp.dist[static_cast<std::size_t>(ids[b])];
+      t.s[i][b] = std::isfinite(x) ? x : static_cast<double>(kUnreachable);
+    }
+  }
+  return t;
+}
+
+/// The closed tour cut into `chunks` pieces of about equal arc length from tour position o
+/// (prefix[k]: length tour[0] -> tour[k], cyclic; total = prefix[n]).
+std::vector<std::vector<int>> cut_tour(const std::vector<int>& tour,
+                                       const std::vector<double>& prefix, std::size_t o,
+                                       std::size_t chunks) {
+  const std::size_t n = tour.size();
+  const double total = prefix[n];
+  std::vector<std::vector<int>> pieces(chunks);
+  std::size_t c = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t idx = (o + k) % n;
+    // Arc position of this target relative to the offset.
+    double arc = prefix[idx] - prefix[o];
+    if (arc < 0) arc += total;
+    const std::size_t remaining_targets = n - k;
+    const std::size_t remaining_chunks = chunks - c;
+    while (c + 1 < chunks && !pieces[c].empty() &&
+           (arc >= total * static_cast<double>(c + 1) / static_cast<double>(chunks) ||
+            remaining_targets <= remaining_chunks - 1)) {
+      ++c;
+    }
+    pieces[c].push_back(tour[idx]);
+  }
+  return pieces;
+}
+
+/// The pieces assigned to the UAVs by bottleneck matching (each flown from its start, in the
+/// cheaper direction); *span is the longest assigned open path.
+std::vector<std::vector<int>> assign_pieces(const Table& t,
+                                            const std::vector<std::vector<int>>& pieces,
+                                            std::size_t nu, double* span) {
+  const std::size_t chunks = pieces.size();
+  std::vector<std::vector<double>> cost(nu, std::vector<double>(chunks, 0.0));
+  std::vector<std::vector<char>> reversed(nu, std::vector<char>(chunks, 0));
+  std::vector<double> all;
+  for (std::size_t u = 0; u < nu; ++u) {
+    for (std::size_t k = 0; k < chunks; ++k) {
+      const auto& pc = pieces[k];
+      double inner = 0.0;
+      for (std::size_t m = 1; m < pc.size(); ++m) inner += t(pc[m - 1], pc[m]);
+      const double fwd = t.start(u, pc.front()) + inner;
+      const double rev = t.start(u, pc.back()) + inner;
+      cost[u][k] = std::min(fwd, rev);
+      reversed[u][k] = rev < fwd ? 1 : 0;
+      all.push_back(cost[u][k]);
+    }
+  }
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  // Smallest threshold with a perfect matching of the chunks.
+  std::size_t lo = 0, hi = all.size() - 1;
+  std::vector<int> assign = match_under(cost, all[hi]);
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    std::vector<int> a = match_under(cost, all[mid]);
+    if (!a.empty()) {
+      hi = mid;
+      assign = std::move(a);
+    } else {
+      lo = mid + 1;
+    }
+  }
+  *span = all[hi];
+  std::vector<std::vector<int>> routes(nu);
+  for (std::size_t u = 0; u < nu; ++u) {
+    if (assign[u] < 0) continue;
+    const auto k = static_cast<std::size_t>(assign[u]);
+    routes[u] = pieces[k];
+    if (reversed[u][k]) std::reverse(routes[u].begin(), routes[u].end());
+  }
+  return routes;
+}
+
+/// Route-first cluster-second: the giant tour cut at up to 400 offsets into min(nu, n) pieces,
+/// keeping the assignment with the shortest longest route.
+std::vector<std::vector<int>> split_giant_tour(const Table& t, std::size_t nu, int rounds) {
+  const std::vector<int> tour = giant_tour(t, rounds);
+  const std::size_t n = tour.size();
+  const std::size_t chunks = std::min(nu, n);
+  std::vector<double> prefix(n + 1, 0.0);  // prefix[k]: length tour[0] -> tour[k] (cyclic)
+  for (std::size_t k = 1; k <= n; ++k) prefix[k] = prefix[k - 1] + t(tour[k - 1], tour[k % n]);
+  double best_span = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<int>> best_routes(nu);
+  const std::size_t samples = std::min<std::size_t>(n, 400);
+  for (std::size_t sidx = 0; sidx < samples; ++sidx) {
+    const std::size_t o = sidx * n / samples;
+    double span = 0.0;
+    std::vector<std::vector<int>> routes =
+        assign_pieces(t, cut_tour(tour, prefix, o, chunks), nu, &span);
+    if (span < best_span - kEps) {
+      best_span = span;
+      best_routes = std::move(routes);
+    }
+  }
+  return best_routes;
+}
+
+/// Moves the one target out of the longest route into another that shortens the longest of the
+/// two most; false when no move does. cost[u]: the length of routes[u], kept up to date.
+bool relocate_best(const Table& t, std::vector<std::vector<int>>& routes,
+                   std::vector<double>& cost) {
+  const std::size_t nu = routes.size();
+  const std::size_t L =
+      static_cast<std::size_t>(std::max_element(cost.begin(), cost.end()) - cost.begin());
+  const double span = cost[L];
+  // The largest cost among the routes other than L and k, in O(1): keep the top three.
+  std::vector<std::size_t> order(nu);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return cost[a] > cost[b] || (cost[a] == cost[b] && a < b);
+  });
+  const auto max_except = [&](std::size_t a, std::size_t b) {
+    for (const std::size_t u : order)
+      if (u != a && u != b) return cost[u];
+    return 0.0;
+  };
+  double best_new = span - kEps;
+  std::size_t best_p = 0, best_k = 0, best_q = 0;
+  bool found = false;
+  auto& rl = routes[L];
+  for (std::size_t p = 0; p < rl.size(); ++p) {
+    const int x = rl[p];
+    const double in = p == 0 ? t.start(L, x) : t(rl[p - 1], x);
+    const double out = p + 1 < rl.size() ? t(x, rl[p + 1]) : 0.0;
+    const double bridge =
+        p + 1 < rl.size() ? (p == 0 ? t.start(L, rl[p + 1]) : t(rl[p - 1], rl[p + 1])) : 0.0;
+    const double cl = cost[L] - in - out + bridge;
+    if (cl >= best_new) continue;
+    for (std::size_t k = 0; k < nu; ++k) {
+      if (k == L) continue;
+      const double rest = std::max(cl, max_except(L, k));
+      if (rest >= best_new) continue;
+      const auto& rk = routes[k];
+      for (std::size_t q = 0; q <= rk.size(); ++q) {
+        const double add_in = q == 0 ? t.start(k, x) : t(rk[q - 1], x);
+        const double add_out = q < rk.size() ? t(x, rk[q]) : 0.0;
+        const double removed =
+            q < rk.size() ? (q == 0 ? t.start(k, rk[0]) : t(rk[q - 1], rk[q])) : 0.0;
+        const double nm = std::max(rest, cost[k] + add_in + add_out - removed);
+        if (nm < best_new) {
+          best_new = nm;
+          best_p = p;
+          best_k = k;
+          best_q = q;
+          found = true;
+        }
+      }
+    }
+  }
+  if (!found) return false;
+  const int x = rl[best_p];
+  rl.erase(rl.begin() + static_cast<std::ptrdiff_t>(best_p));
+  auto& rk = routes[best_k];
+  rk.insert(rk.begin() + static_cast<std::ptrdiff_t>(best_q), x);
+  cost[L] = route_cost(t, L, rl);
+  cost[best_k] = route_cost(t, best_k, rk);
+  return true;
+}
+
+/// Min-max local search: improve each route (2-opt, Or-opt), then move targets out of the
+/// longest route into another one while the longest gets shorter; repeat until neither helps.
+void min_max_search(const Table& t, std::vector<std::vector<int>>& routes, int rounds) {
+  const std::size_t nu = routes.size();
+  std::vector<double> cost(nu);
+  for (int cycle = 0; cycle < rounds; ++cycle) {
+    for (std::size_t u = 0; u < nu; ++u) {
+      improve_route(t, u, routes[u], rounds);
+      cost[u] = route_cost(t, u, routes[u]);
+    }
+    int moves = 0;
+    while (moves < 50 && relocate_best(t, routes, cost)) ++moves;
+    if (moves == 0) break;
+  }
 }
 
 }  // namespace
@@ -353,175 +602,11 @@ TourPlan plan_centralised_tours(const RoutingGraph& g, std::span<const Vec3> sta
                      "n x n); the object has " +
                      std::to_string(ids.size()) + " (lower object.max_points)");
   }
-  Table t;
-  t.n = ids.size();
-  t.d.assign(t.n * t.n, kUnreachable);
-  for (std::size_t a = 0; a < t.n; ++a) {
-    const std::vector<double> dist = g.from_node(ids[a]);
-    for (std::size_t b = 0; b < t.n; ++b) {
-      const double x = dist[static_cast<std::size_t>(ids[b])];
-      if (std::isfinite(x)) t.d[a * t.n + b] = static_cast<float>(x);
-    }
-  }
-  // Symmetrise (float rounding of the two directions).
-  for (std::size_t a = 0; a < t.n; ++a)
-    for (std::size_t b = a + 1; b < t.n; ++b) {
-      const float m = std::min(t.d[a * t.n + b], t.d[b * t.n + a]);
-      t.d[a * t.n + b] = t.d[b * t.n + a] = m;
-    }
-  t.s.resize(nu);
-  for (std::size_t i = 0; i < nu; ++i) {
-    const ShortestPaths sp = g.from_point(starts[i]);
-    t.s[i].resize(t.n);
-    for (std::size_t b = 0; b < t.n; ++b) {
-      const double x = sp.dist[static_cast<std::size_t>(ids[b])];
-      t.s[i][b] = std::isfinite(x) ? x : static_cast<double>(kUnreachable);
-    }
-  }
-
+  const Table t = path_table(g, ids, starts);
   std::vector<std::vector<int>> routes(nu);
   if (t.n > 0) {
-    const std::vector<int> tour = giant_tour(t, opt.max_rounds);
-    const std::size_t n = tour.size();
-    const std::size_t chunks = std::min(nu, n);
-    std::vector<double> prefix(n + 1, 0.0);  // prefix[k]: length tour[0] -> tour[k] (cyclic)
-    for (std::size_t k = 1; k <= n; ++k) prefix[k] = prefix[k - 1] + t(tour[k - 1], tour[k % n]);
-    const double total = prefix[n];
-    // Try offsets; cut into `chunks` pieces of about equal arc length; assign by bottleneck.
-    double best_span = std::numeric_limits<double>::infinity();
-    std::vector<std::vector<int>> best_routes(nu);
-    const std::size_t samples = std::min<std::size_t>(n, 400);
-    for (std::size_t sidx = 0; sidx < samples; ++sidx) {
-      const std::size_t o = sidx * n / samples;
-      std::vector<std::vector<int>> pieces(chunks);
-      std::size_t c = 0;
-      for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t idx = (o + k) % n;
-        // Arc position of this target relative to the offset.
-        double arc = prefix[idx] - prefix[o];
-        if (arc < 0) arc += total;
-        const std::size_t remaining_targets = n - k;
-        const std::size_t remaining_chunks = chunks - c;
-        while (c + 1 < chunks && !pieces[c].empty() &&
-               (arc >= total * static_cast<double>(c + 1) / static_cast<double>(chunks) ||
-                remaining_targets <= remaining_chunks - 1)) {
-          ++c;
-        }
-        pieces[c].push_back(tour[idx]);
-      }
-      std::vector<std::vector<double>> cost(nu, std::vector<double>(chunks, 0.0));
-      std::vector<std::vector<char>> reversed(nu, std::vector<char>(chunks, 0));
-      std::vector<double> all;
-      for (std::size_t u = 0; u < nu; ++u) {
-        for (std::size_t k = 0; k < chunks; ++k) {
-          const auto& pc = pieces[k];
-          double inner = 0.0;
-          for (std::size_t m = 1; m < pc.size(); ++m) inner += t(pc[m - 1], pc[m]);
-          const double fwd = t.start(u, pc.front()) + inner;
-          const double rev = t.start(u, pc.back()) + inner;
-          cost[u][k] = std::min(fwd, rev);
-          reversed[u][k] = rev < fwd ? 1 : 0;
-          all.push_back(cost[u][k]);
-        }
-      }
-      std::sort(all.begin(), all.end());
-      all.erase(std::unique(all.begin(), all.end()), all.end());
-      // Smallest threshold with a perfect matching of the chunks.
-      std::size_t lo = 0, hi = all.size() - 1;
-      std::vector<int> assign = match_under(cost, all[hi]);
-      while (lo < hi) {
-        const std::size_t mid = (lo + hi) / 2;
-        std::vector<int> a = match_under(cost, all[mid]);
-        if (!a.empty()) {
-          hi = mid;
-          assign = std::move(a);
-        } else {
-          lo = mid + 1;
-        }
-      }
-      const double span = all[hi];
-      if (span < best_span - kEps) {
-        best_span = span;
-        for (std::size_t u = 0; u < nu; ++u) {
-          best_routes[u].clear();
-          if (assign[u] < 0) continue;
-          const auto k = static_cast<std::size_t>(assign[u]);
-          best_routes[u] = pieces[k];
-          if (reversed[u][k]) std::reverse(best_routes[u].begin(), best_routes[u].end());
-        }
-      }
-    }
-    routes = std::move(best_routes);
-
-    // Min-max local search: improve each route (2-opt, Or-opt), then move targets out of the
-    // longest route into another one while the longest gets shorter; repeat until neither helps.
-    std::vector<double> cost(nu);
-    const auto relocate_best = [&]() {
-      const std::size_t L =
-          static_cast<std::size_t>(std::max_element(cost.begin(), cost.end()) - cost.begin());
-      const double span = cost[L];
-      // The largest cost among the routes other than L and k, in O(1): keep the top three.
-      std::vector<std::size_t> order(nu);
-      std::iota(order.begin(), order.end(), std::size_t{0});
-      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return cost[a] > cost[b] || (cost[a] == cost[b] && a < b);
-      });
-      const auto max_except = [&](std::size_t a, std::size_t b) {
-        for (const std::size_t u : order)
-          if (u != a && u != b) return cost[u];
-        return 0.0;
-      };
-      double best_new = span - kEps;
-      std::size_t best_p = 0, best_k = 0, best_q = 0;
-      bool found = false;
-      auto& rl = routes[L];
-      for (std::size_t p = 0; p < rl.size(); ++p) {
-        const int x = rl[p];
-        const double in = p == 0 ? t.start(L, x) : t(rl[p - 1], x);
-        const double out = p + 1 < rl.size() ? t(x, rl[p + 1]) : 0.0;
-        const double bridge =
-            p + 1 < rl.size() ? (p == 0 ? t.start(L, rl[p + 1]) : t(rl[p - 1], rl[p + 1])) : 0.0;
-        const double cl = cost[L] - in - out + bridge;
-        if (cl >= best_new) continue;
-        for (std::size_t k = 0; k < nu; ++k) {
-          if (k == L) continue;
-          const double rest = std::max(cl, max_except(L, k));
-          if (rest >= best_new) continue;
-          const auto& rk = routes[k];
-          for (std::size_t q = 0; q <= rk.size(); ++q) {
-            const double add_in = q == 0 ? t.start(k, x) : t(rk[q - 1], x);
-            const double add_out = q < rk.size() ? t(x, rk[q]) : 0.0;
-            const double removed =
-                q < rk.size() ? (q == 0 ? t.start(k, rk[0]) : t(rk[q - 1], rk[q])) : 0.0;
-            const double nm = std::max(rest, cost[k] + add_in + add_out - removed);
-            if (nm < best_new) {
-              best_new = nm;
-              best_p = p;
-              best_k = k;
-              best_q = q;
-              found = true;
-            }
-          }
-        }
-      }
-      if (!found) return false;
-      const int x = rl[best_p];
-      rl.erase(rl.begin() + static_cast<std::ptrdiff_t>(best_p));
-      auto& rk = routes[best_k];
-      rk.insert(rk.begin() + static_cast<std::ptrdiff_t>(best_q), x);
-      cost[L] = route_cost(t, L, rl);
-      cost[best_k] = route_cost(t, best_k, rk);
-      return true;
-    };
-    for (int cycle = 0; cycle < opt.max_rounds; ++cycle) {
-      for (std::size_t u = 0; u < nu; ++u) {
-        improve_route(t, u, routes[u], opt.max_rounds);
-        cost[u] = route_cost(t, u, routes[u]);
-      }
-      int moves = 0;
-      while (moves < 50 && relocate_best()) ++moves;
-      if (moves == 0) break;
-    }
+    routes = split_giant_tour(t, nu, opt.max_rounds);
+    min_max_search(t, routes, opt.max_rounds);
   }
   plan.routes.resize(nu);
   plan.lengths.assign(nu, 0.0);
