@@ -57,17 +57,70 @@ GraphPath ShortestPaths::path_to(int v) const {
   return p;
 }
 
+namespace {
+
+void check_options(const RoutingOptions& o) {
+  if (!(o.clearance >= 0) || !(o.region_inset >= 0) || !(o.viewpoint_reach > 0) ||
+      o.neighbours < 1 || !(o.lattice_spacing >= 0) || !(o.max_edge >= 0)) {
+    throw InputError("RoutingGraph: options: value 'clearance " + std::to_string(o.clearance) +
+                     ", inset " + std::to_string(o.region_inset) + ", reach " +
+                     std::to_string(o.viewpoint_reach) + ", k " + std::to_string(o.neighbours) +
+                     "': expected clearance, inset, spacing, max_edge >= 0, reach > 0, k >= 1");
+  }
+}
+
+/// Where a node may stand: inside the inset region, at the clearance from W, outside W with a
+/// margin.
+struct Feasible {
+  const SurfaceDistance& surface;
+  const Box& inner;
+
+  // A node must be outside W with a margin: for open meshes inside() can be patchy (a scan's
+  // openings, the gap under walls that stop short of the ground), and a node in such a pocket
+  // would lead UAVs where the next step may be inside.
+  [[nodiscard]] bool outside_with_margin(const Vec3& x) const {
+    if (surface.inside(x)) return false;
+    for (int k = 0; k < 3; ++k) {
+      for (const double sgn : {-1.0, 1.0}) {
+        Vec3 y = x;
+        y[k] += sgn * kInsideMargin;
+        if (surface.inside(y)) return false;
+      }
+    }
+    return true;
+  }
+  [[nodiscard]] bool operator()(const Vec3& x, double clearance) const {
+    return inner.contains(x, 1e-9) && surface.distance(x) >= clearance && outside_with_margin(x);
+  }
+};
+
+/// The feasible point nearest to q on the fixed rays at the smallest radius (a fraction of
+/// reach) that has one; false when none.
+bool nearest_on_rays(const Feasible& feasible, const Vec3& q, double reach, double clearance,
+                     Vec3* best_x) {
+  static const std::vector<Vec3> dirs = search_directions();
+  double best = kInf;
+  for (const double frac : {0.25, 0.5, 0.75, 0.875, 1.0}) {
+    for (const Vec3& d : dirs) {
+      const Vec3 x = feasible.inner.clamp(q + frac * reach * d);
+      const double off = (x - q).norm();
+      if (off > reach || off >= best) continue;
+      if (feasible(x, clearance)) {
+        best = off;
+        *best_x = x;
+      }
+    }
+    if (std::isfinite(best)) return true;  // the smallest radius that works
+  }
+  return false;
+}
+
+}  // namespace
+
 RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
                            std::span<const Vec3> projected, const RoutingOptions& options)
     : surface_(&surface), region_(region), opt_(options), targets_(projected.size()) {
-  if (!(opt_.clearance >= 0) || !(opt_.region_inset >= 0) || !(opt_.viewpoint_reach > 0) ||
-      opt_.neighbours < 1 || !(opt_.lattice_spacing >= 0) || !(opt_.max_edge >= 0)) {
-    throw InputError("RoutingGraph: options: value 'clearance " + std::to_string(opt_.clearance) +
-                     ", inset " + std::to_string(opt_.region_inset) + ", reach " +
-                     std::to_string(opt_.viewpoint_reach) + ", k " +
-                     std::to_string(opt_.neighbours) +
-                     "': expected clearance, inset, spacing, max_edge >= 0, reach > 0, k >= 1");
-  }
+  check_options(opt_);
   const Vec3 inset = Vec3::Constant(opt_.region_inset).cwiseMin(0.49 * region.size());
   inner_.lo = region.lo + inset;
   inner_.hi = region.hi - inset;
@@ -75,30 +128,19 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
     opt_.lattice_spacing = std::max(10.0, std::cbrt(region.volume() / 1500.0));
   }
   if (opt_.max_edge <= 0) opt_.max_edge = 3.0 * opt_.lattice_spacing;
+  add_viewpoints(projected);
+  add_lattice();
+  build_grid();
+  connect(candidate_edges());
+  drop_patchy();
+  drop_enclosed();
+}
 
-  // A node must be outside W with a margin: for open meshes inside() can be patchy (a scan's
-  // openings, the gap under walls that stop short of the ground), and a node in such a pocket
-  // would lead UAVs where the next step may be inside.
-  const auto outside_with_margin = [&](const Vec3& x) {
-    if (surface_->inside(x)) return false;
-    for (int k = 0; k < 3; ++k) {
-      for (const double sgn : {-1.0, 1.0}) {
-        Vec3 y = x;
-        y[k] += sgn * kInsideMargin;
-        if (surface_->inside(y)) return false;
-      }
-    }
-    return true;
-  };
-  const auto feasible = [&](const Vec3& x, double clearance) {
-    return inner_.contains(x, 1e-9) && surface_->distance(x) >= clearance &&
-           outside_with_margin(x);
-  };
-
+void RoutingGraph::add_viewpoints(std::span<const Vec3> projected) {
   // Viewpoints: the projected target itself when it is feasible, else the feasible point nearest
   // to it on a fixed set of rays and radii; tiers of (reach, clearance) from the preferred one to
   // the fallbacks.
-  static const std::vector<Vec3> dirs = search_directions();
+  const Feasible feasible{*surface_, inner_};
   const double reach_max = std::max(opt_.viewpoint_reach, opt_.viewpoint_reach_max);
   const double low = std::min(opt_.clearance, opt_.min_clearance);
   const std::array<std::pair<double, double>, 3> tiers{
@@ -110,27 +152,9 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
     const Vec3 c0 = inner_.clamp(q);
     bool found = false;
     for (const auto& [reach, clearance] : tiers) {
-      if ((c0 - q).norm() <= reach && feasible(c0, clearance)) {
-        nodes_.push_back(c0);
-        node_clear_.push_back(clearance);
-        found = true;
-        break;
-      }
-      double best = kInf;
       Vec3 best_x = c0;
-      for (const double frac : {0.25, 0.5, 0.75, 0.875, 1.0}) {
-        for (const Vec3& d : dirs) {
-          const Vec3 x = inner_.clamp(q + frac * reach * d);
-          const double off = (x - q).norm();
-          if (off > reach || off >= best) continue;
-          if (feasible(x, clearance)) {
-            best = off;
-            best_x = x;
-          }
-        }
-        if (std::isfinite(best)) break;  // the smallest radius that works
-      }
-      if (std::isfinite(best)) {
+      if (((c0 - q).norm() <= reach && feasible(c0, clearance)) ||
+          nearest_on_rays(feasible, q, reach, clearance, &best_x)) {
         nodes_.push_back(best_x);
         node_clear_.push_back(clearance);
         found = true;
@@ -143,8 +167,11 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
     }
     valid_.push_back(found ? 1 : 0);
   }
+}
 
+void RoutingGraph::add_lattice() {
   // Free-space lattice nodes (connectivity around and over the object).
+  const Feasible feasible{*surface_, inner_};
   const Vec3 isz = inner_.size();
   Eigen::Vector3i n;
   for (int k = 0; k < 3; ++k) {
@@ -161,9 +188,9 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
           node_clear_.push_back(opt_.clearance);
         }
       }
+}
 
-  build_grid();
-
+std::vector<std::pair<int, int>> RoutingGraph::candidate_edges() const {
   // Candidate edges: the k nearest valid nodes within max_edge of each valid node; each pair is
   // checked for clearance once.
   std::vector<std::pair<int, int>> pairs;
@@ -191,9 +218,15 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
   for (const auto& [a, b] : pairs) {
     // An edge keeps the planning clearance, or (to a fallback viewpoint) that of its ends.
     const double need = std::min(node_clear_[static_cast<std::size_t>(a)],
-                                 node_clear_[static_cast<std::size_t>(b)]) - 0.05;
+                                 node_clear_[static_cast<std::size_t>(b)]) -
+                        0.05;
     if (segment_clear(node(a), node(b), need)) edges.emplace_back(a, b);
   }
+  return edges;
+}
+
+void RoutingGraph::connect(const std::vector<std::pair<int, int>>& edges) {
+  // The adjacency lists (compressed rows), each edge in both directions in the order given.
   std::vector<std::size_t> degree(nodes_.size() + 1, 0);
   for (const auto& [a, b] : edges) {
     ++degree[static_cast<std::size_t>(a)];
@@ -213,8 +246,6 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
     adj_target_[fill[ub]] = a;
     adj_length_[fill[ub]++] = len;
   }
-  drop_patchy();
-  drop_enclosed();
 }
 
 void RoutingGraph::drop_patchy() {
@@ -272,8 +303,8 @@ void RoutingGraph::drop_enclosed() {
     }
   }
   if (lattice_count.empty()) return;
-  const int open =
-      static_cast<int>(std::max_element(lattice_count.begin(), lattice_count.end()) - lattice_count.begin());
+  const int open = static_cast<int>(std::max_element(lattice_count.begin(), lattice_count.end()) -
+                                    lattice_count.begin());
   for (std::size_t v = 0; v < nodes_.size(); ++v) {
     if (valid_[v] && comp[v] != open) {
       valid_[v] = 0;

@@ -8,6 +8,7 @@
 /// nodes and k neighbours per node (no n x n table), so 10^4 targets are fine.
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "uavinspect/geometry/box.hpp"
@@ -112,6 +113,11 @@ class RoutingGraph {
   [[nodiscard]] std::vector<int> nodes_near(const Vec3& x, double radius) const;
 
  private:
+  // The constructor's steps, in their order.
+  void add_viewpoints(std::span<const Vec3> projected);
+  void add_lattice();
+  [[nodiscard]] std::vector<std::pair<int, int>> candidate_edges() const;
+  void connect(const std::vector<std::pair<int, int>>& edges);
   void build_grid();
   void drop_enclosed();
   void drop_patchy();
