@@ -1,5 +1,7 @@
 add_executable(bench_agent_step bench_agent_step.cpp)
 target_link_libraries(bench_agent_step PRIVATE uavinspect_agent benchmark::benchmark uavinspect_warnings)
+# The configs it runs are read from the source tree.
+target_compile_definitions(bench_agent_step PRIVATE UAVINSPECT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Geometric queries and the routing graph's build; uses the tests' mesh fixtures.
 add_executable(bench_geometry bench_geometry.cpp)

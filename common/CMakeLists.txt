@@ -29,7 +29,8 @@ uavinspect_component(base DEPS Eigen3::Eigen)
 # Box, convex polytopes and their clipping, Voronoi cells (eq. (8)).
 uavinspect_component(geometry SOURCES polytope.cpp voronoi.cpp DEPS uavinspect_base)
 # The density (12) and the cell integrals (11).
-uavinspect_component(density SOURCES density.cpp DEPS uavinspect_geometry)
+uavinspect_component(density SOURCES density.cpp density_analytic.cpp density_cubature.cpp
+  DEPS uavinspect_geometry)
 # The object model: meshes, point clouds, targets, surface distance (with the winding-number
 # tree of winding_tree.cpp). CGAL stays in the three cgal_*.cpp files behind the CGAL-free
 # object_model.hpp.
@@ -44,7 +45,8 @@ uavinspect_component(config SOURCES config.cpp config_writer.cpp text.cpp
 uavinspect_component(paper SOURCES inspection.cpp control.cpp dynamics.cpp quadrotor.cpp
   DEPS uavinspect_base)
 # The goal-seeking laws: routing graph, tours, the velocity safety filter, the complete law.
-uavinspect_component(planning SOURCES routing.cpp tour.cpp velocity_filter.cpp complete_law.cpp
+uavinspect_component(planning
+  SOURCES routing.cpp tour.cpp velocity_filter.cpp goal_policy.cpp complete_law.cpp
   DEPS uavinspect_paper uavinspect_config uavinspect_object)
 # A scenario built from a config: the object, targets, projections, starts, routing graph.
 uavinspect_component(scenario SOURCES scenario.cpp load_object.cpp start_positions.cpp
