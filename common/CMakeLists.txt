@@ -35,7 +35,7 @@ uavinspect_component(density SOURCES density.cpp DEPS uavinspect_geometry)
 # object_model.hpp.
 uavinspect_component(object
   SOURCES object_model.cpp cgal_mesh_io.cpp cgal_reconstruction.cpp cgal_surface_distance.cpp
-          winding_tree.cpp
+          winding_tree.cpp orientation.cpp
   DEPS uavinspect_geometry PRIVATE_DEPS CGAL::CGAL)
 # The scenario schema: strict YAML in, YAML out.
 uavinspect_component(config SOURCES config.cpp config_writer.cpp text.cpp

@@ -404,9 +404,11 @@ void save_mesh(const std::filesystem::path& file, const SurfaceMesh& mesh) {
 
 namespace {
 
-std::vector<Vec3> read_xyz(const std::filesystem::path& file) {
+PointCloud read_xyz(const std::filesystem::path& file) {
   std::ifstream in(file);
-  std::vector<Vec3> points;
+  PointCloud cloud;
+  std::vector<Vec3>& points = cloud.points;
+  bool all_normals = true;
   std::string line;
   std::size_t line_no = 0;
   while (std::getline(in, line)) {
@@ -433,20 +435,31 @@ std::vector<Vec3> read_xyz(const std::filesystem::path& file) {
       throw cloud_read_error(file, "line " + std::to_string(line_no) + " is '" + line +
                                        "', not 3 or 6 finite numbers");
     points.emplace_back(values[0], values[1], values[2]);
+    all_normals = all_normals && values.size() == 6;
+    if (all_normals) {
+      const Vec3 n(values[3], values[4], values[5]);
+      cloud.normals.push_back(n.squaredNorm() > 0.0 ? Vec3(n.normalized()) : Vec3::Zero());
+    }
   }
-  return points;
+  if (!all_normals) cloud.normals.clear();
+  return cloud;
 }
 
 }  // namespace
 
 std::vector<Vec3> load_point_cloud(const std::filesystem::path& file) {
+  return load_point_cloud_with_normals(file).points;
+}
+
+PointCloud load_point_cloud_with_normals(const std::filesystem::path& file) {
   const std::string ext = lower_extension(file);
   if (ext != ".xyz" && ext != ".ply")
     throw cloud_read_error(file, "unknown extension '" + file.extension().string() + "'");
   if (const std::string why = open_problem(file); !why.empty()) throw cloud_read_error(file, why);
-  std::vector<Vec3> points;
+  PointCloud cloud;
+  std::vector<Vec3>& points = cloud.points;
   if (ext == ".xyz") {
-    points = read_xyz(file);
+    cloud = read_xyz(file);
   } else {
     std::vector<Point> pts;
     std::vector<Polygon> polys;  // faces, if any, are ignored
@@ -465,7 +478,7 @@ std::vector<Vec3> load_point_cloud(const std::filesystem::path& file) {
     }
   }
   if (points.empty()) throw cloud_read_error(file, "the file has no points");
-  return points;
+  return cloud;
 }
 
 }  // namespace uavinspect

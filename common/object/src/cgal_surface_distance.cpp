@@ -123,6 +123,11 @@ double SurfaceDistance::winding(const Vec3& x) const {
   return impl_->winding->winding(x);
 }
 
+bool SurfaceDistance::segment_meets(const Vec3& a, const Vec3& b) const {
+  return impl_->tree.do_intersect(
+      K::Segment_3(Point(a.x(), a.y(), a.z()), Point(b.x(), b.y(), b.z())));
+}
+
 bool SurfaceDistance::inside(const Vec3& x) const {
   if (impl_->rule == InsideRule::kWindingNumber) {
     // A mesh with holes away from the ground (a reconstruction): a ray through a hole flips the

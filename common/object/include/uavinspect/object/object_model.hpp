@@ -56,10 +56,19 @@ SurfaceMesh mesh_from_polygon_soup(std::vector<Vec3> points,
                                    MeshReport* report = nullptr);
 
 /// Reads an XYZ (x y z [nx ny nz] per line; blank lines and '#' comments skipped; normals are
-/// ignored) or PLY (vertex element) point cloud, by extension (case-insensitive), in metres.
-/// Throws InputError naming the file (and line) for an unknown extension, a missing file, a bad
-/// line or no points.
+/// ignored here, see load_point_cloud_with_normals) or PLY (vertex element) point cloud, by
+/// extension (case-insensitive), in metres. Throws InputError naming the file (and line) for an
+/// unknown extension, a missing file, a bad line or no points.
 std::vector<Vec3> load_point_cloud(const std::filesystem::path& file);
+/// A point cloud with the normals its file gives: `normals` is empty, or has one unit normal per
+/// point (XYZ lines of six numbers, normalised; a zero normal stays zero).
+struct PointCloud {
+  std::vector<Vec3> points;
+  std::vector<Vec3> normals;
+};
+/// As load_point_cloud, keeping the normals of an XYZ file whose lines all have six numbers (PLY
+/// normals are not read: `normals` is then empty).
+PointCloud load_point_cloud_with_normals(const std::filesystem::path& file);
 
 struct ReconstructionOptions {
   std::size_t max_points = 20000;  ///< points beyond this are subsampled (grid) before meshing
@@ -137,6 +146,8 @@ class SurfaceDistance {
   /// The generalised winding number of the mesh at x (1 inside, 0 outside a closed, outward
   /// oriented mesh; O(faces)).
   [[nodiscard]] double winding(const Vec3& x) const;
+  /// True when the closed segment a-b meets a triangle of the surface (exact predicates).
+  [[nodiscard]] bool segment_meets(const Vec3& a, const Vec3& b) const;
 
  private:
   struct Impl;
