@@ -55,7 +55,7 @@ uavinspect_component(agent SOURCES agent_core.cpp
 # The transport seam: what agents and the world send and receive, and the in-memory bus.
 uavinspect_component(transport SOURCES memory_bus.cpp fault_model.cpp DEPS uavinspect_agent)
 # Ground truth, safety figures, stop rules and the results files every runner writes.
-uavinspect_component(recorder SOURCES recorder.cpp results.cpp
+uavinspect_component(recorder SOURCES recorder.cpp results.cpp partial_results.cpp
   DEPS uavinspect_transport PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # The agent process's logic without DDS (the node and its driver over the seam).
 uavinspect_component(agent_node SOURCES agent_node.cpp agent_driver.cpp DEPS uavinspect_transport)

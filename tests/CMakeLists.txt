@@ -37,6 +37,7 @@ target_include_directories(test_routing_segments PRIVATE ${CMAKE_CURRENT_SOURCE_
 uavinspect_test(planning test_complete_law LIBS uavinspect_mission)
 uavinspect_test(transport test_memory_bus LIBS uavinspect_transport)
 uavinspect_test(mission test_mission LIBS uavinspect_mission nlohmann_json::nlohmann_json)
+uavinspect_test(mission test_partial_results LIBS uavinspect_mission nlohmann_json::nlohmann_json)
 # The process logic without DDS: AgentNode and WorldCore over the in-memory bus.
 uavinspect_test(nodes test_agent_node LIBS uavinspect_mission)
 # What the launcher adds to runtime.json (no DDS in the library itself).

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "uavinspect/process/signals.hpp"
 #include "uavinspect/recorder/results.hpp"
 
 namespace uavinspect::worldsim {
@@ -34,6 +35,11 @@ WorldApp::~WorldApp() = default;
 void WorldApp::stop() {
   stop_.store(true);
   wake_.notify();
+}
+
+void WorldApp::stop(int signal) {
+  signal_.store(signal);
+  stop();
 }
 
 int WorldApp::run() {
@@ -141,18 +147,27 @@ void WorldApp::await_tick(std::int64_t& overruns) {
 
 std::string WorldApp::run_clock(std::int64_t& overruns) {
   const bool lockstep = opt_.world.mode == runtime::ClockMode::kLockstep;
+  const auto stopped = [this] {
+    return "stopped by a signal at step " + std::to_string(core_->step());
+  };
   for (;;) {
-    if (stop_.load()) return "stopped by a signal at step " + std::to_string(core_->step());
     if (core_->begin_step()) return "";
+    // Step k ends the run as the time limit would (ground truth up to k), then the results.
+    if (stop_.load()) return stopped();
     publish_states();
     publish_status(Phase::kRunning, "", false);
     if (lockstep) {
       await_commands();
-      if (stop_.load()) continue;
+      if (stop_.load()) return stopped();
     } else {
       await_tick(overruns);
     }
     if (core_->end_step()) return "";
+    RunInfo info;
+    info.runner = lockstep ? "distributed-lockstep" : "distributed-realtime";
+    info.wall_seconds = seconds_since(t0_);
+    partial_->maybe_write(
+        *world_, [this] { return core_->snapshot(); }, info);
   }
 }
 
@@ -196,6 +211,8 @@ int WorldApp::run_checked() {
   started_ = true;
   link_->start();
   t0_ = Clock::now();
+  partial_ = std::make_unique<PartialResults>(opt_.out_dir, opt_.flush_period,
+                                              [this] { return seconds_since(t0_); });
   std::int64_t overruns = 0;
   if (error.empty()) error = run_clock(overruns);
   const double wall = seconds_since(t0_);
@@ -206,6 +223,7 @@ int WorldApp::run_checked() {
   info.runner = lockstep ? "distributed-lockstep" : "distributed-realtime";
   info.wall_seconds = wall;
   info.error = error.empty() ? core_->alive_count() == 0 ? "every agent died" : "" : error;
+  if (signal_.load() != 0) info.ended = runtime::ended_by_signal(signal_.load());
   write_results(opt_.out_dir, *world_, r, info);
   write_runtime_json(r, wall, overruns);
   const Phase phase = !error.empty() ? Phase::kAborted

@@ -10,6 +10,7 @@
 #include "uavinspect/dds/participant.hpp"
 #include "uavinspect/dds/process.hpp"
 #include "uavinspect/dds/world_link.hpp"
+#include "uavinspect/recorder/partial_results.hpp"
 #include "uavinspect/world_core/world_core.hpp"
 
 namespace uavinspect::worldsim {
@@ -24,6 +25,7 @@ struct WorldAppOptions {
   double step_timeout = 10.0;           ///< [s] wall: lock-step wait for one step's commands
   double startup_timeout = 60.0;        ///< [s] wall: waiting for the agents to be ready
   double status_period = 0.1;           ///< [s] wall: status and clock publication period
+  double flush_period = 10.0;           ///< [s] wall: partial results while running; 0: none
 };
 
 enum ExitCode : int {
@@ -40,6 +42,8 @@ class WorldApp {
   ~WorldApp();
   int run();
   void stop();
+  /// stop() after `signal` (SIGINT, SIGTERM): summary.json "ended" names it.
+  void stop(int signal);
 
  private:
   int run_checked();
@@ -64,6 +68,8 @@ class WorldApp {
   std::unique_ptr<runtime::Participant> participant_;
   std::unique_ptr<runtime::DdsWorldLink> link_;
   std::atomic<bool> stop_{false};
+  std::atomic<int> signal_{0};
+  std::unique_ptr<PartialResults> partial_;
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_status_ =
       std::chrono::steady_clock::now() - std::chrono::hours(1);

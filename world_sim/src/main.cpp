@@ -29,6 +29,11 @@ int main(int argc, char** argv) {
   app.add_option("--stall-window", o.world.mission.stall_window,
                  "stop when nothing new was inspected for this long and every UAV is slow [s]; 0 = never")
       ->capture_default_str()->check(uavinspect::process::non_negative_number());
+  app.add_option("--flush-period", o.flush_period,
+                 "write the results directory every this many wall seconds while running; 0 = only "
+                 "at the end")
+      ->capture_default_str()
+      ->check(uavinspect::process::non_negative_number());
   app.add_option("--dynamics", dynamics, "double-integrator (eq. 6) or quadrotor (eqs. 1-5)")
       ->capture_default_str()->check(CLI::IsMember({"double-integrator", "quadrotor"}));
   app.add_option("--mass", o.world.quadrotor.mass, "quadrotor mass [kg]")->capture_default_str();

@@ -29,7 +29,7 @@ void observe(std::int64_t k, const std::vector<agent::AgentDriver>& agents,
 
 InProcessRun run_in_process(const std::shared_ptr<const Scenario>& scenario,
                             const MissionOptions& options, const InProcessNetwork& network,
-                            const StepObserver& observer) {
+                            const StepObserver& observer, const RunControl& control) {
   const int n = scenario->config.uav_count;
   runtime::MemoryBus bus(n, network.faults);
   worldsim::WorldOptions wo;
@@ -51,10 +51,13 @@ InProcessRun run_in_process(const std::shared_ptr<const Scenario>& scenario,
 
   const bool lockstep = network.mode == runtime::ClockMode::kLockstep;
   runtime::WorldInbox inbox;
+  int stopped = 0;
   for (;;) {
     k = world.step();
     bus.set_step(k);
     if (world.begin_step()) break;
+    // Stopped from outside: step k ends the run, as the time limit would end it.
+    if (control.stop != nullptr && (stopped = control.stop->load()) != 0) break;
     for (const runtime::StateMsg& s : world.states()) bus.world().send(s);
     for (int round = 0; round < network.max_rounds; ++round) {
       for (agent::AgentDriver& a : agents) a.pump();
@@ -73,9 +76,11 @@ InProcessRun run_in_process(const std::shared_ptr<const Scenario>& scenario,
     }
     if (observer) observe(k, agents, observer);
     if (world.end_step()) break;
+    if (control.after_step) control.after_step(world);
   }
   InProcessRun run;
   run.result = world.finish();
+  run.stopped = stopped;
   for (const agent::AgentDriver& a : agents) run.agents.push_back(a.node().counters());
   run.bus = bus.counters();
   return run;

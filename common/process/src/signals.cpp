@@ -38,6 +38,12 @@ SignalWatcher::~SignalWatcher() {
   thread_.join();
 }
 
+const char* ended_by_signal(int signal) {
+  if (signal == SIGINT) return "interrupted";
+  if (signal == SIGTERM) return "terminated";
+  return "signal";
+}
+
 void Wakeup::notify() {
   {
     std::lock_guard<std::mutex> lock(m_);

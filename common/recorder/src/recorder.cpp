@@ -163,10 +163,16 @@ MissionResult MissionRecorder::finish() {
   }
   r_.completeness = truth_.fraction();
   r_.complete = truth_.complete();
+  r_.aborted = !aborted_.empty();
   r_.mission_time = -1.0;
   for (double tt : r_.target_time) r_.mission_time = std::max(r_.mission_time, tt);
   r_.stalled = !r_.complete && opt_.stall_window > 0 && r_.end_time - last_new_ >= opt_.stall_window;
   return r_;
+}
+
+MissionResult MissionRecorder::snapshot() const {
+  MissionRecorder copy(*this);
+  return copy.finish();
 }
 
 }  // namespace uavinspect

@@ -86,6 +86,12 @@ std::string cells_series_json(const Scenario& world, const MissionResult& r) {
   return j.dump() + "\n";
 }
 
+std::string ended_by(const MissionResult& r, const RunInfo& info) {
+  if (!info.ended.empty()) return info.ended;
+  if (r.complete || r.stalled || r.diverged) return "";
+  return r.aborted ? "agents_dead" : "time_limit";
+}
+
 std::string summary_json(const Scenario& world, const MissionResult& r, const RunInfo& info) {
   const ScenarioConfig& c = world.config;
   const SafetyReport& s = r.safety;
@@ -161,6 +167,7 @@ std::string summary_json(const Scenario& world, const MissionResult& r, const Ru
         {"peak_rss_mib_at_end", static_cast<double>(info.peak_rss_kib_end) / 1024.0}};
   }
   if (!info.error.empty()) j["error"] = info.error;
+  if (const std::string ended = ended_by(r, info); !ended.empty()) j["ended"] = ended;
   return j.dump(2) + "\n";
 }
 
@@ -170,8 +177,6 @@ void write_results(const std::filesystem::path& dir, const Scenario& world, cons
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(dir.string() + ": cannot create results directory: " + ec.message());
   const int n = world.config.uav_count;
-
-  write_atomically(dir / "summary.json", summary_json(world, r, info));
 
   std::ostringstream ts;
   ts << "t,completeness,H";
@@ -250,6 +255,7 @@ void write_results(const std::filesystem::path& dir, const Scenario& world, cons
     off << fmt(v.x()) << ' ' << fmt(v.y()) << ' ' << fmt(v.z()) << '\n';
   for (const auto& f : world.mesh.faces) off << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
   write_atomically(dir / "object.off", off.str());
+  write_atomically(dir / "summary.json", summary_json(world, r, info));
 }
 
 }  // namespace uavinspect

@@ -152,8 +152,11 @@ bool WorldCore::end_step() {
   return stop;
 }
 
-MissionResult WorldCore::finish() {
-  MissionResult r = rec_.finish();
+MissionResult WorldCore::finish() { return with_counters(rec_.finish()); }
+
+MissionResult WorldCore::snapshot() const { return with_counters(rec_.snapshot()); }
+
+MissionResult WorldCore::with_counters(MissionResult r) const {
   r.radius_misses = radius_misses_;
   r.positions_delivered = positions_;
   r.bitsets_delivered = bitsets_;

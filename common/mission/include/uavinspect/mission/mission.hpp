@@ -3,6 +3,7 @@
 /// exactly the logic of the distributed processes, stepped in one process in a fixed order over
 /// the in-memory bus (transport/memory_bus.hpp) instead of Fast DDS. Deterministic: the same
 /// Scenario and options give a bit-identical result, also with a seeded fault model.
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -40,17 +41,27 @@ struct InProcessNetwork {
 using StepObserver = std::function<void(std::int64_t k, const std::vector<AgentInput>& inputs,
                                         const std::vector<AgentOutput>& outputs)>;
 
+/// Control of a run from outside (uavinspect-sim: signals and partial results).
+struct RunControl {
+  /// Read at the start of every step k, after the ground truth up to k: non-zero ends the run
+  /// at k, as the time limit would (the result's end_time is k dt).
+  const std::atomic<int>* stop = nullptr;
+  /// Called after every step with the world (e.g. to write partial results).
+  std::function<void(const worldsim::WorldCore&)> after_step;
+};
+
 /// A whole in-process run: the mission result, and what each agent's node and the bus counted.
 struct InProcessRun {
   MissionResult result;
   std::vector<agent::NodeCounters> agents;
   runtime::BusCounters bus;
+  int stopped = 0;  ///< RunControl::stop's value that ended the run; 0: it ended by itself
 };
 
 InProcessRun run_in_process(const std::shared_ptr<const Scenario>& scenario,
                             const MissionOptions& options = {},
-                            const InProcessNetwork& network = {},
-                            const StepObserver& observer = {});
+                            const InProcessNetwork& network = {}, const StepObserver& observer = {},
+                            const RunControl& control = {});
 
 /// The mission over the ideal in-process network (the reference run).
 MissionResult run_mission(const std::shared_ptr<const Scenario>& scenario,

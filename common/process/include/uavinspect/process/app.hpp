@@ -32,21 +32,31 @@ CLI::Validator non_negative_number();
 /// own codes, 104-109, are not the documented ones).
 std::optional<int> parse(CLI::App& app, int argc, char** argv, const std::string& prog);
 
+/// Stops `app`, telling it the signal when it has a stop(int).
+template <class App>
+void stop_app(App& app, int signal) {
+  if constexpr (requires { app.stop(signal); }) {
+    app.stop(signal);
+  } else {
+    app.stop();
+  }
+}
+
 /// Runs an application: `App(options)` is made after the signal thread exists (so every later
-/// thread, Fast DDS's included, inherits the blocked mask), a SIGINT or SIGTERM calls its stop(),
-/// and run()'s value is the exit code (128 + the signal after one). InputError exits 2 and any
-/// other exception 1, each with one line in the log.
+/// thread, Fast DDS's included, inherits the blocked mask), a SIGINT or SIGTERM calls its
+/// stop(signal) or stop(), and run()'s value is the exit code (128 + the signal after one).
+/// InputError exits 2 and any other exception 1, each with one line in the log.
 template <class App, class Options>
 int run_app(const Options& options) {
   std::unique_ptr<App> a;
   std::atomic<App*> running{nullptr};  // what the signal thread may stop
-  runtime::SignalWatcher signals([&running](int) {
-    if (auto* p = running.load()) p->stop();
+  runtime::SignalWatcher signals([&running](int sig) {
+    if (auto* p = running.load()) stop_app(*p, sig);
   });
   try {
     a = std::make_unique<App>(options);
     running.store(a.get());
-    if (signals.received() != 0) a->stop();  // a signal during start-up
+    if (signals.received() != 0) stop_app(*a, signals.received());  // a signal during start-up
     const int rc = a->run();
     running.store(nullptr);
     if (signals.received() != 0) return 128 + signals.received();

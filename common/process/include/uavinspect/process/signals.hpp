@@ -32,6 +32,10 @@ class SignalWatcher {
   std::thread thread_;
 };
 
+/// How a run stopped by `signal` ended, as summary.json's "ended" says it: "interrupted"
+/// (SIGINT), "terminated" (SIGTERM), "signal" otherwise.
+const char* ended_by_signal(int signal);
+
 /// A counter with a condition variable: DDS listeners notify(), the main loop waits.
 class Wakeup {
  public:

@@ -65,6 +65,7 @@ struct MissionResult {
   /// target's projection by chance after the reachable ones are done.
   double reachable_mission_time = -1.0;
   bool diverged = false;         ///< a state became non-finite or left Q by more than |Q|
+  bool aborted = false;          ///< stopped for an outside reason (MissionRecorder::abort)
   std::vector<double> target_time;  ///< [s] ground-truth first inspection time; -1 never
   std::vector<int> target_by;       ///< UAV that first inspected it; -1 never
   std::vector<double> path_length;  ///< [m] per UAV
@@ -97,6 +98,8 @@ class MissionRecorder {
   [[nodiscard]] std::int64_t max_steps() const { return max_steps_; }
   [[nodiscard]] const std::string& abort_reason() const { return aborted_; }
   MissionResult finish();
+  /// What finish() would return now, leaving the recorder as it is (partial results).
+  [[nodiscard]] MissionResult snapshot() const;
   MissionResult& result() { return r_; }
   /// Every reachable target inspected (false without a routing graph).
   [[nodiscard]] bool reachable_done() const;

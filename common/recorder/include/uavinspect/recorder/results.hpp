@@ -34,10 +34,20 @@ struct RunInfo {
   /// "wall_setup" (machine-dependent, like wall_time_s) when `setup` is not empty.
   std::vector<StageTime> setup;
   long peak_rss_kib_setup = 0, peak_rss_kib_end = 0;
+  /// How the run ended when the mission's own stop rules did not end it: "interrupted"
+  /// (SIGINT), "terminated" (SIGTERM), "running" (a snapshot written while the run goes),
+  /// "error". Empty: summary.json's "ended" follows from the result (ended_by()).
+  std::string ended;
 };
 
+/// summary.json's "ended": `info.ended` when set; otherwise "agents_dead" when every agent died,
+/// "time_limit" when the run reached the time limit, and "" (the key is left out, so a normal
+/// run's summary is unchanged) when "complete", "stalled" or "diverged" already says it.
+std::string ended_by(const MissionResult& r, const RunInfo& info);
+
 /// Writes every file of the results directory (created if missing). Each file is written to a
-/// temporary name and renamed, so a reader never sees half a file. Throws InputError when the
+/// temporary name and renamed, so a reader never sees half a file; summary.json comes last, so
+/// the other files are those of the run it describes once it is there. Throws InputError when the
 /// directory cannot be written.
 void write_results(const std::filesystem::path& dir, const Scenario& world, const MissionResult& r,
                    const RunInfo& info);

@@ -59,6 +59,8 @@ class WorldCore {
   bool end_step();
   /// The result (MissionRecorder::finish() plus the agents' message counters).
   MissionResult finish();
+  /// What finish() would return now, the run going on (partial results).
+  [[nodiscard]] MissionResult snapshot() const;
 
   [[nodiscard]] std::int64_t step() const { return k_; }
   [[nodiscard]] double time() const { return static_cast<double>(k_) * world_->config.dt; }
@@ -76,6 +78,7 @@ class WorldCore {
 
  private:
   [[nodiscard]] KinematicState kinematic(std::size_t i) const;
+  [[nodiscard]] MissionResult with_counters(MissionResult r) const;
 
   std::shared_ptr<const Scenario> world_;
   WorldOptions opt_;
