@@ -356,9 +356,9 @@ class Parser {
   // --- sections ------------------------------------------------------------------------------
 
   void parse_object(const YAML::Node& n, ObjectConfig& o) const {
-    const Section s(
-        source_, n, "object",
-        {"builtin", "mesh", "point_cloud", "scale", "offset", "center_in_region", "max_points"});
+    const Section s(source_, n, "object",
+                    {"builtin", "mesh", "point_cloud", "scale", "offset", "center_in_region",
+                     "max_points", "rotate", "sensor_side", "reference_mesh"});
     std::vector<std::string> given;
     for (const char* k : {"builtin", "mesh", "point_cloud"}) {
       if (s.find(k) != nullptr) given.emplace_back(k);
@@ -389,6 +389,53 @@ class Parser {
     if (const auto* v = s.find("max_points")) {
       o.max_points = integer<std::size_t>(*v, s.path("max_points"), kMinMaxPoints, kMaxMaxPoints);
     }
+    parse_object_frame(s, o);
+  }
+
+  // object.rotate, object.sensor_side, object.reference_mesh.
+  void parse_object_frame(const Section& s, ObjectConfig& o) const {
+    if (const auto* v = s.find("rotate")) o.rotate = rotation(*v, s.path("rotate"));
+    if (const auto* v = s.find("sensor_side")) {
+      const std::string side = text(*v, s.path("sensor_side"));
+      if (side != "any" && side != "above") {
+        fail(source_, s.path("sensor_side"), side,
+             "one of any, above (above: an airborne scan, seen from above)");
+      }
+      o.sensor_side = side == "above" ? SensorSide::kAbove : SensorSide::kAny;
+    }
+    if (const auto* v = s.find("reference_mesh")) {
+      o.reference_mesh =
+          existing_file(*v, s.path("reference_mesh"), "mesh", {".off", ".obj", ".ply", ".stl"});
+    }
+  }
+
+  ObjectRotation rotation(const YAML::Node& n, const std::string& key) const {
+    const Section r(source_, n, key, {"up", "axis", "angle_deg"});
+    const auto* up = r.find("up");
+    const auto* axis = r.find("axis");
+    const auto* angle = r.find("angle_deg");
+    const std::string forms =
+        r.path("up") + " or " + r.path("axis") + " with " + r.path("angle_deg");
+    ObjectRotation out;
+    if (up != nullptr) {
+      if (axis != nullptr || angle != nullptr)
+        fail(source_, key, render(n), "either " + forms + ", not both");
+      out.up = text(*up, r.path("up"));
+      const std::array<std::string_view, 6> axes{"x", "-x", "y", "-y", "z", "-z"};
+      if (std::find(axes.begin(), axes.end(), out.up) == axes.end()) {
+        fail(source_, r.path("up"), out.up,
+             "one of x, -x, y, -y, z, -z (the file's axis that points up)");
+      }
+      return out;
+    }
+    if (axis == nullptr || angle == nullptr) fail(source_, key, render(n), forms);
+    out.axis = vec3(*axis, r.path("axis"));
+    if (out.axis.squaredNorm() == 0.0) {
+      fail(source_, r.path("axis"), render(*axis),
+           "a rotation axis [x, y, z] other than [0, 0, 0]");
+    }
+    real(r, "angle_deg", kAny, out.angle_deg);
+    return out;
   }
 
   void parse_uavs(const YAML::Node* n, ScenarioConfig& c) const {

@@ -32,6 +32,24 @@ void line(std::ostringstream& os, const std::string& text, const std::string& co
   os << '\n';
 }
 
+/// object.rotate, object.sensor_side, object.reference_mesh: written only when set, so that the
+/// default text (config/paper-5.yaml) stays as it was before they existed.
+void object_frame_lines(std::ostringstream& os, const ObjectConfig& o) {
+  const ObjectRotation& rot = o.rotate;
+  if (!rot.up.empty()) {
+    line(os, "  rotate: {up: " + quoted(rot.up) + "}", "the file's axis that points up");
+  } else if (!rot.identity()) {
+    line(os, "  rotate: {axis: " + fmt(rot.axis) + ", angle_deg: " + fmt_real(rot.angle_deg) + "}",
+         "about the origin, before scale");
+  }
+  if (o.sensor_side == SensorSide::kAbove) {
+    line(os, "  sensor_side: above", "an airborne scan");
+  }
+  if (!o.reference_mesh.empty()) {
+    line(os, "  reference_mesh: " + quoted(o.reference_mesh.string()),
+         "the mesh the scan was taken of");
+  }
+}
 
 }  // namespace
 
@@ -63,6 +81,7 @@ std::string to_yaml(const ScenarioConfig& c) {
        "x-y centre to Q's centre, base on Q's floor");
   line(os, "  max_points: " + std::to_string(c.object.max_points),
        "point clouds: subsample beyond this");
+  object_frame_lines(os, c.object);
   line(os, "targets:");
   line(os, "  projection_offset: " + fmt_real(c.projection_offset),
        "[m] qbar = q + offset n (Sec. V-B)");

@@ -5,6 +5,27 @@
 
 namespace uavinspect {
 
+namespace {
+
+// Clearance and "inside" of p against the reference mesh (SafetyReport::reference).
+void update_reference_safety(const SurfaceDistance& reference, const Vec3& p, double margin,
+                             SafetyReport& r) {
+  if (!r.reference) r.reference.emplace();
+  SafetyReport::Reference& ref = *r.reference;
+  const double clearance = reference.distance(p);
+  const bool inside = reference.inside(p);
+  if (inside) {
+    ref.entered_object = true;
+    ref.max_penetration = std::max(ref.max_penetration, clearance);
+    ++ref.samples_inside;
+  }
+  const double signed_clearance = inside ? -clearance : clearance;
+  ref.min_clearance = std::min(ref.min_clearance, signed_clearance);
+  if (signed_clearance < margin) ++ref.clearance_violations;
+}
+
+}  // namespace
+
 void update_safety(const Scenario& world, const std::vector<Vec3>& positions,
                    const std::vector<Vec3>& velocities, const std::vector<Vec3>& inputs,
                    SafetyReport& r) {
@@ -21,6 +42,7 @@ void update_safety(const Scenario& world, const std::vector<Vec3>& positions,
     const double signed_clearance = inside ? -clearance : clearance;
     r.min_clearance = std::min(r.min_clearance, signed_clearance);
     if (signed_clearance < c.clearance_margin) ++r.clearance_violations;
+    if (world.reference) update_reference_safety(*world.reference, p, c.clearance_margin, r);
     const double speed = velocities[i].norm();
     r.peak_speed = std::max(r.peak_speed, speed);
     if (speed > c.v_max * (1 + 1e-9)) ++r.speed_violations;

@@ -64,6 +64,23 @@ json cells_frame(const Box& region, const StepRecord& row, std::size_t k) {
   return {{"t", row.t}, {"row", k}, {"cells", cells}};
 }
 
+/// summary.json "reference": safety and normals against object.reference_mesh.
+json reference_json(const Scenario& world, const SafetyReport& s) {
+  json j;
+  j["mesh"] = world.config.object.reference_mesh.string();
+  const SafetyReport::Reference ref = s.reference.value_or(SafetyReport::Reference{});
+  j["min_surface_distance_m"] = finite_or(ref.min_clearance, 0.0);
+  j["entered_object"] = ref.entered_object;
+  j["max_penetration_m"] = ref.max_penetration;
+  j["clearance_violations"] = ref.clearance_violations;
+  j["samples_inside"] = ref.samples_inside;
+  if (world.normals_reference) {
+    j["target_normals_inward"] = world.normals_reference->inward;
+    j["projected_targets_inside"] = world.normals_reference->projected_inside;
+  }
+  return j;
+}
+
 }  // namespace
 
 std::string cells_series_json(const Scenario& world, const MissionResult& r) {
@@ -135,6 +152,7 @@ std::string summary_json(const Scenario& world, const MissionResult& r, const Ru
   j["violations"] = {{"clearance", s.clearance_violations}, {"separation", s.separation_violations},
                      {"speed", s.speed_violations},         {"accel", s.accel_violations},
                      {"region", s.region_violations},       {"any", s.any_violation()}};
+  if (world.reference_mesh) j["reference"] = reference_json(world, s);
   j["limits"] = {{"clearance_margin_m", c.clearance_margin},
                  {"separation_m", c.separation},
                  {"v_max_mps", c.v_max},

@@ -1,9 +1,10 @@
 #include "uavinspect/scenario/scenario.hpp"
 
+#include <cstdio>
 #include <string>
 
-#include "uavinspect/planning/complete_law.hpp"
 #include "uavinspect/paper/inspection.hpp"
+#include "uavinspect/planning/complete_law.hpp"
 
 namespace uavinspect {
 namespace {
@@ -25,14 +26,48 @@ std::string mesh_counts(const SurfaceMesh& m, const MeshReport& r) {
          (r.reoriented ? ", reoriented" : "") + (r.closed ? ", closed)" : ", open)");
 }
 
+/// The independent check of the target normals (orientation.hpp), against the object and, when
+/// given, the reference mesh (whose surface index it builds).
+void check_scenario_normals(Scenario& w) {
+  const double probe = normals_probe(w.mesh);
+  w.normals = check_normals(w.targets, w.projected, *w.surface, probe);
+  if (w.reference_mesh) {
+    w.reference = std::make_unique<SurfaceDistance>(*w.reference_mesh);
+    w.normals_reference = check_normals(w.targets, w.projected, *w.reference, probe);
+  }
+}
+
+std::string normals_counts(const Scenario& w) {
+  const auto line = [](const NormalsCheck& c) {
+    return std::to_string(c.inward) + " of " + std::to_string(c.targets) +
+           " target normals point into the solid, " + std::to_string(c.projected_inside) +
+           " projected targets inside it";
+  };
+  char probe[32];
+  std::snprintf(probe, sizeof probe, "%.3g", w.normals.probe);
+  std::string s = line(w.normals) + " (probe " + probe + " m)";
+  if (w.normals_reference) s += "; against the reference mesh: " + line(*w.normals_reference);
+  return s;
+}
+
 }  // namespace
 
 std::shared_ptr<const Scenario> Scenario::build(const ScenarioConfig& config, SetupProgress* progress) {
   auto w = std::make_shared<Scenario>();
   w->config = config;
   stage(
-      progress, "load and repair", [&] { w->mesh = load_object(config, &w->mesh_report); },
-      [&] { return mesh_counts(w->mesh, w->mesh_report); });
+      progress, "load and repair",
+      [&] {
+        LoadedObject o = load_placed_object(config);
+        w->mesh = std::move(o.mesh);
+        w->mesh_report = std::move(o.report);
+        w->orientation = std::move(o.orientation);
+        w->reference_mesh = std::move(o.reference);
+      },
+      [&] {
+        return mesh_counts(w->mesh, w->mesh_report) +
+               (w->orientation.pieces.empty() ? "" : "; " + w->orientation.summary());
+      });
   stage(
       progress, "targets",
       [&] {
@@ -43,6 +78,9 @@ std::shared_ptr<const Scenario> Scenario::build(const ScenarioConfig& config, Se
   stage(
       progress, "surface index", [&] { w->surface = std::make_unique<SurfaceDistance>(w->mesh); },
       [&] { return std::to_string(w->mesh.faces.size()) + " triangles"; });
+  stage(
+      progress, "normals check", [&] { check_scenario_normals(*w); },
+      [&] { return normals_counts(*w); });
   w->starts = resolve_start_positions(config, *w->surface);
   w->inspection_radius = inspection_distance(config.inspection_rule, config.inspection_r);
   if (uses_goal_layer(config.law)) {

@@ -19,6 +19,23 @@ inline constexpr int kMaxUavs = 256;
 
 enum class ObjectKind { kBuiltin, kMesh, kPointCloud };
 
+/// object.rotate (docs/config.md): the file's frame turned into Q's, about the origin, before
+/// scale. Either `up` names the file's axis that points up (it becomes +z), or `axis` and
+/// `angle_deg` give a rotation by the right-hand rule.
+struct ObjectRotation {
+  std::string up;             ///< "x", "-x", "y", "-y", "z", "-z"; empty: axis and angle
+  Vec3 axis = Vec3::UnitZ();  ///< not normalised; non-zero
+  double angle_deg = 0.0;     ///< [deg]
+  [[nodiscard]] bool identity() const { return up.empty() ? angle_deg == 0.0 : up == "z"; }
+};
+
+/// object.sensor_side: where the sensor of a scan was, which decides the side of each piece of
+/// the reconstruction that faces outward (docs/algorithm.md, "Orientation").
+enum class SensorSide {
+  kAny,    ///< seen from any direction that does not come through Q's floor
+  kAbove,  ///< an airborne scan: seen from above (upward directions only)
+};
+
 struct ObjectConfig {
   ObjectKind kind = ObjectKind::kBuiltin;
   std::string builtin = "paper-standin";  ///< only built-in so far
@@ -27,6 +44,11 @@ struct ObjectConfig {
   Vec3 offset = Vec3::Zero();             ///< [m], applied after scale
   bool center_in_region = false;          ///< place the scaled object's x-y centre at Q's centre, base on z=lo
   std::size_t max_points = 20000;         ///< point clouds: subsample before reconstruction
+  ObjectRotation rotate;                  ///< applied first, about the origin
+  SensorSide sensor_side = SensorSide::kAny;  ///< point clouds: orientation of the pieces
+  /// Optional: the mesh a scan was taken of, in the file's frame (transformed as the object):
+  /// safety and normals are also measured against it. Empty: none.
+  std::filesystem::path reference_mesh;
 };
 
 struct StartConfig {

@@ -5,6 +5,7 @@
 /// independently of what the agents believe.
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,16 @@ struct SafetyReport {
   bool left_region = false;        ///< any UAV outside Q
   std::int64_t clearance_violations = 0, separation_violations = 0, speed_violations = 0,
                accel_violations = 0, region_violations = 0;  ///< counts of (step, UAV) samples
+  /// The same against object.reference_mesh (the truth a scan was taken of), when there is one:
+  /// what a reconstruction error would have cost. Not counted in any_violation().
+  struct Reference {
+    double min_clearance = 1e300;  ///< [m], negative inside
+    bool entered_object = false;
+    double max_penetration = 0.0;           ///< [m]
+    std::int64_t clearance_violations = 0;  ///< (step, UAV) samples closer than the margin
+    std::int64_t samples_inside = 0;        ///< (step, UAV) samples inside it
+  };
+  std::optional<Reference> reference;
   [[nodiscard]] bool any_violation() const {
     return clearance_violations + separation_violations + speed_violations + accel_violations +
                region_violations >
