@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <string>
 
+#include "uavinspect/config/text.hpp"
 #include "uavinspect/paper/inspection.hpp"
 #include "uavinspect/planning/complete_law.hpp"
 
@@ -88,6 +89,9 @@ std::shared_ptr<const Scenario> Scenario::build(const ScenarioConfig& config, Se
                                                       routing_options(config, w->inspection_radius),
                                                       progress);
     if (config.law == LawVariant::kCentralisedTour) {
+      std::size_t reachable = 0;
+      for (std::size_t l = 0; l < w->targets.size(); ++l) reachable += w->routing->reachable(l);
+      check_tour_size(config, reachable, TourOptions{}.max_targets);
       stage(
           progress, "tour",
           [&] {
@@ -98,6 +102,20 @@ std::shared_ptr<const Scenario> Scenario::build(const ScenarioConfig& config, Se
     }
   }
   return w;
+}
+
+void check_tour_size(const ScenarioConfig& config, std::size_t reachable, std::size_t limit) {
+  if (reachable <= limit) return;
+  const std::string coarser =
+      config.object.kind == ObjectKind::kPointCloud
+          ? "a lower object.max_points (the cloud is thinned to it before reconstruction)"
+      : config.object.kind == ObjectKind::kMesh ? "a mesh with fewer faces"
+                                                : "a smaller object";
+  text::fail(config.source, "control.law", to_string(config.law),
+             "at most " + std::to_string(limit) +
+                 " reachable targets for the centralised tour baseline (it keeps an n x n table "
+                 "of path lengths); this object has " +
+                 std::to_string(reachable) + ". Use control.law: complete, or " + coarser);
 }
 
 PlanningView Scenario::planning_view() const {

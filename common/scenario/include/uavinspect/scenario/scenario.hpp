@@ -73,6 +73,11 @@ LoadedObject load_placed_object(const ScenarioConfig& config);
 /// object.rotate as a matrix (exact at multiples of 90 degrees): `up` turns that axis into +z
 /// by a quarter turn about x (y) or y (x), or a half turn about x (-z).
 Eigen::Matrix3d object_rotation(const ObjectRotation& rotation);
+/// The centralised-tour baseline plans over at most `limit` reachable targets: InputError
+/// "FILE: control.law: value 'centralised-tour': expected at most ..." with advice for the
+/// object's kind otherwise. Scenario::build checks it before planning the tour.
+void check_tour_size(const ScenarioConfig& config, std::size_t reachable, std::size_t limit);
+
 /// The start positions: the explicit list, checked, or a seeded random placement (deterministic
 /// for a seed, platform-independent). Every start must be inside Q, outside W, at least
 /// clearance_margin from the surface and start.min_separation from the others; InputError names
