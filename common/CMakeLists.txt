@@ -36,7 +36,7 @@ uavinspect_component(density SOURCES density.cpp density_analytic.cpp density_cu
 # object_model.hpp.
 uavinspect_component(object
   SOURCES object_model.cpp cgal_mesh_io.cpp cgal_reconstruction.cpp cgal_surface_distance.cpp
-          winding_tree.cpp
+          winding_tree.cpp orientation.cpp
   DEPS uavinspect_geometry PRIVATE_DEPS CGAL::CGAL)
 # The scenario schema: strict YAML in, YAML out.
 uavinspect_component(config SOURCES config.cpp config_writer.cpp text.cpp
@@ -57,7 +57,7 @@ uavinspect_component(agent SOURCES agent_core.cpp
 # The transport seam: what agents and the world send and receive, and the in-memory bus.
 uavinspect_component(transport SOURCES memory_bus.cpp fault_model.cpp DEPS uavinspect_agent)
 # Ground truth, safety figures, stop rules and the results files every runner writes.
-uavinspect_component(recorder SOURCES recorder.cpp results.cpp
+uavinspect_component(recorder SOURCES recorder.cpp results.cpp partial_results.cpp
   DEPS uavinspect_transport PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # The agent process's logic without DDS (the node and its driver over the seam).
 uavinspect_component(agent_node SOURCES agent_node.cpp agent_driver.cpp plausibility.cpp

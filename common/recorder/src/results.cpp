@@ -162,6 +162,23 @@ std::string object_off(const Scenario& world) {
   return off.str();
 }
 
+/// summary.json "reference": safety and normals against object.reference_mesh.
+json reference_json(const Scenario& world, const SafetyReport& s) {
+  json j;
+  j["mesh"] = world.config.object.reference_mesh.string();
+  const SafetyReport::Reference ref = s.reference.value_or(SafetyReport::Reference{});
+  j["min_surface_distance_m"] = finite_or(ref.min_clearance, 0.0);
+  j["entered_object"] = ref.entered_object;
+  j["max_penetration_m"] = ref.max_penetration;
+  j["clearance_violations"] = ref.clearance_violations;
+  j["samples_inside"] = ref.samples_inside;
+  if (world.normals_reference) {
+    j["target_normals_inward"] = world.normals_reference->inward;
+    j["projected_targets_inside"] = world.normals_reference->projected_inside;
+  }
+  return j;
+}
+
 }  // namespace
 
 std::string cells_series_json(const Scenario& world, const MissionResult& r) {
@@ -186,6 +203,12 @@ std::string cells_series_json(const Scenario& world, const MissionResult& r) {
 
 std::string cells_json(const Box& region, const std::vector<Vec3>& positions) {
   return cells_of(region, positions).dump();
+}
+
+std::string ended_by(const MissionResult& r, const RunInfo& info) {
+  if (!info.ended.empty()) return info.ended;
+  if (r.complete || r.stalled || r.diverged) return "";
+  return r.aborted ? "agents_dead" : "time_limit";
 }
 
 std::string summary_json(const Scenario& world, const MissionResult& r, const RunInfo& info) {
@@ -231,6 +254,7 @@ std::string summary_json(const Scenario& world, const MissionResult& r, const Ru
   j["violations"] = {{"clearance", s.clearance_violations}, {"separation", s.separation_violations},
                      {"speed", s.speed_violations},         {"accel", s.accel_violations},
                      {"region", s.region_violations},       {"any", s.any_violation()}};
+  if (world.reference_mesh) j["reference"] = reference_json(world, s);
   j["limits"] = {{"clearance_margin_m", c.clearance_margin},
                  {"separation_m", c.separation},
                  {"v_max_mps", c.v_max},
@@ -263,6 +287,7 @@ std::string summary_json(const Scenario& world, const MissionResult& r, const Ru
         {"peak_rss_mib_at_end", static_cast<double>(info.peak_rss_kib_end) / 1024.0}};
   }
   if (!info.error.empty()) j["error"] = info.error;
+  if (const std::string ended = ended_by(r, info); !ended.empty()) j["ended"] = ended;
   return j.dump(2) + "\n";
 }
 
@@ -271,13 +296,14 @@ void write_results(const std::filesystem::path& dir, const Scenario& world, cons
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(dir.string() + ": cannot create results directory: " + ec.message());
-  write_atomically(dir / "summary.json", summary_json(world, r, info));
   write_atomically(dir / "timeseries.csv", timeseries_csv(world, r));
   write_atomically(dir / "targets.csv", targets_csv(world, r));
   write_atomically(dir / "facets.csv", facets_csv(world, r));
   write_atomically(dir / "cells_t0.json", cells_t0_json(world, r));
   write_atomically(dir / "cells_series.json", cells_series_json(world, r));
   write_atomically(dir / "object.off", object_off(world));
+  // Last: a summary.json names a complete directory (a reader may poll for it).
+  write_atomically(dir / "summary.json", summary_json(world, r, info));
 }
 
 }  // namespace uavinspect

@@ -5,6 +5,7 @@
 /// independently of what the agents believe.
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,16 @@ struct SafetyReport {
   bool left_region = false;        ///< any UAV outside Q
   std::int64_t clearance_violations = 0, separation_violations = 0, speed_violations = 0,
                accel_violations = 0, region_violations = 0;  ///< counts of (step, UAV) samples
+  /// The same against object.reference_mesh (the truth a scan was taken of), when there is one:
+  /// what a reconstruction error would have cost. Not counted in any_violation().
+  struct Reference {
+    double min_clearance = 1e300;  ///< [m], negative inside
+    bool entered_object = false;
+    double max_penetration = 0.0;           ///< [m]
+    std::int64_t clearance_violations = 0;  ///< (step, UAV) samples closer than the margin
+    std::int64_t samples_inside = 0;        ///< (step, UAV) samples inside it
+  };
+  std::optional<Reference> reference;
   [[nodiscard]] bool any_violation() const {
     return clearance_violations + separation_violations + speed_violations + accel_violations +
                region_violations >
@@ -65,6 +76,7 @@ struct MissionResult {
   /// target's projection by chance after the reachable ones are done.
   double reachable_mission_time = -1.0;
   bool diverged = false;         ///< a state became non-finite or left Q by more than |Q|
+  bool aborted = false;          ///< stopped for an outside reason (MissionRecorder::abort)
   std::vector<double> target_time;  ///< [s] ground-truth first inspection time; -1 never
   std::vector<int> target_by;       ///< UAV that first inspected it; -1 never
   std::vector<double> path_length;  ///< [m] per UAV
@@ -97,6 +109,8 @@ class MissionRecorder {
   [[nodiscard]] std::int64_t max_steps() const { return max_steps_; }
   [[nodiscard]] const std::string& abort_reason() const { return aborted_; }
   MissionResult finish();
+  /// What finish() would return now, leaving the recorder as it is (partial results).
+  [[nodiscard]] MissionResult snapshot() const;
   MissionResult& result() { return r_; }
   /// Every reachable target inspected (false without a routing graph).
   [[nodiscard]] bool reachable_done() const;
