@@ -29,6 +29,9 @@ using text::fail;
 using text::fmt;
 using text::index_key;
 
+constexpr double kMinDt = 1e-3;            ///< [s] smallest simulation.dt
+constexpr double kMaxTimeLimit = 86400.0;  ///< [s] largest simulation.time_limit: one day
+constexpr double kMaxSteps = 1e7;          ///< largest time_limit / dt
 constexpr std::size_t kMinMaxPoints = 4;
 constexpr std::size_t kMaxMaxPoints = 100'000'000;
 
@@ -235,11 +238,20 @@ class Parser {
     }
     if (const auto* n = top.find("simulation")) {
       const Section s(source_, *n, "simulation", {"dt", "time_limit"});
-      real(s, "dt", Range{0.0, 1.0, true, false}, c.dt);
-      real(s, "time_limit", kPositive, c.time_limit);
+      // Bounds no physical run crosses: a step of 1 ms (the quadrotor model's substep; a control
+      // step over a network is far coarser), a day of flight, and a step count whose series
+      // fits in memory.
+      real(s, "dt", Range{kMinDt, 1.0, false, false}, c.dt);
+      real(s, "time_limit", Range{0.0, kMaxTimeLimit, true, false}, c.time_limit);
       if (c.time_limit < c.dt) {
         fail(source_, s.path("time_limit"), fmt(c.time_limit),
              "a number >= simulation.dt (" + fmt(c.dt) + ")");
+      }
+      if (c.time_limit / c.dt > kMaxSteps) {
+        fail(source_, s.path("time_limit"), fmt(c.time_limit),
+             "a number <= " + fmt(kMaxSteps * c.dt) + " (at most " +
+                 std::to_string(static_cast<long long>(kMaxSteps)) +
+                 " steps of simulation.dt = " + fmt(c.dt) + ")");
       }
     }
     parse_uavs(top.find("uavs"), c);
