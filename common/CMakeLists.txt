@@ -51,12 +51,13 @@ uavinspect_component(scenario SOURCES scenario.cpp load_object.cpp start_positio
 uavinspect_component(agent SOURCES agent_core.cpp
   DEPS uavinspect_scenario uavinspect_density)
 # The transport seam: what agents and the world send and receive, and the in-memory bus.
-uavinspect_component(transport SOURCES memory_bus.cpp fault_model.cpp DEPS uavinspect_agent)
+uavinspect_component(transport SOURCES memory_bus.cpp fault_model.cpp sequence.cpp DEPS uavinspect_agent)
 # Ground truth, safety figures, stop rules and the results files every runner writes.
 uavinspect_component(recorder SOURCES recorder.cpp results.cpp
   DEPS uavinspect_transport PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # The agent process's logic without DDS (the node and its driver over the seam).
-uavinspect_component(agent_node SOURCES agent_node.cpp agent_driver.cpp DEPS uavinspect_transport)
+uavinspect_component(agent_node SOURCES agent_node.cpp agent_driver.cpp peer_watch.cpp
+  DEPS uavinspect_transport)
 # The world simulator's logic without DDS (dynamics, clock bookkeeping, the recorder).
 uavinspect_component(world_core SOURCES world_core.cpp DEPS uavinspect_recorder)
 # The in-process runner: the world core and the agent drivers over the in-memory bus.

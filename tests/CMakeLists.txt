@@ -33,6 +33,9 @@ uavinspect_test(planning test_routing LIBS uavinspect_scenario)
 uavinspect_test(planning test_complete_law LIBS uavinspect_mission)
 uavinspect_test(transport test_memory_bus LIBS uavinspect_transport)
 uavinspect_test(mission test_mission LIBS uavinspect_mission nlohmann_json::nlohmann_json)
+# The autopilot, the proximity sensor, lost peers, and missions with crashed, hung, restarted
+# agents, loss, delay and partitions over the in-memory bus.
+uavinspect_test(mission test_faults LIBS uavinspect_mission)
 # The process logic without DDS: AgentNode and WorldCore over the in-memory bus.
 uavinspect_test(nodes test_agent_node LIBS uavinspect_mission)
 # What the launcher adds to runtime.json (no DDS in the library itself).

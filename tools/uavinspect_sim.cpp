@@ -4,11 +4,46 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <string>
 
-#include "uavinspect/process/app.hpp"
 #include "uavinspect/mission/mission.hpp"
+#include "uavinspect/process/app.hpp"
 #include "uavinspect/recorder/results.hpp"
+
+namespace {
+
+// summary.json's "network" figures of a run with faults (docs/runtime.md, "Loss and delay"):
+// what the bus did, what the readers counted, what the autopilots did, deaths and rejoins.
+std::map<std::string, std::int64_t> fault_figures(const uavinspect::InProcessRun& run) {
+  using namespace uavinspect;
+  std::map<std::string, std::int64_t> f = {
+      {"sent", run.bus.sent},
+      {"delivered", run.bus.delivered},
+      {"dropped", run.bus.dropped},
+      {"partitioned", run.bus.partitioned},
+      {"duplicated", run.bus.duplicated},
+      {"dead_agents", static_cast<std::int64_t>(run.deaths.size())},
+      {"rejoined_agents", static_cast<std::int64_t>(run.rejoins.size())}};
+  runtime::LinkCounters links = runtime::total(run.command_links);
+  for (const agent::DriverCounters& d : run.drivers) {
+    links += runtime::total(d.positions);
+    links += runtime::total(d.bitsets);
+    links += d.states;
+  }
+  f["link_received"] = links.received;
+  f["link_gaps"] = links.gaps;
+  f["link_late"] = links.late;
+  for (const worldsim::AutopilotCounters& a : run.autopilot) {
+    f["autopilot_clamped"] += a.clamped;
+    f["autopilot_rejected"] += a.rejected;
+    f["autopilot_stale_steps"] += a.stale_steps;
+    f["autopilot_failsafe_steps"] += a.failsafe_steps;
+  }
+  return f;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace uavinspect;
@@ -33,6 +68,11 @@ int main(int argc, char** argv) {
                  "the newest command each step); auto: realtime when --faults is given")
       ->check(CLI::IsMember({"auto", "lockstep", "realtime"}))
       ->capture_default_str();
+  double sensing_radius = 50.0;
+  app.add_option("--sensing-radius", sensing_radius,
+                 "range of each UAV's proximity sensor [m]; 0 = none (docs/runtime.md)")
+      ->capture_default_str()
+      ->check(uavinspect::process::non_negative_number());
   app.add_flag("--print-default-config", print_default, "print the embedded default config and exit");
   if (const auto rc = process::parse(app, argc, argv, "uavinspect-sim")) return *rc;
   if (print_default) {
@@ -50,6 +90,7 @@ int main(int argc, char** argv) {
     InProcessNetwork net;
     RunInfo info;
     if (!faults_text.empty()) net.faults = runtime::parse_fault_model(faults_text, "--faults");
+    net.sensing_radius = sensing_radius;
     const bool realtime = clock == "realtime" || (clock == "auto" && !faults_text.empty());
     if (realtime) net.mode = runtime::ClockMode::kRealtime;
     if (realtime || !faults_text.empty()) {
@@ -61,11 +102,7 @@ int main(int argc, char** argv) {
     const InProcessRun run = run_in_process(world, opt, net);
     const MissionResult& r = run.result;
     info.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!info.network.empty()) {
-      info.network_counters = {{"sent", run.bus.sent},          {"delivered", run.bus.delivered},
-                               {"dropped", run.bus.dropped},    {"partitioned", run.bus.partitioned},
-                               {"duplicated", run.bus.duplicated}};
-    }
+    if (!info.network.empty()) info.network_counters = fault_figures(run);
     write_results(out_dir, *world, r, info);
     std::string reachable;
     if (r.reachable_targets >= 0 && r.reachable_targets < static_cast<std::int64_t>(r.target_time.size())) {

@@ -274,12 +274,16 @@ TEST(AgentNode, LockstepQueriesWhenTheRequestLeavesTheCertainBoxAndStepsOnTheRep
   ASSERT_TRUE(ans.has_value());
   EXPECT_FALSE(ans->inside);
   EXPECT_FALSE(ans->position.position.allFinite());  // nothing of it travels
-  ask.step = 40;  // never published
+  ask.step = 40;  // not published (this node was not stepping then, e.g. dead and back later):
+  ans = a.answer(ask);  // "not inside", which is true
+  ASSERT_TRUE(ans.has_value());
+  EXPECT_FALSE(ans->inside);
+  ask.step = -5;  // older than its record: no answer
   EXPECT_FALSE(a.answer(ask).has_value());
   ask.step = 1;
   ask.sender = 0;  // its own query
   EXPECT_FALSE(a.answer(ask).has_value());
-  EXPECT_EQ(a.counters().replies_sent, 2);
+  EXPECT_EQ(a.counters().replies_sent, 3);
 }
 
 // A query some peer never answers (it died after the world's last alive mask): the node steps

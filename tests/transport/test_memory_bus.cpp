@@ -8,6 +8,7 @@
 
 #include "test_support.hpp"
 #include "uavinspect/transport/memory_bus.hpp"
+#include "uavinspect/transport/sequence.hpp"
 
 namespace uavinspect::runtime {
 namespace {
@@ -252,6 +253,30 @@ TEST(FaultModelText, BadTextIsAnErrorNamingTheOptionAndTheValue) {
     const std::string msg = test::error_of([&] { parse_fault_model(bad, "--faults"); });
     EXPECT_EQ(msg.rfind(std::string("--faults: value '") + bad + "': expected ", 0), 0U) << msg;
   }
+}
+
+// Sequence numbers as a reader sees them: in order, a gap, a late sample filling it, a
+// duplicate, samples from before the first one seen, and gaps the box filter explains.
+TEST(SequenceTracker, CountsGapsLateSamplesAndDuplicatesExactly) {
+  runtime::SequenceTracker t;
+  runtime::LinkCounters c;
+  for (std::uint32_t s : {5u, 6u, 9u}) t.on(s, c);  // starts at 5; 7 and 8 missing
+  EXPECT_EQ(c.received, 3);
+  EXPECT_EQ(c.gaps, 2);
+  t.on(7, c);  // late, fills a gap
+  EXPECT_EQ(c.gaps, 1);
+  EXPECT_EQ(c.late, 1);
+  t.on(7, c);  // seen already
+  EXPECT_EQ(c.duplicates, 1);
+  t.on(3, c);  // written before the first one seen
+  t.on(4, c);
+  EXPECT_EQ(c.late, 3);
+  EXPECT_EQ(c.gaps, 1);
+  EXPECT_EQ(t.on(12, c), 2u);  // 10 and 11 skipped ...
+  t.filtered(2, c);            // ... by the writer's filter: not lost
+  EXPECT_EQ(c.gaps, 1);
+  EXPECT_EQ(c.filtered, 2);
+  EXPECT_EQ(c.received, 8);
 }
 
 }  // namespace

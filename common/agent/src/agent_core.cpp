@@ -55,6 +55,10 @@ void AgentCore::drop_neighbour(int id) {
   if (std::find(dropped_.begin(), dropped_.end(), id) == dropped_.end()) dropped_.push_back(id);
 }
 
+void AgentCore::readmit_neighbour(int id) {
+  dropped_.erase(std::remove(dropped_.begin(), dropped_.end(), id), dropped_.end());
+}
+
 AgentOutput AgentCore::step(const AgentInput& in) {
   const ScenarioConfig& c = world_->config;
   AgentOutput out;
@@ -155,7 +159,8 @@ Vec3 AgentCore::command(const AgentInput& in, AgentDiagnostics& d) {
   if (complete_) {
     peers_.clear();
     for (const PositionMsg& m : in.positions) peers_.push_back({m.sender, m.t, m.position});
-    const LawInput law_in{in.t, in.measured, peers_, d.cell, d.integrals.mass, d.centroid};
+    const LawInput law_in{in.t,       in.measured, peers_, d.cell, d.integrals.mass,
+                          d.centroid, in.sensed,   in.lost};
     const LawOutput o = complete_->command(law_in, bits_);
     d.attraction = o.attraction;
     d.repulsion = o.repulsion;

@@ -1,16 +1,55 @@
 #include "uavinspect/agent_node/agent_driver.hpp"
 
+#include <algorithm>
+
 namespace uavinspect::agent {
 
-AgentDriver::AgentDriver(std::shared_ptr<const Scenario> scenario, int id,
-                         runtime::AgentLink& link, BoxPolicy policy,
-                         std::function<double()> clock)
-    : id_(id), link_(link), node_(std::move(scenario), id, policy), clock_(std::move(clock)) {}
+AgentDriver::AgentDriver(std::shared_ptr<const Scenario> scenario, int id, runtime::AgentLink& link,
+                         BoxPolicy policy, std::function<double()> clock)
+    : id_(id),
+      link_(link),
+      travel_per_step_(scenario->config.v_max * scenario->config.dt),
+      node_(std::move(scenario), id, policy),
+      clock_(std::move(clock)) {}
 
-void AgentDriver::start() {
-  const PositionMsg announcement = node_.announce();
+void AgentDriver::start(bool rejoining) {
+  PositionMsg announcement = node_.announce();
   link_.set_position_box(node_.box());
+  if (rejoining) {
+    ask_to_rejoin();
+    return;
+  }
+  announcement.seq = ++position_seq_;
   link_.send(announcement);
+}
+
+void AgentDriver::ask_to_rejoin() {
+  runtime::AgentHello h;
+  h.sender = id_;
+  h.phase = runtime::AgentPhase::kRunning;
+  link_.send(h);
+  node_.rejoin();
+  pending_.clear();  // states of before the gap
+  ++counters_.rejoin_requests;
+}
+
+void AgentDriver::count_position(const PositionMsg& m) {
+  auto& tracker = position_in_[m.sender];
+  const std::uint32_t skipped = tracker.on(m.seq, counters_.positions[m.sender]);
+  auto& last = position_last_[m.sender];
+  if (skipped > 0 && last.seq != 0) {
+    // The skipped samples were written between `last` and `m`; the peer moved at most v_max
+    // per step, so if both lie that far inside the box certainly in force, none was filtered.
+    const double reach =
+        travel_per_step_ * static_cast<double>(std::max<std::int64_t>(1, m.step - last.step));
+    Box inner = node_.certain_box(node_.last_step() + 1);
+    inner.lo += Vec3::Constant(reach);
+    inner.hi -= Vec3::Constant(reach);
+    const bool inside = (inner.lo.array() <= inner.hi.array()).all() &&
+                        inner.contains(last.position) && inner.contains(m.position);
+    if (!inside) tracker.filtered(skipped, counters_.positions[m.sender]);
+  }
+  if (m.seq > last.seq) last = m;
 }
 
 void AgentDriver::take(runtime::AgentInbox& in) {
@@ -18,11 +57,16 @@ void AgentDriver::take(runtime::AgentInbox& in) {
   // order: everything of step k-1 was in the caches before the world wrote state k).
   for (runtime::StateMsg& s : in.states) {
     if (s.uav != id_) continue;
+    state_in_.on(s.seq, counters_.states);
     if (s.mode == runtime::ClockMode::kRealtime) pending_.clear();  // the newest only
     pending_.push_back(std::move(s));
   }
-  for (const PositionMsg& m : in.positions) node_.on_position(m);
+  for (const PositionMsg& m : in.positions) {
+    if (m.sender != id_) count_position(m);
+    node_.on_position(m);
+  }
   for (const BitsetMsg& b : in.bitsets) {
+    if (b.sender != id_) bitset_in_[b.sender].on(b.seq, counters_.bitsets[b.sender]);
     node_.on_bitset(b, b.recipients.size() == 1 ? b.recipients.front() : -1);
   }
   // Peers' queries are answered at once, also while this agent waits for its own replies.
@@ -33,7 +77,14 @@ void AgentDriver::take(runtime::AgentInbox& in) {
     }
   }
   for (const runtime::PositionReplyMsg& r : in.replies) node_.on_reply(r);
-  for (const runtime::StatusMsg& s : in.status) mission_phase_ = static_cast<int>(s.phase);
+  for (const runtime::StatusMsg& s : in.status) {
+    mission_phase_ = static_cast<int>(s.phase);
+    // The world declared this agent dead (it was stopped, hung or too slow): ask to come back.
+    const auto self = static_cast<std::size_t>(id_);
+    if (s.phase == runtime::Phase::kRunning && self < s.alive.size() && s.alive[self] == 0) {
+      dead_at_ = std::max(dead_at_, s.step);
+    }
+  }
   for (const int j : in.peers_lost) node_.on_peer_lost(j);
 }
 
@@ -41,6 +92,10 @@ int AgentDriver::pump() {
   inbox_.clear();
   link_.receive(inbox_);
   take(inbox_);
+  if (dead_at_ > rejoin_asked_) {
+    rejoin_asked_ = dead_at_;
+    ask_to_rejoin();
+  }
   int steps = 0;
   while (!pending_.empty()) {
     if (!step_on(pending_.front())) break;
@@ -76,12 +131,24 @@ bool AgentDriver::step_on(const runtime::StateMsg& state) {
 
 void AgentDriver::publish(const StepResult& r, runtime::ClockMode mode) {
   if (r.new_box) link_.set_position_box(*r.new_box);
-  link_.send(r.out.position);
-  if (r.out.bitset) link_.send(*r.out.bitset);
+  PositionMsg position = r.out.position;
+  position.seq = ++position_seq_;
+  link_.send(position);
+  if (r.out.bitset) {
+    // One sample per recipient, each numbered on its own link.
+    BitsetMsg one = *r.out.bitset;
+    for (const int rec : r.out.bitset->recipients) {
+      one.recipients = {rec};
+      one.seq = ++bitset_seq_[rec];
+      link_.send(one);
+    }
+  }
   // Lock-step: every step-k sample must be in its readers' caches before the command lets the
   // world publish state k+1.
   if (mode == runtime::ClockMode::kLockstep) link_.flush();
-  link_.send(r.command);
+  runtime::CommandMsg command = r.command;
+  command.seq = ++command_seq_;
+  link_.send(command);
 }
 
 }  // namespace uavinspect::agent

@@ -39,8 +39,14 @@ std::string fmt17(double x) {
 
 }  // namespace
 
-AgentNode::AgentNode(std::shared_ptr<const Scenario> world, int id, BoxPolicy policy)
-    : world_(world), id_(id), policy_(policy), core_(std::move(world), id) {}
+AgentNode::AgentNode(std::shared_ptr<const Scenario> world, int id, BoxPolicy policy,
+                     LossPolicy loss)
+    : world_(world),
+      id_(id),
+      policy_(policy),
+      loss_(loss),
+      core_(std::move(world), id),
+      peers_(world_->config, id, loss) {}
 
 Box AgentNode::first_box() const {
   // The core's first request is all of Q (AgentCore::announce()).
@@ -64,6 +70,9 @@ PositionMsg AgentNode::announce() {
 void AgentNode::on_position(const PositionMsg& m) {
   if (m.sender == id_ || m.sender < 0 || m.sender >= world_->config.uav_count) return;
   ++counters_.positions_received;
+  // Real time: a peer the transport lost that speaks again is back.
+  if (m.step >= 0 && link_lost_.erase(m.sender) > 0) update_drop(m.sender);
+  peers_.heard(m);
   auto& per = positions_[m.sender];
   per[m.step] = m;
   // Keep the few newest steps: lock-step needs k-1 while k may already have arrived.
@@ -83,15 +92,35 @@ void AgentNode::on_bitset(const BitsetMsg& m, int recipient) {
   while (per.size() > 4) per.erase(per.begin());
 }
 
-void AgentNode::drop(int j) {
-  if (j == id_ || !dropped_.insert(j).second) return;
-  core_.drop_neighbour(j);
-  positions_.erase(j);
-  bitsets_.erase(j);
+void AgentNode::update_drop(int j) {
+  const bool lost = world_dead_.count(j) || link_lost_.count(j);
+  if (lost && dropped_.insert(j).second) {
+    core_.drop_neighbour(j);
+    positions_.erase(j);
+    bitsets_.erase(j);
+    bitset_given_.erase(j);
+  } else if (!lost && dropped_.erase(j) > 0) {
+    core_.readmit_neighbour(j);
+    peers_.forget(j);
+    ++counters_.readmitted_peers;
+  }
 }
 
 void AgentNode::on_peer_lost(int sender) {
-  if (mode_ == Mode::kRealtime) drop(sender);
+  if (sender == id_ || sender < 0 || sender >= world_->config.uav_count) return;
+  if (mode_ == Mode::kRealtime) {
+    link_lost_.insert(sender);
+    update_drop(sender);
+  } else if (pending_) {
+    // Lock-step: the world's mask decides the drop, but a query does not wait for a peer the
+    // transport already saw go.
+    pending_->awaited.erase(sender);
+  }
+}
+
+void AgentNode::rejoin() {
+  rejoining_ = true;
+  pending_.reset();
 }
 
 Box AgentNode::relevant(const PositionFilter& request) const {
@@ -179,12 +208,16 @@ void AgentNode::abandon_query() {
 std::optional<runtime::PositionReplyMsg> AgentNode::answer(const runtime::PositionQueryMsg& q) {
   if (q.sender == id_ || q.sender < 0 || q.sender >= world_->config.uav_count) return std::nullopt;
   const auto it = published_.find(q.step);
-  if (it == published_.end()) return std::nullopt;
+  // A step older than the record: no answer. One it has no position of (it was dead or not yet
+  // back then): "not inside", which is true.
+  if (it == published_.end() && (published_.empty() || q.step < published_.begin()->first)) {
+    return std::nullopt;
+  }
   runtime::PositionReplyMsg r;
   r.sender = id_;
   r.recipient = q.sender;
   r.step = q.step;
-  r.inside = q.filter.passes(it->second.position);
+  r.inside = it != published_.end() && q.filter.passes(it->second.position);
   if (r.inside) {
     r.position = it->second;
   } else {
@@ -202,6 +235,30 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state, double
     ++counters_.stale_states;
     return std::nullopt;
   }
+  begin(state, wall_s);
+  // The step k-1 positions are those inside the box in force at their writers; the core's
+  // request must lie inside every box that may have been in force then.
+  const std::int64_t k = state.step;
+  const PositionFilter filter = core_.filter();
+  const Box certain = certain_box(k);
+  const bool covered = box_contains(certain, relevant(filter));
+  box_history_.erase(box_history_.begin(),
+                     box_history_.begin() + static_cast<std::ptrdiff_t>(settled_index(k)));
+  if (!positions_ready(k, filter, covered)) return std::nullopt;
+  AgentInput in;
+  in.step = k;
+  in.t = state.t;
+  in.measured = state.s;
+  collect_positions(k, filter, certain, in);
+  collect_bitsets(k, in);
+  peers_.inputs(
+      state,
+      mode_ == Mode::kRealtime ? runtime::ClockMode::kRealtime : runtime::ClockMode::kLockstep,
+      filter, dropped_, in);
+  return finish(state, std::move(in));
+}
+
+void AgentNode::begin(const runtime::StateMsg& state, double wall_s) {
   const std::int64_t k = state.step;
   mode_ = state.mode == runtime::ClockMode::kRealtime ? Mode::kRealtime : Mode::kLockstep;
   if (pending_ && pending_->query.step != k - 1) pending_.reset();  // a newer state overtook it
@@ -211,19 +268,24 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state, double
     }
     while (step_wall_.size() > 4) step_wall_.erase(step_wall_.begin());
   }
-
-  // The world's view of who is alive (lock-step: the only source, so drops are simultaneous).
+  // The world's view of who is alive (lock-step: the only source, so drops are simultaneous);
+  // a UAV alive again was readmitted by the world.
   for (std::size_t j = 0; j < state.alive.size(); ++j) {
-    if (state.alive[j] == 0) drop(static_cast<int>(j));
+    const int peer = static_cast<int>(j);
+    if (peer == id_) continue;
+    if (state.alive[j] == 0 && world_dead_.insert(peer).second) update_drop(peer);
+    if (state.alive[j] != 0 && world_dead_.erase(peer) > 0) update_drop(peer);
   }
+  peers_.sensed(state);
+  if (rejoining_) {
+    // Back after a gap (stopped, or restarted with this id): the cell's generator and the
+    // inspected segment start from where the UAV is now, and the first request is all of Q.
+    core_.announce(state.s);
+    rejoining_ = false;
+  }
+}
 
-  // The step k-1 positions are those inside the box in force at their writers; the core's
-  // request must lie inside every box that may have been in force then.
-  const PositionFilter filter = core_.filter();
-  const Box certain = certain_box(k);
-  const bool covered = box_contains(certain, relevant(filter));
-  box_history_.erase(box_history_.begin(),
-                     box_history_.begin() + static_cast<std::ptrdiff_t>(settled_index(k)));
+bool AgentNode::positions_ready(std::int64_t k, const PositionFilter& filter, bool covered) {
   if (!covered && mode_ == Mode::kLockstep) {
     if (!pending_) {
       Pending p;
@@ -236,24 +298,24 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state, double
       pending_ = std::move(p);
       ++counters_.queries;
       ++counters_.box_uncovered;
-      if (!replies_complete()) return std::nullopt;  // ask first (no peer alive: nothing to ask)
+      if (!replies_complete()) return false;  // ask first (no peer alive: nothing to ask)
     } else if (!replies_complete() && !pending_->abandoned) {
-      return std::nullopt;
+      return false;
     }
   } else if (!covered) {
     ++counters_.box_uncovered;
   }
-  const bool answered = pending_.has_value();
-  if (answered && !replies_complete()) ++counters_.unverified_steps;
-  if (answered && debug_) {
+  if (pending_ && !replies_complete()) ++counters_.unverified_steps;
+  if (pending_ && debug_) {
     *debug_ << "query," << k << ',' << pending_->replies.size() << ',' << pending_->awaited.size()
             << '\n';
   }
+  return true;
+}
 
-  AgentInput in;
-  in.step = k;
-  in.t = state.t;
-  in.measured = state.s;
+void AgentNode::collect_positions(std::int64_t k, const PositionFilter& filter, const Box& certain,
+                                  AgentInput& in) {
+  const bool answered = pending_.has_value();
   for (int j = 0; j < world_->config.uav_count; ++j) {
     if (j == id_ || dropped_.count(j)) continue;
     const PositionMsg* m = nullptr;
@@ -278,22 +340,45 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state, double
         auto it = per->second.find(k - 1);
         if (it != per->second.end()) m = &it->second;
       } else if (!per->second.empty()) {
+        // Real time: the newest, unless it is stale (the peer is silent; PeerWatch keeps it as
+        // an obstacle instead of a generator).
         m = &per->second.rbegin()->second;
+        if (m->step < k - loss_.silent_steps) {
+          ++counters_.stale_positions;
+          m = nullptr;
+        }
       }
     }
     if (m != nullptr && filter.passes(m->position)) in.positions.push_back(*m);
   }
   pending_.reset();
+}
+
+void AgentNode::collect_bitsets(std::int64_t k, AgentInput& in) {
   for (auto& [sender, per] : bitsets_) {
     if (dropped_.count(sender)) continue;
     if (mode_ == Mode::kLockstep) {
       auto it = per.find(k - 1);
       if (it != per.end()) in.bitsets.push_back(it->second);
-    } else {
-      for (auto& [s, b] : per) in.bitsets.push_back(b);
-      per.clear();
+      continue;
     }
+    // Real time: every bitset not given before, except one older than a bitset of the same
+    // sender already given (a sender's sets only grow: it carries nothing new).
+    auto& newest = bitset_given_[sender];
+    for (auto& [step, b] : per) {
+      if (step <= newest) {
+        ++counters_.late_bitsets;
+        continue;
+      }
+      in.bitsets.push_back(b);
+      newest = step;
+    }
+    per.clear();
   }
+}
+
+std::optional<StepResult> AgentNode::finish(const runtime::StateMsg& state, AgentInput in) {
+  const std::int64_t k = state.step;
   std::uint32_t words = 0;
   for (const BitsetMsg& b : in.bitsets) words += static_cast<std::uint32_t>(b.words.size());
 
@@ -305,6 +390,8 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state, double
   counters_.positions_used += static_cast<std::int64_t>(in.positions.size());
   counters_.bitsets_used += static_cast<std::int64_t>(in.bitsets.size());
   counters_.bitset_words_used += words;
+  counters_.sensed_used += static_cast<std::int64_t>(in.sensed.size());
+  counters_.lost_used += static_cast<std::int64_t>(in.lost.size());
 
   runtime::CommandMsg& c = r.command;
   c.sender = id_;

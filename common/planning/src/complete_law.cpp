@@ -461,6 +461,8 @@ std::vector<VelocityConstraint> CompleteLaw::constraints(const LawInput& in,
   // UAV squeezed between a leader and a follower only has to yield a little to the follower.
   const double floor_u = c.separation + c.guard_buffer;
   for (const auto& [j, nb] : neighbours_) {
+    const auto newer = [j = j](const SensedPeer& s) { return s.id == j; };
+    if (std::any_of(in.sensed.begin(), in.sensed.end(), newer)) continue;  // sensed instead
     const Vec3 vj = nb.has_v ? nb.v : Vec3::Zero();
     const Vec3 pj = nb.p + vj * std::max(0.0, in.t - nb.t);
     Vec3 n = p - pj;
@@ -479,6 +481,7 @@ std::vector<VelocityConstraint> CompleteLaw::constraints(const LawInput& in,
     VelocityConstraint k{n, n.dot(v) - share * g0, false, share};
     if (k.bound > never) out.push_back(k);
   }
+  unheard_constraints(in, out);
   // Every hard constraint is kept; of the UAV ones, the six tightest at the current velocity
   // (the QP enumerates subsets of three, so its cost grows with the cube of the count).
   const auto first_soft = std::stable_partition(out.begin(), out.end(),
@@ -490,6 +493,42 @@ std::vector<VelocityConstraint> CompleteLaw::constraints(const LawInput& in,
   const auto n_hard = static_cast<std::size_t>(first_soft - out.begin());
   if (out.size() > n_hard + 6) out.resize(n_hard + 6);
   return out;
+}
+
+void CompleteLaw::unheard_constraints(const LawInput& in,
+                                      std::vector<VelocityConstraint>& out) const {
+  const ScenarioConfig& c = view_.config;
+  const Vec3& p = in.measured.p;
+  const Vec3& v = in.measured.v;
+  const double decel = kGuardBrake * c.a_max;
+  const double never = -(c.v_max + 1.0);
+  const double floor_u = c.separation + c.guard_buffer;
+  const double speed = v.norm();
+  const auto away = [&](const Vec3& from, double tie) {
+    Vec3 n = p - from;
+    const double d = n.norm();
+    return std::pair{d < 1e-9 ? Vec3(tie * Vec3::UnitX()) : Vec3(n / d), d};
+  };
+  // Sensed peers: ground truth now, so the pair constraint of the loop above without the shared
+  // correction: this UAV keeps the whole envelope (a silent peer may not see it, a dead one
+  // does not yield).
+  for (const SensedPeer& s : in.sensed) {
+    const Vec3 pj = s.p + s.v * std::max(0.0, in.t - s.t);
+    const auto [n, dist] = away(pj, id_ < s.id ? -1.0 : 1.0);
+    const double room = dist - floor_u - (speed + s.v.norm()) * c.dt - c.a_max * c.dt * c.dt;
+    const VelocityConstraint k{n, n.dot(s.v) - approach_limit(room, decel), !s.cooperates, 1.0};
+    if (k.bound > never) out.push_back(k);
+  }
+  // Lost peers: static capsules (the peer brakes to a hold somewhere inside).
+  for (const LostPeer& l : in.lost) {
+    const Vec3 axis = l.to - l.from;
+    const double len2 = axis.squaredNorm();
+    const double s = len2 > 0.0 ? std::clamp((p - l.from).dot(axis) / len2, 0.0, 1.0) : 0.0;
+    const auto [n, dist] = away(l.from + s * axis, id_ < l.id ? -1.0 : 1.0);
+    const double room = dist - l.radius - floor_u - speed * c.dt - c.a_max * c.dt * c.dt;
+    const VelocityConstraint k{n, -approach_limit(room, decel), l.hard, 1.0};
+    if (k.bound > never) out.push_back(k);
+  }
 }
 
 bool CompleteLaw::inside_constraint(const Vec3& p, const Vec3& dir, double speed,

@@ -27,6 +27,24 @@ CLI::Validator number_check(bool allow_zero) {
 
 }  // namespace
 
+CLI::Validator integer_in(long long lo, long long hi) {
+  const std::string expected =
+      "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, expected](std::string& text) -> std::string {
+        std::size_t used = 0;
+        long long v = 0;
+        try {
+          v = std::stoll(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        const bool ok = !text.empty() && used == text.size() && v >= lo && v <= hi;
+        return ok ? std::string() : "value '" + text + "': expected " + expected;
+      },
+      "INTEGER in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
 CLI::Validator positive_number() { return number_check(false); }
 CLI::Validator non_negative_number() { return number_check(true); }
 

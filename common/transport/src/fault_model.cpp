@@ -43,13 +43,35 @@ Partition partition(const std::string& v, const std::string& what, const std::st
   return p;
 }
 
+ProcessFault process_fault(ProcessFault::Kind kind, const std::string& v, const std::string& what,
+                           const std::string& text) {
+  const bool hang = kind == ProcessFault::Kind::kHang;
+  const char* form = hang ? "hang=ID@FROM:TO with steps FROM < TO and an agent id >= 0"
+                          : "crash=ID@STEP or crash=ID@STEP:RESTART with STEP < RESTART";
+  ProcessFault f;
+  f.kind = kind;
+  const auto at = v.find('@');
+  if (at == std::string::npos || !number(v.substr(0, at), f.uav) || f.uav < 0)
+    bad(what, text, form);
+  const std::vector<std::string> steps = split(v.substr(at + 1), ':');
+  if (steps.empty() || steps.size() > 2 || !number(steps[0], f.from_step) || f.from_step < 0 ||
+      (hang && steps.size() != 2)) {
+    bad(what, text, form);
+  }
+  if (steps.size() == 2 && (!number(steps[1], f.to_step) || f.to_step <= f.from_step)) {
+    bad(what, text, form);
+  }
+  return f;
+}
+
 }  // namespace
 
 FaultModel parse_fault_model(const std::string& text, const std::string& what) {
   FaultModel f;
   const std::string expected =
       "comma-separated drop=P, delay=STEPS, jitter=STEPS, duplicate=P, seed=N, box_lag=STEPS, "
-      "world, partition=FROM:TO:ID+ID+... (P in [0, 1], STEPS >= 0)";
+      "world, partition=FROM:TO:ID+ID+..., crash=ID@STEP[:RESTART], hang=ID@FROM:TO (P in "
+      "[0, 1], STEPS >= 0)";
   for (const std::string& item : split(text, ',')) {
     if (item.empty()) continue;
     if (item == "world") {
@@ -74,6 +96,9 @@ FaultModel parse_fault_model(const std::string& text, const std::string& what) {
       ok = number(v, f.seed);
     } else if (key == "partition") {
       f.partitions.push_back(partition(v, what, text));
+    } else if (key == "crash" || key == "hang") {
+      const auto kind = key == "crash" ? ProcessFault::Kind::kCrash : ProcessFault::Kind::kHang;
+      f.processes.push_back(process_fault(kind, v, what, text));
     } else {
       ok = false;
     }
@@ -90,6 +115,11 @@ std::string to_string(const FaultModel& f) {
   for (const Partition& p : f.partitions) {
     os << ",partition=" << p.from_step << ':' << p.to_step << ':';
     for (std::size_t i = 0; i < p.group.size(); ++i) os << (i ? "+" : "") << p.group[i];
+  }
+  for (const ProcessFault& p : f.processes) {
+    os << (p.kind == ProcessFault::Kind::kCrash ? ",crash=" : ",hang=") << p.uav << '@'
+       << p.from_step;
+    if (p.to_step >= 0) os << ':' << p.to_step;
   }
   if (f.world_links) os << ",world";
   return os.str();

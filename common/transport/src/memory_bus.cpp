@@ -57,6 +57,7 @@ class MemoryBus::AgentEnd : public AgentLink {
     if (m.recipient >= 0 && m.recipient < bus_.agents_) bus_.post(id_, m.recipient, m, 0);
   }
   void send(const CommandMsg& m) override { bus_.post(id_, kWorld, m, 0); }
+  void send(const AgentHello& m) override { bus_.post(id_, kWorld, m, 0); }
   void set_position_box(const Box& box) override { bus_.set_box(id_, box); }
   void flush() override {}
   void receive(AgentInbox& in) override {
@@ -107,6 +108,8 @@ class MemoryBus::WorldEnd : public WorldLink {
     for (Envelope& e : bus_.take_due(kWorld)) {
       if (auto* c = std::get_if<CommandMsg>(&e.payload)) {
         in.commands.push_back(std::move(*c));
+      } else if (auto* h = std::get_if<AgentHello>(&e.payload)) {
+        in.hellos.push_back(std::move(*h));
       } else if (auto* lost = std::get_if<int>(&e.payload)) {
         in.agents_lost.push_back({*lost, "its process was disconnected from the bus"});
       }
@@ -156,6 +159,8 @@ void MemoryBus::disconnect(int id) {
   }
   queues_.back().push_back({step_, seq_++, step_, Payload{id}});
 }
+
+void MemoryBus::reconnect(int id) { gone_.at(static_cast<std::size_t>(id)) = 0; }
 
 bool MemoryBus::faulty_link(int from, int to) const {
   return faults_.world_links || (from != kWorld && to != kWorld);

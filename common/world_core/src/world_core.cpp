@@ -1,6 +1,9 @@
 #include "uavinspect/world_core/world_core.hpp"
 
 #include <algorithm>
+#include <cmath>
+
+#include "uavinspect/planning/velocity_filter.hpp"
 
 namespace uavinspect::worldsim {
 
@@ -15,6 +18,22 @@ WorldCore::WorldCore(std::shared_ptr<const Scenario> world, WorldOptions options
   }
   cmd_.resize(n);
   alive_.assign(n, 1);
+  hold_.assign(n, 0);
+  autopilot_.resize(n);
+  state_seq_.assign(n, 0);
+  last_command_.assign(n, -1);
+  using Clamp = AutopilotOptions::Clamp;
+  clamp_ = opt_.autopilot.clamp == Clamp::kOn ||
+           (opt_.autopilot.clamp == Clamp::kAuto && uses_goal_layer(world_->config.law));
+  if (opt_.autopilot.command_validity_steps < 0) {
+    throw InputError("--command-validity: value '" +
+                     std::to_string(opt_.autopilot.command_validity_steps) +
+                     "': expected an integer >= 0 [steps]");
+  }
+  if (!(opt_.sensing_radius >= 0.0) || !std::isfinite(opt_.sensing_radius)) {
+    throw InputError("--sensing-radius: value '" + std::to_string(opt_.sensing_radius) +
+                     "': expected a finite number >= 0 [m]");
+  }
   // The cells of step 0: every agent builds its first cell from all announcements (its filter
   // starts as all of Q), which is this exact call (generators sorted by id).
   cells_t0_.resize(n);
@@ -43,6 +62,15 @@ double WorldCore::peak_tilt() const {
 
 bool WorldCore::begin_step() {
   const std::size_t n = alive_.size();
+  for (const int uav : readmit_) {
+    const auto i = static_cast<std::size_t>(uav);
+    if (alive_[i]) continue;
+    alive_[i] = 1;
+    cmd_[i].reset();
+    hold_[i] = 0;
+    rejoins_.push_back({uav, k_, time()});
+  }
+  readmit_.clear();
   std::vector<Vec3> p(n), v(n);
   for (std::size_t i = 0; i < n; ++i) {
     const KinematicState s = kinematic(i);
@@ -58,7 +86,7 @@ bool WorldCore::begin_step() {
   return false;
 }
 
-std::vector<runtime::StateMsg> WorldCore::states() const {
+std::vector<runtime::StateMsg> WorldCore::states() {
   std::vector<runtime::StateMsg> out;
   for (std::size_t i = 0; i < alive_.size(); ++i) {
     if (!alive_[i]) continue;
@@ -73,6 +101,15 @@ std::vector<runtime::StateMsg> WorldCore::states() const {
     }
     m.alive = alive_;
     m.mode = opt_.mode;
+    m.seq = ++state_seq_[i];
+    if (opt_.sensing_radius > 0.0) {
+      for (std::size_t j = 0; j < alive_.size(); ++j) {
+        if (j == i) continue;
+        const KinematicState o = kinematic(j);
+        if ((o.p - m.s.p).norm() > opt_.sensing_radius) continue;
+        m.nearby.push_back({static_cast<int>(j), m.t, o.p, o.v, alive_[j] != 0});
+      }
+    }
     out.push_back(std::move(m));
   }
   return out;
@@ -81,10 +118,23 @@ std::vector<runtime::StateMsg> WorldCore::states() const {
 void WorldCore::on_command(const runtime::CommandMsg& c) {
   if (c.sender < 0 || c.sender >= static_cast<int>(alive_.size())) return;
   const auto i = static_cast<std::size_t>(c.sender);
+  command_in_[c.sender].on(c.seq, command_links_[c.sender]);
   if (!alive_[i]) return;
+  last_command_[i] = std::max(last_command_[i], c.step);
+  // The autopilot never flies a command it cannot read: NaN or infinite fields are rejected.
+  // In lock-step such an answer still answers the step (the UAV holds for it), so one bad
+  // message does not stop the clock.
+  const bool finite = c.u.allFinite() && std::isfinite(c.cell_cost) && std::isfinite(c.cell_volume);
+  if (!finite) ++autopilot_[i].rejected;
   if (opt_.mode == runtime::ClockMode::kLockstep) {
-    if (c.step == k_) cmd_[i] = c;
-  } else if (c.step <= k_ && (!cmd_[i] || c.step > cmd_[i]->step)) {
+    if (c.step != k_) return;
+    cmd_[i] = c;
+    hold_[i] = finite ? 0 : 1;
+    if (!finite) {
+      cmd_[i]->u = Vec3::Zero();
+      cmd_[i]->cell_cost = 0.0;
+    }
+  } else if (finite && c.step <= k_ && (!cmd_[i] || c.step > cmd_[i]->step)) {
     cmd_[i] = c;
   }
 }
@@ -105,7 +155,66 @@ void WorldCore::declare_dead(int uav, const std::string& reason) {
   if (!alive_[i]) return;
   alive_[i] = 0;
   cmd_[i].reset();
+  hold_[i] = 0;
   deaths_.push_back({uav, k_, time(), reason});
+}
+
+void WorldCore::readmit(int uav) {
+  if (uav < 0 || uav >= static_cast<int>(alive_.size())) return;
+  if (alive_[static_cast<std::size_t>(uav)]) return;
+  if (std::find(readmit_.begin(), readmit_.end(), uav) == readmit_.end()) readmit_.push_back(uav);
+}
+
+namespace {
+
+/// The failsafe hold: brake at up to a_max until at rest, then hover (u = 0).
+Vec3 brake(const Vec3& v, double dt, double a_max) {
+  if (v.squaredNorm() == 0.0) return Vec3::Zero();
+  const Vec3 b = -v / dt;
+  return b.norm() > a_max ? Vec3(b.normalized() * a_max) : b;
+}
+
+}  // namespace
+
+Vec3 WorldCore::applied(std::size_t i, double& cost) {
+  const ScenarioConfig& c = world_->config;
+  AutopilotCounters& ap = autopilot_[i];
+  const Vec3 v = kinematic(i).v;
+  if (!alive_[i]) {
+    ++ap.failsafe_steps;
+    return brake(v, c.dt, c.a_max);
+  }
+  if (!cmd_[i]) return Vec3::Zero();  // real time before the first command: at rest
+  const runtime::CommandMsg& m = *cmd_[i];
+  if (m.step == k_) {  // count each answer once (real time holds old ones)
+    if (!m.radius_sufficient) ++radius_misses_;
+    positions_ += m.positions_used;
+    bitsets_ += m.bitsets_used;
+    words_ += m.bitset_words_used;
+  }
+  if (hold_[i]) {
+    ++ap.failsafe_steps;
+    return brake(v, c.dt, c.a_max);
+  }
+  if (m.step < k_) {
+    if (k_ - m.step > opt_.autopilot.command_validity_steps) {
+      ++ap.stale_steps;
+      ++ap.failsafe_steps;
+      return brake(v, c.dt, c.a_max);
+    }
+    ++ap.held_steps;
+  }
+  cost += m.cell_cost;
+  Vec3 u = m.u;
+  // 1e-9 relative: a law that keeps |u| <= a_max rounds to a few ulps above it, never more.
+  if (clamp_ && u.norm() > c.a_max * (1.0 + 1e-9)) {
+    u *= c.a_max / u.norm();
+    ++ap.clamped;
+  }
+  // A held command was computed for an earlier state: flown again it must not take the speed
+  // past v_max (the law limited it for the velocity it saw, not for this one).
+  if (clamp_ && m.step < k_) u = limit_command(u, v, c.v_max, c.a_max, c.dt);
+  return u;
 }
 
 bool WorldCore::end_step() {
@@ -113,25 +222,7 @@ bool WorldCore::end_step() {
   const std::size_t n = alive_.size();
   std::vector<Vec3> u(n, Vec3::Zero());
   double cost = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const KinematicState s = kinematic(i);
-    if (!alive_[i]) {
-      // Failsafe hold: brake at up to a_max until at rest.
-      const Vec3 brake = -s.v / c.dt;
-      u[i] = brake.norm() > c.a_max ? Vec3(brake.normalized() * c.a_max) : brake;
-      continue;
-    }
-    if (!cmd_[i]) continue;  // real time before the first command: u = 0
-    const runtime::CommandMsg& m = *cmd_[i];
-    u[i] = m.u;
-    cost += m.cell_cost;
-    if (m.step == k_) {  // count each answer once (real time holds old ones)
-      if (!m.radius_sufficient) ++radius_misses_;
-      positions_ += m.positions_used;
-      bitsets_ += m.bitsets_used;
-      words_ += m.bitset_words_used;
-    }
-  }
+  for (std::size_t i = 0; i < n; ++i) u[i] = applied(i, cost);
   rec_.record(k_, cost, u, &cells_t0_);
   std::vector<Vec3> p(n), v(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -146,6 +237,7 @@ bool WorldCore::end_step() {
   }
   if (opt_.mode == runtime::ClockMode::kLockstep) {
     for (auto& m : cmd_) m.reset();
+    std::fill(hold_.begin(), hold_.end(), 0);
   }
   const bool stop = rec_.after_integration(p, v);
   ++k_;

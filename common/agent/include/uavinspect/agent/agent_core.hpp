@@ -28,6 +28,7 @@ struct PositionMsg {
   std::int64_t step = -1;  ///< -1: the announcement before step 0
   double t = 0.0;          ///< [s] simulated time of the measurement
   Vec3 position = Vec3::Zero();  ///< [m] earth frame
+  std::uint32_t seq = 0;         ///< the writer's sample number (transport/sequence.hpp); 0: unset
 };
 
 /// A UAV's inspection-status set (topic "bitset"), addressed to its Voronoi neighbours.
@@ -39,6 +40,9 @@ struct BitsetMsg {
   std::uint32_t count = 0;           ///< inspected targets (check against words)
   std::uint32_t version = 0;         ///< increases whenever the sender's set changes
   std::vector<int> recipients;       ///< the sender's Voronoi neighbours when it was sent
+  /// The writer's sample number on the link to the one recipient of a sample in transit (each
+  /// recipient's link counts on its own); 0: unset.
+  std::uint32_t seq = 0;
 };
 
 struct AgentInput {
@@ -47,6 +51,11 @@ struct AgentInput {
   KinematicState measured;             ///< own measured state at step `step`
   std::vector<PositionMsg> positions;  ///< what the position filter let through (sent at step-1)
   std::vector<BitsetMsg> bitsets;      ///< bitsets addressed to this agent (sent at step-1)
+  /// Peers without a usable position this step that the UAV senses on board, and lost peers as
+  /// obstacles (complete_law.hpp); only the separation constraints read them. Empty whenever
+  /// every peer is heard, so they change nothing in such a run.
+  std::vector<SensedPeer> sensed;
+  std::vector<LostPeer> lost;
 };
 
 /// What the agent asks of the transport for the next step: positions inside the axis-aligned box
@@ -103,6 +112,9 @@ class AgentCore {
   /// Neighbours lost (e.g. liveliness lost in the distributed runtime) are dropped from the next
   /// cell; their last position is not used again.
   void drop_neighbour(int id);
+  /// A dropped neighbour that is back (the world readmitted it): its positions and bitsets count
+  /// again from the next step.
+  void readmit_neighbour(int id);
 
  private:
   Vec3 command(const AgentInput& in, AgentDiagnostics& d);

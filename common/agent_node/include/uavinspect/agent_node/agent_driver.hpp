@@ -7,19 +7,27 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 
 #include "uavinspect/agent_node/agent_node.hpp"
 #include "uavinspect/transport/link.hpp"
+#include "uavinspect/transport/sequence.hpp"
 
 namespace uavinspect::agent {
 
 struct DriverCounters {
   std::int64_t queries_sent = 0;
   std::int64_t replies_sent = 0;
+  std::int64_t rejoin_requests = 0;  ///< hellos sent after the world declared this agent dead
   double compute_s = 0.0;  ///< [s] wall in AgentNode::step (from the injected clock)
   double query_s = 0.0;    ///< [s] wall between sending a query and the step it served
+  /// What arrived on each link (transport/sequence.hpp): positions and bitsets per peer, and
+  /// this UAV's states from the world. Position gaps across which the peer may have been
+  /// outside this agent's box count as filtered, not lost.
+  runtime::LinkTable positions, bitsets;
+  runtime::LinkCounters states;
 };
 
 class AgentDriver {
@@ -31,7 +39,9 @@ class AgentDriver {
               BoxPolicy policy = {}, std::function<double()> clock = {});
 
   /// Sets the first position box and sends the announcement (step -1). Call once, first.
-  void start();
+  /// `rejoining`: the mission is already running (this agent was restarted with its id): no
+  /// announcement; it asks the world to take it back and starts from its first measured state.
+  void start(bool rejoining = false);
   /// Takes everything that arrived, answers queries, steps on the pending states (lock-step:
   /// each in order; real time: the newest only) and sends their results. Returns the number of
   /// steps taken; a lock-step state whose position query is unanswered stays pending.
@@ -54,10 +64,15 @@ class AgentDriver {
   /// Steps on `state`; false when it waits for query replies.
   bool step_on(const runtime::StateMsg& state);
   void publish(const StepResult& r, runtime::ClockMode mode);
+  /// Counts one position's sequence number (a gap is filtered when the peer may have been
+  /// outside the box certainly in force meanwhile).
+  void count_position(const PositionMsg& m);
+  void ask_to_rejoin();
   [[nodiscard]] double now() const { return clock_ ? clock_() : 0.0; }
 
   int id_;
   runtime::AgentLink& link_;
+  double travel_per_step_;  ///< [m] v_max dt
   AgentNode node_;
   std::function<double()> clock_;
   runtime::AgentInbox inbox_;
@@ -66,7 +81,15 @@ class AgentDriver {
   std::int64_t queried_step_ = -2;  ///< the state step whose query was sent
   double query_sent_at_ = 0.0;
   int mission_phase_ = -1;
+  std::int64_t dead_at_ = -1;       ///< status step at which the world had this agent dead
+  std::int64_t rejoin_asked_ = -1;  ///< status step of the last rejoin request
   DriverCounters counters_;
+  // Sequence numbers: written (per link) and read.
+  std::uint32_t position_seq_ = 0, command_seq_ = 0;
+  std::map<int, std::uint32_t> bitset_seq_;
+  std::map<int, runtime::SequenceTracker> position_in_, bitset_in_;
+  std::map<int, PositionMsg> position_last_;  ///< newest position per peer (gap judgement)
+  runtime::SequenceTracker state_in_;
 };
 
 }  // namespace uavinspect::agent

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "uavinspect/agent/agent_core.hpp"
+#include "uavinspect/agent_node/peer_watch.hpp"
 #include "uavinspect/geometry/box.hpp"
 #include "uavinspect/transport/messages.hpp"
 
@@ -73,6 +74,12 @@ struct NodeCounters {
   std::int64_t positions_received = 0, bitsets_received = 0;
   std::int64_t positions_used = 0, bitsets_used = 0, bitset_words_used = 0;
   std::int64_t stale_states = 0;       ///< states older than the last one stepped (ignored)
+  std::int64_t stale_positions = 0;    ///< real time: peer-steps whose newest position was too
+                                       ///< old to be a generator (LossPolicy::silent_steps)
+  std::int64_t late_bitsets = 0;       ///< real time: bitsets older than one already merged
+  std::int64_t sensed_used = 0;        ///< peer-steps separated by the proximity sensor alone
+  std::int64_t lost_used = 0;          ///< peer-steps separated from a lost peer's braking region
+  std::int64_t readmitted_peers = 0;   ///< dropped peers taken back (alive again, or heard again)
 };
 
 struct StepResult {
@@ -85,7 +92,8 @@ struct StepResult {
 class AgentNode {
  public:
   /// Precondition: 0 <= id < world->config.uav_count (AgentCore throws otherwise).
-  AgentNode(std::shared_ptr<const Scenario> world, int id, BoxPolicy policy = {});
+  AgentNode(std::shared_ptr<const Scenario> world, int id, BoxPolicy policy = {},
+            LossPolicy loss = {});
 
   /// The announcement (step -1) at the start position; call once before anything else.
   PositionMsg announce();
@@ -98,10 +106,16 @@ class AgentNode {
   void on_position(const PositionMsg& m);
   /// A bitset sample taken from the reader (every one addressed to this agent).
   void on_bitset(const BitsetMsg& m, int recipient);
-  /// Liveliness of `sender`'s writers was lost. Real-time mode drops it at once; lock-step mode
-  /// waits for the world's alive mask, so every agent drops it at the same step. The mode is the
-  /// one of the last state stepped (lock-step before the first).
+  /// Liveliness of `sender`'s writers was lost. Real-time mode drops it at once (and takes it
+  /// back when it speaks again); lock-step mode waits for the world's alive mask, so every agent
+  /// drops it at the same step, and only stops waiting for its query reply. The mode is the one
+  /// of the last state stepped (lock-step before the first). A peer alive again in the mask is
+  /// taken back in both modes.
   void on_peer_lost(int sender);
+  /// This agent comes back after a gap (the world had declared it dead, or it was restarted
+  /// with this id): the next step starts the cell and the inspected path from the measured state
+  /// and listens to all of Q, as the first step does.
+  void rejoin();
 
   /// One step on the measured state `state` (its clock mode selects the inputs); `wall_s` is the
   /// wall clock [s] (any origin, non-decreasing) used only to judge which boxes are in force.
@@ -138,7 +152,16 @@ class AgentNode {
   void set_debug_log(std::ostream* os) { debug_ = os; }
 
  private:
-  void drop(int j);
+  /// Drops `j` from the cells, or takes it back, after world_dead_ / link_lost_ changed.
+  void update_drop(int j);
+  /// The parts of step(): the clock and who is alive; the query (false: wait for replies); the
+  /// positions and bitsets for the core; the core's step and the messages it makes.
+  void begin(const runtime::StateMsg& state, double wall_s);
+  bool positions_ready(std::int64_t k, const PositionFilter& filter, bool covered);
+  void collect_positions(std::int64_t k, const PositionFilter& filter, const Box& certain,
+                         AgentInput& in);
+  void collect_bitsets(std::int64_t k, AgentInput& in);
+  std::optional<StepResult> finish(const runtime::StateMsg& state, AgentInput in);
   void update_box(const PositionFilter& request, std::int64_t k);
   /// Index in box_history_ of the newest box surely applied for the positions of step k-1.
   [[nodiscard]] std::size_t settled_index(std::int64_t k) const;
@@ -149,7 +172,9 @@ class AgentNode {
   int id_;
   Mode mode_ = Mode::kLockstep;
   BoxPolicy policy_;
+  LossPolicy loss_;
   AgentCore core_;
+  PeerWatch peers_;
   Box box_;
   struct BoxEntry {
     std::int64_t set_at;  ///< step at whose end the box was set (the first box: before step 0)
@@ -168,9 +193,13 @@ class AgentNode {
   std::optional<Pending> pending_;
   std::map<int, std::map<std::int64_t, PositionMsg>> positions_;  ///< sender -> step -> sample
   std::map<int, std::map<std::int64_t, BitsetMsg>> bitsets_;      ///< sender -> step -> sample
-  std::set<int> dropped_;
+  std::set<int> dropped_;     ///< out of the cells: world_dead_ and link_lost_
+  std::set<int> world_dead_;  ///< dead in the newest alive mask
+  std::set<int> link_lost_;   ///< real time: the transport saw them go, not heard since
+  std::map<int, std::int64_t> bitset_given_;  ///< real time: sender -> step of the newest merged
   std::int64_t last_step_ = -1;
   bool announced_ = false;
+  bool rejoining_ = false;
   NodeCounters counters_;
   std::ostream* debug_ = nullptr;
   Vec3 generator_of_step_ = Vec3::Zero();  ///< own position of the last step (the next cell's generator)

@@ -31,6 +31,15 @@ struct InProcessNetwork {
   /// Lock-step: pump rounds per step before the missing commands are given up (their agents are
   /// declared dead, as the distributed world does after its step timeout).
   int max_rounds = 64;
+  /// Lock-step: pump rounds before an agent gives up waiting for its position query's replies
+  /// (the distributed agent's --ack-timeout).
+  int query_rounds = 16;
+  /// Real time: a live agent without a command for this many steps is declared dead, as the
+  /// distributed world learns from the agent's control-loop liveliness (1 s lease). 0: never.
+  int lease_steps = 100;
+  /// The world's autopilot and proximity sensor (world_core.hpp).
+  worldsim::AutopilotOptions autopilot;
+  double sensing_radius = 50.0;
 
   static agent::BoxPolicy in_process_box_policy();
 };
@@ -40,11 +49,17 @@ struct InProcessNetwork {
 using StepObserver = std::function<void(std::int64_t k, const std::vector<AgentInput>& inputs,
                                         const std::vector<AgentOutput>& outputs)>;
 
-/// A whole in-process run: the mission result, and what each agent's node and the bus counted.
+/// A whole in-process run: the mission result, and what each agent's node and driver, the bus
+/// and the world's autopilot counted (a restarted agent's figures are those of its last life).
 struct InProcessRun {
   MissionResult result;
   std::vector<agent::NodeCounters> agents;
+  std::vector<agent::DriverCounters> drivers;
   runtime::BusCounters bus;
+  std::vector<worldsim::AutopilotCounters> autopilot;
+  std::vector<worldsim::Death> deaths;
+  std::vector<worldsim::Rejoin> rejoins;
+  runtime::LinkTable command_links;  ///< what the world received of each agent's commands
 };
 
 InProcessRun run_in_process(const std::shared_ptr<const Scenario>& scenario,

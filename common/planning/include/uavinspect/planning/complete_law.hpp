@@ -45,6 +45,30 @@ struct PeerFix {
   Vec3 p = Vec3::Zero();         ///< [m] earth frame
 };
 
+/// A UAV seen by the own UAV's proximity sensor (the world's ground truth within the sensing
+/// radius, docs/runtime.md "Failure handling"), handed to the law only for a peer whose
+/// communicated position is missing (silent, dead or cut off), so that separation does not
+/// depend on communication.
+struct SensedPeer {
+  int id = 0;
+  double t = 0.0;          ///< [s] simulated time of the measurement
+  Vec3 p = Vec3::Zero();   ///< [m] earth frame
+  Vec3 v = Vec3::Zero();   ///< [m/s] earth frame
+  bool cooperates = true;  ///< false: dead in the world's view (it brakes and holds, it does
+                           ///< not yield), so this UAV keeps the whole separation itself
+};
+
+/// A lost peer as an obstacle: the region it can reach from its last known state while its
+/// vehicle brakes (the world's failsafe), the capsule of radius `radius` around the segment
+/// [from, to]. Kept until the world reports the peer alive again (or it is sensed instead).
+struct LostPeer {
+  int id = 0;
+  Vec3 from = Vec3::Zero();  ///< [m] last known position
+  Vec3 to = Vec3::Zero();    ///< [m] where braking from the last known velocity stops
+  double radius = 0.0;       ///< [m] what the hold before the brake may add
+  bool hard = true;          ///< dead (true) or only silent (false: it may fly elsewhere)
+};
+
 /// What one step of the law is given: all local (own state, own cell, the positions delivered).
 struct LawInput {
   double t = 0.0;                  ///< [s] simulated time of the measurement
@@ -53,6 +77,8 @@ struct LawInput {
   const VoronoiCell& cell;         ///< V_i of this step (eq. (8))
   double mass = 0.0;               ///< M_V of eq. (11)
   Vec3 centroid = Vec3::Zero();    ///< C_V of eq. (11) (or the fallback when M_V ~ 0)
+  std::span<const SensedPeer> sensed;  ///< peers without a usable position, sensed on board
+  std::span<const LostPeer> lost;      ///< lost peers not sensed: their braking regions
 };
 
 struct LawOutput {
@@ -93,6 +119,9 @@ class CompleteLaw {
   void push_waypoint(int node);
   [[nodiscard]] std::vector<VelocityConstraint> constraints(const LawInput& in,
                                                             const Vec3& v_des) const;
+  /// Separation constraints for the sensed and the lost peers of `in` (none in a run where every
+  /// peer is heard: the inputs are empty then).
+  void unheard_constraints(const LawInput& in, std::vector<VelocityConstraint>& out) const;
   /// Braking constraint for the first inside-W point along `dir` within the braking horizon.
   bool inside_constraint(const Vec3& p, const Vec3& dir, double speed,
                          VelocityConstraint& out) const;

@@ -26,6 +26,8 @@ void add_log_level(CLI::App& app, std::string& level);
 /// Option checks whose messages read like the config's: "value 'x': expected a number > 0".
 CLI::Validator positive_number();
 CLI::Validator non_negative_number();
+/// "value 'x': expected an integer in [lo, hi]".
+CLI::Validator integer_in(long long lo, long long hi);
 
 /// Parses the command line. Returns nothing when the program should go on; 0 after --help; 2
 /// after a bad command line, with one line "PROG: error: ... (run PROG --help)" on stderr (CLI11's

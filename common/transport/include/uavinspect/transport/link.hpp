@@ -42,6 +42,9 @@ class AgentLink {
   virtual void send(const PositionQueryMsg& m) = 0;
   virtual void send(const PositionReplyMsg& m) = 0;
   virtual void send(const CommandMsg& m) = 0;
+  /// The agent's hello to the world (topic uavinspect/agent); after a gap it asks the world to
+  /// take it back (docs/runtime.md, "Rejoin").
+  virtual void send(const AgentHello& m) = 0;
   /// The positions this agent wants from now on: those inside `box` (a content filter applied
   /// by the writers; a change reaches them after some delay).
   virtual void set_position_box(const Box& box) = 0;

@@ -31,6 +31,18 @@ struct Partition {
   std::vector<int> group;
 };
 
+/// An agent process that fails: crashed (its process gone; restarted with the same id at
+/// `to_step` when that is >= 0) or hung (its control loop stops from `from_step` to `to_step`
+/// while its transport lives). The bus does not apply these; the in-process runner does
+/// (mission.hpp).
+struct ProcessFault {
+  enum class Kind { kCrash, kHang };
+  Kind kind = Kind::kCrash;
+  int uav = 0;
+  std::int64_t from_step = 0;
+  std::int64_t to_step = -1;  ///< crash: restart here (-1: never); hang: resume here
+};
+
 /// A seeded model of a faulty network, applied to agent-to-agent samples (and, with
 /// world_links, to states and commands too).
 struct FaultModel {
@@ -42,15 +54,17 @@ struct FaultModel {
   std::vector<Partition> partitions;
   bool world_links = false;   ///< also drop / delay the world's states and the agents' commands
   int box_lag_steps = 0;      ///< how late a new position box reaches the writers [steps]
+  std::vector<ProcessFault> processes;  ///< agents that crash or hang (the runner's business)
   /// True when nothing is lost, late, duplicated or cut (box_lag_steps aside).
   [[nodiscard]] bool ideal() const;
 };
 
 /// Parses a fault model from "key=value,key=value,...": drop=P, delay=STEPS, jitter=STEPS,
-/// duplicate=P, seed=N, box_lag=STEPS, world (also the states and commands), and
+/// duplicate=P, seed=N, box_lag=STEPS, world (also the states and commands),
 /// partition=FROM:TO:ID+ID+... (steps [FROM, TO), the listed agents against the rest; may
-/// repeat). `what` names the option in messages; throws InputError("what: value 'text':
-/// expected ...") for anything else.
+/// repeat), crash=ID@STEP or crash=ID@STEP:RESTART (restarted with the same id), and
+/// hang=ID@FROM:TO (may repeat). `what` names the option in messages; throws
+/// InputError("what: value 'text': expected ...") for anything else.
 FaultModel parse_fault_model(const std::string& text, const std::string& what);
 /// The same form, for messages and results files.
 std::string to_string(const FaultModel& f);
@@ -83,13 +97,15 @@ class MemoryBus {
   /// The agent's process is gone: what it sends is discarded, and every peer and the world are
   /// told (peers_lost / agents_lost) at their next receive.
   void disconnect(int id);
+  /// A process with this id is back (restarted): its link carries samples again.
+  void reconnect(int id);
   [[nodiscard]] const BusCounters& counters() const { return counters_; }
 
  private:
   class AgentEnd;
   class WorldEnd;
   using Payload = std::variant<PositionMsg, BitsetMsg, PositionQueryMsg, PositionReplyMsg, StateMsg,
-                               StatusMsg, CommandMsg, int>;
+                               StatusMsg, CommandMsg, AgentHello, int>;
   struct Envelope {
     std::int64_t due = 0;
     std::int64_t seq = 0;

@@ -37,6 +37,10 @@ struct StateMsg {
   Vec3 omega = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());     ///< body rates [rad/s]; NaN under eq. (6)
   std::vector<std::uint8_t> alive;      ///< alive[j] = 1: UAV j alive in the world's view
   ClockMode mode = ClockMode::kLockstep;
+  /// The on-board proximity sensor: every other UAV within the world's sensing radius, with its
+  /// true position and velocity at this step (dead ones too: they are still there).
+  std::vector<SensedPeer> nearby;
+  std::uint32_t seq = 0;  ///< the world's sample number for this UAV
   std::int64_t stamp_ns = 0;
 };
 
@@ -50,6 +54,7 @@ struct CommandMsg {
   double cell_volume = 0.0;     ///< [m^3]
   bool radius_sufficient = true;
   std::uint32_t positions_used = 0, bitsets_used = 0, bitset_words_used = 0;
+  std::uint32_t seq = 0;  ///< the agent's command number
   std::int64_t stamp_ns = 0;
 };
 

@@ -9,24 +9,60 @@
 /// Lock-step: end_step() only when all_answered() or the missing agents were declared dead.
 /// Real time: end_step() on the wall-clock tick with each UAV's newest command (zero-order hold).
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "uavinspect/recorder/recorder.hpp"
 #include "uavinspect/paper/quadrotor.hpp"
+#include "uavinspect/recorder/recorder.hpp"
 #include "uavinspect/transport/messages.hpp"
+#include "uavinspect/transport/sequence.hpp"
 
 namespace uavinspect::worldsim {
 
 enum class Dynamics { kDoubleIntegrator, kQuadrotor };
+
+/// What each UAV's autopilot enforces whatever its agent sends (docs/runtime.md, "The vehicle's
+/// autopilot"), modelled on PX4's offboard mode: setpoints must keep coming or the vehicle holds.
+struct AutopilotOptions {
+  /// kAuto clamps for the laws that respect the limits (complete, greedy, centralised-tour); the
+  /// paper's laws fly eq. (18) as written, which has no acceleration bound, so their runs (and
+  /// their accel violations) stay those of the paper's model. kOn / kOff force it.
+  enum class Clamp { kAuto, kOn, kOff };
+  Clamp clamp = Clamp::kAuto;
+  /// Real time: a command answering a state more than this many steps old is not applied again;
+  /// the vehicle brakes at up to a_max to a hover and holds until a fresh one arrives. Lock-step
+  /// commands always answer the current step.
+  int command_validity_steps = 3;
+};
+
+/// What the autopilot of one UAV did over a run.
+struct AutopilotCounters {
+  std::int64_t clamped = 0;         ///< commands with |u| > a_max, flown at a_max
+  std::int64_t rejected = 0;        ///< commands with a NaN or infinite field, never flown
+  std::int64_t held_steps = 0;      ///< real time: steps flown on a command of an earlier step
+  std::int64_t stale_steps = 0;     ///< real time: steps in the hold, the newest command too old
+  std::int64_t failsafe_steps = 0;  ///< steps in the hold for any reason (dead, stale, rejected)
+};
 
 struct WorldOptions {
   runtime::ClockMode mode = runtime::ClockMode::kLockstep;
   Dynamics dynamics = Dynamics::kDoubleIntegrator;
   QuadrotorParams quadrotor;
   MissionOptions mission;
+  AutopilotOptions autopilot;
+  /// [m] range of the on-board proximity sensor: each state carries the true positions of the
+  /// UAVs within it (StateMsg::nearby); 0 switches it off.
+  double sensing_radius = 50.0;
+};
+
+/// A dead agent the world took back.
+struct Rejoin {
+  int uav = 0;
+  std::int64_t step = 0;  ///< the first step it is alive again
+  double t = 0.0;         ///< [s] simulated
 };
 
 struct Death {
@@ -43,8 +79,9 @@ class WorldCore {
   /// Starts step k = step(): evaluates ground truth along the last step's segments. Returns true
   /// when the mission must stop before this step (complete, time limit, or nobody alive).
   bool begin_step();
-  /// The measured states of step k, one per alive UAV, with the alive mask.
-  [[nodiscard]] std::vector<runtime::StateMsg> states() const;
+  /// The measured states of step k, one per alive UAV, with the alive mask and what each UAV's
+  /// proximity sensor sees; numbered per UAV (StateMsg::seq). Call once per step.
+  [[nodiscard]] std::vector<runtime::StateMsg> states();
   /// Stores a command. Lock-step: only one answering the current step counts. Real time: the
   /// newest (by step, up to the current one) per UAV. Commands of dead UAVs are ignored.
   void on_command(const runtime::CommandMsg& c);
@@ -54,6 +91,9 @@ class WorldCore {
   /// The world stops listening to `uav`; from the next state on it is marked dead in the alive
   /// mask, and it brakes to a stop and hovers there (a failsafe hold). Idempotent.
   void declare_dead(int uav, const std::string& reason);
+  /// A dead agent asked to come back: it is alive again from the next begin_step() on (its UAV
+  /// starts from the hold; lock-step waits for it again). Ignored for a live UAV.
+  void readmit(int uav);
   /// Ends step k: records the step and integrates every UAV over dt. Returns true when the
   /// mission must stop (divergence, or settled with nothing new inspected).
   bool end_step();
@@ -66,6 +106,16 @@ class WorldCore {
   [[nodiscard]] int alive_count() const;
   [[nodiscard]] const std::vector<std::uint8_t>& alive_mask() const { return alive_; }
   [[nodiscard]] const std::vector<Death>& deaths() const { return deaths_; }
+  [[nodiscard]] const std::vector<Rejoin>& rejoins() const { return rejoins_; }
+  [[nodiscard]] const std::vector<AutopilotCounters>& autopilot() const { return autopilot_; }
+  /// Whether the autopilot clamps commands to a_max in this run (AutopilotOptions::clamp).
+  [[nodiscard]] bool clamps() const { return clamp_; }
+  /// What arrived of each agent's commands (transport/sequence.hpp), by UAV.
+  [[nodiscard]] const runtime::LinkTable& command_links() const { return command_links_; }
+  /// The step of the newest command taken from `uav` (-1: none yet).
+  [[nodiscard]] std::int64_t last_command_step(int uav) const {
+    return last_command_[static_cast<std::size_t>(uav)];
+  }
   [[nodiscard]] double completeness() const { return rec_.truth().fraction(); }
   [[nodiscard]] std::size_t inspected() const { return rec_.truth().count(); }
   [[nodiscard]] const Scenario& world() const { return *world_; }
@@ -76,6 +126,9 @@ class WorldCore {
 
  private:
   [[nodiscard]] KinematicState kinematic(std::size_t i) const;
+  /// The acceleration UAV i flies this step (its command through the autopilot); adds its cell
+  /// cost to `cost` and its message counters when the command answers this step.
+  [[nodiscard]] Vec3 applied(std::size_t i, double& cost);
 
   std::shared_ptr<const Scenario> world_;
   WorldOptions opt_;
@@ -84,7 +137,16 @@ class WorldCore {
   std::vector<Quadrotor> quad_;         ///< quadrotor states (Dynamics::kQuadrotor)
   std::vector<std::optional<runtime::CommandMsg>> cmd_;  ///< per UAV: this step's / newest
   std::vector<std::uint8_t> alive_;
+  std::vector<char> hold_;  ///< lock-step: this step's answer was rejected
   std::vector<Death> deaths_;
+  std::vector<Rejoin> rejoins_;
+  std::vector<int> readmit_;  ///< to be alive again at the next begin_step()
+  std::vector<AutopilotCounters> autopilot_;
+  bool clamp_ = true;
+  std::vector<std::uint32_t> state_seq_;
+  std::vector<std::int64_t> last_command_;
+  std::map<int, runtime::SequenceTracker> command_in_;
+  runtime::LinkTable command_links_;
   std::vector<VoronoiCell> cells_t0_;
   std::int64_t k_ = 0;
   bool begun_ = false;

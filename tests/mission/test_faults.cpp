@@ -1,0 +1,365 @@
+// What real fleets meet, in process (docs/runtime.md, "Failure handling"): the world's autopilot
+// (clamp, rejection, the offboard-loss hold), the proximity sensor, lost peers kept as obstacles,
+// and whole missions with crashed, hung, restarted agents, loss, delay and partitions over the
+// in-memory bus, each checked for completeness and for every kind of violation, the dead UAVs'
+// included.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_support.hpp"
+#include "uavinspect/agent_node/peer_watch.hpp"
+#include "uavinspect/config/config.hpp"
+#include "uavinspect/mission/mission.hpp"
+#include "uavinspect/world_core/world_core.hpp"
+
+namespace uavinspect {
+namespace {
+
+using runtime::ClockMode;
+
+std::shared_ptr<const Scenario> paper_world(double time_limit, LawVariant law) {
+  return Scenario::build(test::paper_scenario(time_limit, law));
+}
+
+// The half-size stand-in of the runtime tests (78 x 39 x 13 m, centred) under the complete law:
+// five UAVs finish it in about 30 s.
+std::shared_ptr<const Scenario> small_world(double time_limit) {
+  return Scenario::build(
+      parse_config("object:\n  scale: 0.5\n  center_in_region: true\n"
+                   "control:\n  law: complete\nsimulation:\n  time_limit: " +
+                       std::to_string(time_limit) + "\n",
+                   "small.yaml"));
+}
+
+void expect_no_violation(const MissionResult& r, const std::string& what) {
+  const SafetyReport& s = r.safety;
+  EXPECT_EQ(s.clearance_violations, 0) << what << ": min clearance " << s.min_clearance;
+  EXPECT_EQ(s.separation_violations, 0) << what << ": min separation " << s.min_separation;
+  EXPECT_EQ(s.speed_violations, 0) << what << ": peak speed " << s.peak_speed;
+  EXPECT_EQ(s.accel_violations, 0) << what << ": peak |u| " << s.peak_accel;
+  EXPECT_EQ(s.region_violations, 0) << what;
+  EXPECT_FALSE(r.diverged) << what;
+}
+
+void expect_reachable_done(const MissionResult& r, const std::string& what) {
+  ASSERT_GT(r.reachable_targets, 0) << what;
+  EXPECT_EQ(r.reachable_inspected, r.reachable_targets) << what << " at t = " << r.end_time;
+}
+
+runtime::CommandMsg command(int uav, std::int64_t step, const Vec3& u) {
+  runtime::CommandMsg c;
+  c.sender = uav;
+  c.step = step;
+  c.u = u;
+  return c;
+}
+
+// One lock-step step of `wc` with `u` for every UAV.
+void step_all(worldsim::WorldCore& wc, const Vec3& u) {
+  ASSERT_FALSE(wc.begin_step());
+  (void)wc.states();
+  for (int i = 0; i < wc.world().config.uav_count; ++i) wc.on_command(command(i, wc.step(), u));
+  ASSERT_FALSE(wc.end_step());
+}
+
+TEST(Autopilot, ForgedCommandOf1000IsClampedToAMaxAndCounted) {
+  const auto world = paper_world(1.0, LawVariant::kComplete);
+  worldsim::WorldCore wc(world, worldsim::WorldOptions{});
+  ASSERT_TRUE(wc.clamps());
+  ASSERT_FALSE(wc.begin_step());
+  (void)wc.states();
+  for (int i = 0; i < 5; ++i)
+    wc.on_command(command(i, 0, i == 2 ? Vec3(0, 1000, 0) : Vec3::Zero()));
+  ASSERT_FALSE(wc.end_step());
+  ASSERT_FALSE(wc.begin_step());
+  const auto states = wc.states();
+  // eq. (6) over dt from rest with |u| = a_max along y.
+  const double dt = world->config.dt, a = world->config.a_max;
+  EXPECT_DOUBLE_EQ(states[2].s.v.y(), a * dt);
+  EXPECT_DOUBLE_EQ(states[2].s.p.y(), world->starts[2].y() + 0.5 * a * dt * dt);
+  EXPECT_EQ(wc.autopilot()[2].clamped, 1);
+  EXPECT_EQ(wc.autopilot()[0].clamped, 0);
+  EXPECT_EQ(wc.finish().safety.accel_violations, 0);
+}
+
+TEST(Autopilot, ThePapersLawsFlyEquation18UnclampedUnlessAsked) {
+  const auto world = paper_world(1.0, LawVariant::kPaperNormalised);
+  EXPECT_FALSE(worldsim::WorldCore(world, worldsim::WorldOptions{}).clamps());
+  worldsim::WorldOptions on;
+  on.autopilot.clamp = worldsim::AutopilotOptions::Clamp::kOn;
+  EXPECT_TRUE(worldsim::WorldCore(world, on).clamps());
+}
+
+TEST(Autopilot, NonFiniteCommandIsRejectedCountedAndTheUavHoldsWhileTheClockGoesOn) {
+  const auto world = paper_world(1.0, LawVariant::kComplete);
+  worldsim::WorldCore wc(world, worldsim::WorldOptions{});
+  step_all(wc, Vec3(1, 0, 0));  // every UAV moves at dt m/s along x
+  ASSERT_FALSE(wc.begin_step());
+  (void)wc.states();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < 5; ++i)
+    wc.on_command(command(i, 1, i == 1 ? Vec3(nan, 0, 0) : Vec3(1, 0, 0)));
+  EXPECT_TRUE(wc.all_answered());  // the bad answer still answers the step
+  ASSERT_FALSE(wc.end_step());
+  EXPECT_EQ(wc.autopilot()[1].rejected, 1);
+  EXPECT_EQ(wc.autopilot()[1].failsafe_steps, 1);
+  ASSERT_FALSE(wc.begin_step());
+  const auto states = wc.states();
+  EXPECT_LT(states[1].s.v.norm(), 1e-15);  // braked from dt m/s to rest in one step
+  EXPECT_DOUBLE_EQ(states[0].s.v.x(), 2 * world->config.dt);
+  EXPECT_TRUE(states[1].s.p.allFinite());
+}
+
+TEST(Autopilot, RealtimeCommandOlderThanItsValidityBrakesToAHoverAndHolds) {
+  const auto world = paper_world(10.0, LawVariant::kComplete);
+  worldsim::WorldOptions o;
+  o.mode = ClockMode::kRealtime;
+  o.autopilot.command_validity_steps = 5;
+  worldsim::WorldCore wc(world, o);
+  const double dt = world->config.dt, a = world->config.a_max;
+  // One command at step 0 (full a_max along x), then silence.
+  ASSERT_FALSE(wc.begin_step());
+  (void)wc.states();
+  wc.on_command(command(0, 0, Vec3(a, 0, 0)));
+  ASSERT_FALSE(wc.end_step());
+  double peak = 0.0;
+  for (int k = 1; k < 40; ++k) {
+    ASSERT_FALSE(wc.begin_step());
+    const auto s = wc.states();
+    peak = std::max(peak, s[0].s.v.x());
+    ASSERT_FALSE(wc.end_step());
+  }
+  // Held for steps 1..5 (6 steps of a_max in all), then braked at a_max: 6 steps to rest.
+  EXPECT_NEAR(peak, 6 * a * dt, 1e-12);
+  EXPECT_EQ(wc.autopilot()[0].held_steps, 5);
+  EXPECT_EQ(wc.autopilot()[0].stale_steps, 39 - 5);
+  ASSERT_FALSE(wc.begin_step());
+  const auto s = wc.states();
+  EXPECT_LT(s[0].s.v.norm(), 1e-12);
+  const Vec3 rest = s[0].s.p;
+  for (int k = 0; k < 10; ++k) {
+    ASSERT_FALSE(wc.end_step());
+    ASSERT_FALSE(wc.begin_step());
+  }
+  EXPECT_LT((wc.states()[0].s.p - rest).norm(), 1e-12);  // it holds there
+  // The others never had a command: they never moved.
+  EXPECT_EQ(wc.states()[1].s.p, world->starts[1]);
+}
+
+TEST(Autopilot, ProximitySensorSeesTheUavsWithinItsRadiusTheDeadOnesToo) {
+  const auto world = paper_world(1.0, LawVariant::kComplete);
+  worldsim::WorldOptions o;
+  o.sensing_radius = 15.5;
+  worldsim::WorldCore wc(world, o);
+  wc.declare_dead(4, "test");
+  ASSERT_FALSE(wc.begin_step());
+  const auto states = wc.states();
+  ASSERT_EQ(states.size(), 4u);
+  // Starts: 0 (10, 20, 15), 1 (30, 9, 14), 2 (40, 17, 10), 3 (15, 30, 5), 4 (25, 20, 10).
+  for (const auto& s : states) {
+    std::set<int> want;
+    for (int j = 0; j < 5; ++j) {
+      if (j != s.uav && (world->starts[static_cast<std::size_t>(j)] - s.s.p).norm() <= 15.5) {
+        want.insert(j);
+      }
+    }
+    std::set<int> got;
+    for (const SensedPeer& p : s.nearby) {
+      got.insert(p.id);
+      EXPECT_EQ(p.p, world->starts[static_cast<std::size_t>(p.id)]);
+      EXPECT_EQ(p.cooperates, p.id != 4);
+    }
+    EXPECT_EQ(got, want) << "uav " << s.uav;
+  }
+  EXPECT_EQ(states[3].nearby.size(), 2u);  // 3 sees 0 and 4, 15 m away each
+}
+
+TEST(Autopilot, ReadmittedUavIsAliveFromTheNextStepOnAndStartsFromTheHold) {
+  const auto world = paper_world(1.0, LawVariant::kComplete);
+  worldsim::WorldCore wc(world, worldsim::WorldOptions{});
+  wc.declare_dead(3, "test");
+  step_all(wc, Vec3::Zero());
+  wc.readmit(3);
+  EXPECT_FALSE(wc.alive(3));  // not within the step
+  ASSERT_FALSE(wc.begin_step());
+  EXPECT_TRUE(wc.alive(3));
+  EXPECT_EQ(wc.states().size(), 5u);
+  ASSERT_EQ(wc.rejoins().size(), 1u);
+  EXPECT_EQ(wc.rejoins()[0].uav, 3);
+  EXPECT_EQ(wc.rejoins()[0].step, 1);
+  EXPECT_EQ(wc.unanswered().size(), 5u);  // lock-step waits for it again
+}
+
+// ---- lost peers and the proximity sensor on the agent's side ----------------------------------
+
+runtime::StateMsg state_at(std::int64_t k, const Vec3& p, std::vector<SensedPeer> nearby,
+                           ClockMode mode = ClockMode::kLockstep) {
+  runtime::StateMsg s;
+  s.step = k;
+  s.t = 0.01 * static_cast<double>(k);
+  s.s.p = p;
+  s.alive = {1, 1, 1, 1, 1};
+  s.nearby = std::move(nearby);
+  s.mode = mode;
+  return s;
+}
+
+TEST(PeerWatch, LockstepSensesAPeerOnlyWhenItsPositionShouldHaveArrivedAndDidNot) {
+  const ScenarioConfig c = test::paper_scenario(1.0, LawVariant::kComplete);
+  agent::PeerWatch w(c, 0);
+  PositionFilter all;
+  all.centre = Vec3(90, 90, 20);
+  all.half_width = 200;
+  const Vec3 me(10, 10, 10), peer(20, 10, 10);
+  w.sensed(state_at(4, me, {{1, 0.04, peer, Vec3::Zero(), true}}));
+  // Step 5: peer 1's step-4 position arrived: nothing sensed is used.
+  AgentInput heard;
+  heard.positions.push_back(PositionMsg{1, 4, 0.04, peer});
+  const auto s5 = state_at(5, me, {{1, 0.05, peer, Vec3::Zero(), true}});
+  w.sensed(s5);
+  w.inputs(s5, ClockMode::kLockstep, all, {}, heard);
+  EXPECT_TRUE(heard.sensed.empty());
+  EXPECT_TRUE(heard.lost.empty());
+  // It did not arrive although it lay inside the filter: the sensor's reading stands in.
+  AgentInput missing;
+  w.inputs(s5, ClockMode::kLockstep, all, {}, missing);
+  ASSERT_EQ(missing.sensed.size(), 1u);
+  EXPECT_EQ(missing.sensed[0].id, 1);
+  EXPECT_TRUE(missing.sensed[0].cooperates);
+  // Outside the filter it was not expected: nothing (the same as when every peer is heard).
+  PositionFilter small = all;
+  small.centre = me;
+  small.half_width = 5;
+  AgentInput outside;
+  w.inputs(s5, ClockMode::kLockstep, small, {}, outside);
+  EXPECT_TRUE(outside.sensed.empty());
+  // A dropped peer is sensed whatever the filter, and does not cooperate.
+  AgentInput dropped;
+  w.inputs(s5, ClockMode::kLockstep, small, {1}, dropped);
+  ASSERT_EQ(dropped.sensed.size(), 1u);
+  EXPECT_FALSE(dropped.sensed[0].cooperates);
+}
+
+TEST(PeerWatch, DeadPeerOutOfSensingRangeIsItsBrakingRegion) {
+  const ScenarioConfig c = test::paper_scenario(1.0, LawVariant::kComplete);
+  agent::LossPolicy policy;
+  policy.hold_steps = 6;
+  agent::PeerWatch w(c, 0, policy);
+  // Peer 2 flies at 10 m/s along x: fixes at steps 10 and 11.
+  w.heard(PositionMsg{2, 10, 0.10, Vec3(50, 50, 20)});
+  w.heard(PositionMsg{2, 11, 0.11, Vec3(50.1, 50, 20)});
+  const auto s = state_at(12, Vec3(10, 10, 10), {});
+  w.sensed(s);
+  AgentInput in;
+  PositionFilter f;
+  f.centre = Vec3(10, 10, 10);
+  f.half_width = 300;
+  w.inputs(s, ClockMode::kLockstep, f, {2}, in);
+  ASSERT_EQ(in.lost.size(), 1u);
+  const LostPeer& l = in.lost[0];
+  EXPECT_TRUE(l.hard);
+  EXPECT_EQ(l.from, Vec3(50.1, 50, 20));
+  // Flies on 0.06 s at 10 m/s (0.6 m), then brakes at a_max = 10: 5 m more.
+  EXPECT_NEAR(l.to.x(), 50.1 + 0.6 + 5.0, 1e-9);
+  // 1/2 a tau^2 + (|v| + a tau) tau = 0.018 + 10.6 * 0.06.
+  EXPECT_NEAR(l.radius, 0.018 + 10.6 * 0.06, 1e-9);
+  // Alive and heard: no region.
+  AgentInput alive;
+  w.inputs(s, ClockMode::kLockstep, f, {}, alive);
+  EXPECT_TRUE(alive.lost.empty());
+}
+
+// ---- whole missions in process -----------------------------------------------------------------
+
+InProcessRun faulty_run(const std::shared_ptr<const Scenario>& world, ClockMode mode,
+                        const std::string& faults) {
+  InProcessNetwork net;
+  net.mode = mode;
+  net.faults = runtime::parse_fault_model(faults, "test");
+  MissionOptions opt;
+  opt.stall_window = 20.0;
+  return run_in_process(world, opt, net);
+}
+
+TEST(FaultyMission, FourOfFiveAgentsCrashTheSurvivorFinishesAndNobodyViolatesAnything) {
+  const auto world = small_world(400.0);
+  for (const ClockMode mode : {ClockMode::kLockstep, ClockMode::kRealtime}) {
+    const std::string what = mode == ClockMode::kLockstep ? "lock-step" : "real time";
+    const InProcessRun r =
+        faulty_run(world, mode, "crash=1@200,crash=2@400,crash=3@600,crash=4@800");
+    ASSERT_EQ(r.deaths.size(), 4u) << what;
+    for (const auto& d : r.deaths) EXPECT_LE(d.step, 200 * d.uav + 1) << what;  // at once
+    expect_reachable_done(r.result, what);
+    expect_no_violation(r.result, what);
+    EXPECT_GT(r.agents[0].sensed_used + r.agents[0].lost_used, 0) << what;
+  }
+}
+
+TEST(FaultyMission, HungAgentIsDeclaredDeadHeldInHoverAndRejoinsWhenItRunsAgain) {
+  const auto world = small_world(400.0);
+  for (const ClockMode mode : {ClockMode::kLockstep, ClockMode::kRealtime}) {
+    const std::string what = mode == ClockMode::kLockstep ? "lock-step" : "real time";
+    const InProcessRun r = faulty_run(world, mode, "hang=2@300:1300");
+    ASSERT_EQ(r.deaths.size(), 1u) << what;
+    EXPECT_EQ(r.deaths[0].uav, 2);
+    // Lock-step: at the step it hung; real time: after the 100-step liveliness lease.
+    EXPECT_LE(r.deaths[0].step, mode == ClockMode::kLockstep ? 300 : 402) << what;
+    ASSERT_EQ(r.rejoins.size(), 1u) << what;
+    EXPECT_GE(r.rejoins[0].step, 1300) << what;
+    EXPECT_LE(r.rejoins[0].step, 1320) << what;
+    EXPECT_GT(r.agents[2].steps, 0) << what;
+    EXPECT_EQ(r.drivers[2].rejoin_requests, 1) << what;
+    expect_reachable_done(r.result, what);
+    expect_no_violation(r.result, what);
+  }
+}
+
+TEST(FaultyMission, AgentKilledAndRestartedWithItsIdRejoinsAndTheMissionCompletes) {
+  const auto world = small_world(400.0);
+  const InProcessRun r = faulty_run(world, ClockMode::kRealtime, "crash=1@300:800");
+  ASSERT_EQ(r.deaths.size(), 1u);
+  ASSERT_EQ(r.rejoins.size(), 1u);
+  EXPECT_EQ(r.rejoins[0].uav, 1);
+  EXPECT_LE(r.rejoins[0].step, 802);
+  EXPECT_GT(r.agents[1].steps, 100);  // the new process stepped
+  EXPECT_TRUE(r.result.complete || r.result.reachable_inspected == r.result.reachable_targets);
+  expect_no_violation(r.result, "restart");
+}
+
+TEST(FaultyMission, PartitionOfTwentySecondsThenHealedCompletesWithoutASeparationViolation) {
+  const auto world = small_world(400.0);
+  const InProcessRun r = faulty_run(world, ClockMode::kRealtime, "partition=100:2100:0+1");
+  EXPECT_GT(r.bus.partitioned, 0);
+  EXPECT_TRUE(r.deaths.empty());
+  expect_reachable_done(r.result, "partition");
+  expect_no_violation(r.result, "partition");
+}
+
+TEST(FaultyMission, LossAndDelayAreCountedSurvivedAndTheSameSeedGivesTheSameRun) {
+  const auto world = small_world(400.0);
+  // 20 % loss and 100 ms +- 50 ms of delay (5 + U{0..10} steps at dt = 0.01 s).
+  const std::string f = "drop=0.2,delay=5,jitter=10,seed=3";
+  const InProcessRun a = faulty_run(world, ClockMode::kRealtime, f);
+  const InProcessRun b = faulty_run(world, ClockMode::kRealtime, f);
+  expect_reachable_done(a.result, "loss");
+  expect_no_violation(a.result, "loss");
+  ASSERT_EQ(a.result.series.size(), b.result.series.size());
+  for (std::size_t s = 0; s < a.result.series.size(); ++s) {
+    ASSERT_EQ(a.result.series[s].p, b.result.series[s].p) << "row " << s;
+  }
+  // The readers saw the loss: the gaps in the sequence numbers are the drops, minus what the
+  // positions' box filter skipped anyway.
+  runtime::LinkCounters links;
+  for (const auto& d : a.drivers) {
+    links += runtime::total(d.bitsets);
+    links += runtime::total(d.positions);
+  }
+  EXPECT_GT(links.gaps, 0);
+  EXPECT_GT(links.late, 0);  // the jitter reorders
+  EXPECT_LE(links.gaps, a.bus.dropped);
+  EXPECT_GE(static_cast<double>(links.gaps), 0.8 * static_cast<double>(a.bus.dropped));
+}
+
+}  // namespace
+}  // namespace uavinspect
