@@ -6,8 +6,10 @@
   `--qos FILE` to load an edited copy instead, and `--profile NAME` to select a participant
   profile by name.
 
-  Writer liveliness: AUTOMATIC, 1 s lease, asserted every 200 ms (a 400 ms lease declared live
-  agents dead on a loaded 2-core machine).
+  Writer liveliness: 1 s lease. The agents' command and position writers are MANUAL_BY_TOPIC:
+  the agent's control loop asserts them (a hung loop whose Fast DDS threads still run loses them
+  within the lease); every other writer is AUTOMATIC, asserted every 200 ms (a 400 ms lease
+  declared live agents dead on a loaded 2-core machine).
 
   Participant profiles:
     uavinspect_loopback   (default) DDS traffic never leaves the host: no builtin transports,
@@ -136,10 +138,12 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <!-- Asserted by the agent's control loop itself (every write, and
+             DataWriter::assert_liveliness() at least every 200 ms while it waits), not by
+             Fast DDS's threads: a hung loop loses it within the 1 s lease. -->
         <liveliness>
-          <kind>AUTOMATIC</kind>
+          <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
-          <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -185,10 +189,12 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <!-- Asserted by the agent's control loop itself (every write, and
+             DataWriter::assert_liveliness() at least every 200 ms while it waits), not by
+             Fast DDS's threads: a hung loop loses it within the 1 s lease. -->
         <liveliness>
-          <kind>AUTOMATIC</kind>
+          <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
-          <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>

@@ -1,11 +1,12 @@
 #include "dds_agent.hpp"
 
 #include <spdlog/spdlog.h>
-#include <nlohmann/json.hpp>
-
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "uavinspect/dds/convert.hpp"
@@ -23,6 +24,14 @@ double seconds_since(Clock::time_point t0) {
 }
 double wall_seconds() {
   return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
+// A file that can be written later, without creating it now (the launcher reads a missing
+// --stats file as "this agent wrote no counters").
+bool writable_file(const std::string& file) {
+  const std::filesystem::path p(file);
+  if (std::filesystem::exists(p)) return ::access(p.c_str(), W_OK) == 0;
+  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : ".";
+  return ::access(dir.c_str(), W_OK | X_OK) == 0;
 }
 void sleep_for(double s, const std::atomic<bool>& stop) {
   const auto t0 = Clock::now();
@@ -50,7 +59,19 @@ struct AgentApp::Dds {
 
 AgentApp::AgentApp(AgentOptions options) : opt_(std::move(options)) {
   start_ns_ = runtime::wall_ns();
+  if (const char* hang = std::getenv("UAVINSPECT_TEST_HANG")) {
+    if (std::sscanf(hang, "%lld:%lf", &hang_at_, &hang_s_) != 2 || hang_at_ < 0 ||
+        !(hang_s_ >= 0)) {
+      throw InputError(std::string("UAVINSPECT_TEST_HANG: value '") + hang +
+                       "': expected STEP:SECONDS (a test hook)");
+    }
+  }
   who_ = "uavinspect-agent " + std::to_string(opt_.id);
+  // Every option before anything is built or started (building the scenario takes seconds).
+  runtime::check_domain(opt_.transport.domain);
+  if (!opt_.stats_file.empty() && !writable_file(opt_.stats_file)) {
+    throw InputError("--stats: value '" + opt_.stats_file + "': expected a writable file");
+  }
   const ScenarioConfig cfg = runtime::load_runtime_config(opt_.config_file, opt_.agents);
   if (opt_.id < 0 || opt_.id >= cfg.uav_count) {
     throw InputError("--id: value '" + std::to_string(opt_.id) + "': expected an integer in [0, " +
@@ -162,7 +183,23 @@ void AgentApp::create_data_path() {
                                                   std::chrono::duration<double>(opt_.ack_timeout));
   driver_ = std::make_unique<AgentDriver>(world_, opt_.id, *link_, policy, wall_seconds);
   if (debug_.is_open()) driver_->node().set_debug_log(&debug_);
+  // The driver asks the world to take this agent back after a gap (docs/runtime.md, "Rejoin").
+  link_->set_hello_sender([this, n](const runtime::AgentHello& h) {
+    spdlog::info("declared dead by the world; asking to rejoin");
+    publish_hello(h.phase, static_cast<std::uint32_t>(n - 1));
+  });
   driver_->start();
+}
+
+void AgentApp::test_hang() {
+  // Test-only (docs/runtime.md): UAVINSPECT_TEST_HANG=STEP:SECONDS stops this control loop for
+  // SECONDS once it has stepped STEP, while Fast DDS's threads go on.
+  if (hang_at_ < 0 || driver_->node().last_step() < hang_at_) return;
+  spdlog::warn("test hook: the control loop hangs for {:.1f} s at step {}", hang_s_,
+               driver_->node().last_step());
+  hang_at_ = -1;
+  std::this_thread::sleep_for(std::chrono::duration<double>(hang_s_));
+  spdlog::warn("test hook: the control loop runs again");
 }
 
 bool AgentApp::wait_ready() {
@@ -197,6 +234,8 @@ bool AgentApp::wait_ready() {
 }
 
 void AgentApp::pump() {
+  test_hang();
+  link_->keepalive();
   driver_->pump();
   // Lock-step, a position query pending: wait (bounded) for every live peer's answer.
   if (!driver_->waiting_for_replies()) return;
@@ -205,6 +244,7 @@ void AgentApp::pump() {
   while (driver_->waiting_for_replies() && !driver_->node().replies_complete() && !stop_.load() &&
          seconds_since(q0) < opt_.ack_timeout) {
     wake_.wait(seen, std::chrono::milliseconds(5));
+    link_->keepalive();
     driver_->pump();
   }
   if (driver_->waiting_for_replies() && !driver_->node().replies_complete()) {
@@ -277,6 +317,27 @@ void AgentApp::print_figures(double stepping_s) const {
   spdlog::info("position queries {}, replies received {} (with a position {}), replies sent {}, query timeouts {}, unverified steps {}, certain-box misses {}", c.queries, c.replies_received, c.reply_positions, c.replies_sent, c.query_timeouts, c.unverified_steps, c.certain_box_misses);
 }
 
+nlohmann::json link_json(const runtime::LinkCounters& c) {
+  return {{"received", c.received},
+          {"gaps", c.gaps},
+          {"late", c.late},
+          {"duplicates", c.duplicates},
+          {"filtered", c.filtered}};
+}
+
+nlohmann::json link_json(const DriverCounters& d) {
+  nlohmann::json j;
+  j["states"] = link_json(d.states);
+  for (const auto* table : {&d.positions, &d.bitsets}) {
+    nlohmann::json per = nlohmann::json::object();
+    for (const auto& [peer, c] : *table) per[std::to_string(peer)] = link_json(c);
+    j[table == &d.positions ? "positions" : "bitsets"] = per;
+  }
+  j["positions_total"] = link_json(runtime::total(d.positions));
+  j["bitsets_total"] = link_json(runtime::total(d.bitsets));
+  return j;
+}
+
 void AgentApp::write_stats(const char* outcome) const {
   if (opt_.stats_file.empty() || !driver_) return;
   const NodeCounters& c = driver_->node().counters();
@@ -301,6 +362,16 @@ void AgentApp::write_stats(const char* outcome) const {
       {"dropped_peers", driver_->node().dropped().size()},
       {"sent_samples", lc.sent_samples},
       {"sent_bytes", lc.sent_bytes},
+      {"stale_positions", c.stale_positions},
+      {"late_bitsets", c.late_bitsets},
+      {"sensed_used", c.sensed_used},
+      {"lost_used", c.lost_used},
+      {"readmitted_peers", c.readmitted_peers},
+      {"rejoin_requests", driver_->counters().rejoin_requests},
+      {"links", link_json(driver_->counters())},
+      {"injected_loss",
+       {{"datagrams", runtime::injected_loss().datagrams},
+        {"dropped", runtime::injected_loss().dropped}}},
   };
   std::ofstream f(opt_.stats_file);
   f << j.dump(2) << "\n";

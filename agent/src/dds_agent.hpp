@@ -5,6 +5,7 @@
 #include <atomic>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "uavinspect/agent_node/agent_driver.hpp"
@@ -66,6 +67,8 @@ class AgentApp {
   /// Runs until the world ends the mission; kExitOk or kExitWorldLost.
   int run_mission_loop();
   void print_figures(double stepping_s) const;
+  /// The test-only hang of the control loop (UAVINSPECT_TEST_HANG, docs/runtime.md).
+  void test_hang();
   /// Writes opt_.stats_file (when set); `outcome` says why the agent stopped.
   void write_stats(const char* outcome) const;
 
@@ -82,6 +85,12 @@ class AgentApp {
   std::string who_;                  ///< "uavinspect-agent I", the prefix of messages
   bool world_seen_ = false;
   std::string refused_by_;  ///< set when another live agent holds this id
+  long long hang_at_ = -1;  ///< UAVINSPECT_TEST_HANG: the step after which the loop hangs
+  double hang_s_ = 0.0;     ///< ... and for how long [s]
 };
+
+/// The link figures of an agent's --stats file (docs/runtime.md, "runtime.json").
+nlohmann::json link_json(const runtime::LinkCounters& c);
+nlohmann::json link_json(const DriverCounters& d);
 
 }  // namespace uavinspect::agent

@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
   app.add_option("--config", o.config_file, "scenario YAML (docs/config.md)")->required();
   app.add_option("--id", o.id, "this UAV's id, 0..N-1")->required();
   app.add_option("--domain", o.transport.domain, "DDS domain id")->capture_default_str();
-  app.add_option("--agents", o.agents, "override uavs.count (the first N start positions)");
+  app.add_option("--agents", o.agents, "override uavs.count (the first N start positions)")
+      ->check(process::integer_in(1, kMaxUavs));
   app.add_option("--qos", o.transport.qos_file,
                  "Fast DDS XML profile file (default: the compiled-in config/qos.xml)");
   app.add_option("--profile", o.transport.profile, "participant profile")->capture_default_str();
@@ -31,6 +32,12 @@ int main(int argc, char** argv) {
                  "lock-step wait for acknowledgements and for position replies [s]")
       ->capture_default_str()
       ->check(uavinspect::process::positive_number());
+  app.add_option("--inject-loss", o.transport.inject_loss,
+                 "test only: drop this fraction of the datagrams sent, with Fast DDS's test UDP "
+                 "transport instead of shared memory and UDP (docs/runtime.md)")
+      ->check(process::non_negative_number())
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--inject-seed", o.transport.inject_seed, "test only: seed of --inject-loss");
   std::string level = "info";
   process::add_log_level(app, level);
   if (const auto rc = process::parse(app, argc, argv, "uavinspect-agent")) return *rc;

@@ -93,7 +93,7 @@ DdsAgentLink::DdsAgentLink(Participant& p, int id, int agents, std::size_t targe
 DdsAgentLink::~DdsAgentLink() = default;
 
 void DdsAgentLink::put(dds::DataWriter* w, void* sample, const char* what, std::uint32_t bytes) {
-  if (!write_sample(w, sample, what, retry_, counters_.write_refusals)) {
+  if (!write_sample(w, sample, what, retry_, counters_.write_refusals, [this] { keepalive(); })) {
     ++counters_.lost_writes;
   }
   counters_.sent_samples += 1;
@@ -136,6 +136,10 @@ void DdsAgentLink::send(const CommandMsg& m) {
   put(e_->cmd_w, &s, "command", serialized_size<msgs::CommandPubSubType>(s));
 }
 
+void DdsAgentLink::send(const AgentHello& m) {
+  if (hello_) hello_(m);
+}
+
 void DdsAgentLink::set_position_box(const Box& box) {
   std::vector<std::string> params = box_parameters(box);
   if (params == box_params_) return;  // no change: no parameter update to the writers
@@ -145,17 +149,36 @@ void DdsAgentLink::set_position_box(const Box& box) {
   }
 }
 
+void DdsAgentLink::keepalive() {
+  const auto now = std::chrono::steady_clock::now();
+  if (now - asserted_ < std::chrono::milliseconds(200)) return;
+  asserted_ = now;
+  e_->cmd_w->assert_liveliness();
+  e_->pos_w->assert_liveliness();
+}
+
+bool DdsAgentLink::acknowledged(dds::DataWriter* w) {
+  // In slices of 100 ms, asserting liveliness between them: a wait for a dead reader (up to
+  // its participant's 3 s lease) must not make this agent look dead too.
+  const auto t0 = std::chrono::steady_clock::now();
+  for (;;) {
+    keepalive();
+    const double left =
+        retry_.count() -
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (left <= 0.0) return false;
+    if (w->wait_for_acknowledgments(duration(std::min(0.1, left))) == ReturnCode_t::RETCODE_OK) {
+      return true;
+    }
+  }
+}
+
 void DdsAgentLink::flush() {
   // Deterministic delivery in lock-step: every sample of this step is in its readers' caches
   // before the command lets the world write the next state.
   const auto a0 = std::chrono::steady_clock::now();
-  const auto wait = duration(retry_.count());
-  if (e_->pos_w->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK) {
-    ++counters_.ack_timeouts;
-  }
-  if (bits_unflushed_ && e_->bits_w->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK) {
-    ++counters_.ack_timeouts;
-  }
+  if (!acknowledged(e_->pos_w)) ++counters_.ack_timeouts;
+  if (bits_unflushed_ && !acknowledged(e_->bits_w)) ++counters_.ack_timeouts;
   bits_unflushed_ = false;
   counters_.ack_s +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();

@@ -12,12 +12,13 @@ msgs::PositionSample to_wire(const PositionMsg& m, std::int64_t stamp_ns) {
   s.px(m.position.x());
   s.py(m.position.y());
   s.pz(m.position.z());
+  s.seq(m.seq);
   s.stamp_ns(stamp_ns);
   return s;
 }
 
 PositionMsg from_wire(const msgs::PositionSample& s) {
-  return PositionMsg{s.sender(), s.step(), s.t(), Vec3(s.px(), s.py(), s.pz())};
+  return PositionMsg{s.sender(), s.step(), s.t(), Vec3(s.px(), s.py(), s.pz()), s.seq()};
 }
 
 msgs::BitsetSample to_wire(const BitsetMsg& m, int recipient, std::size_t target_count,
@@ -31,6 +32,7 @@ msgs::BitsetSample to_wire(const BitsetMsg& m, int recipient, std::size_t target
   s.count(m.count);
   s.version(m.version);
   s.words(m.words);
+  s.seq(m.seq);
   s.stamp_ns(stamp_ns);
   return s;
 }
@@ -44,6 +46,7 @@ BitsetMsg from_wire(const msgs::BitsetSample& s) {
   m.count = s.count();
   m.version = s.version();
   m.recipients = {s.recipient()};
+  m.seq = s.seq();
   return m;
 }
 
@@ -115,6 +118,21 @@ msgs::MeasuredState to_wire(const StateMsg& m) {
   s.wz(m.omega.z());
   s.alive(m.alive);
   s.clock_mode(static_cast<std::uint8_t>(m.mode));
+  std::vector<msgs::SensedUav> nearby;
+  for (const SensedPeer& p : m.nearby) {
+    msgs::SensedUav u;
+    u.uav(p.id);
+    u.px(p.p.x());
+    u.py(p.p.y());
+    u.pz(p.p.z());
+    u.vx(p.v.x());
+    u.vy(p.v.y());
+    u.vz(p.v.z());
+    u.alive(p.cooperates);
+    nearby.push_back(u);
+  }
+  s.nearby(std::move(nearby));
+  s.seq(m.seq);
   s.stamp_ns(m.stamp_ns);
   return s;
 }
@@ -130,6 +148,11 @@ StateMsg from_wire(const msgs::MeasuredState& s) {
   m.omega = Vec3(s.wx(), s.wy(), s.wz());
   m.alive = s.alive();
   m.mode = s.clock_mode() == 1 ? ClockMode::kRealtime : ClockMode::kLockstep;
+  for (const msgs::SensedUav& u : s.nearby()) {
+    m.nearby.push_back(
+        {u.uav(), m.t, Vec3(u.px(), u.py(), u.pz()), Vec3(u.vx(), u.vy(), u.vz()), u.alive()});
+  }
+  m.seq = s.seq();
   m.stamp_ns = s.stamp_ns();
   return m;
 }
@@ -148,6 +171,7 @@ msgs::Command to_wire(const CommandMsg& m) {
   s.positions_used(m.positions_used);
   s.bitsets_used(m.bitsets_used);
   s.bitset_words_used(m.bitset_words_used);
+  s.seq(m.seq);
   s.stamp_ns(m.stamp_ns);
   return s;
 }
@@ -164,6 +188,7 @@ CommandMsg from_wire(const msgs::Command& s) {
   m.positions_used = s.positions_used();
   m.bitsets_used = s.bitsets_used();
   m.bitset_words_used = s.bitset_words_used();
+  m.seq = s.seq();
   m.stamp_ns = s.stamp_ns();
   return m;
 }

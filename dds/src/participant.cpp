@@ -1,20 +1,21 @@
 #include "uavinspect/dds/participant.hpp"
 
-#include <spdlog/spdlog.h>
 #include <arpa/inet.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 #include <netinet/in.h>
+#include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <mutex>
 #include <stdexcept>
-
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 #include "uavinspect/transport/messages.hpp"
 #include "uavinspect_msgsPubSubTypes.h"
@@ -71,6 +72,41 @@ void load_qos(const TransportOptions& o) {
   }
 }
 
+namespace {
+
+std::atomic<std::int64_t> g_datagrams{0}, g_dropped{0};
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+/// Fast DDS's test UDP transport as the participant's only one, dropping `loss` of the datagrams
+/// (a seeded hash of the datagram's number, so no lock is needed in the sending threads).
+void inject_loss(dds::DomainParticipantQos& q, const TransportOptions& o, std::uint32_t peers) {
+  auto t = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+  t->maxInitialPeersRange = peers;
+  if (o.profile == "uavinspect_loopback") t->interfaceWhiteList.push_back("127.0.0.1");
+  const std::uint64_t threshold =
+      o.inject_loss >= 1.0 ? ~0ULL : static_cast<std::uint64_t>(o.inject_loss * 0x1.0p64);
+  const std::uint64_t seed = o.inject_seed;
+  t->messages_filter_ = [threshold, seed](eprosima::fastrtps::rtps::CDRMessage_t&) {
+    const auto n = static_cast<std::uint64_t>(g_datagrams.fetch_add(1));
+    const bool drop = splitmix64(seed * 0x100000001b3ULL + n) < threshold;
+    if (drop) g_dropped.fetch_add(1);
+    return drop;
+  };
+  q.transport().use_builtin_transports = false;
+  q.transport().user_transports.clear();
+  q.transport().user_transports.push_back(t);
+}
+
+}  // namespace
+
+InjectedLoss injected_loss() { return {g_datagrams.load(), g_dropped.load()}; }
+
 Participant::Participant(const TransportOptions& o, const std::string& name) {
   check_domain(o.domain);
   register_type_objects();
@@ -91,6 +127,7 @@ Participant::Participant(const TransportOptions& o, const std::string& name) {
       }
     }
   }
+  if (o.inject_loss > 0.0) inject_loss(q, o, wanted);
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), q);
   if (participant_ == nullptr) {
     throw std::runtime_error("could not create the DDS participant on domain " +

@@ -60,7 +60,8 @@ std::size_t matched_count(dds::DataWriter* w) {
 }
 
 bool write_sample(dds::DataWriter* w, void* sample, const char* what,
-                  std::chrono::duration<double> timeout, std::int64_t& refused) {
+                  std::chrono::duration<double> timeout, std::int64_t& refused,
+                  const std::function<void()>& between) {
   using eprosima::fastrtps::types::ReturnCode_t;
   const auto t0 = std::chrono::steady_clock::now();
   std::int64_t here = 0;
@@ -79,6 +80,7 @@ bool write_sample(dds::DataWriter* w, void* sample, const char* what,
       spdlog::warn("write of {} refused (return code {} after {:.3f} s), {}", what, static_cast<int>(rc()), waited, waited < timeout.count() ? "retrying" : "giving up");
     }
     if (waited >= timeout.count()) return false;
+    if (between) between();
     std::this_thread::sleep_for(std::chrono::milliseconds(here < 10 ? 1 : 10));
   }
 }

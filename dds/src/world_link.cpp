@@ -1,6 +1,7 @@
 #include "uavinspect/dds/world_link.hpp"
 
 #include <cstdio>
+#include <iterator>
 
 #include "uavinspect/dds/convert.hpp"
 
@@ -109,6 +110,15 @@ void DdsWorldLink::receive(WorldInbox& in) {
     in.agents_lost.push_back(
         {uav, loss.unmatched ? "its writer left (process ended or participant lease expired)"
                              : "liveliness lost"});
+  }
+}
+
+void DdsWorldLink::forget(int id) {
+  hello_.erase(id);
+  hello_writer_.erase(id);
+  // Losses of its old writers that arrive later must not hit the agent that takes the id next.
+  for (auto it = writer_uav_.begin(); it != writer_uav_.end();) {
+    it = it->second == id ? writer_uav_.erase(it) : std::next(it);
   }
 }
 

@@ -4,6 +4,16 @@
 
 namespace uavinspect::launcher {
 
+std::int64_t link_gaps(const nlohmann::json& agent) {
+  if (!agent.is_object() || !agent.contains("links")) return 0;
+  const nlohmann::json& l = agent["links"];
+  std::int64_t gaps = 0;
+  for (const char* key : {"positions_total", "bitsets_total", "states"}) {
+    if (l.contains(key)) gaps += l[key].value("gaps", std::int64_t{0});
+  }
+  return gaps;
+}
+
 nlohmann::json merge_agent_stats(nlohmann::json runtime, const std::vector<nlohmann::json>& agents) {
   // The counters that must be zero, with what a non-zero value means.
   static constexpr std::array<std::pair<const char*, const char*>, 5> kMustBeZero{{
@@ -30,6 +40,24 @@ nlohmann::json merge_agent_stats(nlohmann::json runtime, const std::vector<nlohm
       } else if (it->get<long long>() != 0) {
         problems.push_back(who + ": " + std::to_string(it->get<long long>()) + " " + meaning);
       }
+    }
+  }
+  // Samples that never arrived (gaps in the writers' sequence numbers, docs/runtime.md "Loss and
+  // delay"): each agent's links, and the world's view of the commands.
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const std::int64_t gaps = link_gaps(agents[i]);
+    if (gaps > 0) {
+      problems.push_back("agent " + std::to_string(i) + ": " + std::to_string(gaps) +
+                         " samples lost on its links (gaps in the sequence numbers)");
+    }
+  }
+  const auto links = runtime.find("command_links");
+  if (links != runtime.end() && links->is_object()) {
+    std::int64_t gaps = 0;
+    for (const auto& [uav, c] : links->items()) gaps += c.value("gaps", std::int64_t{0});
+    if (gaps > 0) {
+      problems.push_back("world: " + std::to_string(gaps) +
+                         " commands lost (gaps in the agents' sequence numbers)");
     }
   }
   const auto w = runtime.find("world_lost_writes");

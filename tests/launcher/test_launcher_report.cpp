@@ -57,5 +57,25 @@ TEST(LauncherReport, MissingCountersOrAMissingFileOrTheWorldsLostWritesBreakIt) 
   EXPECT_EQ(j["message_problems"][0].get<std::string>().rfind("world: 1 ", 0), 0u);
 }
 
+TEST(LauncherReport, SamplesLostOnAnAgentsLinksOrTheCommandLinksBreakIt) {
+  nlohmann::json lossy = clean_agent(1);
+  lossy["links"] = {{"positions_total", {{"received", 90}, {"gaps", 7}, {"late", 2}}},
+                    {"bitsets_total", {{"received", 9}, {"gaps", 1}}},
+                    {"states", {{"received", 500}, {"gaps", 0}}}};
+  EXPECT_EQ(link_gaps(lossy), 8);
+  nlohmann::json j = merge_agent_stats(world(), {clean_agent(0), lossy});
+  EXPECT_FALSE(j["messages_complete"].get<bool>());
+  ASSERT_EQ(j["message_problems"].size(), 1u);
+  EXPECT_EQ(j["message_problems"][0],
+            "agent 1: 8 samples lost on its links (gaps in the sequence numbers)");
+  nlohmann::json w = world();
+  w["command_links"] = {{"0", {{"received", 10}, {"gaps", 0}}},
+                        {"1", {{"received", 8}, {"gaps", 2}}}};
+  j = merge_agent_stats(w, {clean_agent(0), clean_agent(1)});
+  ASSERT_EQ(j["message_problems"].size(), 1u);
+  EXPECT_EQ(j["message_problems"][0],
+            "world: 2 commands lost (gaps in the agents' sequence numbers)");
+}
+
 }  // namespace
 }  // namespace uavinspect::launcher

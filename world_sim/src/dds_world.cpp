@@ -21,6 +21,9 @@ double seconds_since(Clock::time_point t0) {
 }  // namespace
 
 WorldApp::WorldApp(WorldAppOptions options) : opt_(std::move(options)) {
+  // Every option before anything is built or started (building the scenario takes seconds).
+  runtime::check_domain(opt_.transport.domain);
+  check_out_dir(opt_.out_dir);
   const ScenarioConfig cfg = runtime::load_runtime_config(opt_.config_file, opt_.agents);
   world_ = Scenario::build(cfg);
   runtime::check_runtime_limits(*world_);
@@ -31,6 +34,29 @@ WorldApp::WorldApp(WorldAppOptions options) : opt_(std::move(options)) {
   core_ = std::make_unique<WorldCore>(world_, opt_.world);
   opt_.transport.expected_participants = cfg.uav_count + 2;
   runtime::load_qos(opt_.transport);
+}
+
+void WorldApp::check_out_dir(const std::filesystem::path& dir) {
+  // The results are written at the end: a directory that cannot take them is an error now.
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::filesystem::path probe = dir / ".uavinspect-write-test";
+  std::ofstream f(probe);
+  const bool ok = !ec && f.good();
+  f.close();
+  std::filesystem::remove(probe, ec);
+  if (!ok) {
+    throw InputError("--out: value '" + dir.string() + "': expected a writable directory");
+  }
+}
+
+void WorldApp::declare_dead(int uav, const std::string& reason) {
+  if (!core_->alive(uav)) return;
+  core_->declare_dead(uav, reason);
+  link_->forget(uav);  // a later hello for this id may take it back (docs/runtime.md, "Rejoin")
+  spdlog::warn("agent {} declared dead at step {} (t = {:.2f} s): {}", uav, core_->step(),
+               core_->time(), reason);
+  publish_status(Phase::kRunning, "agent " + std::to_string(uav) + " dead", true);
 }
 
 WorldApp::~WorldApp() = default;
@@ -71,11 +97,14 @@ void WorldApp::pump() {
   runtime::WorldInbox in;
   link_->receive(in);
   for (const runtime::CommandMsg& c : in.commands) core_->on_command(c);
-  for (const runtime::AgentLoss& loss : in.agents_lost) {
-    if (!core_->alive(loss.id)) continue;
-    core_->declare_dead(loss.id, loss.reason);
-    spdlog::warn("agent {} declared dead at step {} (t = {:.2f} s): {}", loss.id, core_->step(), core_->time(), loss.reason);
-    publish_status(Phase::kRunning, "agent " + std::to_string(loss.id) + " dead", true);
+  for (const runtime::AgentLoss& loss : in.agents_lost) declare_dead(loss.id, loss.reason);
+  if (!started_) return;
+  for (const runtime::AgentHello& h : in.hellos) {
+    if (core_->alive(h.sender)) continue;
+    core_->readmit(h.sender);  // alive again from the next step on, its UAV from the hold
+    spdlog::info("agent {} (pid {} on {}) rejoins at step {}", h.sender, h.pid, h.host,
+                 core_->step() + 1);
+    publish_status(Phase::kRunning, "agent " + std::to_string(h.sender) + " rejoins", true);
   }
 }
 
@@ -105,6 +134,7 @@ bool WorldApp::wait_for_agents() {
   for (int i = 0; i < n; ++i) {
     if (!link_->ready(i)) {
       core_->declare_dead(i, "not ready within the start-up timeout");
+      link_->forget(i);
       spdlog::warn("agent {} not ready after {:.0f} s; starting without it", i, opt_.startup_timeout);
     }
   }
@@ -119,10 +149,9 @@ void WorldApp::await_commands() {
     if (core_->all_answered()) return;
     if (seconds_since(step0) > opt_.step_timeout) {
       for (int uav : core_->unanswered()) {
-        core_->declare_dead(uav, "no command within the lock-step timeout");
-        spdlog::warn("agent {} declared dead at step {} (t = {:.2f} s): no command within {:.1f} s", uav, core_->step(), core_->time(), opt_.step_timeout);
+        declare_dead(uav, "no command within the lock-step timeout of " +
+                              std::to_string(opt_.step_timeout) + " s");
       }
-      publish_status(Phase::kRunning, "agent dead", true);
       return;
     }
     wake_.wait(seen, std::chrono::milliseconds(5));
@@ -178,11 +207,57 @@ void WorldApp::write_runtime_json(const MissionResult& r, double wall,
     deaths.push_back({{"uav", x.uav}, {"step", x.step}, {"t_s", x.t}, {"reason", x.reason}});
   }
   j["dead_agents"] = deaths;
+  nlohmann::json rejoins = nlohmann::json::array();
+  for (const Rejoin& x : core_->rejoins()) {
+    rejoins.push_back({{"uav", x.uav}, {"step", x.step}, {"t_s", x.t}});
+  }
+  j["rejoined_agents"] = rejoins;
   j["alive_at_end"] = core_->alive_count();
+  j["autopilot"] = autopilot_json(*core_, opt_.world);
+  j["command_links"] = command_links_json(core_->command_links());
+  j["injected_loss"] = {{"datagrams", runtime::injected_loss().datagrams},
+                        {"dropped", runtime::injected_loss().dropped}};
   j["world_write_refusals"] = link_->write_refusals();
   j["world_lost_writes"] = link_->lost_writes();
   std::ofstream f(opt_.out_dir / "runtime.json");
   f << j.dump(2) << "\n";
+}
+
+nlohmann::json autopilot_json(const WorldCore& core, const WorldOptions& options) {
+  nlohmann::json per = nlohmann::json::array();
+  AutopilotCounters sum;
+  for (std::size_t i = 0; i < core.autopilot().size(); ++i) {
+    const AutopilotCounters& a = core.autopilot()[i];
+    per.push_back({{"uav", i},
+                   {"clamped", a.clamped},
+                   {"rejected", a.rejected},
+                   {"held_steps", a.held_steps},
+                   {"stale_steps", a.stale_steps},
+                   {"failsafe_steps", a.failsafe_steps}});
+    sum.clamped += a.clamped;
+    sum.rejected += a.rejected;
+    sum.held_steps += a.held_steps;
+    sum.stale_steps += a.stale_steps;
+    sum.failsafe_steps += a.failsafe_steps;
+  }
+  return {{"clamp", core.clamps()},
+          {"command_validity_steps", options.autopilot.command_validity_steps},
+          {"sensing_radius_m", options.sensing_radius},
+          {"clamped", sum.clamped},
+          {"rejected", sum.rejected},
+          {"held_steps", sum.held_steps},
+          {"stale_steps", sum.stale_steps},
+          {"failsafe_steps", sum.failsafe_steps},
+          {"uavs", per}};
+}
+
+nlohmann::json command_links_json(const runtime::LinkTable& links) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [uav, c] : links) {
+    j[std::to_string(uav)] = {
+        {"received", c.received}, {"gaps", c.gaps}, {"late", c.late}, {"duplicates", c.duplicates}};
+  }
+  return j;
 }
 
 int WorldApp::run_checked() {

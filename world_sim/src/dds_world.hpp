@@ -5,6 +5,7 @@
 #include <atomic>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "uavinspect/dds/participant.hpp"
@@ -56,6 +57,11 @@ class WorldApp {
   /// Runs the clock until the mission ends; the error text when it was stopped.
   std::string run_clock(std::int64_t& overruns);
   void write_runtime_json(const MissionResult& r, double wall, std::int64_t overruns) const;
+  /// Declares `uav` dead (once): the core holds its UAV, the link forgets its writers, the
+  /// status says so at once.
+  void declare_dead(int uav, const std::string& reason);
+  /// InputError unless `dir` can be created and written.
+  static void check_out_dir(const std::filesystem::path& dir);
 
   WorldAppOptions opt_;
   std::shared_ptr<const Scenario> world_;
@@ -69,5 +75,10 @@ class WorldApp {
       std::chrono::steady_clock::now() - std::chrono::hours(1);
   bool started_ = false;
 };
+
+/// runtime.json's "autopilot" object: the options and what each UAV's autopilot did.
+nlohmann::json autopilot_json(const WorldCore& core, const WorldOptions& options);
+/// runtime.json's "command_links": what the world received of each agent's commands.
+nlohmann::json command_links_json(const runtime::LinkTable& links);
 
 }  // namespace uavinspect::worldsim

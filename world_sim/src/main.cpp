@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
   CLI::App app{"uavinspect-world: the world simulator of the distributed inspection (Fast DDS)"};
   app.add_option("--config", o.config_file, "scenario YAML (docs/config.md)")->required();
   app.add_option("--domain", o.transport.domain, "DDS domain id")->capture_default_str();
-  app.add_option("--agents", o.agents, "override uavs.count (the first N start positions)");
+  app.add_option("--agents", o.agents, "override uavs.count (the first N start positions)")
+      ->check(process::integer_in(1, kMaxUavs));
   app.add_option("--mode", mode, "clock: lockstep (deterministic) or realtime")
       ->capture_default_str()->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--rate", o.rate, "real time: simulated seconds per wall second")->capture_default_str();
@@ -37,8 +38,29 @@ int main(int argc, char** argv) {
   app.add_option("--max-tilt-deg", tilt_deg, "quadrotor tilt limit [deg]")->capture_default_str();
   app.add_option("--attitude-frequency", o.world.quadrotor.attitude_frequency,
                  "attitude loop natural frequency [rad/s]")->capture_default_str();
+  std::string clamp = "auto";
+  app.add_option("--clamp", clamp,
+                 "clamp every command to a_max: auto (for the laws that respect the limits), on, "
+                 "off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "on", "off"}));
+  app.add_option("--command-validity", o.world.autopilot.command_validity_steps,
+                 "real time: a command older than this many steps is not applied again; the UAV "
+                 "brakes to a hover and holds")
+      ->capture_default_str()
+      ->check(process::integer_in(0, 1000000));
+  app.add_option("--sensing-radius", o.world.sensing_radius,
+                 "range of each UAV's proximity sensor [m]; 0 = none")
+      ->capture_default_str()
+      ->check(process::non_negative_number());
   app.add_option("--qos", o.transport.qos_file, "Fast DDS XML profile file (default: the compiled-in config/qos.xml)");
   app.add_option("--profile", o.transport.profile, "participant profile")->capture_default_str();
+  app.add_option("--inject-loss", o.transport.inject_loss,
+                 "test only: drop this fraction of the datagrams sent, with Fast DDS's test UDP "
+                 "transport instead of shared memory and UDP (docs/runtime.md)")
+      ->check(process::non_negative_number())
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--inject-seed", o.transport.inject_seed, "test only: seed of --inject-loss");
   std::string level = "info";
   process::add_log_level(app, level);
   if (const auto rc = process::parse(app, argc, argv, "uavinspect-world")) return *rc;
@@ -47,6 +69,10 @@ int main(int argc, char** argv) {
   o.world.dynamics = dynamics == "quadrotor" ? worldsim::Dynamics::kQuadrotor
                                              : worldsim::Dynamics::kDoubleIntegrator;
   o.world.quadrotor.max_tilt = tilt_deg * M_PI / 180.0;
+  using Clamp = worldsim::AutopilotOptions::Clamp;
+  o.world.autopilot.clamp = clamp == "on"    ? Clamp::kOn
+                            : clamp == "off" ? Clamp::kOff
+                                             : Clamp::kAuto;
 
   log::init("uavinspect-world", level);
   return process::run_app<worldsim::WorldApp>(o);

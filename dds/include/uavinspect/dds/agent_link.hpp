@@ -5,6 +5,7 @@
 /// checked and retried (write_sample), and the lock-step flush as acknowledgement waits.
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 
@@ -39,10 +40,17 @@ class DdsAgentLink : public AgentLink {
   void send(const PositionQueryMsg& m) override;
   void send(const PositionReplyMsg& m) override;
   void send(const CommandMsg& m) override;
+  /// Through the sender set_hello_sender() gave (the application owns the agent-status writer).
+  void send(const AgentHello& m) override;
+  void set_hello_sender(std::function<void(const AgentHello&)> f) { hello_ = std::move(f); }
   void set_position_box(const Box& box) override;
   void flush() override;
   void receive(AgentInbox& inbox) override;
 
+  /// Asserts the liveliness of the command and position writers (MANUAL_BY_TOPIC, 1 s lease)
+  /// when the last assertion is 200 ms old. The agent's control loop calls it whenever it waits,
+  /// so its peers and the world see it alive exactly while that loop runs.
+  void keepalive();
   /// The world's state reader and command writer are matched.
   [[nodiscard]] bool world_matched() const;
   /// Peers matched on every data-path topic (own writer and reader of a topic match each other,
@@ -60,6 +68,8 @@ class DdsAgentLink : public AgentLink {
   struct Entities;
   void put(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what,
            std::uint32_t bytes);
+  /// Waits (bounded by the retry time) until `w`'s samples are acknowledged; false on timeout.
+  bool acknowledged(eprosima::fastdds::dds::DataWriter* w);
 
   int id_;
   std::size_t target_count_ = 0;
@@ -67,6 +77,8 @@ class DdsAgentLink : public AgentLink {
   std::unique_ptr<Entities> e_;
   bool bits_unflushed_ = false;
   std::vector<std::string> box_params_;  ///< the position filter's parameters in force
+  std::function<void(const AgentHello&)> hello_;
+  std::chrono::steady_clock::time_point asserted_{};
   DdsLinkCounters counters_;
 };
 

@@ -54,7 +54,19 @@ struct TransportOptions {
   std::string qos_file;                       ///< empty: the compiled-in config/qos.xml
   std::string profile = "uavinspect_loopback";  ///< participant profile name
   int expected_participants = 8;  ///< participants on one host; maxInitialPeersRange >= this + 8
+  /// Test only (--inject-loss): drop this fraction of the datagrams the participant sends, with
+  /// Fast DDS's test UDP transport in place of every other one (no shared memory, so everything
+  /// goes through it). 0: off.
+  double inject_loss = 0.0;
+  std::uint64_t inject_seed = 1;
 };
+
+/// What the test transport of --inject-loss did in this process so far.
+struct InjectedLoss {
+  std::int64_t datagrams = 0;  ///< datagrams handed to it
+  std::int64_t dropped = 0;
+};
+InjectedLoss injected_loss();
 
 /// Loads Fast DDS's own default profile file first (DomainParticipantFactory::load_profiles(),
 /// so an environment's FASTRTPS_DEFAULT_PROFILES_FILE is honoured), then the project's profiles.

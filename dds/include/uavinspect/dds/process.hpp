@@ -62,8 +62,10 @@ std::size_t matched_count(eprosima::fastdds::dds::DataWriter* w);
 /// then silently loses the sample (seen here: one step's position never reached any reader, and
 /// a lock-step run left the in-process one). Each refusal is counted in `refused` and logged:
 /// the first refusal, then the outcome (accepted after n refusals, or giving up). `what` names
-/// the sample in the log. Returns false when every attempt failed.
+/// the sample in the log. `between` runs between attempts (the agent asserts its liveliness).
+/// Returns false when every attempt failed.
 bool write_sample(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what,
-                  std::chrono::duration<double> timeout, std::int64_t& refused);
+                  std::chrono::duration<double> timeout, std::int64_t& refused,
+                  const std::function<void()>& between = {});
 
 }  // namespace uavinspect::runtime

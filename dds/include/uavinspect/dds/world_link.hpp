@@ -33,6 +33,10 @@ class DdsWorldLink : public WorldLink {
                   double wall_elapsed, std::int64_t stamp_ns);
   /// From now on a lost agent is reported; before, it is forgotten (it may start again).
   void start() { started_ = true; }
+  /// The world declared `id` dead: its writers no longer speak for it, and the next hello that
+  /// says ready or running for it, from any writer, is taken (a stopped agent that continues,
+  /// or one restarted with this id: docs/runtime.md, "Rejoin").
+  void forget(int id);
   /// Agents that said they were ready (or running).
   [[nodiscard]] std::size_t ready_agents() const { return hello_.size(); }
   [[nodiscard]] bool ready(int id) const { return hello_.count(id) != 0; }

@@ -21,6 +21,12 @@ namespace uavinspect::launcher {
 ///  - "message_problems": one line per counter that broke it, naming the agent.
 /// A counter missing from an agent's object counts as a problem (the file is not what the agent
 /// writes).
+///    Samples lost on the links (gaps in the writers' sequence numbers: an agent's
+///    links.positions_total, links.bitsets_total and links.states, the world's command_links)
+///    break it too.
 nlohmann::json merge_agent_stats(nlohmann::json runtime, const std::vector<nlohmann::json>& agents);
+
+/// The samples an agent's --stats object says it never received (0 without "links").
+std::int64_t link_gaps(const nlohmann::json& agent);
 
 }  // namespace uavinspect::launcher
