@@ -9,11 +9,13 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <filesystem>
 #include <mutex>
 #include <stdexcept>
 
@@ -105,6 +107,22 @@ void inject_loss(dds::DomainParticipantQos& q, const TransportOptions& o, std::u
 
 }  // namespace
 
+namespace {
+
+bool port_bindable(std::uint32_t addr, int port) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) return false;
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(addr);
+  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  ::close(fd);
+  return ok;
+}
+
+}  // namespace
+
 InjectedLoss injected_loss() { return {g_datagrams.load(), g_dropped.load()}; }
 
 Participant::Participant(const TransportOptions& o, const std::string& name) {
@@ -128,6 +146,9 @@ Participant::Participant(const TransportOptions& o, const std::string& name) {
     }
   }
   if (o.inject_loss > 0.0) inject_loss(q, o, wanted);
+  if (q.wire_protocol().participant_id < 0) {
+    q.wire_protocol().participant_id = participant_id_clear_of_stale_ports(o.domain);
+  }
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), q);
   if (participant_ == nullptr) {
     throw std::runtime_error("could not create the DDS participant on domain " +
@@ -274,21 +295,48 @@ void check_runtime_limits(const Scenario& world) {
   }
 }
 
-namespace {
-
-bool port_bindable(std::uint32_t addr, int port) {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  if (fd < 0) return false;
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  a.sin_addr.s_addr = htonl(addr);
-  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
-  ::close(fd);
-  return ok;
+std::vector<std::string> shared_memory_files(int domain) {
+  // Fast DDS names a shared-memory port after its RTPS port number, one of the domain's 250.
+  std::vector<std::string> out;
+  const int lo = 7400 + 250 * domain, hi = lo + 250;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/dev/shm", ec)) {
+    const std::string name = e.path().filename().string();
+    for (const char* prefix : {"fastrtps_port", "sem.fastrtps_port"}) {
+      const std::string p = prefix;
+      if (name.rfind(p, 0) != 0) continue;
+      int port = 0;
+      const char* first = name.c_str() + p.size();
+      const auto r = std::from_chars(first, name.c_str() + name.size(), port);
+      if (r.ec == std::errc() && port >= lo && port < hi) out.push_back(e.path().string());
+    }
+  }
+  return out;
 }
 
-}  // namespace
+int participant_id_clear_of_stale_ports(int domain) {
+  // Fast DDS takes the first participant id whose UDP ports are free. A participant killed with
+  // SIGKILL leaves its shared-memory port files behind while its UDP ports are free again; a new
+  // participant with that id opens the same shared-memory ports, which its peers still hold open
+  // from before, and it receives nothing from them (seen with a restarted agent). So skip ids
+  // whose port files exist but whose UDP ports are free; -1 (Fast DDS's own choice) when the
+  // first free id has no such files, as always in a run without a crash.
+  const auto shm = [domain](int p, int offset) {
+    return std::filesystem::exists("/dev/shm/fastrtps_port" +
+                                   std::to_string(7400 + 250 * domain + offset + 2 * p));
+  };
+  bool skipped = false;
+  for (int p = 0; p < 120; ++p) {
+    const int meta = 7400 + 250 * domain + 10 + 2 * p;
+    if (!port_bindable(INADDR_LOOPBACK, meta) || !port_bindable(INADDR_ANY, meta)) continue;
+    if (shm(p, 10) || shm(p, 11)) {
+      skipped = true;
+      continue;
+    }
+    return skipped ? p : -1;
+  }
+  return -1;
+}
 
 bool domain_free_locally(int domain) {
   // RTPS default port mapping: metatraffic unicast = 7400 + 250 d + 10 + 2 p (participant id p).

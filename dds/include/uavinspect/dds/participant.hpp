@@ -123,6 +123,14 @@ ScenarioConfig load_runtime_config(const std::string& file, int agents);
 /// (kMaxBitsetWords 64-bit words).
 void check_runtime_limits(const Scenario& world);
 
+/// The shared-memory files of `domain` in /dev/shm (fastrtps_portP and sem.fastrtps_portP_mutex
+/// for the domain's RTPS ports P): what a participant killed with SIGKILL leaves behind, and
+/// `fastdds shm clean` does not always remove.
+std::vector<std::string> shared_memory_files(int domain);
+/// The participant id a new participant of `domain` takes: -1 (Fast DDS's own choice) unless the
+/// first id with free UDP ports has stale shared-memory port files, then the first id without.
+int participant_id_clear_of_stale_ports(int domain);
+
 /// True when no participant of `domain` with participant id 0..3 is bound on this host (probed
 /// by binding its UDP metatraffic unicast ports on 127.0.0.1 and on every address).
 bool domain_free_locally(int domain);
