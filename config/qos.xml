@@ -6,10 +6,12 @@
   `--qos FILE` to load an edited copy instead, and `--profile NAME` to select a participant
   profile by name.
 
-  Writer liveliness: 1 s lease. The agents' command and position writers are MANUAL_BY_TOPIC:
-  the agent's control loop asserts them (a hung loop whose Fast DDS threads still run loses them
-  within the lease); every other writer is AUTOMATIC, asserted every 200 ms (a 400 ms lease
-  declared live agents dead on a loaded 2-core machine).
+  Writer liveliness: AUTOMATIC, 1 s lease, asserted every 200 ms (a 400 ms lease declared live
+  agents dead on a loaded 2-core machine). Fast DDS 2.9 does not report a writer's liveliness
+  lost while another writer of the same kind and lease keeps asserting on the reader's side
+  (Fast-DDS #4373, fixed in later releases; MANUAL_BY_TOPIC behaves the same here), so the world
+  learns that an agent died or hung from uavinspect/heartbeat, written by the agent's control
+  loop itself.
 
   Participant profiles:
     uavinspect_loopback   (default) DDS traffic never leaves the host: no builtin transports,
@@ -138,12 +140,10 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <!-- Asserted by the agent's control loop itself (every write, and
-             DataWriter::assert_liveliness() at least every 200 ms while it waits), not by
-             Fast DDS's threads: a hung loop loses it within the 1 s lease. -->
         <liveliness>
-          <kind>MANUAL_BY_TOPIC</kind>
+          <kind>AUTOMATIC</kind>
           <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -189,12 +189,10 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
-        <!-- Asserted by the agent's control loop itself (every write, and
-             DataWriter::assert_liveliness() at least every 200 ms while it waits), not by
-             Fast DDS's threads: a hung loop loses it within the 1 s lease. -->
         <liveliness>
-          <kind>MANUAL_BY_TOPIC</kind>
+          <kind>AUTOMATIC</kind>
           <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>200000000</nanosec></announcement_period>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -363,6 +361,42 @@
           <kind>AUTOMATIC</kind>
           <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
         </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialAcknackDelay><sec>0</sec><nanosec>0</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+
+    <!-- uavinspect/heartbeat: agent -> world, every 100 ms from the agent's control loop.
+         Reliable, keep last 1: only the newest matters, and a lost datagram must not look like
+         a hung agent. -->
+    <data_writer profile_name="uavinspect_heartbeat_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="uavinspect_heartbeat_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>300</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>

@@ -47,6 +47,7 @@ struct DdsAgentLink::Entities {
   dds::DataWriter* cmd_w = nullptr;
   dds::DataWriter* query_w = nullptr;
   dds::DataWriter* reply_w = nullptr;
+  dds::DataWriter* heartbeat_w = nullptr;
   dds::DataReader* state_r = nullptr;
   dds::DataReader* pos_r = nullptr;
   dds::DataReader* bits_r = nullptr;
@@ -88,6 +89,7 @@ DdsAgentLink::DdsAgentLink(Participant& p, int id, int agents, std::size_t targe
   d.reply_r = p.reader(reply_t, "uavinspect_position_reply_reader", &d.reply_ev);
   d.reply_w = p.writer(p.topic(topic::kPositionReply), "uavinspect_position_reply_writer",
                        &d.writer_ev, n);
+  d.heartbeat_w = p.writer(p.topic(topic::kHeartbeat), "uavinspect_heartbeat_writer");
 }
 
 DdsAgentLink::~DdsAgentLink() = default;
@@ -101,6 +103,7 @@ void DdsAgentLink::put(dds::DataWriter* w, void* sample, const char* what, std::
 }
 
 void DdsAgentLink::send(const PositionMsg& m) {
+  step_ = std::max(step_, m.step);
   msgs::PositionSample s = to_wire(m, wall_ns());
   put(e_->pos_w, &s, m.step < 0 ? "announcement" : "position",
       serialized_size<msgs::PositionSamplePubSubType>(s));
@@ -151,15 +154,20 @@ void DdsAgentLink::set_position_box(const Box& box) {
 
 void DdsAgentLink::keepalive() {
   const auto now = std::chrono::steady_clock::now();
-  if (now - asserted_ < std::chrono::milliseconds(200)) return;
+  if (now - asserted_ < std::chrono::milliseconds(100)) return;
   asserted_ = now;
-  e_->cmd_w->assert_liveliness();
-  e_->pos_w->assert_liveliness();
+  msgs::Heartbeat h;
+  h.sender(id_);
+  h.step(step_);
+  h.seq(++heartbeat_seq_);
+  h.stamp_ns(wall_ns());
+  // Not retried: the next one follows in 100 ms, and a retry must not hold the loop up.
+  if (!e_->heartbeat_w->write(&h)) ++counters_.write_refusals;
 }
 
 bool DdsAgentLink::acknowledged(dds::DataWriter* w) {
-  // In slices of 100 ms, asserting liveliness between them: a wait for a dead reader (up to
-  // its participant's 3 s lease) must not make this agent look dead too.
+  // In slices of 100 ms with a heartbeat between them: a wait for a dead reader (up to its
+  // participant's 3 s lease) must not make this agent look dead too.
   const auto t0 = std::chrono::steady_clock::now();
   for (;;) {
     keepalive();

@@ -165,6 +165,7 @@ Participant::Participant(const TransportOptions& o, const std::string& name) {
         {topic::kClock, dds::TypeSupport(new msgs::ClockPubSubType())},
         {topic::kStatus, dds::TypeSupport(new msgs::MissionStatusPubSubType())},
         {topic::kAgent, dds::TypeSupport(new msgs::AgentStatusPubSubType())},
+        {topic::kHeartbeat, dds::TypeSupport(new msgs::HeartbeatPubSubType())},
     };
     for (const auto& [topic_name, type] : types) {
       if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {

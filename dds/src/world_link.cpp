@@ -1,5 +1,7 @@
 #include "uavinspect/dds/world_link.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <cstdio>
 #include <iterator>
 
@@ -11,14 +13,15 @@ namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
 struct DdsWorldLink::Entities {
-  explicit Entities(Wakeup& w) : cmd_ev(w), hello_ev(w), writer_ev(w) {}
-  ReaderEvents cmd_ev, hello_ev;
+  explicit Entities(Wakeup& w) : cmd_ev(w), hello_ev(w), heartbeat_ev(w), writer_ev(w) {}
+  ReaderEvents cmd_ev, hello_ev, heartbeat_ev;
   WriterEvents writer_ev;
   dds::DataWriter* state_w = nullptr;
   dds::DataWriter* status_w = nullptr;
   dds::DataWriter* clock_w = nullptr;
   dds::DataReader* cmd_r = nullptr;
   dds::DataReader* hello_r = nullptr;
+  dds::DataReader* heartbeat_r = nullptr;
 };
 
 DdsWorldLink::DdsWorldLink(Participant& p, int agents, Wakeup& wake,
@@ -29,6 +32,8 @@ DdsWorldLink::DdsWorldLink(Participant& p, int agents, Wakeup& wake,
   d.clock_w = p.writer(p.topic(topic::kClock), "uavinspect_clock_writer");
   d.hello_r = p.reader(p.topic(topic::kAgent), "uavinspect_agent_status_reader", &d.hello_ev);
   d.cmd_r = p.reader(p.topic(topic::kCommand), "uavinspect_command_reader", &d.cmd_ev);
+  d.heartbeat_r =
+      p.reader(p.topic(topic::kHeartbeat), "uavinspect_heartbeat_reader", &d.heartbeat_ev);
   d.state_w = p.writer(p.topic(topic::kState), "uavinspect_state_writer", &d.writer_ev,
                        static_cast<std::size_t>(agents));
 }
@@ -79,6 +84,7 @@ void DdsWorldLink::receive(WorldInbox& in) {
       // gets here (it exits before it says ready).
       const auto it = hello_writer_.find(h.sender);
       if (it != hello_writer_.end() && it->second != info.publication_handle) continue;
+      if (!hello_.count(h.sender)) heard_[h.sender] = std::chrono::steady_clock::now();
       hello_writer_[h.sender] = info.publication_handle;
       hello_[h.sender] = h;
       writer_uav_[info.publication_handle] = h.sender;
@@ -96,10 +102,22 @@ void DdsWorldLink::receive(WorldInbox& in) {
       in.commands.push_back(c);
     }
   }
+  {
+    msgs::Heartbeat s;
+    dds::SampleInfo info;
+    while (d.heartbeat_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data && hello_.count(s.sender())) {
+        heard_[s.sender()] = std::chrono::steady_clock::now();
+      }
+    }
+  }
   std::vector<ReaderEvents::Loss> lost = d.cmd_ev.take_lost();
   for (const auto& h : d.hello_ev.take_lost()) lost.push_back(h);
   for (const auto& loss : lost) {
     const auto it = writer_uav_.find(loss.writer);
+    spdlog::debug("writer {} {} ({})", it == writer_uav_.end() ? -1 : it->second,
+                  loss.unmatched ? "left" : "lost its liveliness",
+                  it == writer_uav_.end() ? "not an agent's" : "an agent's");
     if (it == writer_uav_.end()) continue;
     const int uav = it->second;
     if (!started_) {
@@ -113,9 +131,19 @@ void DdsWorldLink::receive(WorldInbox& in) {
   }
 }
 
+std::vector<int> DdsWorldLink::silent(std::chrono::duration<double> timeout) const {
+  std::vector<int> out;
+  const auto now = std::chrono::steady_clock::now();
+  for (const auto& [id, t] : heard_) {
+    if (hello_.count(id) && now - t > timeout) out.push_back(id);
+  }
+  return out;
+}
+
 void DdsWorldLink::forget(int id) {
   hello_.erase(id);
   hello_writer_.erase(id);
+  heard_.erase(id);
   // Losses of its old writers that arrive later must not hit the agent that takes the id next.
   for (auto it = writer_uav_.begin(); it != writer_uav_.end();) {
     it = it->second == id ? writer_uav_.erase(it) : std::next(it);

@@ -99,6 +99,10 @@ void WorldApp::pump() {
   for (const runtime::CommandMsg& c : in.commands) core_->on_command(c);
   for (const runtime::AgentLoss& loss : in.agents_lost) declare_dead(loss.id, loss.reason);
   if (!started_) return;
+  for (const int uav : link_->silent(std::chrono::duration<double>(opt_.heartbeat_timeout))) {
+    declare_dead(uav, fmt::format("no heartbeat for {:.1f} s (its control loop is not running)",
+                                  opt_.heartbeat_timeout));
+  }
   for (const runtime::AgentHello& h : in.hellos) {
     if (core_->alive(h.sender)) continue;
     core_->readmit(h.sender);  // alive again from the next step on, its UAV from the hold

@@ -25,6 +25,7 @@ struct WorldAppOptions {
   double step_timeout = 10.0;           ///< [s] wall: lock-step wait for one step's commands
   double startup_timeout = 60.0;        ///< [s] wall: waiting for the agents to be ready
   double status_period = 0.1;           ///< [s] wall: status and clock publication period
+  double heartbeat_timeout = 1.0;       ///< [s] wall: no heartbeat this long: dead
 };
 
 enum ExitCode : int {

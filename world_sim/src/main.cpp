@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "results directory")->capture_default_str();
   app.add_option("--step-timeout", o.step_timeout, "lock-step: an agent silent this long is dead [s]")
       ->capture_default_str()->check(uavinspect::process::positive_number());
+  app.add_option("--heartbeat-timeout", o.heartbeat_timeout,
+                 "an agent whose control loop sent no heartbeat for this long is dead [s]")
+      ->capture_default_str()->check(uavinspect::process::positive_number());
   app.add_option("--startup-timeout", o.startup_timeout, "wait this long for the agents [s]")
       ->capture_default_str()->check(uavinspect::process::positive_number());
   app.add_option("--stall-window", o.world.mission.stall_window,

@@ -47,9 +47,9 @@ class DdsAgentLink : public AgentLink {
   void flush() override;
   void receive(AgentInbox& inbox) override;
 
-  /// Asserts the liveliness of the command and position writers (MANUAL_BY_TOPIC, 1 s lease)
-  /// when the last assertion is 200 ms old. The agent's control loop calls it whenever it waits,
-  /// so its peers and the world see it alive exactly while that loop runs.
+  /// Writes a heartbeat (topic uavinspect/heartbeat, with the newest step published) when the
+  /// last one is 100 ms old. The agent's control loop calls it whenever it waits, so the world
+  /// sees it alive exactly while that loop runs.
   void keepalive();
   /// The world's state reader and command writer are matched.
   [[nodiscard]] bool world_matched() const;
@@ -79,6 +79,8 @@ class DdsAgentLink : public AgentLink {
   std::vector<std::string> box_params_;  ///< the position filter's parameters in force
   std::function<void(const AgentHello&)> hello_;
   std::chrono::steady_clock::time_point asserted_{};
+  std::int64_t step_ = -1;  ///< newest step published (the heartbeat's step)
+  std::uint32_t heartbeat_seq_ = 0;
   DdsLinkCounters counters_;
 };
 

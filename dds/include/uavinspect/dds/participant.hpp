@@ -34,6 +34,7 @@ inline constexpr const char* kPositionReply = "uavinspect/position_reply";
 inline constexpr const char* kClock = "uavinspect/clock";
 inline constexpr const char* kStatus = "uavinspect/status";
 inline constexpr const char* kAgent = "uavinspect/agent";
+inline constexpr const char* kHeartbeat = "uavinspect/heartbeat";
 }  // namespace topic
 
 /// The position reader's content filter (docs/topics.md): an axis-aligned box on the fields

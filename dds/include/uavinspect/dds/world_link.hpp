@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include "uavinspect/dds/participant.hpp"
 #include "uavinspect/dds/process.hpp"
@@ -43,6 +44,9 @@ class DdsWorldLink : public WorldLink {
   /// Every agent's state reader and command writer are matched.
   [[nodiscard]] bool all_matched(std::size_t agents) const;
   [[nodiscard]] std::string matched_summary() const;
+  /// Accepted agents whose last heartbeat (or, before the first one, whose acceptance) is older
+  /// than `timeout`: their control loop is not running (hung, stopped, or killed).
+  [[nodiscard]] std::vector<int> silent(std::chrono::duration<double> timeout) const;
   /// Waits (bounded) until the status reaches its readers.
   void flush_status(std::chrono::duration<double> timeout);
   [[nodiscard]] std::int64_t write_refusals() const { return write_refusals_; }
@@ -58,6 +62,7 @@ class DdsWorldLink : public WorldLink {
   std::map<eprosima::fastdds::dds::InstanceHandle_t, int> writer_uav_;  ///< accepted writers
   std::map<int, AgentHello> hello_;                                      ///< accepted agents
   std::map<int, eprosima::fastdds::dds::InstanceHandle_t> hello_writer_;
+  std::map<int, std::chrono::steady_clock::time_point> heard_;  ///< last heartbeat per agent
   bool started_ = false;
   std::int64_t write_refusals_ = 0, lost_writes_ = 0;
 };
