@@ -83,6 +83,28 @@ TEST(Autopilot, ForgedCommandOf1000IsClampedToAMaxAndCounted) {
   EXPECT_EQ(wc.finish().safety.accel_violations, 0);
 }
 
+TEST(Autopilot, ForgedCommandAtFullSpeedIsClampedAndKeepsTheSpeedLimit) {
+  const auto world = paper_world(5.0, LawVariant::kComplete);
+  worldsim::WorldCore wc(world, worldsim::WorldOptions{});
+  const double dt = world->config.dt, a = world->config.a_max, v_max = world->config.v_max;
+  // Accelerate every UAV along +x at a_max until UAV 2 flies at v_max (eq. 6: v = k a dt).
+  const int k_full = static_cast<int>(std::ceil(v_max / (a * dt)));
+  for (int k = 0; k < k_full; ++k) step_all(wc, Vec3(v_max / (k_full * dt), 0, 0));
+  ASSERT_FALSE(wc.begin_step());
+  ASSERT_NEAR(wc.states()[2].s.v.x(), v_max, 1e-9);
+  // Then a forged 1000 m/s^2 along +x, further out of the envelope.
+  for (int i = 0; i < 5; ++i) {
+    wc.on_command(command(i, wc.step(), i == 2 ? Vec3(1000, 0, 0) : Vec3::Zero()));
+  }
+  ASSERT_FALSE(wc.end_step());
+  ASSERT_FALSE(wc.begin_step());
+  EXPECT_LE(wc.states()[2].s.v.norm(), v_max * (1 + 1e-12));
+  EXPECT_EQ(wc.autopilot()[2].clamped, 1);
+  const MissionResult r = wc.finish();
+  EXPECT_EQ(r.safety.accel_violations, 0);
+  EXPECT_EQ(r.safety.speed_violations, 0);
+}
+
 TEST(Autopilot, ThePapersLawsFlyEquation18UnclampedUnlessAsked) {
   const auto world = paper_world(1.0, LawVariant::kPaperNormalised);
   EXPECT_FALSE(worldsim::WorldCore(world, worldsim::WorldOptions{}).clamps());

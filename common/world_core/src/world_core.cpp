@@ -207,13 +207,16 @@ Vec3 WorldCore::applied(std::size_t i, double& cost) {
   cost += m.cell_cost;
   Vec3 u = m.u;
   // 1e-9 relative: a law that keeps |u| <= a_max rounds to a few ulps above it, never more.
+  bool clamped = false;
   if (clamp_ && u.norm() > c.a_max * (1.0 + 1e-9)) {
     u *= c.a_max / u.norm();
     ++ap.clamped;
+    clamped = true;
   }
-  // A held command was computed for an earlier state: flown again it must not take the speed
-  // past v_max (the law limited it for the velocity it saw, not for this one).
-  if (clamp_ && m.step < k_) u = limit_command(u, v, c.v_max, c.a_max, c.dt);
+  // A held command was computed for an earlier state, a clamped one is not what a law within the
+  // limits sends (forged, or a faulty agent): flown, neither may take the speed past v_max (the
+  // law limited it for the velocity it saw, not for this one; an autopilot keeps its envelope).
+  if (clamp_ && (m.step < k_ || clamped)) u = limit_command(u, v, c.v_max, c.a_max, c.dt);
   return u;
 }
 
