@@ -52,6 +52,7 @@ void WorldApp::check_out_dir(const std::filesystem::path& dir) {
 
 void WorldApp::declare_dead(int uav, const std::string& reason) {
   if (!core_->alive(uav)) return;
+  death_wall_ns_[uav].push_back(runtime::wall_ns());
   core_->declare_dead(uav, reason);
   link_->forget(uav);  // a later hello for this id may take it back (docs/runtime.md, "Rejoin")
   spdlog::warn("agent {} declared dead at step {} (t = {:.2f} s): {}", uav, core_->step(),
@@ -137,6 +138,7 @@ bool WorldApp::wait_for_agents() {
   }
   for (int i = 0; i < n; ++i) {
     if (!link_->ready(i)) {
+      death_wall_ns_[i].push_back(runtime::wall_ns());
       core_->declare_dead(i, "not ready within the start-up timeout");
       link_->forget(i);
       spdlog::warn("agent {} not ready after {:.0f} s; starting without it", i, opt_.startup_timeout);
@@ -207,8 +209,14 @@ void WorldApp::write_runtime_json(const MissionResult& r, double wall,
   j["realtime_overruns"] = overruns;
   j["peak_tilt_rad"] = core_->peak_tilt();
   nlohmann::json deaths = nlohmann::json::array();
+  std::map<int, std::size_t> nth;  // the how-many-th death of each UAV
   for (const Death& x : core_->deaths()) {
     deaths.push_back({{"uav", x.uav}, {"step", x.step}, {"t_s", x.t}, {"reason", x.reason}});
+    const auto it = death_wall_ns_.find(x.uav);
+    const std::size_t k = nth[x.uav]++;
+    if (it != death_wall_ns_.end() && k < it->second.size()) {
+      deaths.back()["wall_ns"] = it->second[k];
+    }
   }
   j["dead_agents"] = deaths;
   nlohmann::json rejoins = nlohmann::json::array();

@@ -4,6 +4,7 @@
 /// dead, publishes clock and mission status, and writes the results directory at the end.
 #include <atomic>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -75,6 +76,10 @@ class WorldApp {
   std::chrono::steady_clock::time_point last_status_ =
       std::chrono::steady_clock::now() - std::chrono::hours(1);
   bool started_ = false;
+  /// runtime::wall_ns() of each declare_dead, per UAV in order: runtime.json's
+  /// dead_agents[].wall_ns, so a test that killed an agent can measure how long the world took to
+  /// see it.
+  std::map<int, std::vector<std::int64_t>> death_wall_ns_;
 };
 
 /// runtime.json's "autopilot" object: the options and what each UAV's autopilot did.
