@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -39,6 +40,21 @@ void sleep_for(double s, const std::atomic<bool>& stop) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 }
+
+// A test hook's value STEP:X[:ID] from the environment (docs/runtime.md): false when it is unset
+// or names another agent's id; InputError when it is not of that form.
+bool test_hook(const char* name, int id, long long& step, double& x, const char* form) {
+  const char* v = std::getenv(name);
+  if (v == nullptr) return false;
+  int only = -1;
+  const int fields = std::sscanf(v, "%lld:%lf:%d", &step, &x, &only);
+  if (fields < 2 || step < 0 || !std::isfinite(x)) {
+    throw InputError(std::string(name) + ": value '" + v + "': expected " + form +
+                     " (a test hook)");
+  }
+  return only < 0 || only == id;
+}
+
 }  // namespace
 
 /// The participant and the agent-status topic (the id check and the ready handshake); the data
@@ -59,12 +75,15 @@ struct AgentApp::Dds {
 
 AgentApp::AgentApp(AgentOptions options) : opt_(std::move(options)) {
   start_ns_ = runtime::wall_ns();
-  if (const char* hang = std::getenv("UAVINSPECT_TEST_HANG")) {
-    if (std::sscanf(hang, "%lld:%lf", &hang_at_, &hang_s_) != 2 || hang_at_ < 0 ||
-        !(hang_s_ >= 0)) {
-      throw InputError(std::string("UAVINSPECT_TEST_HANG: value '") + hang +
-                       "': expected STEP:SECONDS (a test hook)");
-    }
+  if (!test_hook("UAVINSPECT_TEST_HANG", opt_.id, hang_at_, hang_s_, "STEP:SECONDS[:ID]")) {
+    hang_at_ = -1;
+  } else if (hang_s_ < 0) {
+    throw InputError("UAVINSPECT_TEST_HANG: value '" + std::to_string(hang_s_) +
+                     "': expected SECONDS >= 0 (a test hook)");
+  }
+  if (!test_hook("UAVINSPECT_TEST_FORGE", opt_.id, forge_at_, forge_accel_,
+                 "STEP:ACCELERATION[:ID]")) {
+    forge_at_ = -1;
   }
   who_ = "uavinspect-agent " + std::to_string(opt_.id);
   // Every option before anything is built or started (building the scenario takes seconds).
@@ -152,11 +171,15 @@ bool AgentApp::id_is_free(std::string& who) {
   return true;
 }
 
-bool AgentApp::claim_id() {
+void AgentApp::create_status_entities() {
   Dds& d = *dds_;
   d.hello_r = d.p->reader(d.p->topic(runtime::topic::kAgent), "uavinspect_agent_status_reader",
                           &d.hello_ev);
   d.hello_w = d.p->writer(d.p->topic(runtime::topic::kAgent), "uavinspect_agent_status_writer");
+}
+
+bool AgentApp::claim_id() {
+  create_status_entities();
   sleep_for(opt_.id_check_time, stop_);
   std::string who;
   if (!id_is_free(who)) {
@@ -181,14 +204,44 @@ void AgentApp::create_data_path() {
   link_ = std::make_unique<runtime::DdsAgentLink>(*dds_->p, opt_.id, n, world_->targets.size(),
                                                   first, wake_,
                                                   std::chrono::duration<double>(opt_.ack_timeout));
+  if (forge_at_ >= 0) link_->forge_command(forge_at_, forge_accel_);
   driver_ = std::make_unique<AgentDriver>(world_, opt_.id, *link_, policy, wall_seconds);
   if (debug_.is_open()) driver_->node().set_debug_log(&debug_);
   // The driver asks the world to take this agent back after a gap (docs/runtime.md, "Rejoin").
   link_->set_hello_sender([this, n](const runtime::AgentHello& h) {
     spdlog::info("declared dead by the world; asking to rejoin");
     publish_hello(h.phase, static_cast<std::uint32_t>(n - 1));
+    on_rejoin_request();
   });
   driver_->start();
+}
+
+void AgentApp::on_rejoin_request() {
+  const auto now = Clock::now();
+  // A new streak of requests after a second without one (the world readmitted this agent).
+  if (now - rejoin_last_ > std::chrono::seconds(1)) rejoin_first_ = now;
+  rejoin_last_ = now;
+  if (now - rejoin_first_ > std::chrono::duration<double>(opt_.rejoin_reconnect)) {
+    spdlog::warn("not readmitted {:.1f} s after asking to rejoin", opt_.rejoin_reconnect);
+    reconnect_due_ = true;  // after the driver's pump: the link is in use now
+    rejoin_first_ = now;
+  }
+}
+
+void AgentApp::reconnect() {
+  // Stopped (SIGSTOP) past the participant lease, this agent's participant was removed by the
+  // others while it still knew them; then its hello did not always reach the world, or the
+  // world's status did not reach it (seen under load). A new participant is discovered afresh by
+  // every process.
+  spdlog::warn("rejoining with a new participant");
+  dds_->p.reset();  // deletes every entity of the old one (the link's and the status topic's)
+  dds_->hello_w = nullptr;
+  dds_->hello_r = nullptr;
+  dds_->p = std::make_unique<runtime::Participant>(opt_.transport,
+                                                   "uavinspect-agent-" + std::to_string(opt_.id));
+  create_status_entities();
+  link_->reconnect(*dds_->p);
+  ++reconnects_;
 }
 
 void AgentApp::test_hang() {
@@ -198,6 +251,7 @@ void AgentApp::test_hang() {
   spdlog::warn("test hook: the control loop hangs for {:.1f} s at step {}", hang_s_,
                driver_->node().last_step());
   hang_at_ = -1;
+  hang_wall_ns_ = runtime::wall_ns();
   std::this_thread::sleep_for(std::chrono::duration<double>(hang_s_));
   spdlog::warn("test hook: the control loop runs again");
 }
@@ -260,8 +314,20 @@ int AgentApp::run_mission_loop() {
   std::uint64_t seen = 0;
   auto world_missing_since = Clock::now();
   bool world_missing = false;
+  (void)link_->take_longest_silence();  // the start-up's pauses are no freeze
   while (!stop_.load()) {
     pump();
+    // Frozen past the participant lease (SIGSTOP, a hang): the others removed this participant
+    // and may not take it back (docs/runtime.md, "Rejoin").
+    const double frozen = link_->take_longest_silence().count();
+    if (frozen > opt_.frozen_reconnect) {
+      spdlog::warn("the control loop was stopped for {:.1f} s", frozen);
+      reconnect_due_ = true;
+    }
+    if (reconnect_due_) {
+      reconnect_due_ = false;
+      reconnect();
+    }
     if (driver_->mission_phase() >= 2) break;
     if (link_->world_present()) {
       world_seen_ = true;
@@ -342,7 +408,7 @@ void AgentApp::write_stats(const char* outcome) const {
   if (opt_.stats_file.empty() || !driver_) return;
   const NodeCounters& c = driver_->node().counters();
   const runtime::DdsLinkCounters& lc = link_->counters();
-  const nlohmann::json j = {
+  nlohmann::json j = {
       {"id", opt_.id},
       {"outcome", outcome},
       {"steps", c.steps},
@@ -368,11 +434,13 @@ void AgentApp::write_stats(const char* outcome) const {
       {"lost_used", c.lost_used},
       {"readmitted_peers", c.readmitted_peers},
       {"rejoin_requests", driver_->counters().rejoin_requests},
+      {"reconnects", reconnects_},
       {"links", link_json(driver_->counters())},
       {"injected_loss",
        {{"datagrams", runtime::injected_loss().datagrams},
         {"dropped", runtime::injected_loss().dropped}}},
   };
+  if (hang_wall_ns_ > 0) j["test_hang_wall_ns"] = hang_wall_ns_;  // when the hook's hang began
   std::ofstream f(opt_.stats_file);
   f << j.dump(2) << "\n";
   if (!f) {

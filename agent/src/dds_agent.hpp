@@ -3,6 +3,7 @@
 /// that its id is free, waits for the world and its peers, then runs the AgentDriver over the
 /// Fast DDS link whenever a reader wakes it. docs/runtime.md describes the life cycle.
 #include <atomic>
+#include <chrono>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -26,6 +27,12 @@ struct AgentOptions {
                                        ///< for the replies to a position query
   double id_check_time = 1.0;          ///< [s] wall: discovery time before the id is judged free
   double world_lost_timeout = 3.0;     ///< [s] wall: without the world before giving up
+  /// [s] wall: asking to rejoin this long without being readmitted, the agent rejoins with a new
+  /// participant (docs/runtime.md, "Rejoin").
+  double rejoin_reconnect = 2.0;
+  /// [s] wall: a control loop stopped this long (near the 3 s participant lease) rejoins with a
+  /// new participant too.
+  double frozen_reconnect = 2.5;
   std::string debug_log;               ///< empty: none
   /// Empty: none. Else the end-of-run counters as one JSON object (the launcher merges them into
   /// runtime.json, docs/runtime.md), written when the agent stops stepping for any reason.
@@ -69,6 +76,13 @@ class AgentApp {
   void print_figures(double stepping_s) const;
   /// The test-only hang of the control loop (UAVINSPECT_TEST_HANG, docs/runtime.md).
   void test_hang();
+  /// Called each time the driver asks the world to readmit this agent; a reconnect() is due
+  /// (run after the pump) when it has asked for longer than rejoin_reconnect.
+  void on_rejoin_request();
+  /// A new participant and every entity again: the world never heard this agent's hello.
+  void reconnect();
+  /// The agent-status reader and writer on dds_->p.
+  void create_status_entities();
   /// Writes opt_.stats_file (when set); `outcome` says why the agent stopped.
   void write_stats(const char* outcome) const;
 
@@ -87,6 +101,12 @@ class AgentApp {
   std::string refused_by_;  ///< set when another live agent holds this id
   long long hang_at_ = -1;  ///< UAVINSPECT_TEST_HANG: the step after which the loop hangs
   double hang_s_ = 0.0;     ///< ... and for how long [s]
+  std::int64_t hang_wall_ns_ = 0;  ///< runtime::wall_ns() when the hang began (for --stats)
+  std::chrono::steady_clock::time_point rejoin_first_{}, rejoin_last_{};  ///< asking since, last
+  int reconnects_ = 0;
+  bool reconnect_due_ = false;
+  long long forge_at_ = -1;   ///< UAVINSPECT_TEST_FORGE: the step whose command is forged
+  double forge_accel_ = 0.0;  ///< ... to u = (this, 0, 0) [m/s^2]
 };
 
 /// The link figures of an agent's --stats file (docs/runtime.md, "runtime.json").

@@ -60,18 +60,25 @@ struct DdsAgentLink::Entities {
 
 DdsAgentLink::DdsAgentLink(Participant& p, int id, int agents, std::size_t target_count,
                            const Box& box, Wakeup& wake, std::chrono::duration<double> retry)
-    : id_(id),
-      target_count_(target_count),
-      retry_(retry),
-      e_(std::make_unique<Entities>(wake)) {
+    : id_(id), agents_(agents), target_count_(target_count), retry_(retry), wake_(wake) {
+  box_params_ = box_parameters(box);
+  create(p);
+}
+
+void DdsAgentLink::reconnect(Participant& p) {
+  e_.reset();  // its listeners: the old participant, which called them, is gone
+  create(p);
+}
+
+void DdsAgentLink::create(Participant& p) {
+  e_ = std::make_unique<Entities>(wake_);
   Entities& d = *e_;
-  const auto n = static_cast<std::size_t>(agents);
-  const std::string sid = std::to_string(id);
+  const auto n = static_cast<std::size_t>(agents_);
+  const std::string sid = std::to_string(id_);
   auto* state_t = p.filtered("uavinspect/state/" + sid, p.topic(topic::kState), "uav = %0", {sid});
   d.state_r = p.reader(state_t, "uavinspect_state_reader", &d.state_ev);
   d.cmd_w = p.writer(p.topic(topic::kCommand), "uavinspect_command_writer", &d.writer_ev);
   d.status_r = p.reader(p.topic(topic::kStatus), "uavinspect_mission_status_reader", &d.status_ev);
-  box_params_ = box_parameters(box);
   d.pos_cft = p.filtered("uavinspect/position/" + sid, p.topic(topic::kPosition), kPositionFilter,
                          box_params_);
   d.pos_r = p.reader(d.pos_cft, "uavinspect_position_reader", &d.pos_ev);
@@ -134,6 +141,7 @@ void DdsAgentLink::send(const PositionReplyMsg& m) {
 
 void DdsAgentLink::send(const CommandMsg& m) {
   CommandMsg c = m;
+  if (c.step == forge_step_) c.u = Vec3(forge_accel_, 0.0, 0.0);
   c.stamp_ns = wall_ns();
   msgs::Command s = to_wire(c);
   put(e_->cmd_w, &s, "command", serialized_size<msgs::CommandPubSubType>(s));
@@ -155,6 +163,7 @@ void DdsAgentLink::set_position_box(const Box& box) {
 void DdsAgentLink::keepalive() {
   const auto now = std::chrono::steady_clock::now();
   if (now - asserted_ < std::chrono::milliseconds(100)) return;
+  longest_silence_ = std::max(longest_silence_, std::chrono::duration<double>(now - asserted_));
   asserted_ = now;
   msgs::Heartbeat h;
   h.sender(id_);

@@ -43,6 +43,11 @@ class DdsAgentLink : public AgentLink {
   /// Through the sender set_hello_sender() gave (the application owns the agent-status writer).
   void send(const AgentHello& m) override;
   void set_hello_sender(std::function<void(const AgentHello&)> f) { hello_ = std::move(f); }
+  /// Creates every entity again on `p`, a new participant of the same domain, once the old one
+  /// (and with it every entity of this link) was deleted: what an agent does when the world does
+  /// not readmit it (docs/runtime.md, "Rejoin"). Counters, sequence numbers and the position
+  /// box in force are kept.
+  void reconnect(Participant& p);
   void set_position_box(const Box& box) override;
   void flush() override;
   void receive(AgentInbox& inbox) override;
@@ -51,6 +56,12 @@ class DdsAgentLink : public AgentLink {
   /// last one is 100 ms old. The agent's control loop calls it whenever it waits, so the world
   /// sees it alive exactly while that loop runs.
   void keepalive();
+  /// The longest time between two heartbeats since the last call (and resets it): longer than
+  /// the participant lease means this process was stopped or its loop hung long enough for the
+  /// others to remove its participant.
+  [[nodiscard]] std::chrono::duration<double> take_longest_silence() {
+    return std::exchange(longest_silence_, std::chrono::duration<double>::zero());
+  }
   /// The world's state reader and command writer are matched.
   [[nodiscard]] bool world_matched() const;
   /// Peers matched on every data-path topic (own writer and reader of a topic match each other,
@@ -63,24 +74,36 @@ class DdsAgentLink : public AgentLink {
   /// Matched counts, for the start-up diagnostics.
   [[nodiscard]] std::string matched_summary() const;
   [[nodiscard]] const DdsLinkCounters& counters() const { return counters_; }
+  /// Test only (UAVINSPECT_TEST_FORGE, docs/runtime.md): the command answering `step` is sent
+  /// as u = (accel, 0, 0) whatever the law computed, as a faulty or compromised agent would.
+  void forge_command(std::int64_t step, double accel) {
+    forge_step_ = step;
+    forge_accel_ = accel;
+  }
 
  private:
   struct Entities;
+  void create(Participant& p);
   void put(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what,
            std::uint32_t bytes);
   /// Waits (bounded by the retry time) until `w`'s samples are acknowledged; false on timeout.
   bool acknowledged(eprosima::fastdds::dds::DataWriter* w);
 
   int id_;
+  int agents_;
   std::size_t target_count_ = 0;
   std::chrono::duration<double> retry_;
+  Wakeup& wake_;
   std::unique_ptr<Entities> e_;
   bool bits_unflushed_ = false;
   std::vector<std::string> box_params_;  ///< the position filter's parameters in force
   std::function<void(const AgentHello&)> hello_;
   std::chrono::steady_clock::time_point asserted_{};
+  std::chrono::duration<double> longest_silence_{0.0};
   std::int64_t step_ = -1;  ///< newest step published (the heartbeat's step)
   std::uint32_t heartbeat_seq_ = 0;
+  std::int64_t forge_step_ = -1;
+  double forge_accel_ = 0.0;
   DdsLinkCounters counters_;
 };
 
