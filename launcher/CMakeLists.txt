@@ -1,9 +1,10 @@
 # launcher: `uavinspect run CONFIG ...` starts the world simulator and N agents (docs/runtime.md).
-# report (no DDS): what the launcher adds to runtime.json; the unit tests link it.
-add_library(uavinspect_launcher_report STATIC src/report.cpp)
+# report (no DDS): what the launcher adds to runtime.json, and its --restart policy; the unit
+# tests link it.
+add_library(uavinspect_launcher_report STATIC src/report.cpp src/restart.cpp)
 target_include_directories(uavinspect_launcher_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(uavinspect_launcher_report PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE uavinspect_warnings)
+  uavinspect_base PRIVATE uavinspect_warnings)
 
 if(UAVINSPECT_BUILD_DDS)
   add_executable(uavinspect src/main.cpp src/supervisor.cpp)

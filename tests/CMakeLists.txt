@@ -40,6 +40,7 @@ uavinspect_test(mission test_faults LIBS uavinspect_mission)
 uavinspect_test(nodes test_agent_node LIBS uavinspect_mission)
 # What the launcher adds to runtime.json (no DDS in the library itself).
 uavinspect_test(launcher test_launcher_report LIBS uavinspect_launcher_report)
+uavinspect_test(launcher test_launcher_restart LIBS uavinspect_launcher_report)
 # Runs the built uavinspect-plot (and gnuplot) on small results directories it makes with the core.
 uavinspect_test(tools test_plot LIBS uavinspect_mission)
 add_dependencies(test_plot uavinspect-plot)

@@ -13,10 +13,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "uavinspect/launcher/report.hpp"
 #include "supervisor.hpp"
 #include "uavinspect/dds/convert.hpp"
 #include "uavinspect/dds/participant.hpp"
+#include "uavinspect/launcher/report.hpp"
+#include "uavinspect/launcher/restart.hpp"
 
 namespace {
 
@@ -42,6 +43,8 @@ struct Options {
   std::string qos, profile = "uavinspect_loopback";
   std::string world_bin = UAVINSPECT_WORLD_BIN, agent_bin = UAVINSPECT_AGENT_BIN;
   std::vector<std::string> world_args;
+  std::string restart = "never";
+  launcher::RestartPolicy restart_policy;
 };
 
 std::string find_in_path(const std::string& prog) {
@@ -144,22 +147,27 @@ int run(const Options& o) {
   }
   wargs.insert(wargs.end(), o.world_args.begin(), o.world_args.end());
   sup.start("world", wargs, (logs / "world.log").string());
-  for (int i = 0; i < n; ++i) {
+  const auto agent_args = [&](int i) {
     std::vector<std::string> a = {o.agent_bin};
     a.insert(a.end(), common.begin(), common.end());
     a.push_back("--id");
     a.push_back(std::to_string(i));
     a.push_back("--startup-timeout");
     a.push_back(fmt("%.17g", o.startup_timeout));
-    fs::remove(stats_file(i), ec);  // a stale file must not stand in for a crashed agent
     a.push_back("--stats");
     a.push_back(stats_file(i).string());
     if (o.agent_debug) {
       a.push_back("--debug-log");
       a.push_back((logs / ("agent-" + std::to_string(i) + ".debug.csv")).string());
     }
-    sup.start("agent " + std::to_string(i), a, (logs / ("agent-" + std::to_string(i) + ".log")).string());
+    return a;
+  };
+  for (int i = 0; i < n; ++i) {
+    fs::remove(stats_file(i), ec);  // a stale file must not stand in for a crashed agent
+    sup.start("agent " + std::to_string(i), agent_args(i),
+              (logs / ("agent-" + std::to_string(i) + ".log")).string());
   }
+  launcher::Restarts restarts(o.restart_policy, n);
 
   const auto sink = [&](const launcher::Child& c, const std::string& line) {
     progress.line("[" + c.name + "] " + line);
@@ -172,8 +180,9 @@ int run(const Options& o) {
   int signal_received = 0;
   Clock::time_point stop_since{}, world_exit_at{};
   bool stopping = false, world_done = false;
-  std::vector<bool> reported_exit(static_cast<std::size_t>(n) + 1, false);
+  std::vector<bool> reported_exit;
   while (!sup.all_exited()) {
+    reported_exit.resize(sup.children().size(), false);
     const int sig = sup.poll(std::chrono::milliseconds(100), sink);
     if (sig != 0 && !stopping) {
       signal_received = sig;
@@ -191,9 +200,19 @@ int run(const Options& o) {
         if (c.name == "world") {
           world_done = true;
           world_exit_at = Clock::now();
+        } else {  // "agent I": --restart may start it again
+          const std::string line = restarts.on_exit(std::stoi(c.name.substr(6)), c.status,
+                                                    !world_done && !stopping, Clock::now());
+          if (!line.empty()) progress.line("[launcher] " + line);
         }
       }
       ++idx;
+    }
+    for (const int i : restarts.due(Clock::now(), !world_done && !stopping)) {
+      const std::string log =
+          "agent-" + std::to_string(i) + ".restart-" + std::to_string(restarts.count(i)) + ".log";
+      sup.start("agent " + std::to_string(i), agent_args(i), (logs / log).string());
+      progress.line("[launcher] agent " + std::to_string(i) + " started again (logs/" + log + ")");
     }
     // The world's status.
     msgs::MissionStatus s;
@@ -248,6 +267,16 @@ int run(const Options& o) {
                                           std::chrono::seconds(20));
     if (st != 0) progress.line("[launcher] fastdds shm clean: " + launcher::describe_status(st));
   }
+  // What it leaves of this run's domain (port files of a killed process that another process of
+  // the run still had open): every process of the run has exited, so they are all stale.
+  std::size_t removed = 0;
+  for (const std::string& f : runtime::shared_memory_files(domain)) {
+    removed += fs::remove(f, ec) ? 1 : 0;
+  }
+  if (removed > 0) {
+    progress.line("[launcher] removed " + std::to_string(removed) +
+                  " stale shared-memory files of domain " + std::to_string(domain));
+  }
 
   // Report.
   const launcher::Child* w = sup.find("world");
@@ -292,6 +321,7 @@ int run(const Options& o) {
         agents.push_back(std::move(a));
       }
       j = launcher::merge_agent_stats(std::move(j), agents);
+      j["launcher_restarts"] = restarts.total();
       if (!j["messages_complete"].get<bool>()) {
         progress.line(std::string("[launcher] warning: messages were lost") +
                       (o.mode == "lockstep" ? "; this lock-step run may differ from uavinspect-sim's:" : ":"));
@@ -338,8 +368,19 @@ int main(int argc, char** argv) {
   r->add_option("--world-bin", o.world_bin, "uavinspect-world executable")->capture_default_str();
   r->add_option("--agent-bin", o.agent_bin, "uavinspect-agent executable")->capture_default_str();
   r->add_option("--world-arg", o.world_args, "extra argument for uavinspect-world (repeatable), e.g. --world-arg=--max-tilt-deg=30");
+  r->add_option(
+       "--restart", o.restart,
+       "never, or on-failure: start an agent that died while the world runs again with its id")
+      ->capture_default_str();
+  r->add_option("--restart-limit", o.restart_policy.limit, "restarts per agent at most")
+      ->capture_default_str();
+  r->add_option("--restart-delay", o.restart_policy.delay_s,
+                "wait this long before a restart (> the 3 s participant lease) [s]")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
+    o.restart_policy.on_failure = launcher::parse_restart_mode(o.restart);
+    launcher::check_restart_policy(o.restart_policy);
     return run(o);
   } catch (const InputError& e) {
     std::fprintf(stderr, "uavinspect: error: %s\n", e.what());
