@@ -12,3 +12,16 @@ add_dependencies(test_runtime uavinspect uavinspect-world uavinspect-agent)
 # sharing the 2 cores of CI at once, which would only make them slower.
 gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS integration)
+
+# One bounded test per fault class of issue 11 (crash, hang, stop/continue, restart, datagram
+# loss), each on its own domain; also label `faults`.
+add_executable(test_runtime_faults test_runtime_faults.cpp)
+target_link_libraries(test_runtime_faults PRIVATE uavinspect_dds nlohmann_json::nlohmann_json
+  GTest::gtest_main uavinspect_warnings)
+target_compile_definitions(test_runtime_faults PRIVATE
+  UAVINSPECT_LAUNCHER_BIN="$<TARGET_FILE:uavinspect>"
+  UAVINSPECT_WORLD_BIN="$<TARGET_FILE:uavinspect-world>"
+  UAVINSPECT_AGENT_BIN="$<TARGET_FILE:uavinspect-agent>")
+add_dependencies(test_runtime_faults uavinspect uavinspect-world uavinspect-agent)
+gtest_discover_tests(test_runtime_faults DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE LABELS "integration;faults")

@@ -1,0 +1,363 @@
+// One bounded integration test per fault class of issue 11 over real Fast DDS on loopback: a
+// crashed agent (kill -9), a hung control loop (the test hook), a stopped and continued agent
+// (SIGSTOP / SIGCONT), an agent killed and restarted with its id by the launcher's --restart
+// (and no shared memory of the domain left), a forged command, and lost datagrams (Fast DDS's
+// test UDP transport). Each test uses its own DDS domain, waits are bounded, and every process
+// it started is killed at its end. The figures each test prints (detection times, counters) are
+// for the report; the assertions are on behaviour: completion of the reachable targets, no
+// violation of any kind by any UAV (the dead ones included), how the death was detected, rejoin.
+// UAVINSPECT_IT_DEBUG=1 in the environment gives the agents --log-level debug.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "runtime_fixtures.hpp"
+#include "uavinspect_msgs.h"
+
+namespace uavinspect {
+namespace {
+
+using namespace uavinspect::it;
+
+// Every violation count of summary.json is zero (dead UAVs are in the ground truth too).
+void expect_no_violation(const nlohmann::json& s, const std::string& log) {
+  ASSERT_FALSE(s.is_null()) << log;
+  for (const auto& [kind, n] : s["violations"].items()) {
+    if (n.is_number()) {
+      EXPECT_EQ(n.get<long long>(), 0) << kind << " violations\n" << log;
+    }
+  }
+  EXPECT_FALSE(s.value("diverged", false)) << log;
+}
+
+void expect_reachable_done(const nlohmann::json& s, const std::string& log) {
+  ASSERT_FALSE(s.is_null()) << log;
+  EXPECT_DOUBLE_EQ(s["reachable_completeness_percent"].get<double>(), 100.0) << log;
+}
+
+// A world and N agents started by hand, so that one agent can get its own environment.
+struct Team {
+  Processes procs;
+  pid_t world = -1;
+  std::vector<pid_t> agents;
+  std::string domain;
+  fs::path dir;
+  std::vector<std::string> world_extra, agent_extra;
+
+  void start_world(const fs::path& cfg, const std::string& mode) {
+    std::vector<std::string> a = {
+        kWorld, "--config", cfg.string(),           "--domain",          domain, "--mode",
+        mode,   "--out",    (dir / "out").string(), "--startup-timeout", "120",  "--stall-window",
+        "20"};
+    a.insert(a.end(), world_extra.begin(), world_extra.end());
+    world = procs.start(a, dir / "world.log");
+  }
+  pid_t start_agent(const fs::path& cfg, int id, const std::string& env = "") {
+    std::vector<std::string> a = {"/usr/bin/env"};
+    if (!env.empty()) a.push_back(env);
+    for (const std::string& s :
+         {kAgent, std::string("--config"), cfg.string(), std::string("--domain"), domain,
+          std::string("--id"), std::to_string(id), std::string("--startup-timeout"),
+          std::string("120"), std::string("--stats"),
+          (dir / ("agent-" + std::to_string(id) + ".stats.json")).string()}) {
+      a.push_back(s);
+    }
+    a.insert(a.end(), agent_extra.begin(), agent_extra.end());
+    if (std::getenv("UAVINSPECT_IT_DEBUG") != nullptr) {  // to see what an agent did
+      a.push_back("--log-level");
+      a.push_back("debug");
+    }
+    const std::string log = "agent-" + std::to_string(id) + (env.empty() ? "" : "-env") + ".log";
+    return procs.start(a, dir / log);
+  }
+  std::string logs() const {
+    std::string all = "--- world\n" + slurp(dir / "world.log");
+    for (const auto& e : fs::directory_iterator(dir)) {
+      if (e.path().extension() == ".log" && e.path().filename() != "world.log") {
+        all += "--- " + e.path().filename().string() + "\n" + slurp(e.path());
+      }
+    }
+    return all;
+  }
+  int wait_world(double timeout_s) { return procs.wait(world, timeout_s); }
+};
+
+// The simulated time of the newest mission status, observed with a DDS reader of our own.
+class StatusWatch {
+ public:
+  explicit StatusWatch(int domain) {
+    runtime::TransportOptions t;
+    t.domain = domain;
+    runtime::load_qos(t);
+    p_ = std::make_unique<runtime::Participant>(t, "uavinspect-test-watch");
+    r_ = p_->reader(p_->topic(runtime::topic::kStatus), "uavinspect_mission_status_reader");
+  }
+  // Waits (bounded) until the mission's simulated time reaches t; false on timeout.
+  bool wait_until(double t, double timeout_s) {
+    const auto t0 = Clock::now();
+    while (std::chrono::duration<double>(Clock::now() - t0).count() < timeout_s) {
+      poll();
+      if (t_ >= t) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+  void poll() {
+    msgs::MissionStatus s;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (r_->take_next_sample(&s, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data && s.phase() == 1) t_ = s.t();
+    }
+  }
+  [[nodiscard]] double t() const { return t_; }
+
+ private:
+  std::unique_ptr<runtime::Participant> p_;
+  eprosima::fastdds::dds::DataReader* r_ = nullptr;
+  double t_ = -1.0;
+};
+
+nlohmann::json runtime_json(const fs::path& out) {
+  std::ifstream f(out / "runtime.json");
+  if (!f) return nullptr;
+  return nlohmann::json::parse(f);
+}
+
+// Seconds from `since_ns` (runtime::wall_ns()) to when the world declared the death in entry
+// `d` of runtime.json's dead_agents; -1 without its wall_ns.
+double detection_s(const nlohmann::json& d, std::int64_t since_ns) {
+  if (!d.contains("wall_ns")) return -1.0;
+  return 1e-9 * static_cast<double>(d["wall_ns"].get<std::int64_t>() - since_ns);
+}
+
+bool by_heartbeat(const nlohmann::json& d) {
+  return d["reason"].get<std::string>().rfind("no heartbeat for 1.0 s", 0) == 0;
+}
+
+// kill -9 of 4 of the 5 agents at t = 2, 4, 6, 8 s, real time: the world sees each heartbeat
+// stop (not the participant's 3 s lease), each dead UAV brakes to a hover and holds, the
+// survivor inspects every reachable target, and no UAV, dead or alive, violates anything. The
+// detection times (kill to declaration, wall) are printed for the report (docs/reliability.md):
+// timings are not asserted.
+TEST(RuntimeFaults, KillNineOfFourOfFiveAgentsTheSurvivorFinishesAndNobodyViolatesAnything) {
+  TempDir tmp("ft-kill");
+  const fs::path cfg = tmp.write("small.yaml", small_complete_yaml(300.0));
+  Team team;
+  team.dir = tmp.path();
+  team.domain = std::to_string(test_domain(21));
+  team.start_world(cfg, "realtime");
+  for (int i = 0; i < 5; ++i) team.agents.push_back(team.start_agent(cfg, i));
+  StatusWatch watch(std::stoi(team.domain));
+  std::vector<std::int64_t> killed_ns(5, 0);
+  for (int i = 1; i <= 4; ++i) {
+    ASSERT_TRUE(watch.wait_until(2.0 * i, 200)) << team.logs();
+    killed_ns[static_cast<std::size_t>(i)] = runtime::wall_ns();
+    ASSERT_EQ(kill(team.agents[static_cast<std::size_t>(i)], SIGKILL), 0);
+  }
+  const int st = team.wait_world(600);
+  ASSERT_NE(st, -1) << team.logs();
+  const nlohmann::json rt = runtime_json(tmp.path() / "out");
+  ASSERT_FALSE(rt.is_null()) << team.logs();
+  ASSERT_EQ(rt["dead_agents"].size(), 4u) << team.logs();
+  for (const auto& d : rt["dead_agents"]) {
+    const int uav = d["uav"].get<int>();
+    ASSERT_GE(uav, 1);
+    EXPECT_TRUE(by_heartbeat(d)) << d.dump() << "\n" << team.logs();
+    std::printf("kill -9 of agent %d: declared dead %.2f s (wall) after the kill, at t = %.2f s\n",
+                uav, detection_s(d, killed_ns[static_cast<std::size_t>(uav)]),
+                d["t_s"].get<double>());
+  }
+  EXPECT_EQ(rt["alive_at_end"], 1);
+  const nlohmann::json s = summary(tmp.path() / "out");
+  expect_reachable_done(s, team.logs());
+  expect_no_violation(s, team.logs());
+}
+
+// A control loop that hangs for 4 s while its Fast DDS threads run (the test hook), lock-step:
+// the world sees its heartbeat stop, holds its UAV, goes on without it; when the loop runs again
+// the agent asks to rejoin, is readmitted and inspects again.
+TEST(RuntimeFaults, HungControlLoopIsDetectedByItsHeartbeatAndRejoinsWhenItRunsAgain) {
+  TempDir tmp("ft-hang");
+  const fs::path cfg = tmp.write("small.yaml", small_complete_yaml(200.0));
+  Team team;
+  team.dir = tmp.path();
+  team.domain = std::to_string(test_domain(22));
+  team.start_world(cfg, "lockstep");
+  for (int i = 0; i < 5; ++i) {
+    team.agents.push_back(team.start_agent(cfg, i, i == 1 ? "UAVINSPECT_TEST_HANG=300:4" : ""));
+  }
+  const int st = team.wait_world(600);
+  ASSERT_NE(st, -1) << team.logs();
+  const nlohmann::json rt = runtime_json(tmp.path() / "out");
+  ASSERT_FALSE(rt.is_null()) << team.logs();
+  ASSERT_EQ(rt["dead_agents"].size(), 1u) << team.logs();
+  EXPECT_EQ(rt["dead_agents"][0]["uav"], 1);
+  EXPECT_TRUE(by_heartbeat(rt["dead_agents"][0])) << team.logs();
+  ASSERT_EQ(rt["rejoined_agents"].size(), 1u) << team.logs();
+  EXPECT_EQ(rt["rejoined_agents"][0]["uav"], 1);
+  EXPECT_EQ(rt["alive_at_end"], 5);
+  ASSERT_TRUE(team.procs.wait(team.agents[1], 60) != -1);
+  const nlohmann::json a1 = nlohmann::json::parse(slurp(tmp.path() / "agent-1.stats.json"));
+  EXPECT_GE(a1["rejoin_requests"], 1);           // it asks until the world's status shows it alive
+  EXPECT_GT(a1["steps"].get<long long>(), 301);  // it stepped again after the hang
+  if (a1.contains("test_hang_wall_ns")) {
+    std::printf("hung control loop: declared dead %.2f s (wall) after the hang began\n",
+                detection_s(rt["dead_agents"][0], a1["test_hang_wall_ns"].get<std::int64_t>()));
+  }
+  const nlohmann::json s = summary(tmp.path() / "out");
+  expect_reachable_done(s, team.logs());
+  expect_no_violation(s, team.logs());
+}
+
+// SIGSTOP for 10 s, then SIGCONT, real time: dead by its heartbeat while stopped (its UAV braked
+// to a hover and held, its peers kept it as an obstacle), back after the continue.
+TEST(RuntimeFaults, StoppedForTenSecondsAndContinuedAgentIsHeldThenRejoins) {
+  TempDir tmp("ft-stop");
+  const fs::path cfg = tmp.write("small.yaml", small_complete_yaml(200.0));
+  Team team;
+  team.dir = tmp.path();
+  team.domain = std::to_string(test_domain(23));
+  team.start_world(cfg, "realtime");
+  for (int i = 0; i < 5; ++i) team.agents.push_back(team.start_agent(cfg, i));
+  StatusWatch watch(std::stoi(team.domain));
+  ASSERT_TRUE(watch.wait_until(3.0, 200)) << team.logs();
+  const std::int64_t stopped_ns = runtime::wall_ns();
+  ASSERT_EQ(kill(team.agents[3], SIGSTOP), 0);
+  std::this_thread::sleep_for(std::chrono::seconds(10));
+  ASSERT_EQ(kill(team.agents[3], SIGCONT), 0);
+  const int st = team.wait_world(400);
+  ASSERT_NE(st, -1) << team.logs();
+  const nlohmann::json rt = runtime_json(tmp.path() / "out");
+  ASSERT_FALSE(rt.is_null()) << team.logs();
+  ASSERT_GE(rt["dead_agents"].size(), 1u) << team.logs();
+  EXPECT_EQ(rt["dead_agents"][0]["uav"], 3);
+  EXPECT_TRUE(by_heartbeat(rt["dead_agents"][0])) << team.logs();
+  std::printf("SIGSTOP: declared dead %.2f s (wall) after the stop\n",
+              detection_s(rt["dead_agents"][0], stopped_ns));
+  ASSERT_GE(rt["rejoined_agents"].size(), 1u) << team.logs();
+  EXPECT_EQ(rt["rejoined_agents"][0]["uav"], 3);
+  EXPECT_EQ(rt["alive_at_end"], 5) << team.logs();
+  const nlohmann::json s = summary(tmp.path() / "out");
+  expect_reachable_done(s, team.logs());
+  expect_no_violation(s, team.logs());
+}
+
+// The launcher with --restart on-failure, real time: agent 4 killed with SIGKILL is started
+// again with its id, claims it once the old participant's lease expired, asks to rejoin, is
+// readmitted, and the mission completes. Afterwards no shared-memory file of the run's domain is
+// left in /dev/shm (the launcher removes its own domain's stale files).
+TEST(RuntimeFaults, LauncherRestartsAKilledAgentWhichRejoinsAndLeavesNoSharedMemory) {
+  TempDir tmp("ft-restart");
+  const fs::path cfg = tmp.write("small.yaml", small_complete_yaml(200.0));
+  const int domain = test_domain(24);
+  const fs::path out = tmp.path() / "o";
+  Processes procs;
+  const pid_t l = procs.start(
+      {kLauncher, "run", "--progress-interval", "0.5", cfg.string(), "--mode", "realtime", "--out",
+       out.string(), "--domain", std::to_string(domain), "--restart", "on-failure"},
+      tmp.path() / "launcher.log");
+  const auto log = [&] { return slurp(tmp.path() / "launcher.log"); };
+  {
+    StatusWatch watch(domain);
+    ASSERT_TRUE(watch.wait_until(3.0, 200)) << log();
+    const pid_t a4 = find_agent(domain, 4);
+    ASSERT_GT(a4, 0) << log();
+    ASSERT_EQ(kill(a4, SIGKILL), 0);
+  }  // the test's own participant is gone before the launcher cleans up
+  const int st = procs.wait(l, 400);
+  ASSERT_NE(st, -1) << log();
+  EXPECT_EQ(exit_code(st), 0) << log();
+  EXPECT_NE(log().find("agent 4 restarts with the same id"), std::string::npos) << log();
+  const nlohmann::json rt = runtime_json(out);
+  ASSERT_FALSE(rt.is_null()) << log();
+  ASSERT_EQ(rt["dead_agents"].size(), 1u) << log();
+  ASSERT_EQ(rt["rejoined_agents"].size(), 1u) << log();
+  EXPECT_EQ(rt["rejoined_agents"][0]["uav"], 4);
+  EXPECT_EQ(rt["launcher_restarts"], 1);
+  EXPECT_EQ(rt["alive_at_end"], 5) << log();
+  const nlohmann::json s = summary(out);
+  expect_reachable_done(s, log());
+  expect_no_violation(s, log());
+  EXPECT_TRUE(runtime_processes_on(domain).empty());
+  const std::vector<std::string> left = runtime::shared_memory_files(domain);
+  EXPECT_TRUE(left.empty()) << left.size() << " files left, e.g. " << (left.empty() ? "" : left[0]);
+}
+
+// A forged command of 1000 m/s^2 (the test hook makes agent 0 send it at step 200, lock-step):
+// the world's autopilot clamps it to a_max, keeps the speed within v_max, and counts it; no
+// violation of any kind follows.
+TEST(RuntimeFaults, ForgedCommandOf1000IsClampedToAMaxAndCounted) {
+  TempDir tmp("ft-forge");
+  const fs::path cfg = tmp.write("small.yaml", small_complete_yaml(200.0));
+  Team team;
+  team.dir = tmp.path();
+  team.domain = std::to_string(test_domain(26));
+  team.start_world(cfg, "lockstep");
+  for (int i = 0; i < 5; ++i) {
+    team.agents.push_back(team.start_agent(cfg, i, i == 0 ? "UAVINSPECT_TEST_FORGE=200:1000" : ""));
+  }
+  const int st = team.wait_world(600);
+  ASSERT_NE(st, -1) << team.logs();
+  const nlohmann::json rt = runtime_json(tmp.path() / "out");
+  ASSERT_FALSE(rt.is_null()) << team.logs();
+  const nlohmann::json& ap = rt["autopilot"];
+  EXPECT_TRUE(ap["clamp"].get<bool>());
+  EXPECT_GE(ap["uavs"][0]["clamped"].get<long long>(), 1) << ap.dump();
+  const nlohmann::json s = summary(tmp.path() / "out");
+  ASSERT_FALSE(s.is_null()) << team.logs();
+  const double a_max = s["limits"]["a_max_mps2"].get<double>();
+  EXPECT_LE(s["peak_u_mps2"].get<double>(), a_max * (1 + 1e-9)) << s.dump();
+  expect_reachable_done(s, team.logs());
+  expect_no_violation(s, team.logs());
+}
+
+// 20 % of every datagram dropped by Fast DDS's test UDP transport in every process, real time:
+// reliable delivery repairs it; the mission completes without a violation, and the injected
+// drops are reported.
+TEST(RuntimeFaults, TwentyPercentDatagramLossIsSurvivedAndReported) {
+  TempDir tmp("ft-loss");
+  const fs::path cfg = tmp.write("small.yaml", small_complete_yaml(200.0));
+  Team team;
+  team.dir = tmp.path();
+  team.domain = std::to_string(test_domain(25));
+  team.world_extra = {"--inject-loss", "0.2", "--inject-seed", "7"};
+  team.start_world(cfg, "realtime");
+  for (int i = 0; i < 5; ++i) {
+    team.agent_extra = {"--inject-loss", "0.2", "--inject-seed", std::to_string(11 + i)};
+    team.agents.push_back(team.start_agent(cfg, i));
+  }
+  const int st = team.wait_world(500);
+  ASSERT_NE(st, -1) << team.logs();
+  const nlohmann::json rt = runtime_json(tmp.path() / "out");
+  ASSERT_FALSE(rt.is_null()) << team.logs();
+  const double sent = rt["injected_loss"]["datagrams"].get<double>();
+  const double dropped = rt["injected_loss"]["dropped"].get<double>();
+  ASSERT_GT(sent, 1000);
+  EXPECT_NEAR(dropped / sent, 0.2, 0.03);  // the seeded hash drops what it was asked to
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_TRUE(team.procs.wait(team.agents[static_cast<std::size_t>(i)], 60) != -1);
+    const nlohmann::json a =
+        nlohmann::json::parse(slurp(tmp.path() / ("agent-" + std::to_string(i) + ".stats.json")));
+    std::printf(
+        "agent %d: injected %lld of %lld datagrams dropped; positions received %lld, "
+        "gaps %lld, late %lld\n",
+        i, a["injected_loss"]["dropped"].get<long long>(),
+        a["injected_loss"]["datagrams"].get<long long>(),
+        a["links"]["positions_total"]["received"].get<long long>(),
+        a["links"]["positions_total"]["gaps"].get<long long>(),
+        a["links"]["positions_total"]["late"].get<long long>());
+  }
+  const nlohmann::json s = summary(tmp.path() / "out");
+  expect_reachable_done(s, team.logs());
+  expect_no_violation(s, team.logs());
+}
+
+}  // namespace
+}  // namespace uavinspect
