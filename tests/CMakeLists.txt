@@ -22,6 +22,7 @@ uavinspect_test(geometry test_polytope_voronoi LIBS uavinspect_geometry)
 uavinspect_test(density test_density LIBS uavinspect_density)
 uavinspect_test(object test_object_model LIBS uavinspect_object)
 uavinspect_test(object test_surface_distance LIBS uavinspect_object)
+uavinspect_test(object test_winding_tree LIBS uavinspect_object)
 uavinspect_test(config test_config LIBS uavinspect_config)
 uavinspect_test(scenario test_scenario LIBS uavinspect_scenario)
 uavinspect_test(paper test_inspection LIBS uavinspect_paper)
@@ -30,6 +31,8 @@ uavinspect_test(paper test_dynamics LIBS uavinspect_paper)
 uavinspect_test(paper test_quadrotor LIBS uavinspect_paper)
 uavinspect_test(planning test_velocity_filter LIBS uavinspect_planning)
 uavinspect_test(planning test_routing LIBS uavinspect_scenario)
+uavinspect_test(planning test_routing_segments LIBS uavinspect_planning)
+target_include_directories(test_routing_segments PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/object)
 uavinspect_test(planning test_complete_law LIBS uavinspect_mission)
 uavinspect_test(transport test_memory_bus LIBS uavinspect_transport)
 uavinspect_test(mission test_mission LIBS uavinspect_mission nlohmann_json::nlohmann_json)
@@ -39,8 +42,8 @@ uavinspect_test(mission test_faults LIBS uavinspect_mission)
 # The process logic without DDS: AgentNode and WorldCore over the in-memory bus.
 uavinspect_test(nodes test_agent_node LIBS uavinspect_mission)
 # What the launcher adds to runtime.json (no DDS in the library itself).
-uavinspect_test(launcher test_launcher_report LIBS uavinspect_launcher_report)
-uavinspect_test(launcher test_launcher_restart LIBS uavinspect_launcher_report)
+uavinspect_test(launcher test_launcher_report LIBS uavinspect_launcher_core)
+uavinspect_test(launcher test_launcher_restart LIBS uavinspect_launcher_core)
 # Runs the built uavinspect-plot (and gnuplot) on small results directories it makes with the core.
 uavinspect_test(tools test_plot LIBS uavinspect_mission)
 add_dependencies(test_plot uavinspect-plot)
@@ -75,8 +78,19 @@ target_compile_definitions(test_viewer_browser PRIVATE
 gtest_discover_tests(test_viewer_browser DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 300 LABELS browser)
 
+# The launcher's DDS-free pieces and its live server (cpp-httplib, also the test's client).
+uavinspect_test(launcher test_launcher_live LIBS uavinspect_launcher_core uavinspect_live_server
+                PkgConfig::HTTPLIB)
+
 # The distributed runtime over real DDS: only with the Fast DDS processes.
 if(UAVINSPECT_BUILD_DDS)
+  # The `uavinspect` command line: subcommands, aliases, and the table of bad invocations.
+  uavinspect_test(launcher test_launcher_cli)
+  add_dependencies(test_launcher_cli uavinspect uavinspect-sim uavinspect-view)
+  target_compile_definitions(test_launcher_cli PRIVATE
+    UAVINSPECT_LAUNCHER_BIN="$<TARGET_FILE:uavinspect>"
+    UAVINSPECT_SIM_EXE="$<TARGET_FILE:uavinspect-sim>"
+    UAVINSPECT_VIEW_EXE="$<TARGET_FILE:uavinspect-view>")
   add_subdirectory(integration)
 endif()
 
@@ -86,5 +100,9 @@ add_test(NAME Architecture.LayerOrder
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.cmake)
 add_test(NAME Architecture.WrongIncludeIsCaught
   COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/architecture/wrong_tree -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.cmake)
+add_test(NAME Architecture.DiagramIsTheCheckedTable
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DDOT=${PROJECT_BINARY_DIR}/architecture.dot
+          -DCHECK_DOT=${PROJECT_SOURCE_DIR}/docs/architecture.dot
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.cmake)
 set_tests_properties(Architecture.WrongIncludeIsCaught PROPERTIES
   PASS_REGULAR_EXPRESSION "2 forbidden include\\(s\\).*geometry/src/upward.cpp: includes a header of 'planning'.*paper/src/dds_in_core.cpp: includes Fast DDS")

@@ -1,10 +1,10 @@
 #include "dds_world.hpp"
 
 #include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 #include "uavinspect/recorder/results.hpp"
@@ -24,16 +24,12 @@ WorldApp::WorldApp(WorldAppOptions options) : opt_(std::move(options)) {
   // Every option before anything is built or started (building the scenario takes seconds).
   runtime::check_domain(opt_.transport.domain);
   check_out_dir(opt_.out_dir);
-  const ScenarioConfig cfg = runtime::load_runtime_config(opt_.config_file, opt_.agents);
-  world_ = Scenario::build(cfg);
-  runtime::check_runtime_limits(*world_);
+  world_ = runtime::load_runtime_scenario(opt_.config_file, opt_.agents, opt_.transport);
   if (opt_.world.dynamics == Dynamics::kQuadrotor) validate(opt_.world.quadrotor, "--quadrotor");
   if (!(opt_.rate > 0)) {
     throw InputError("--rate: value '" + std::to_string(opt_.rate) + "': expected a number > 0");
   }
   core_ = std::make_unique<WorldCore>(world_, opt_.world);
-  opt_.transport.expected_participants = cfg.uav_count + 2;
-  runtime::load_qos(opt_.transport);
 }
 
 void WorldApp::check_out_dir(const std::filesystem::path& dir) {
@@ -92,6 +88,16 @@ void WorldApp::publish_status(Phase phase, const std::string& message, bool forc
   link_->send(s);
   link_->send_clock(core_->step(), core_->time(), world_->config.dt, opt_.world.mode, opt_.rate,
                     s.wall_elapsed, s.stamp_ns);
+  // The ground truth from the start of the clock on: while the world waits for the agents there
+  // is nothing to see, and an observer is matched by then (it would miss the first samples).
+  if (started_) publish_truth(s.wall_elapsed, s.stamp_ns);
+}
+
+void WorldApp::publish_truth(double wall_elapsed, std::int64_t stamp_ns) {
+  runtime::TruthMsg m = core_->take_truth();
+  m.wall_elapsed = wall_elapsed;
+  m.stamp_ns = stamp_ns;
+  link_->send_truth(m);
 }
 
 void WorldApp::pump() {
@@ -131,7 +137,8 @@ bool WorldApp::wait_for_agents() {
     const bool matched = link_->all_matched(static_cast<std::size_t>(n));
     if (static_cast<int>(link_->ready_agents()) == n && matched) break;
     if (seconds_since(wait0) > opt_.startup_timeout) {
-      spdlog::warn("start-up timeout: {} of {} agents ready; {}", link_->ready_agents(), n, link_->matched_summary());
+      spdlog::warn("start-up timeout: {} of {} agents ready; {}", link_->ready_agents(), n,
+                   link_->matched_summary());
       break;
     }
     wake_.wait(seen, std::chrono::milliseconds(20));
@@ -141,7 +148,8 @@ bool WorldApp::wait_for_agents() {
       death_wall_ns_[i].push_back(runtime::wall_ns());
       core_->declare_dead(i, "not ready within the start-up timeout");
       link_->forget(i);
-      spdlog::warn("agent {} not ready after {:.0f} s; starting without it", i, opt_.startup_timeout);
+      spdlog::warn("agent {} not ready after {:.0f} s; starting without it", i,
+                   opt_.startup_timeout);
     }
   }
   return !stop_.load();
@@ -172,7 +180,8 @@ void WorldApp::await_tick(std::int64_t& overruns) {
   if (Clock::now() > deadline) ++overruns;
   while (!stop_.load() && Clock::now() < deadline) {
     pump();
-    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
     if (left.count() > 0) wake_.wait(seen, std::min(left, std::chrono::microseconds(5000)));
   }
   pump();
@@ -231,6 +240,7 @@ void WorldApp::write_runtime_json(const MissionResult& r, double wall,
                         {"dropped", runtime::injected_loss().dropped}};
   j["world_write_refusals"] = link_->write_refusals();
   j["world_lost_writes"] = link_->lost_writes();
+  j["world_truth_refusals"] = link_->truth_refusals();
   std::ofstream f(opt_.out_dir / "runtime.json");
   f << j.dump(2) << "\n";
 }
@@ -278,7 +288,12 @@ int WorldApp::run_checked() {
   participant_ = std::make_unique<runtime::Participant>(opt_.transport, "uavinspect-world");
   link_ = std::make_unique<runtime::DdsWorldLink>(
       *participant_, n, wake_, std::chrono::duration<double>(0.5 * opt_.step_timeout));
-  spdlog::info("{}, {} UAVs, {} targets, law {}, {}, {} dynamics, domain {}; waiting for the agents", world_->config.source, n, world_->targets.size(), to_string(world_->config.law), lockstep ? "lock-step" : "real time", opt_.world.dynamics == Dynamics::kQuadrotor ? "quadrotor" : "double-integrator", opt_.transport.domain);
+  spdlog::info(
+      "{}, {} UAVs, {} targets, law {}, {}, {} dynamics, domain {}; waiting for the agents",
+      world_->config.source, n, world_->targets.size(), to_string(world_->config.law),
+      lockstep ? "lock-step" : "real time",
+      opt_.world.dynamics == Dynamics::kQuadrotor ? "quadrotor" : "double-integrator",
+      opt_.transport.domain);
 
   // 1. Wait until every agent is ready (or the start-up timeout passes); 2. the clock.
   std::string error;
@@ -299,16 +314,25 @@ int WorldApp::run_checked() {
   info.error = error.empty() ? core_->alive_count() == 0 ? "every agent died" : "" : error;
   write_results(opt_.out_dir, *world_, r, info);
   write_runtime_json(r, wall, overruns);
-  const Phase phase = !error.empty() ? Phase::kAborted
-                      : r.complete   ? Phase::kComplete
+  const Phase phase = !error.empty()              ? Phase::kAborted
+                      : r.complete                ? Phase::kComplete
                       : core_->alive_count() == 0 ? Phase::kAborted
                                                   : Phase::kEnded;
-  std::string message = r.complete ? "complete" : r.stalled ? "stalled" : r.diverged ? "diverged"
-                                                                          : "time limit";
+  std::string message = r.complete   ? "complete"
+                        : r.stalled  ? "stalled"
+                        : r.diverged ? "diverged"
+                                     : "time limit";
   if (!info.error.empty()) message = info.error;
   publish_status(phase, message, true);
+  while (core_->truth_pending()) publish_truth(seconds_since(t0_), runtime::wall_ns());
   link_->flush_status(std::chrono::seconds(1));
-  spdlog::info("{}: {:.1f} % inspected, mission time {:.2f} s, end {:.2f} s, {} steps, wall {:.2f} s ({:.3f} wall s per simulated s), {} of {} agents alive, write refusals {}, lost writes {} -> {}", message, 100.0 * r.completeness, r.mission_time, r.end_time, r.steps, wall, r.end_time > 0 ? wall / r.end_time : 0.0, core_->alive_count(), n, link_->write_refusals(), link_->lost_writes(), opt_.out_dir.string());
+  spdlog::info(
+      "{}: {:.1f} % inspected, mission time {:.2f} s, end {:.2f} s, {} steps, wall {:.2f} s "
+      "({:.3f} wall s per simulated s), {} of {} agents alive, write refusals {}, lost writes {} "
+      "-> {}",
+      message, 100.0 * r.completeness, r.mission_time, r.end_time, r.steps, wall,
+      r.end_time > 0 ? wall / r.end_time : 0.0, core_->alive_count(), n, link_->write_refusals(),
+      link_->lost_writes(), opt_.out_dir.string());
   if (!error.empty()) return kExitInternal;
   if (core_->alive_count() == 0) return kExitNoAgents;
   return r.complete ? kExitComplete : kExitIncomplete;

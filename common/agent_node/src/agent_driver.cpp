@@ -146,8 +146,12 @@ void AgentDriver::publish(const StepResult& r, runtime::ClockMode mode) {
   // Lock-step: every step-k sample must be in its readers' caches before the command lets the
   // world publish state k+1.
   if (mode == runtime::ClockMode::kLockstep) link_.flush();
+  // What the node counted that can break a lock-step run (the link adds its own), for observers.
   runtime::CommandMsg command = r.command;
   command.seq = ++command_seq_;
+  const NodeCounters& n = node_.counters();
+  command.problems =
+      static_cast<std::uint32_t>(n.query_timeouts + n.unverified_steps + n.certain_box_misses);
   link_.send(command);
 }
 

@@ -3,15 +3,13 @@
 /// (config/qos.xml, compiled in), a participant with the project's topics, entity creation that
 /// checks every step, and Application-like teardown. docs/topics.md lists the topics and QoS.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 // The core (Eigen) first: Fast DDS 2.9's ReturnCode_t comparison templates make Eigen's
 // internal enum comparisons ambiguous when they are declared before Eigen.
-#include "uavinspect/geometry/box.hpp"
-#include "uavinspect/scenario/scenario.hpp"
-
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -21,6 +19,9 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+
+#include "uavinspect/geometry/box.hpp"
+#include "uavinspect/scenario/scenario.hpp"
 
 namespace uavinspect::runtime {
 
@@ -35,6 +36,7 @@ inline constexpr const char* kClock = "uavinspect/clock";
 inline constexpr const char* kStatus = "uavinspect/status";
 inline constexpr const char* kAgent = "uavinspect/agent";
 inline constexpr const char* kHeartbeat = "uavinspect/heartbeat";
+inline constexpr const char* kTruth = "uavinspect/truth";
 }  // namespace topic
 
 /// The position reader's content filter (docs/topics.md): an axis-aligned box on the fields
@@ -51,8 +53,8 @@ const char* embedded_qos_xml();
 inline constexpr int kMaxDomain = 232;
 
 struct TransportOptions {
-  int domain = 0;                             ///< 0..kMaxDomain
-  std::string qos_file;                       ///< empty: the compiled-in config/qos.xml
+  int domain = 0;                               ///< 0..kMaxDomain
+  std::string qos_file;                         ///< empty: the compiled-in config/qos.xml
   std::string profile = "uavinspect_loopback";  ///< participant profile name
   int expected_participants = 8;  ///< participants on one host; maxInitialPeersRange >= this + 8
   /// Test only (--inject-loss): drop this fraction of the datagrams the participant sends, with
@@ -90,19 +92,18 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* get() { return participant_; }
   eprosima::fastdds::dds::Topic* topic(const char* name);
   /// A content-filtered topic over `base` with `expression` and `parameters`.
-  eprosima::fastdds::dds::ContentFilteredTopic* filtered(const std::string& name,
-                                                         eprosima::fastdds::dds::Topic* base,
-                                                         const std::string& expression,
-                                                         const std::vector<std::string>& parameters);
+  eprosima::fastdds::dds::ContentFilteredTopic* filtered(
+      const std::string& name, eprosima::fastdds::dds::Topic* base, const std::string& expression,
+      const std::vector<std::string>& parameters);
   /// A data writer with the XML profile `profile`; `reader_filters` raises the number of
   /// content-filtered readers the writer can filter for (Fast DDS's default is 32).
-  eprosima::fastdds::dds::DataWriter* writer(eprosima::fastdds::dds::Topic* t,
-                                             const std::string& profile,
-                                             eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
-                                             std::size_t reader_filters = 32);
-  eprosima::fastdds::dds::DataReader* reader(eprosima::fastdds::dds::TopicDescription* t,
-                                             const std::string& profile,
-                                             eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
+  eprosima::fastdds::dds::DataWriter* writer(
+      eprosima::fastdds::dds::Topic* t, const std::string& profile,
+      eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
+      std::size_t reader_filters = 32);
+  eprosima::fastdds::dds::DataReader* reader(
+      eprosima::fastdds::dds::TopicDescription* t, const std::string& profile,
+      eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
 
  private:
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
@@ -123,6 +124,12 @@ ScenarioConfig load_runtime_config(const std::string& file, int agents);
 /// Throws InputError when the world's targets do not fit one bitset sample
 /// (kMaxBitsetWords 64-bit words).
 void check_runtime_limits(const Scenario& world);
+/// What every runtime process does first: load_runtime_config(), then `check` on the config
+/// (e.g. an agent's id against uavs.count), the scenario, check_runtime_limits(), the transport's
+/// participant count for the team, and load_qos(). Throws InputError.
+std::shared_ptr<const Scenario> load_runtime_scenario(
+    const std::string& file, int agents, TransportOptions& transport,
+    const std::function<void(const ScenarioConfig&)>& check = {});
 
 /// The shared-memory files of `domain` in /dev/shm (fastrtps_portP and sem.fastrtps_portP_mutex
 /// for the domain's RTPS ports P): what a participant killed with SIGKILL leaves behind, and

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "uavinspect/config/config.hpp"
+#include "uavinspect/base/progress.hpp"
 #include "uavinspect/object/object_model.hpp"
 #include "uavinspect/planning/planning_view.hpp"
 #include "uavinspect/planning/routing.hpp"
@@ -31,7 +32,10 @@ struct Scenario {
 
   /// Loads the object, builds targets and projections, resolves start positions, and the
   /// routing graph (and tour) when the law needs them. Throws InputError for bad input.
-  static std::shared_ptr<const Scenario> build(const ScenarioConfig& config);
+  /// `progress` (optional) is told each stage (object, targets, surface index, routing graph's
+  /// stages, tour) with its counts; it does not change the result.
+  static std::shared_ptr<const Scenario> build(const ScenarioConfig& config,
+                                               SetupProgress* progress = nullptr);
 
   /// What the goal-seeking laws read of the scenario (planning_view.hpp). Valid while this
   /// Scenario lives.
