@@ -121,6 +121,7 @@ int AgentApp::run() {
   if (dds_->hello_w != nullptr) publish_hello(runtime::AgentPhase::kStopping, 0);
   // The participant first (delete_contained_entities(), then delete_participant()): the link
   // and dds_ hold the listeners its readers call.
+  const runtime::TeardownWatchdog watchdog(std::chrono::seconds(10), rc, who_);
   dds_->p.reset();
   driver_.reset();
   link_.reset();

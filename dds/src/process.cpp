@@ -1,14 +1,37 @@
 #include "uavinspect/dds/process.hpp"
 
 #include <spdlog/spdlog.h>
-#include <fastdds/dds/domain/DomainParticipant.hpp>
+
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
 
 namespace uavinspect::runtime {
 
 namespace dds = eprosima::fastdds::dds;
 
+TeardownWatchdog::TeardownWatchdog(std::chrono::duration<double> timeout, int code, std::string who)
+    : t_([this, timeout, code, who = std::move(who)] {
+        std::unique_lock<std::mutex> lock(m_);
+        if (cv_.wait_for(lock, timeout, [this] { return done_; })) return;
+        spdlog::error(
+            "{}: the DDS teardown did not finish within {:.0f} s (a Fast DDS deadlock); "
+            "exiting with code {}",
+            who, timeout.count(), code);
+        spdlog::default_logger()->flush();
+        std::fflush(nullptr);
+        std::_Exit(code);
+      }) {}
+
+TeardownWatchdog::~TeardownWatchdog() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    done_ = true;
+  }
+  cv_.notify_all();
+  t_.join();
+}
 
 void ReaderEvents::on_data_available(dds::DataReader*) { wake_.notify(); }
 

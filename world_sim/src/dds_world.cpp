@@ -74,6 +74,7 @@ int WorldApp::run() {
   }
   // The participant first (delete_contained_entities(), then delete_participant()): the link
   // holds the listeners its readers call.
+  const runtime::TeardownWatchdog watchdog(std::chrono::seconds(10), rc, "uavinspect-world");
   participant_.reset();
   link_.reset();
   return rc;
@@ -106,7 +107,15 @@ void WorldApp::pump() {
   for (const runtime::CommandMsg& c : in.commands) core_->on_command(c);
   for (const runtime::AgentLoss& loss : in.agents_lost) declare_dead(loss.id, loss.reason);
   if (!started_) return;
-  for (const int uav : link_->silent(std::chrono::duration<double>(opt_.heartbeat_timeout))) {
+  std::vector<int> silent = link_->silent(std::chrono::duration<double>(opt_.heartbeat_timeout));
+  // Every agent silent at once is this process's own receive path stalling (seen for about 1 s
+  // under load while a new participant was discovered: Fast DDS's receive thread waited for the
+  // discovery mutex), not every agent hanging at the same moment: then only a silence as long as
+  // the participant lease (3 s) counts. One agent left is judged by the timeout alone.
+  if (silent.size() >= 2 && silent.size() == link_->heartbeat_agents()) {
+    silent = link_->silent(std::chrono::duration<double>(3.0 * opt_.heartbeat_timeout));
+  }
+  for (const int uav : silent) {
     declare_dead(uav, fmt::format("no heartbeat for {:.1f} s (its control loop is not running)",
                                   opt_.heartbeat_timeout));
   }

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -37,6 +38,25 @@ class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
   Wakeup& wake_;
   std::mutex m_;
   std::vector<Loss> lost_;
+};
+
+/// Ends the process with `code` (std::_Exit) unless it is destroyed within `timeout`: guards the
+/// deletion of a participant, which Fast DDS 2.9 can deadlock (seen in the world at the end of a
+/// run with a restarted participant: the main thread in delete_contained_entities() waiting for
+/// the timer thread, which waited for a mutex the main thread held). Results and stats are
+/// written before, so the process only loses its clean teardown.
+class TeardownWatchdog {
+ public:
+  TeardownWatchdog(std::chrono::duration<double> timeout, int code, std::string who);
+  ~TeardownWatchdog();
+  TeardownWatchdog(const TeardownWatchdog&) = delete;
+  TeardownWatchdog& operator=(const TeardownWatchdog&) = delete;
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool done_ = false;
+  std::thread t_;
 };
 
 /// Writers' publication-matched events only wake the main loop.

@@ -51,6 +51,8 @@ class DdsWorldLink : public WorldLink {
   /// Accepted agents whose last heartbeat (or, before the first one, whose acceptance) is older
   /// than `timeout`: their control loop is not running (hung, stopped, or killed).
   [[nodiscard]] std::vector<int> silent(std::chrono::duration<double> timeout) const;
+  /// Accepted agents whose heartbeat is watched.
+  [[nodiscard]] std::size_t heartbeat_agents() const { return heard_.size(); }
   /// Waits (bounded) until the status reaches its readers.
   void flush_status(std::chrono::duration<double> timeout);
   [[nodiscard]] std::int64_t write_refusals() const { return write_refusals_; }
