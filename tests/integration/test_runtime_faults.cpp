@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 #include <thread>
 #include <vector>
@@ -50,6 +51,7 @@ struct Team {
   std::string domain;
   fs::path dir;
   std::vector<std::string> world_extra, agent_extra;
+  std::function<std::vector<std::string>(int)> agent_extra_for;  ///< more arguments for agent I
 
   void start_world(const fs::path& cfg, const std::string& mode) {
     std::vector<std::string> a = {
@@ -70,6 +72,10 @@ struct Team {
       a.push_back(s);
     }
     a.insert(a.end(), agent_extra.begin(), agent_extra.end());
+    if (agent_extra_for) {
+      const std::vector<std::string> more = agent_extra_for(id);
+      a.insert(a.end(), more.begin(), more.end());
+    }
     if (std::getenv("UAVINSPECT_IT_DEBUG") != nullptr) {  // to see what an agent did
       a.push_back("--log-level");
       a.push_back("debug");
@@ -87,6 +93,25 @@ struct Team {
     return all;
   }
   int wait_world(double timeout_s) { return procs.wait(world, timeout_s); }
+  // The world in `mode` and five agents (agent i with the environment env(i), "" for none) on
+  // test domain `index`, the half-size stand-in with `time_limit`, in `tmp`.
+  void start(const TempDir& tmp, int index, const std::string& mode, double time_limit,
+             const std::function<std::string(int)>& env = {}) {
+    dir = tmp.path();
+    domain = std::to_string(test_domain(index));
+    const fs::path cfg = tmp.write("small.yaml", small_complete_yaml(time_limit));
+    start_world(cfg, mode);
+    for (int i = 0; i < 5; ++i) agents.push_back(start_agent(cfg, i, env ? env(i) : ""));
+  }
+  // Waits (bounded) for the world; its runtime.json and summary.json (both asserted present).
+  void finish(double timeout_s, nlohmann::json& runtime, nlohmann::json& summary_json) {
+    ASSERT_NE(wait_world(timeout_s), -1) << logs();
+    std::ifstream f(dir / "out" / "runtime.json");
+    ASSERT_TRUE(f.good()) << logs();
+    runtime = nlohmann::json::parse(f);
+    summary_json = summary(dir / "out");
+    ASSERT_FALSE(summary_json.is_null()) << logs();
+  }
 };
 
 // The simulated time of the newest mission status, observed with a DDS reader of our own.
@@ -148,12 +173,8 @@ bool by_heartbeat(const nlohmann::json& d) {
 // timings are not asserted.
 TEST(RuntimeFaults, KillNineOfFourOfFiveAgentsTheSurvivorFinishesAndNobodyViolatesAnything) {
   TempDir tmp("ft-kill");
-  const fs::path cfg = tmp.write("small.yaml", small_complete_yaml(300.0));
   Team team;
-  team.dir = tmp.path();
-  team.domain = std::to_string(test_domain(21));
-  team.start_world(cfg, "realtime");
-  for (int i = 0; i < 5; ++i) team.agents.push_back(team.start_agent(cfg, i));
+  team.start(tmp, 21, "realtime", 300.0);
   StatusWatch watch(std::stoi(team.domain));
   std::vector<std::int64_t> killed_ns(5, 0);
   for (int i = 1; i <= 4; ++i) {
@@ -161,10 +182,8 @@ TEST(RuntimeFaults, KillNineOfFourOfFiveAgentsTheSurvivorFinishesAndNobodyViolat
     killed_ns[static_cast<std::size_t>(i)] = runtime::wall_ns();
     ASSERT_EQ(kill(team.agents[static_cast<std::size_t>(i)], SIGKILL), 0);
   }
-  const int st = team.wait_world(600);
-  ASSERT_NE(st, -1) << team.logs();
-  const nlohmann::json rt = runtime_json(tmp.path() / "out");
-  ASSERT_FALSE(rt.is_null()) << team.logs();
+  nlohmann::json rt, s;
+  ASSERT_NO_FATAL_FAILURE(team.finish(600, rt, s));
   ASSERT_EQ(rt["dead_agents"].size(), 4u) << team.logs();
   for (const auto& d : rt["dead_agents"]) {
     const int uav = d["uav"].get<int>();
@@ -175,7 +194,6 @@ TEST(RuntimeFaults, KillNineOfFourOfFiveAgentsTheSurvivorFinishesAndNobodyViolat
                 d["t_s"].get<double>());
   }
   EXPECT_EQ(rt["alive_at_end"], 1);
-  const nlohmann::json s = summary(tmp.path() / "out");
   expect_reachable_done(s, team.logs());
   expect_no_violation(s, team.logs());
 }
@@ -185,18 +203,11 @@ TEST(RuntimeFaults, KillNineOfFourOfFiveAgentsTheSurvivorFinishesAndNobodyViolat
 // the agent asks to rejoin, is readmitted and inspects again.
 TEST(RuntimeFaults, HungControlLoopIsDetectedByItsHeartbeatAndRejoinsWhenItRunsAgain) {
   TempDir tmp("ft-hang");
-  const fs::path cfg = tmp.write("small.yaml", small_complete_yaml(200.0));
   Team team;
-  team.dir = tmp.path();
-  team.domain = std::to_string(test_domain(22));
-  team.start_world(cfg, "lockstep");
-  for (int i = 0; i < 5; ++i) {
-    team.agents.push_back(team.start_agent(cfg, i, i == 1 ? "UAVINSPECT_TEST_HANG=300:4" : ""));
-  }
-  const int st = team.wait_world(600);
-  ASSERT_NE(st, -1) << team.logs();
-  const nlohmann::json rt = runtime_json(tmp.path() / "out");
-  ASSERT_FALSE(rt.is_null()) << team.logs();
+  team.start(tmp, 22, "lockstep", 200.0,
+             [](int i) { return i == 1 ? "UAVINSPECT_TEST_HANG=300:4" : ""; });
+  nlohmann::json rt, s;
+  ASSERT_NO_FATAL_FAILURE(team.finish(600, rt, s));
   ASSERT_EQ(rt["dead_agents"].size(), 1u) << team.logs();
   EXPECT_EQ(rt["dead_agents"][0]["uav"], 1);
   EXPECT_TRUE(by_heartbeat(rt["dead_agents"][0])) << team.logs();
@@ -211,7 +222,6 @@ TEST(RuntimeFaults, HungControlLoopIsDetectedByItsHeartbeatAndRejoinsWhenItRunsA
     std::printf("hung control loop: declared dead %.2f s (wall) after the hang began\n",
                 detection_s(rt["dead_agents"][0], a1["test_hang_wall_ns"].get<std::int64_t>()));
   }
-  const nlohmann::json s = summary(tmp.path() / "out");
   expect_reachable_done(s, team.logs());
   expect_no_violation(s, team.logs());
 }
@@ -220,22 +230,16 @@ TEST(RuntimeFaults, HungControlLoopIsDetectedByItsHeartbeatAndRejoinsWhenItRunsA
 // to a hover and held, its peers kept it as an obstacle), back after the continue.
 TEST(RuntimeFaults, StoppedForTenSecondsAndContinuedAgentIsHeldThenRejoins) {
   TempDir tmp("ft-stop");
-  const fs::path cfg = tmp.write("small.yaml", small_complete_yaml(200.0));
   Team team;
-  team.dir = tmp.path();
-  team.domain = std::to_string(test_domain(23));
-  team.start_world(cfg, "realtime");
-  for (int i = 0; i < 5; ++i) team.agents.push_back(team.start_agent(cfg, i));
+  team.start(tmp, 23, "realtime", 200.0);
   StatusWatch watch(std::stoi(team.domain));
   ASSERT_TRUE(watch.wait_until(3.0, 200)) << team.logs();
   const std::int64_t stopped_ns = runtime::wall_ns();
   ASSERT_EQ(kill(team.agents[3], SIGSTOP), 0);
   std::this_thread::sleep_for(std::chrono::seconds(10));
   ASSERT_EQ(kill(team.agents[3], SIGCONT), 0);
-  const int st = team.wait_world(400);
-  ASSERT_NE(st, -1) << team.logs();
-  const nlohmann::json rt = runtime_json(tmp.path() / "out");
-  ASSERT_FALSE(rt.is_null()) << team.logs();
+  nlohmann::json rt, s;
+  ASSERT_NO_FATAL_FAILURE(team.finish(400, rt, s));
   ASSERT_GE(rt["dead_agents"].size(), 1u) << team.logs();
   EXPECT_EQ(rt["dead_agents"][0]["uav"], 3);
   EXPECT_TRUE(by_heartbeat(rt["dead_agents"][0])) << team.logs();
@@ -244,7 +248,6 @@ TEST(RuntimeFaults, StoppedForTenSecondsAndContinuedAgentIsHeldThenRejoins) {
   ASSERT_GE(rt["rejoined_agents"].size(), 1u) << team.logs();
   EXPECT_EQ(rt["rejoined_agents"][0]["uav"], 3);
   EXPECT_EQ(rt["alive_at_end"], 5) << team.logs();
-  const nlohmann::json s = summary(tmp.path() / "out");
   expect_reachable_done(s, team.logs());
   expect_no_violation(s, team.logs());
 }
@@ -295,23 +298,14 @@ TEST(RuntimeFaults, LauncherRestartsAKilledAgentWhichRejoinsAndLeavesNoSharedMem
 // violation of any kind follows.
 TEST(RuntimeFaults, ForgedCommandOf1000IsClampedToAMaxAndCounted) {
   TempDir tmp("ft-forge");
-  const fs::path cfg = tmp.write("small.yaml", small_complete_yaml(200.0));
   Team team;
-  team.dir = tmp.path();
-  team.domain = std::to_string(test_domain(26));
-  team.start_world(cfg, "lockstep");
-  for (int i = 0; i < 5; ++i) {
-    team.agents.push_back(team.start_agent(cfg, i, i == 0 ? "UAVINSPECT_TEST_FORGE=200:1000" : ""));
-  }
-  const int st = team.wait_world(600);
-  ASSERT_NE(st, -1) << team.logs();
-  const nlohmann::json rt = runtime_json(tmp.path() / "out");
-  ASSERT_FALSE(rt.is_null()) << team.logs();
+  team.start(tmp, 26, "lockstep", 200.0,
+             [](int i) { return i == 0 ? "UAVINSPECT_TEST_FORGE=200:1000" : ""; });
+  nlohmann::json rt, s;
+  ASSERT_NO_FATAL_FAILURE(team.finish(600, rt, s));
   const nlohmann::json& ap = rt["autopilot"];
   EXPECT_TRUE(ap["clamp"].get<bool>());
   EXPECT_GE(ap["uavs"][0]["clamped"].get<long long>(), 1) << ap.dump();
-  const nlohmann::json s = summary(tmp.path() / "out");
-  ASSERT_FALSE(s.is_null()) << team.logs();
   const double a_max = s["limits"]["a_max_mps2"].get<double>();
   EXPECT_LE(s["peak_u_mps2"].get<double>(), a_max * (1 + 1e-9)) << s.dump();
   expect_reachable_done(s, team.logs());
@@ -323,20 +317,15 @@ TEST(RuntimeFaults, ForgedCommandOf1000IsClampedToAMaxAndCounted) {
 // drops are reported.
 TEST(RuntimeFaults, TwentyPercentDatagramLossIsSurvivedAndReported) {
   TempDir tmp("ft-loss");
-  const fs::path cfg = tmp.write("small.yaml", small_complete_yaml(200.0));
   Team team;
-  team.dir = tmp.path();
-  team.domain = std::to_string(test_domain(25));
   team.world_extra = {"--inject-loss", "0.2", "--inject-seed", "7"};
-  team.start_world(cfg, "realtime");
-  for (int i = 0; i < 5; ++i) {
-    team.agent_extra = {"--inject-loss", "0.2", "--inject-seed", std::to_string(11 + i)};
-    team.agents.push_back(team.start_agent(cfg, i));
-  }
-  const int st = team.wait_world(500);
-  ASSERT_NE(st, -1) << team.logs();
-  const nlohmann::json rt = runtime_json(tmp.path() / "out");
-  ASSERT_FALSE(rt.is_null()) << team.logs();
+  team.agent_extra_for = [](int i) {  // a seed of its own for each agent
+    return std::vector<std::string>{"--inject-loss", "0.2", "--inject-seed",
+                                    std::to_string(11 + i)};
+  };
+  team.start(tmp, 25, "realtime", 200.0);
+  nlohmann::json rt, s;
+  ASSERT_NO_FATAL_FAILURE(team.finish(500, rt, s));
   const double sent = rt["injected_loss"]["datagrams"].get<double>();
   const double dropped = rt["injected_loss"]["dropped"].get<double>();
   ASSERT_GT(sent, 1000);
@@ -354,7 +343,6 @@ TEST(RuntimeFaults, TwentyPercentDatagramLossIsSurvivedAndReported) {
         a["links"]["positions_total"]["gaps"].get<long long>(),
         a["links"]["positions_total"]["late"].get<long long>());
   }
-  const nlohmann::json s = summary(tmp.path() / "out");
   expect_reachable_done(s, team.logs());
   expect_no_violation(s, team.logs());
 }
