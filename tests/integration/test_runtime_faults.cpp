@@ -162,6 +162,12 @@ double detection_s(const nlohmann::json& d, std::int64_t since_ns) {
   return 1e-9 * static_cast<double>(d["wall_ns"].get<std::int64_t>() - since_ns);
 }
 
+// An agent's --stats file; discarded (no exception: the test's files must survive a failure)
+// when it is missing or not JSON.
+nlohmann::json stats_json(const fs::path& file) {
+  return nlohmann::json::parse(slurp(file), nullptr, false);
+}
+
 bool by_heartbeat(const nlohmann::json& d) {
   return d["reason"].get<std::string>().rfind("no heartbeat for 1.0 s", 0) == 0;
 }
@@ -215,7 +221,8 @@ TEST(RuntimeFaults, HungControlLoopIsDetectedByItsHeartbeatAndRejoinsWhenItRunsA
   EXPECT_EQ(rt["rejoined_agents"][0]["uav"], 1);
   EXPECT_EQ(rt["alive_at_end"], 5);
   ASSERT_TRUE(team.procs.wait(team.agents[1], 60) != -1);
-  const nlohmann::json a1 = nlohmann::json::parse(slurp(tmp.path() / "agent-1.stats.json"));
+  const nlohmann::json a1 = stats_json(tmp.path() / "agent-1.stats.json");
+  ASSERT_FALSE(a1.is_discarded()) << team.logs();
   EXPECT_GE(a1["rejoin_requests"], 1);           // it asks until the world's status shows it alive
   EXPECT_GT(a1["steps"].get<long long>(), 301);  // it stepped again after the hang
   if (a1.contains("test_hang_wall_ns")) {
@@ -333,7 +340,8 @@ TEST(RuntimeFaults, TwentyPercentDatagramLossIsSurvivedAndReported) {
   for (int i = 0; i < 5; ++i) {
     ASSERT_TRUE(team.procs.wait(team.agents[static_cast<std::size_t>(i)], 60) != -1);
     const nlohmann::json a =
-        nlohmann::json::parse(slurp(tmp.path() / ("agent-" + std::to_string(i) + ".stats.json")));
+        stats_json(tmp.path() / ("agent-" + std::to_string(i) + ".stats.json"));
+    ASSERT_FALSE(a.is_discarded()) << "agent " << i << "'s stats\n" << team.logs();
     std::printf(
         "agent %d: injected %lld of %lld datagrams dropped; positions received %lld, "
         "gaps %lld, late %lld\n",
