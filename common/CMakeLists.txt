@@ -59,6 +59,7 @@ uavinspect_component(recorder SOURCES recorder.cpp results.cpp
   DEPS uavinspect_transport PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # The agent process's logic without DDS (the node and its driver over the seam).
 uavinspect_component(agent_node SOURCES agent_node.cpp agent_driver.cpp peer_watch.cpp
+  plausibility.cpp
   DEPS uavinspect_transport)
 # The world simulator's logic without DDS (dynamics, clock bookkeeping, the recorder).
 uavinspect_component(world_core SOURCES world_core.cpp DEPS uavinspect_recorder)

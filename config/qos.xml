@@ -17,9 +17,19 @@
     uavinspect_loopback   (default) DDS traffic never leaves the host: no builtin transports,
                           shared memory plus UDPv4 whitelisted to 127.0.0.1, discovery by unicast
                           to initial peers on 127.0.0.1 (no multicast).
+    uavinspect_loopback_udp  as uavinspect_loopback without shared memory: every sample crosses
+                          127.0.0.1 by UDP, where a capture on lo sees it (docs/security.md
+                          checks with it that --secure sends no plaintext).
     uavinspect_multihost  (opt-in, `- -profile uavinspect_multihost`) the builtin UDPv4 transport on
                           every interface with multicast discovery, for processes on several
                           hosts of one domain.
+  Readers of the topics every agent writes (position, bitset, position_query, position_reply,
+  agent, command) keep ALL samples up to a per-instance limit instead of the last few: a writer
+  that claims another agent's key (a forged sender, which the reader drops when it takes it) can
+  then delay that agent's samples but never push them out of the reader's cache before they are
+  taken (docs/security.md). Honest runs take every sample at once (at most 2 per instance wait).
+  Fast DDS needs max_samples >= max_instances * max_samples_per_instance.
+
   The runtime raises maxInitialPeersRange of the UDPv4 transport to at least N + 8 at start-up,
   so every participant of an N-UAV run on one host is probed.
 -->
@@ -53,6 +63,28 @@
             <!-- A participant killed with SIGKILL is removed after at most 3 s, which unmatches
                  its readers, so reliable writers stop waiting for their acknowledgements. Shorter
                  leases (1 s) lost live participants on a 2-core machine under load. -->
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <participant profile_name="uavinspect_loopback_udp">
+      <rtps>
+        <name>uavinspect</name>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>uavinspect_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
             <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
@@ -154,10 +186,10 @@
     </data_writer>
     <data_reader profile_name="uavinspect_command_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>1030</max_samples><max_instances>257</max_instances>
-          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>64</allocated_samples>
+          <max_samples>4112</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -203,10 +235,10 @@
     </data_writer>
     <data_reader profile_name="uavinspect_position_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>1030</max_samples><max_instances>257</max_instances>
-          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>64</allocated_samples>
+          <max_samples>4112</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -251,10 +283,10 @@
     </data_writer>
     <data_reader profile_name="uavinspect_bitset_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>1030</max_samples><max_instances>257</max_instances>
-          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>16</allocated_samples>
+          <max_samples>2056</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance><allocated_samples>16</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -300,10 +332,10 @@
     </data_writer>
     <data_reader profile_name="uavinspect_position_query_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>1030</max_samples><max_instances>257</max_instances>
-          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>16</allocated_samples>
+          <max_samples>4112</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance><allocated_samples>16</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -348,10 +380,10 @@
     </data_writer>
     <data_reader profile_name="uavinspect_position_reply_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>1030</max_samples><max_instances>257</max_instances>
-          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>16</allocated_samples>
+          <max_samples>4112</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance><allocated_samples>16</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -426,7 +458,7 @@
          the first one's hello must stay visible next to it. -->
     <data_reader profile_name="uavinspect_agent_status_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
           <max_samples>2400</max_samples><max_instances>300</max_instances>
           <max_samples_per_instance>8</max_samples_per_instance><allocated_samples>16</allocated_samples>

@@ -27,7 +27,7 @@ struct DdsWorldLink::Entities {
 
 DdsWorldLink::DdsWorldLink(Participant& p, int agents, Wakeup& wake,
                            std::chrono::duration<double> retry)
-    : agents_(agents), retry_(retry), e_(std::make_unique<Entities>(wake)) {
+    : p_(p), agents_(agents), retry_(retry), e_(std::make_unique<Entities>(wake)) {
   Entities& d = *e_;
   d.status_w = p.writer(p.topic(topic::kStatus), "uavinspect_mission_status_writer");
   d.clock_w = p.writer(p.topic(topic::kClock), "uavinspect_clock_writer");
@@ -80,6 +80,7 @@ void DdsWorldLink::send_truth(const TruthMsg& m) {
 
 void DdsWorldLink::receive(WorldInbox& in) {
   Entities& d = *e_;
+  SenderCheck& who = p_.senders();
   {
     msgs::AgentStatus s;
     dds::SampleInfo info;
@@ -87,6 +88,7 @@ void DdsWorldLink::receive(WorldInbox& in) {
       if (!info.valid_data) continue;
       const AgentHello h = from_wire(s);
       if (h.sender < 0 || h.sender >= agents_) continue;
+      if (!who.accept("agent", h.sender, info.publication_handle)) continue;
       if (h.phase != AgentPhase::kReady && h.phase != AgentPhase::kRunning) continue;
       // The first writer that became ready for an id is the agent; a refused duplicate never
       // gets here (it exits before it says ready).
@@ -106,6 +108,13 @@ void DdsWorldLink::receive(WorldInbox& in) {
       if (!info.valid_data) continue;
       const CommandMsg c = from_wire(s);
       if (!hello_.count(c.sender)) continue;  // not an accepted agent
+      if (!who.accept("command", c.sender, info.publication_handle)) continue;
+      // Also from the participant whose hello was accepted for that id: unsecured, a second
+      // process in the same partition cannot command the UAV either.
+      if (!same_participant(info.publication_handle, hello_writer_[c.sender])) {
+        who.count("command", c.sender, "(not the participant of the agent's hello)");
+        continue;
+      }
       writer_uav_.emplace(info.publication_handle, c.sender);
       in.commands.push_back(c);
     }
@@ -114,9 +123,12 @@ void DdsWorldLink::receive(WorldInbox& in) {
     msgs::Heartbeat s;
     dds::SampleInfo info;
     while (d.heartbeat_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && hello_.count(s.sender())) {
-        heard_[s.sender()] = std::chrono::steady_clock::now();
-      }
+      if (!info.valid_data || !hello_.count(s.sender())) continue;
+      // Only the agent's own identity keeps it alive (docs/security.md), and only the participant
+      // whose hello was accepted, as for its commands.
+      if (!who.accept("heartbeat", s.sender(), info.publication_handle)) continue;
+      if (!same_participant(info.publication_handle, hello_writer_[s.sender()])) continue;
+      heard_[s.sender()] = std::chrono::steady_clock::now();
     }
   }
   std::vector<ReaderEvents::Loss> lost = d.cmd_ev.take_lost();

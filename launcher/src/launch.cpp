@@ -10,6 +10,7 @@
 #include "live_view.hpp"
 #include "observer.hpp"
 #include "uavinspect/dds/participant.hpp"
+#include "uavinspect/dds/security.hpp"
 #include "uavinspect/launcher/report.hpp"
 
 namespace uavinspect::launcher {
@@ -53,7 +54,11 @@ Launch::Launch(RunOptions options)
   runtime::TransportOptions t;
   t.qos_file = o_.qos;
   t.profile = o_.profile;
+  t.identity = runtime::kLauncherIdentity;
+  t.secure_dir = o_.secure;
   runtime::load_qos(t);
+  // --secure: every identity of the run is checked before anything starts (bad ones exit 2).
+  if (!o_.secure.empty()) runtime::check_fleet(o_.secure, n_);
 }
 
 Launch::~Launch() = default;
@@ -244,6 +249,10 @@ void Launch::report_runtime() {
           std::string("warning: messages were lost") +
           (o_.mode == "lockstep" ? "; this lock-step run may differ from uavinspect sim's:" : ":"));
       for (const auto& line : j["message_problems"]) out_.warn("  " + line.get<std::string>());
+    }
+    if (!j["security_warnings"].empty()) {
+      out_.warn("warning: samples were dropped (forged sender or implausible):");
+      for (const auto& line : j["security_warnings"]) out_.warn("  " + line.get<std::string>());
     }
     std::ofstream wf(file);
     wf << j.dump(2) << "\n";

@@ -2,6 +2,7 @@
 
 #include "uavinspect/dds/convert.hpp"
 #include "uavinspect/dds/participant.hpp"
+#include "uavinspect/dds/security.hpp"
 
 namespace uavinspect::launcher {
 
@@ -20,6 +21,8 @@ Observer::Observer(const RunOptions& o, int domain, int agents) : e_(std::make_u
   t.qos_file = o.qos;
   t.profile = o.profile;
   t.expected_participants = agents + 2;
+  t.identity = runtime::kLauncherIdentity;
+  t.secure_dir = o.secure;
   e_->p = std::make_unique<runtime::Participant>(t, "uavinspect-launcher");
   runtime::Participant& p = *e_->p;
   e_->status_r = p.reader(p.topic(runtime::topic::kStatus), "uavinspect_mission_status_reader");

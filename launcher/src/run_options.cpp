@@ -90,6 +90,9 @@ void add_run_options(CLI::App& r, RunOptions& o, CLI::Option*& view_option) {
   r.add_option("--qos", o.qos,
                "Fast DDS XML profile file (default: the compiled-in config/qos.xml)");
   r.add_option("--profile", o.profile, "participant profile")->capture_default_str();
+  r.add_option("--secure", o.secure,
+               "run every process with DDS Security from this fleet directory (uavinspect keys "
+               "init; docs/security.md)");
   r.add_option("--world-bin", o.world_bin, "uavinspect-world executable")->capture_default_str();
   r.add_option("--agent-bin", o.agent_bin, "uavinspect-agent executable")->capture_default_str();
   r.add_option(
@@ -150,6 +153,7 @@ std::vector<std::string> shared_arguments(const RunOptions& o, int domain) {
   if (o.agents > 0) a.insert(a.end(), {"--agents", std::to_string(o.agents)});
   if (!o.qos.empty()) a.insert(a.end(), {"--qos", o.qos});
   a.insert(a.end(), {"--profile", o.profile, "--log-level", o.log_level});
+  if (!o.secure.empty()) a.insert(a.end(), {"--secure", o.secure});
   return a;
 }
 }  // namespace

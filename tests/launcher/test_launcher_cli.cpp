@@ -45,7 +45,7 @@ std::size_t lines(const std::string& s) {
 TEST(LauncherCli, HelpListsTheSubcommandsAndEachOnesOptions) {
   const test::Outcome top = launcher("--help");
   EXPECT_EQ(top.exit_code, 0) << top.output;
-  for (const char* sub : {"run", "sim", "plot", "view"}) {
+  for (const char* sub : {"run", "sim", "plot", "view", "keys"}) {
     EXPECT_NE(top.output.find(std::string("  ") + sub), std::string::npos) << sub << "\n"
                                                                            << top.output;
   }
@@ -140,6 +140,7 @@ TEST(LauncherCli, EveryBadInvocationOfRunExitsTwoWithOneLineBeforeAnythingStarts
        "--qos: value '/no/such/qos.xml': expected a readable Fast DDS XML profile file"},
       {"--profile nope", "--profile: value 'nope': expected a participant profile"},
       {"--bogus", "The following argument was not expected: --bogus"},
+      {"--secure /no/such/fleet", "/no/such/fleet"},
   };
   const fs::path cfg = config();
   for (const Bad& b : table) {
@@ -174,6 +175,36 @@ TEST(LauncherCli, EveryBadInvocationOfRunExitsTwoWithOneLineBeforeAnythingStarts
   EXPECT_EQ(nothing.exit_code, 2) << nothing.output;
   EXPECT_EQ(lines(nothing.output), 1U) << nothing.output;
   fs::remove_all(scratch());
+}
+
+// `uavinspect keys init` (docs/security.md): writes a fleet once, then is a no-op; refuses a
+// directory that is not a valid fleet without --force; bad arguments exit 2 with one line.
+TEST(LauncherCli, KeysInitIsIdempotentRefusesToOverwriteWithoutForceAndChecksItsArguments) {
+  const fs::path dir = scratch() / "fleet";
+  fs::remove_all(dir);
+  const test::Outcome first = launcher("keys init " + test::q(dir) + " --agents 2");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_NE(first.output.find("wrote 20 files"), std::string::npos) << first.output;
+  EXPECT_TRUE(fs::exists(dir / "uav-1" / "cert.pem"));
+  const test::Outcome again = launcher("keys init " + test::q(dir) + " --agents 2");
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("nothing to do"), std::string::npos) << again.output;
+  // A broken fleet (its CA certificate overwritten): refused, named, left as it was; --force makes a new one.
+  test::write_file(dir / "ca.pem", "not a certificate\n");
+  const test::Outcome refused = launcher("keys init " + test::q(dir) + " --agents 2");
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("--force"), std::string::npos) << refused.output;
+  EXPECT_EQ(lines(refused.output), 1U) << refused.output;
+  EXPECT_EQ(test::read_file(dir / "ca.pem"), "not a certificate\n");
+  const test::Outcome forced = launcher("keys init " + test::q(dir) + " --agents 2 --force");
+  EXPECT_EQ(forced.exit_code, 0) << forced.output;
+  EXPECT_NE(test::read_file(dir / "ca.pem"), "not a certificate\n");
+  for (const char* bad : {"keys", "keys init", "keys init DIR", "keys init DIR --agents 0",
+                          "keys init DIR --agents 2 --days 0"}) {
+    const test::Outcome o = launcher(bad);
+    EXPECT_EQ(o.exit_code, 2) << bad << "\n" << o.output;
+    EXPECT_EQ(lines(o.output), 1U) << bad << "\n" << o.output;
+  }
 }
 
 }  // namespace

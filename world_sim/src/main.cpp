@@ -64,6 +64,9 @@ int main(int argc, char** argv) {
       ->check(process::non_negative_number())
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--inject-seed", o.transport.inject_seed, "test only: seed of --inject-loss");
+  app.add_option("--secure", o.transport.secure_dir,
+                 "run with DDS Security from this fleet directory (uavinspect keys init; "
+                 "docs/security.md)");
   std::string level = "info";
   process::add_log_level(app, level);
   if (const auto rc = process::parse(app, argc, argv, "uavinspect-world")) return *rc;

@@ -159,6 +159,7 @@ class Runner {
     for (const AgentPtr& a : agents_) {
       run.agents.push_back(a->node().counters());
       run.drivers.push_back(a->counters());
+      run.rejected.push_back(a->node().plausibility().total());
     }
     run.bus = bus_.counters();
     run.autopilot = world_.autopilot();

@@ -89,6 +89,7 @@ class DdsAgentLink : public AgentLink {
   /// Waits (bounded by the retry time) until `w`'s samples are acknowledged; false on timeout.
   bool acknowledged(eprosima::fastdds::dds::DataWriter* w);
 
+  Participant* p_ = nullptr;  ///< the participant in use (a new one after reconnect())
   int id_;
   int agents_;
   std::size_t target_count_ = 0;

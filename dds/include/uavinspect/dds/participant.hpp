@@ -20,6 +20,7 @@
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 
+#include "uavinspect/dds/sender_check.hpp"
 #include "uavinspect/geometry/box.hpp"
 #include "uavinspect/scenario/scenario.hpp"
 
@@ -62,6 +63,12 @@ struct TransportOptions {
   /// goes through it). 0: off.
   double inject_loss = 0.0;
   std::uint64_t inject_seed = 1;
+  /// "uav-<i>", "world" or "launcher" (security.hpp): the partition this process writes into and
+  /// the partitions it reads; with secure_dir also its certificate. Empty: no partitions (tests).
+  std::string identity;
+  /// Empty: unsecured. Else the fleet directory (keys_init()) whose `identity` this process uses
+  /// with DDS Security (authentication, encryption, access control; docs/security.md).
+  std::string secure_dir;
 };
 
 /// What the test transport of --inject-loss did in this process so far.
@@ -104,8 +111,14 @@ class Participant {
   eprosima::fastdds::dds::DataReader* reader(
       eprosima::fastdds::dds::TopicDescription* t, const std::string& profile,
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
+  /// The check of every sample's sender against the identity of its writer (sender_check.hpp).
+  SenderCheck& senders() { return *senders_; }
+  [[nodiscard]] const SenderCheck& senders() const { return *senders_; }
+  [[nodiscard]] const WriterRegistry& writers() const { return registry_; }
 
  private:
+  WriterRegistry registry_;  // the participant's listener: outlives the participant
+  std::unique_ptr<SenderCheck> senders_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

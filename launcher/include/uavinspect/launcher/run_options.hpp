@@ -27,6 +27,7 @@ struct RunOptions {
   double progress_interval = 5.0;
   bool agent_debug = false;
   std::string qos, profile = "uavinspect_loopback";
+  std::string secure;  ///< empty: unsecured; else the fleet directory (docs/security.md)
   std::string world_bin, agent_bin;
   std::vector<std::string> world_args;
   bool view = false;  ///< --view given: serve the live page (docs/viewer.md, "Live")

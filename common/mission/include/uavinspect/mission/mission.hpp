@@ -55,6 +55,7 @@ struct InProcessRun {
   MissionResult result;
   std::vector<agent::NodeCounters> agents;
   std::vector<agent::DriverCounters> drivers;
+  std::vector<std::int64_t> rejected;  ///< samples each agent's plausibility checks dropped
   runtime::BusCounters bus;
   std::vector<worldsim::AutopilotCounters> autopilot;
   std::vector<worldsim::Death> deaths;
