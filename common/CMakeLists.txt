@@ -55,12 +55,13 @@ uavinspect_component(scenario SOURCES scenario.cpp load_object.cpp start_positio
 uavinspect_component(agent SOURCES agent_core.cpp
   DEPS uavinspect_scenario uavinspect_density)
 # The transport seam: what agents and the world send and receive, and the in-memory bus.
-uavinspect_component(transport SOURCES memory_bus.cpp fault_model.cpp DEPS uavinspect_agent)
+uavinspect_component(transport SOURCES memory_bus.cpp fault_model.cpp sequence.cpp DEPS uavinspect_agent)
 # Ground truth, safety figures, stop rules and the results files every runner writes.
 uavinspect_component(recorder SOURCES recorder.cpp results.cpp partial_results.cpp
   DEPS uavinspect_transport PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # The agent process's logic without DDS (the node and its driver over the seam).
-uavinspect_component(agent_node SOURCES agent_node.cpp agent_driver.cpp plausibility.cpp
+uavinspect_component(agent_node SOURCES agent_node.cpp agent_driver.cpp peer_watch.cpp
+  plausibility.cpp
   DEPS uavinspect_transport)
 # The world simulator's logic without DDS (dynamics, clock bookkeeping, the recorder).
 uavinspect_component(world_core SOURCES world_core.cpp DEPS uavinspect_recorder)

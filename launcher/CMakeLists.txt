@@ -3,9 +3,9 @@
 #
 # launcher_core (no DDS, no HTTP): the run command line and its checks, the children's command
 # lines, the mission watch (progress line, dead agents), the live view's frames, and what the
-# launcher adds to runtime.json. The unit tests link it.
+# launcher adds to runtime.json, and its --restart policy. The unit tests link it.
 add_library(uavinspect_launcher_core STATIC
-  src/report.cpp src/run_options.cpp src/watch.cpp src/live_feed.cpp)
+  src/report.cpp src/run_options.cpp src/watch.cpp src/live_feed.cpp src/restart.cpp)
 target_include_directories(uavinspect_launcher_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(uavinspect_launcher_core
   PUBLIC uavinspect_transport uavinspect_process nlohmann_json::nlohmann_json

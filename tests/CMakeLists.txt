@@ -42,15 +42,26 @@ uavinspect_test(transport test_memory_bus LIBS uavinspect_transport)
 uavinspect_test(mission test_mission LIBS uavinspect_mission nlohmann_json::nlohmann_json)
 uavinspect_test(mission test_partial_results LIBS uavinspect_mission nlohmann_json::nlohmann_json)
 uavinspect_test(mission test_airborne_scan LIBS uavinspect_mission nlohmann_json::nlohmann_json)
+# The autopilot, the proximity sensor, lost peers, and missions with crashed, hung, restarted
+# agents, loss, delay and partitions over the in-memory bus.
+uavinspect_test(mission test_faults LIBS uavinspect_mission)
 # The process logic without DDS: AgentNode and WorldCore over the in-memory bus.
 uavinspect_test(nodes test_agent_node LIBS uavinspect_mission)
 uavinspect_test(nodes test_plausibility LIBS uavinspect_mission)
 # What the launcher adds to runtime.json (no DDS in the library itself).
 uavinspect_test(launcher test_launcher_report LIBS uavinspect_launcher_core)
+uavinspect_test(launcher test_launcher_restart LIBS uavinspect_launcher_core)
 # Runs the built uavinspect-plot (and gnuplot) on small results directories it makes with the core.
 uavinspect_test(tools test_plot LIBS uavinspect_mission)
 add_dependencies(test_plot uavinspect-plot)
 target_compile_definitions(test_plot PRIVATE UAVINSPECT_PLOT_EXE="$<TARGET_FILE:uavinspect-plot>")
+
+# uavinspect-sim --faults: loss + delay reproducible byte for byte, a healed partition (issue 11).
+add_test(NAME Tools.SimFaultsLossDelayReproducibleAndPartitionHealed
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/sim_faults_reproducible.sh $<TARGET_FILE:uavinspect-sim>
+          ${CMAKE_CURRENT_BINARY_DIR}/sim-faults)
+set_tests_properties(Tools.SimFaultsLossDelayReproducibleAndPartitionHealed PROPERTIES
+  TIMEOUT 300 LABELS faults)
 
 # uavinspect-view: the page's data and its errors (test_viewer), and the page in headless
 # chromium (test_viewer_browser, label `browser`; skips where chromium is not installed).

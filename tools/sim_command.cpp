@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -18,6 +19,35 @@
 
 namespace uavinspect::tools {
 namespace {
+
+// summary.json's "network" figures of a run with faults (docs/runtime.md, "Loss and delay"):
+// what the bus did, what the readers counted, what the autopilots did, deaths and rejoins.
+std::map<std::string, std::int64_t> fault_figures(const InProcessRun& run) {
+  std::map<std::string, std::int64_t> f = {
+      {"sent", run.bus.sent},
+      {"delivered", run.bus.delivered},
+      {"dropped", run.bus.dropped},
+      {"partitioned", run.bus.partitioned},
+      {"duplicated", run.bus.duplicated},
+      {"dead_agents", static_cast<std::int64_t>(run.deaths.size())},
+      {"rejoined_agents", static_cast<std::int64_t>(run.rejoins.size())}};
+  runtime::LinkCounters links = runtime::total(run.command_links);
+  for (const agent::DriverCounters& d : run.drivers) {
+    links += runtime::total(d.positions);
+    links += runtime::total(d.bitsets);
+    links += d.states;
+  }
+  f["link_received"] = links.received;
+  f["link_gaps"] = links.gaps;
+  f["link_late"] = links.late;
+  for (const worldsim::AutopilotCounters& a : run.autopilot) {
+    f["autopilot_clamped"] += a.clamped;
+    f["autopilot_rejected"] += a.rejected;
+    f["autopilot_stale_steps"] += a.stale_steps;
+    f["autopilot_failsafe_steps"] += a.failsafe_steps;
+  }
+  return f;
+}
 
 /// The last line of a run on stderr.
 void print_end_line(const Scenario& world, const MissionResult& r, const RunInfo& info,
@@ -54,6 +84,7 @@ struct SimOptions {
   std::string faults_text;
   std::string clock = "auto";
   double flush_period = 10.0;  ///< [s] wall
+  double sensing_radius = 50.0;
 };
 
 void add_sim_options(CLI::App& app, SimOptions& o) {
@@ -67,7 +98,8 @@ void add_sim_options(CLI::App& app, SimOptions& o) {
   app.add_option(
       "--faults", o.faults_text,
       "simulate a faulty network in process: drop=P,delay=STEPS,jitter=STEPS,"
-      "duplicate=P,seed=N,box_lag=STEPS,world,partition=FROM:TO:ID+ID (docs/runtime.md)");
+      "duplicate=P,seed=N,box_lag=STEPS,world,partition=FROM:TO:ID+ID,crash=ID@STEP[:RESTART],"
+      "hang=ID@FROM:TO (docs/runtime.md)");
   app.add_option("--clock", o.clock,
                  "lockstep (the world waits for every command) or realtime (zero-order hold of "
                  "the newest command each step); auto: realtime when --faults is given")
@@ -78,6 +110,10 @@ void add_sim_options(CLI::App& app, SimOptions& o) {
                  "(summary.json \"ended\": \"running\"); 0 = only at the end")
       ->capture_default_str()
       ->check(process::non_negative_number());
+  app.add_option("--sensing-radius", o.sensing_radius,
+                 "range of each UAV's proximity sensor [m]; 0 = none (docs/runtime.md)")
+      ->capture_default_str()
+      ->check(process::non_negative_number());
   app.add_flag("--print-default-config", o.print_default,
                "print the embedded default config and exit");
 }
@@ -86,6 +122,7 @@ void add_sim_options(CLI::App& app, SimOptions& o) {
 InProcessNetwork network_of(const SimOptions& o, RunInfo& info) {
   InProcessNetwork net;
   if (!o.faults_text.empty()) net.faults = runtime::parse_fault_model(o.faults_text, "--faults");
+  net.sensing_radius = o.sensing_radius;
   const bool realtime = o.clock == "realtime" || (o.clock == "auto" && !o.faults_text.empty());
   if (realtime) net.mode = runtime::ClockMode::kRealtime;
   if (realtime || !o.faults_text.empty()) {
@@ -135,13 +172,7 @@ int simulate(const SimOptions& o, const std::atomic<int>& stop, std::atomic<bool
   const InProcessRun run = run_in_process(world, opt, net, {}, control);
   const MissionResult& r = run.result;
   if (run.stopped != 0) info.ended = runtime::ended_by_signal(run.stopped);
-  if (!info.network.empty()) {
-    info.network_counters = {{"sent", run.bus.sent},
-                             {"delivered", run.bus.delivered},
-                             {"dropped", run.bus.dropped},
-                             {"partitioned", run.bus.partitioned},
-                             {"duplicated", run.bus.duplicated}};
-  }
+  if (!info.network.empty()) info.network_counters = fault_figures(run);
   info.wall_seconds = wall();
   info.peak_rss_kib_end = peak_rss_kib();
   write_results(o.out_dir, *world, r, info);

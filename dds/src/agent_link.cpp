@@ -48,6 +48,7 @@ struct DdsAgentLink::Entities {
   dds::DataWriter* cmd_w = nullptr;
   dds::DataWriter* query_w = nullptr;
   dds::DataWriter* reply_w = nullptr;
+  dds::DataWriter* heartbeat_w = nullptr;
   dds::DataReader* state_r = nullptr;
   dds::DataReader* pos_r = nullptr;
   dds::DataReader* bits_r = nullptr;
@@ -60,19 +61,26 @@ struct DdsAgentLink::Entities {
 
 DdsAgentLink::DdsAgentLink(Participant& p, int id, int agents, std::size_t target_count,
                            const Box& box, Wakeup& wake, std::chrono::duration<double> retry)
-    : p_(p),
-      id_(id),
-      target_count_(target_count),
-      retry_(retry),
-      e_(std::make_unique<Entities>(wake)) {
+    : id_(id), agents_(agents), target_count_(target_count), retry_(retry), wake_(wake) {
+  box_params_ = box_parameters(box);
+  create(p);
+}
+
+void DdsAgentLink::reconnect(Participant& p) {
+  e_.reset();  // its listeners: the old participant, which called them, is gone
+  create(p);
+}
+
+void DdsAgentLink::create(Participant& p) {
+  p_ = &p;
+  e_ = std::make_unique<Entities>(wake_);
   Entities& d = *e_;
-  const auto n = static_cast<std::size_t>(agents);
-  const std::string sid = std::to_string(id);
+  const auto n = static_cast<std::size_t>(agents_);
+  const std::string sid = std::to_string(id_);
   auto* state_t = p.filtered("uavinspect/state/" + sid, p.topic(topic::kState), "uav = %0", {sid});
   d.state_r = p.reader(state_t, "uavinspect_state_reader", &d.state_ev);
   d.cmd_w = p.writer(p.topic(topic::kCommand), "uavinspect_command_writer", &d.writer_ev);
   d.status_r = p.reader(p.topic(topic::kStatus), "uavinspect_mission_status_reader", &d.status_ev);
-  box_params_ = box_parameters(box);
   d.pos_cft = p.filtered("uavinspect/position/" + sid, p.topic(topic::kPosition), kPositionFilter,
                          box_params_);
   d.pos_r = p.reader(d.pos_cft, "uavinspect_position_reader", &d.pos_ev);
@@ -90,12 +98,13 @@ DdsAgentLink::DdsAgentLink(Participant& p, int id, int agents, std::size_t targe
   d.reply_r = p.reader(reply_t, "uavinspect_position_reply_reader", &d.reply_ev);
   d.reply_w =
       p.writer(p.topic(topic::kPositionReply), "uavinspect_position_reply_writer", &d.writer_ev, n);
+  d.heartbeat_w = p.writer(p.topic(topic::kHeartbeat), "uavinspect_heartbeat_writer");
 }
 
 DdsAgentLink::~DdsAgentLink() = default;
 
 void DdsAgentLink::put(dds::DataWriter* w, void* sample, const char* what, std::uint32_t bytes) {
-  if (!write_sample(w, sample, what, retry_, counters_.write_refusals)) {
+  if (!write_sample(w, sample, what, retry_, counters_.write_refusals, [this] { keepalive(); })) {
     ++counters_.lost_writes;
   }
   counters_.sent_samples += 1;
@@ -103,6 +112,7 @@ void DdsAgentLink::put(dds::DataWriter* w, void* sample, const char* what, std::
 }
 
 void DdsAgentLink::send(const PositionMsg& m) {
+  step_ = std::max(step_, m.step);
   msgs::PositionSample s = to_wire(m, wall_ns());
   put(e_->pos_w, &s, m.step < 0 ? "announcement" : "position",
       serialized_size<msgs::PositionSamplePubSubType>(s));
@@ -133,10 +143,15 @@ void DdsAgentLink::send(const PositionReplyMsg& m) {
 
 void DdsAgentLink::send(const CommandMsg& m) {
   CommandMsg c = m;
+  if (c.step == forge_step_) c.u = Vec3(forge_accel_, 0.0, 0.0);
   c.stamp_ns = wall_ns();
   c.problems += static_cast<std::uint32_t>(counters_.lost_writes + counters_.ack_timeouts);
   msgs::Command s = to_wire(c);
   put(e_->cmd_w, &s, "command", serialized_size<msgs::CommandPubSubType>(s));
+}
+
+void DdsAgentLink::send(const AgentHello& m) {
+  if (hello_) hello_(m);
 }
 
 void DdsAgentLink::set_position_box(const Box& box) {
@@ -148,24 +163,49 @@ void DdsAgentLink::set_position_box(const Box& box) {
   }
 }
 
+void DdsAgentLink::keepalive() {
+  const auto now = std::chrono::steady_clock::now();
+  if (now - asserted_ < std::chrono::milliseconds(100)) return;
+  longest_silence_ = std::max(longest_silence_, std::chrono::duration<double>(now - asserted_));
+  asserted_ = now;
+  msgs::Heartbeat h;
+  h.sender(id_);
+  h.step(step_);
+  h.seq(++heartbeat_seq_);
+  h.stamp_ns(wall_ns());
+  // Not retried: the next one follows in 100 ms, and a retry must not hold the loop up.
+  if (!e_->heartbeat_w->write(&h)) ++counters_.write_refusals;
+}
+
+bool DdsAgentLink::acknowledged(dds::DataWriter* w) {
+  // In slices of 100 ms with a heartbeat between them: a wait for a dead reader (up to its
+  // participant's 3 s lease) must not make this agent look dead too.
+  const auto t0 = std::chrono::steady_clock::now();
+  for (;;) {
+    keepalive();
+    const double left =
+        retry_.count() -
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (left <= 0.0) return false;
+    if (w->wait_for_acknowledgments(duration(std::min(0.1, left))) == ReturnCode_t::RETCODE_OK) {
+      return true;
+    }
+  }
+}
+
 void DdsAgentLink::flush() {
   // Deterministic delivery in lock-step: every sample of this step is in its readers' caches
   // before the command lets the world write the next state.
   const auto a0 = std::chrono::steady_clock::now();
-  const auto wait = duration(retry_.count());
-  if (e_->pos_w->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK) {
-    ++counters_.ack_timeouts;
-  }
-  if (bits_unflushed_ && e_->bits_w->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK) {
-    ++counters_.ack_timeouts;
-  }
+  if (!acknowledged(e_->pos_w)) ++counters_.ack_timeouts;
+  if (bits_unflushed_ && !acknowledged(e_->bits_w)) ++counters_.ack_timeouts;
   bits_unflushed_ = false;
   counters_.ack_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
 }
 
 void DdsAgentLink::receive(AgentInbox& in) {
   Entities& d = *e_;
-  SenderCheck& who = p_.senders();
+  SenderCheck& who = p_->senders();
   // Every sample must come through a writer of the identity it claims (sender_check.hpp).
   const auto from = [&](const char* topic, int sender, const dds::SampleInfo& info) {
     return who.accept(topic, sender, info.publication_handle);

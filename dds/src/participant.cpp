@@ -2,16 +2,20 @@
 
 #include <arpa/inet.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 #include <netinet/in.h>
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <filesystem>
 #include <mutex>
 #include <stdexcept>
 
@@ -76,6 +80,57 @@ void load_qos(const TransportOptions& o) {
   }
 }
 
+namespace {
+
+std::atomic<std::int64_t> g_datagrams{0}, g_dropped{0};
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+/// Fast DDS's test UDP transport as the participant's only one, dropping `loss` of the datagrams
+/// (a seeded hash of the datagram's number, so no lock is needed in the sending threads).
+void inject_loss(dds::DomainParticipantQos& q, const TransportOptions& o, std::uint32_t peers) {
+  auto t = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+  t->maxInitialPeersRange = peers;
+  if (o.profile == "uavinspect_loopback") t->interfaceWhiteList.push_back("127.0.0.1");
+  const std::uint64_t threshold =
+      o.inject_loss >= 1.0 ? ~0ULL : static_cast<std::uint64_t>(o.inject_loss * 0x1.0p64);
+  const std::uint64_t seed = o.inject_seed;
+  t->messages_filter_ = [threshold, seed](eprosima::fastrtps::rtps::CDRMessage_t&) {
+    const auto n = static_cast<std::uint64_t>(g_datagrams.fetch_add(1));
+    const bool drop = splitmix64(seed * 0x100000001b3ULL + n) < threshold;
+    if (drop) g_dropped.fetch_add(1);
+    return drop;
+  };
+  q.transport().use_builtin_transports = false;
+  q.transport().user_transports.clear();
+  q.transport().user_transports.push_back(t);
+}
+
+}  // namespace
+
+namespace {
+
+bool port_bindable(std::uint32_t addr, int port) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) return false;
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(addr);
+  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  ::close(fd);
+  return ok;
+}
+
+}  // namespace
+
+InjectedLoss injected_loss() { return {g_datagrams.load(), g_dropped.load()}; }
+
 Participant::Participant(const TransportOptions& o, const std::string& name) {
   check_domain(o.domain);
   register_type_objects();
@@ -97,7 +152,11 @@ Participant::Participant(const TransportOptions& o, const std::string& name) {
       }
     }
   }
+  if (o.inject_loss > 0.0) inject_loss(q, o, wanted);
   if (!o.secure_dir.empty()) add_security(q, o);  // checks the identity first (InputError)
+  if (q.wire_protocol().participant_id < 0) {
+    q.wire_protocol().participant_id = participant_id_clear_of_stale_ports(o.domain);
+  }
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), q, &registry_,
                                              dds::StatusMask::none());
   if (participant_ == nullptr) {
@@ -117,6 +176,7 @@ Participant::Participant(const TransportOptions& o, const std::string& name) {
         {topic::kClock, dds::TypeSupport(new msgs::ClockPubSubType())},
         {topic::kStatus, dds::TypeSupport(new msgs::MissionStatusPubSubType())},
         {topic::kAgent, dds::TypeSupport(new msgs::AgentStatusPubSubType())},
+        {topic::kHeartbeat, dds::TypeSupport(new msgs::HeartbeatPubSubType())},
         {topic::kTruth, dds::TypeSupport(new msgs::GroundTruthPubSubType())},
     };
     for (const auto& [topic_name, type] : types) {
@@ -276,21 +336,48 @@ std::shared_ptr<const Scenario> load_runtime_scenario(
   return scenario;
 }
 
-namespace {
-
-bool port_bindable(std::uint32_t addr, int port) {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  if (fd < 0) return false;
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  a.sin_addr.s_addr = htonl(addr);
-  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
-  ::close(fd);
-  return ok;
+std::vector<std::string> shared_memory_files(int domain) {
+  // Fast DDS names a shared-memory port after its RTPS port number, one of the domain's 250.
+  std::vector<std::string> out;
+  const int lo = 7400 + 250 * domain, hi = lo + 250;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/dev/shm", ec)) {
+    const std::string name = e.path().filename().string();
+    for (const char* prefix : {"fastrtps_port", "sem.fastrtps_port"}) {
+      const std::string p = prefix;
+      if (name.rfind(p, 0) != 0) continue;
+      int port = 0;
+      const char* first = name.c_str() + p.size();
+      const auto r = std::from_chars(first, name.c_str() + name.size(), port);
+      if (r.ec == std::errc() && port >= lo && port < hi) out.push_back(e.path().string());
+    }
+  }
+  return out;
 }
 
-}  // namespace
+int participant_id_clear_of_stale_ports(int domain) {
+  // Fast DDS takes the first participant id whose UDP ports are free. A participant killed with
+  // SIGKILL leaves its shared-memory port files behind while its UDP ports are free again; a new
+  // participant with that id opens the same shared-memory ports, which its peers still hold open
+  // from before, and it receives nothing from them (seen with a restarted agent). So skip ids
+  // whose port files exist but whose UDP ports are free; -1 (Fast DDS's own choice) when the
+  // first free id has no such files, as always in a run without a crash.
+  const auto shm = [domain](int p, int offset) {
+    return std::filesystem::exists("/dev/shm/fastrtps_port" +
+                                   std::to_string(7400 + 250 * domain + offset + 2 * p));
+  };
+  bool skipped = false;
+  for (int p = 0; p < 120; ++p) {
+    const int meta = 7400 + 250 * domain + 10 + 2 * p;
+    if (!port_bindable(INADDR_LOOPBACK, meta) || !port_bindable(INADDR_ANY, meta)) continue;
+    if (shm(p, 10) || shm(p, 11)) {
+      skipped = true;
+      continue;
+    }
+    return skipped ? p : -1;
+  }
+  return -1;
+}
 
 bool domain_free_locally(int domain) {
   // RTPS default port mapping: metatraffic unicast = 7400 + 250 d + 10 + 2 p (participant id p).

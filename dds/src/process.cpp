@@ -1,14 +1,37 @@
 #include "uavinspect/dds/process.hpp"
 
 #include <spdlog/spdlog.h>
-#include <fastdds/dds/domain/DomainParticipant.hpp>
+
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
 
 namespace uavinspect::runtime {
 
 namespace dds = eprosima::fastdds::dds;
 
+TeardownWatchdog::TeardownWatchdog(std::chrono::duration<double> timeout, int code, std::string who)
+    : t_([this, timeout, code, who = std::move(who)] {
+        std::unique_lock<std::mutex> lock(m_);
+        if (cv_.wait_for(lock, timeout, [this] { return done_; })) return;
+        spdlog::error(
+            "{}: the DDS teardown did not finish within {:.0f} s (a Fast DDS deadlock); "
+            "exiting with code {}",
+            who, timeout.count(), code);
+        spdlog::default_logger()->flush();
+        std::fflush(nullptr);
+        std::_Exit(code);
+      }) {}
+
+TeardownWatchdog::~TeardownWatchdog() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    done_ = true;
+  }
+  cv_.notify_all();
+  t_.join();
+}
 
 void ReaderEvents::on_data_available(dds::DataReader*) { wake_.notify(); }
 
@@ -60,7 +83,8 @@ std::size_t matched_count(dds::DataWriter* w) {
 }
 
 bool write_sample(dds::DataWriter* w, void* sample, const char* what,
-                  std::chrono::duration<double> timeout, std::int64_t& refused) {
+                  std::chrono::duration<double> timeout, std::int64_t& refused,
+                  const std::function<void()>& between) {
   using eprosima::fastrtps::types::ReturnCode_t;
   const auto t0 = std::chrono::steady_clock::now();
   std::int64_t here = 0;
@@ -79,6 +103,7 @@ bool write_sample(dds::DataWriter* w, void* sample, const char* what,
       spdlog::warn("write of {} refused (return code {} after {:.3f} s), {}", what, static_cast<int>(rc()), waited, waited < timeout.count() ? "retrying" : "giving up");
     }
     if (waited >= timeout.count()) return false;
+    if (between) between();
     std::this_thread::sleep_for(std::chrono::milliseconds(here < 10 ? 1 : 10));
   }
 }

@@ -30,7 +30,7 @@ Grant grant_of(const std::string& identity) {
   Grant g;
   if (identity == kWorldIdentity) {
     g.publish = {kState, kStatus, kClock, kTruth};
-    g.subscribe = {kCommand, kAgent};
+    g.subscribe = {kCommand, kAgent, kHeartbeat};
     g.write_partitions = {kWorldIdentity};
     g.read_partitions = {"uav-*"};
   } else if (identity == kLauncherIdentity) {
@@ -38,7 +38,8 @@ Grant grant_of(const std::string& identity) {
     g.write_partitions = {kLauncherIdentity};
     g.read_partitions = {kWorldIdentity};
   } else if (identity_speaker(identity).has_value()) {
-    g.publish = {kCommand, kPosition, kBitset, kPositionQuery, kPositionReply, kAgent};
+    g.publish = {kCommand,       kPosition, kBitset, kPositionQuery,
+                 kPositionReply, kAgent,    kHeartbeat};
     g.subscribe = {kState, kStatus, kPosition, kBitset, kPositionQuery, kPositionReply, kAgent};
     g.write_partitions = {identity};
     g.read_partitions = {kWorldIdentity, "uav-*"};

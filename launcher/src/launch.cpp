@@ -79,6 +79,7 @@ int Launch::run() {
   supervise();
   out_.clear();
   const double wall = seconds(Clock::now() - t0);
+  observer_.reset();  // the launcher's own participant: its files are this domain's too
   clean_shared_memory();
   const bool complete = report_summary(wall);
   report_runtime();
@@ -96,6 +97,7 @@ void Launch::start_children() {
     sup_->start("agent " + std::to_string(i), agent_command(o_, domain_, i), log.string());
   }
   reported_exit_.assign(static_cast<std::size_t>(n_) + 1, false);
+  restarts_ = std::make_unique<Restarts>(restart_policy(o_), n_);
   last_line_ = Clock::now();
 }
 
@@ -105,6 +107,7 @@ void Launch::supervise() {
     const int sig = sup_->poll(std::chrono::milliseconds(100), sink);
     if (sig != 0) on_signal(sig);
     report_exits();
+    restart_when_due();
     take_observations();
     show_progress();
     stop_when_due();
@@ -125,6 +128,7 @@ void Launch::stop_all(const std::string& why) {
 }
 
 void Launch::report_exits() {
+  reported_exit_.resize(sup_->children().size(), false);  // restarted agents are new children
   std::size_t idx = 0;
   for (Child& c : sup_->children()) {
     if (c.exited && !reported_exit_[idx]) {
@@ -133,9 +137,23 @@ void Launch::report_exits() {
       if (c.name == "world") {
         world_done_ = true;
         world_exit_at_ = Clock::now();
+      } else {  // "agent I"
+        const std::string line = restarts_->on_exit(std::stoi(c.name.substr(6)), c.status,
+                                                    !world_done_ && !stopping_, Clock::now());
+        if (!line.empty()) out_.info(line);
       }
     }
     ++idx;
+  }
+}
+
+void Launch::restart_when_due() {
+  for (const int i : restarts_->due(Clock::now(), !world_done_ && !stopping_)) {
+    const std::string log =
+        "agent-" + std::to_string(i) + ".restart-" + std::to_string(restarts_->count(i)) + ".log";
+    sup_->start("agent " + std::to_string(i), agent_command(o_, domain_, i),
+                (fs::path(o_.out) / "logs" / log).string());
+    out_.info("agent " + std::to_string(i) + " started again (logs/" + log + ")");
   }
 }
 
@@ -169,10 +187,22 @@ void Launch::stop_when_due() {
 void Launch::clean_shared_memory() {
   // Stale shared-memory segments of processes that died (fastdds shm clean removes only those).
   const std::string fastdds = find_in_path("fastdds");
-  if (fastdds.empty()) return;
-  const fs::path log = fs::path(o_.out) / "logs" / "shm-clean.log";
-  const int st = run_and_wait({fastdds, "shm", "clean"}, log.string(), std::chrono::seconds(20));
-  if (st != 0) out_.warn("fastdds shm clean: " + describe_status(st));
+  if (!fastdds.empty()) {
+    const fs::path log = fs::path(o_.out) / "logs" / "shm-clean.log";
+    const int st = run_and_wait({fastdds, "shm", "clean"}, log.string(), std::chrono::seconds(20));
+    if (st != 0) out_.warn("fastdds shm clean: " + describe_status(st));
+  }
+  // What it leaves of this run's domain (port files of a killed process that another process of
+  // the run still had open): every process of the run has exited, so they are all stale.
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (const std::string& f : runtime::shared_memory_files(domain_)) {
+    removed += fs::remove(f, ec) ? 1 : 0;
+  }
+  if (removed > 0) {
+    out_.info("removed " + std::to_string(removed) + " stale shared-memory files of domain " +
+              std::to_string(domain_));
+  }
 }
 
 bool Launch::report_summary(double wall_s) {
@@ -213,6 +243,7 @@ void Launch::report_runtime() {
       agents.push_back(std::move(a));
     }
     j = merge_agent_stats(std::move(j), agents);
+    j["launcher_restarts"] = restarts_->total();
     if (!j["messages_complete"].get<bool>()) {
       out_.warn(
           std::string("warning: messages were lost") +

@@ -14,6 +14,7 @@
 
 #include "console.hpp"
 #include "supervisor.hpp"
+#include "uavinspect/launcher/restart.hpp"
 #include "uavinspect/launcher/run_options.hpp"
 #include "uavinspect/launcher/watch.hpp"
 #include "uavinspect/scenario/scenario.hpp"
@@ -42,6 +43,8 @@ class Launch {
   void take_observations();
   void show_progress();
   void stop_when_due();
+  /// --restart: starts the agents whose restart is due (restart.hpp).
+  void restart_when_due();
   void stop_all(const std::string& why);
   void clean_shared_memory();
   /// Prints summary.json's outcome; true when the inspection completed.
@@ -59,6 +62,7 @@ class Launch {
   std::unique_ptr<Supervisor> sup_;
   std::unique_ptr<Observer> observer_;
   std::unique_ptr<LiveView> live_;
+  std::unique_ptr<Restarts> restarts_;
   std::vector<bool> reported_exit_;
   int signal_received_ = 0;
   bool stopping_ = false, world_done_ = false;

@@ -47,6 +47,17 @@ void add_timing_options(CLI::App& r, RunOptions& o) {
                "without a terminal, print the progress line this often [s]")
       ->capture_default_str()
       ->check(process::positive_number());
+  r.add_option("--restart", o.restart,
+               "never, or on-failure: an agent that died while the world runs is started again "
+               "with its id (docs/runtime.md, \"Rejoin\")")
+      ->capture_default_str();
+  r.add_option("--restart-limit", o.restart_limit, "restarts per agent id at most")
+      ->capture_default_str()
+      ->check(process::integer_at_least(0));
+  r.add_option("--restart-delay", o.restart_delay,
+               "wait this long before a restart (more than the 3 s participant lease) [s]")
+      ->capture_default_str()
+      ->check(process::non_negative_number());
 }
 
 void check_executable(const std::string& option, const std::string& file) {
@@ -95,7 +106,17 @@ void add_run_options(CLI::App& r, RunOptions& o, CLI::Option*& view_option) {
   process::add_log_level(r, o.log_level);
 }
 
+RestartPolicy restart_policy(const RunOptions& o) {
+  RestartPolicy p;
+  p.on_failure = parse_restart_mode(o.restart);
+  p.limit = o.restart_limit;
+  p.delay_s = o.restart_delay;
+  check_restart_policy(p);
+  return p;
+}
+
 void check_run_options(const RunOptions& o) {
+  (void)restart_policy(o);
   check_executable("--world-bin", o.world_bin);
   check_executable("--agent-bin", o.agent_bin);
   // A missing file here, before Fast DDS would print its own three lines about it.

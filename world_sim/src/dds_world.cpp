@@ -23,6 +23,9 @@ double seconds_since(Clock::time_point t0) {
 }  // namespace
 
 WorldApp::WorldApp(WorldAppOptions options) : opt_(std::move(options)) {
+  // Every option before anything is built or started (building the scenario takes seconds).
+  runtime::check_domain(opt_.transport.domain);
+  check_out_dir(opt_.out_dir);
   opt_.transport.identity = runtime::kWorldIdentity;  // --secure: the world's files
   world_ = runtime::load_runtime_scenario(opt_.config_file, opt_.agents, opt_.transport);
   if (opt_.world.dynamics == Dynamics::kQuadrotor) validate(opt_.world.quadrotor, "--quadrotor");
@@ -30,6 +33,30 @@ WorldApp::WorldApp(WorldAppOptions options) : opt_(std::move(options)) {
     throw InputError("--rate: value '" + std::to_string(opt_.rate) + "': expected a number > 0");
   }
   core_ = std::make_unique<WorldCore>(world_, opt_.world);
+}
+
+void WorldApp::check_out_dir(const std::filesystem::path& dir) {
+  // The results are written at the end: a directory that cannot take them is an error now.
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::filesystem::path probe = dir / ".uavinspect-write-test";
+  std::ofstream f(probe);
+  const bool ok = !ec && f.good();
+  f.close();
+  std::filesystem::remove(probe, ec);
+  if (!ok) {
+    throw InputError("--out: value '" + dir.string() + "': expected a writable directory");
+  }
+}
+
+void WorldApp::declare_dead(int uav, const std::string& reason) {
+  if (!core_->alive(uav)) return;
+  death_wall_ns_[uav].push_back(runtime::wall_ns());
+  core_->declare_dead(uav, reason);
+  link_->forget(uav);  // a later hello for this id may take it back (docs/runtime.md, "Rejoin")
+  spdlog::warn("agent {} declared dead at step {} (t = {:.2f} s): {}", uav, core_->step(),
+               core_->time(), reason);
+  publish_status(Phase::kRunning, "agent " + std::to_string(uav) + " dead", true);
 }
 
 WorldApp::~WorldApp() = default;
@@ -55,6 +82,7 @@ int WorldApp::run() {
   }
   // The participant first (delete_contained_entities(), then delete_participant()): the link
   // holds the listeners its readers call.
+  const runtime::TeardownWatchdog watchdog(std::chrono::seconds(10), rc, "uavinspect-world");
   participant_.reset();
   link_.reset();
   return rc;
@@ -85,12 +113,26 @@ void WorldApp::pump() {
   runtime::WorldInbox in;
   link_->receive(in);
   for (const runtime::CommandMsg& c : in.commands) core_->on_command(c);
-  for (const runtime::AgentLoss& loss : in.agents_lost) {
-    if (!core_->alive(loss.id)) continue;
-    core_->declare_dead(loss.id, loss.reason);
-    spdlog::warn("agent {} declared dead at step {} (t = {:.2f} s): {}", loss.id, core_->step(),
-                 core_->time(), loss.reason);
-    publish_status(Phase::kRunning, "agent " + std::to_string(loss.id) + " dead", true);
+  for (const runtime::AgentLoss& loss : in.agents_lost) declare_dead(loss.id, loss.reason);
+  if (!started_) return;
+  std::vector<int> silent = link_->silent(std::chrono::duration<double>(opt_.heartbeat_timeout));
+  // Every agent silent at once is this process's own receive path stalling (seen for about 1 s
+  // under load while a new participant was discovered: Fast DDS's receive thread waited for the
+  // discovery mutex), not every agent hanging at the same moment: then only a silence as long as
+  // the participant lease (3 s) counts. One agent left is judged by the timeout alone.
+  if (silent.size() >= 2 && silent.size() == link_->heartbeat_agents()) {
+    silent = link_->silent(std::chrono::duration<double>(3.0 * opt_.heartbeat_timeout));
+  }
+  for (const int uav : silent) {
+    declare_dead(uav, fmt::format("no heartbeat for {:.1f} s (its control loop is not running)",
+                                  opt_.heartbeat_timeout));
+  }
+  for (const runtime::AgentHello& h : in.hellos) {
+    if (core_->alive(h.sender)) continue;
+    core_->readmit(h.sender);  // alive again from the next step on, its UAV from the hold
+    spdlog::info("agent {} (pid {} on {}) rejoins at step {}", h.sender, h.pid, h.host,
+                 core_->step() + 1);
+    publish_status(Phase::kRunning, "agent " + std::to_string(h.sender) + " rejoins", true);
   }
 }
 
@@ -120,7 +162,9 @@ bool WorldApp::wait_for_agents() {
   }
   for (int i = 0; i < n; ++i) {
     if (!link_->ready(i)) {
+      death_wall_ns_[i].push_back(runtime::wall_ns());
       core_->declare_dead(i, "not ready within the start-up timeout");
+      link_->forget(i);
       spdlog::warn("agent {} not ready after {:.0f} s; starting without it", i,
                    opt_.startup_timeout);
     }
@@ -136,11 +180,9 @@ void WorldApp::await_commands() {
     if (core_->all_answered()) return;
     if (seconds_since(step0) > opt_.step_timeout) {
       for (int uav : core_->unanswered()) {
-        core_->declare_dead(uav, "no command within the lock-step timeout");
-        spdlog::warn("agent {} declared dead at step {} (t = {:.2f} s): no command within {:.1f} s",
-                     uav, core_->step(), core_->time(), opt_.step_timeout);
+        declare_dead(uav, "no command within the lock-step timeout of " +
+                              std::to_string(opt_.step_timeout) + " s");
       }
-      publish_status(Phase::kRunning, "agent dead", true);
       return;
     }
     wake_.wait(seen, std::chrono::milliseconds(5));
@@ -202,11 +244,26 @@ void WorldApp::write_runtime_json(const MissionResult& r, double wall,
   j["realtime_overruns"] = overruns;
   j["peak_tilt_rad"] = core_->peak_tilt();
   nlohmann::json deaths = nlohmann::json::array();
+  std::map<int, std::size_t> nth;  // the how-many-th death of each UAV
   for (const Death& x : core_->deaths()) {
     deaths.push_back({{"uav", x.uav}, {"step", x.step}, {"t_s", x.t}, {"reason", x.reason}});
+    const auto it = death_wall_ns_.find(x.uav);
+    const std::size_t k = nth[x.uav]++;
+    if (it != death_wall_ns_.end() && k < it->second.size()) {
+      deaths.back()["wall_ns"] = it->second[k];
+    }
   }
   j["dead_agents"] = deaths;
+  nlohmann::json rejoins = nlohmann::json::array();
+  for (const Rejoin& x : core_->rejoins()) {
+    rejoins.push_back({{"uav", x.uav}, {"step", x.step}, {"t_s", x.t}});
+  }
+  j["rejoined_agents"] = rejoins;
   j["alive_at_end"] = core_->alive_count();
+  j["autopilot"] = autopilot_json(*core_, opt_.world);
+  j["command_links"] = command_links_json(core_->command_links());
+  j["injected_loss"] = {{"datagrams", runtime::injected_loss().datagrams},
+                        {"dropped", runtime::injected_loss().dropped}};
   j["world_write_refusals"] = link_->write_refusals();
   j["world_lost_writes"] = link_->lost_writes();
   j["world_truth_refusals"] = link_->truth_refusals();
@@ -214,6 +271,43 @@ void WorldApp::write_runtime_json(const MissionResult& r, double wall,
   j["sender_mismatch_detail"] = participant_->senders().to_json();
   std::ofstream f(opt_.out_dir / "runtime.json");
   f << j.dump(2) << "\n";
+}
+
+nlohmann::json autopilot_json(const WorldCore& core, const WorldOptions& options) {
+  nlohmann::json per = nlohmann::json::array();
+  AutopilotCounters sum;
+  for (std::size_t i = 0; i < core.autopilot().size(); ++i) {
+    const AutopilotCounters& a = core.autopilot()[i];
+    per.push_back({{"uav", i},
+                   {"clamped", a.clamped},
+                   {"rejected", a.rejected},
+                   {"held_steps", a.held_steps},
+                   {"stale_steps", a.stale_steps},
+                   {"failsafe_steps", a.failsafe_steps}});
+    sum.clamped += a.clamped;
+    sum.rejected += a.rejected;
+    sum.held_steps += a.held_steps;
+    sum.stale_steps += a.stale_steps;
+    sum.failsafe_steps += a.failsafe_steps;
+  }
+  return {{"clamp", core.clamps()},
+          {"command_validity_steps", options.autopilot.command_validity_steps},
+          {"sensing_radius_m", options.sensing_radius},
+          {"clamped", sum.clamped},
+          {"rejected", sum.rejected},
+          {"held_steps", sum.held_steps},
+          {"stale_steps", sum.stale_steps},
+          {"failsafe_steps", sum.failsafe_steps},
+          {"uavs", per}};
+}
+
+nlohmann::json command_links_json(const runtime::LinkTable& links) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [uav, c] : links) {
+    j[std::to_string(uav)] = {
+        {"received", c.received}, {"gaps", c.gaps}, {"late", c.late}, {"duplicates", c.duplicates}};
+  }
+  return j;
 }
 
 int WorldApp::run_checked() {

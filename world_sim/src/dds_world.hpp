@@ -4,7 +4,9 @@
 /// dead, publishes clock and mission status, and writes the results directory at the end.
 #include <atomic>
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "uavinspect/dds/participant.hpp"
@@ -21,11 +23,12 @@ struct WorldAppOptions {
   runtime::TransportOptions transport;
   std::filesystem::path out_dir = "results/run";
   WorldOptions world;
-  double rate = 1.0;                    ///< real time: simulated seconds per wall second
-  double step_timeout = 10.0;           ///< [s] wall: lock-step wait for one step's commands
-  double startup_timeout = 60.0;        ///< [s] wall: waiting for the agents to be ready
-  double status_period = 0.1;           ///< [s] wall: status and clock publication period
-  double flush_period = 10.0;           ///< [s] wall: partial results while running; 0: none
+  double rate = 1.0;               ///< real time: simulated seconds per wall second
+  double step_timeout = 10.0;      ///< [s] wall: lock-step wait for one step's commands
+  double startup_timeout = 60.0;   ///< [s] wall: waiting for the agents to be ready
+  double status_period = 0.1;      ///< [s] wall: status and clock publication period
+  double heartbeat_timeout = 1.0;  ///< [s] wall: no heartbeat this long: dead
+  double flush_period = 10.0;      ///< [s] wall: partial results while running; 0: none
 };
 
 enum ExitCode : int {
@@ -62,6 +65,11 @@ class WorldApp {
   /// Runs the clock until the mission ends; the error text when it was stopped.
   std::string run_clock(std::int64_t& overruns);
   void write_runtime_json(const MissionResult& r, double wall, std::int64_t overruns) const;
+  /// Declares `uav` dead (once): the core holds its UAV, the link forgets its writers, the
+  /// status says so at once.
+  void declare_dead(int uav, const std::string& reason);
+  /// InputError unless `dir` can be created and written.
+  static void check_out_dir(const std::filesystem::path& dir);
 
   WorldAppOptions opt_;
   std::shared_ptr<const Scenario> world_;
@@ -76,6 +84,15 @@ class WorldApp {
   std::chrono::steady_clock::time_point last_status_ =
       std::chrono::steady_clock::now() - std::chrono::hours(1);
   bool started_ = false;
+  /// runtime::wall_ns() of each declare_dead, per UAV in order: runtime.json's
+  /// dead_agents[].wall_ns, so a test that killed an agent can measure how long the world took to
+  /// see it.
+  std::map<int, std::vector<std::int64_t>> death_wall_ns_;
 };
+
+/// runtime.json's "autopilot" object: the options and what each UAV's autopilot did.
+nlohmann::json autopilot_json(const WorldCore& core, const WorldOptions& options);
+/// runtime.json's "command_links": what the world received of each agent's commands.
+nlohmann::json command_links_json(const runtime::LinkTable& links);
 
 }  // namespace uavinspect::worldsim

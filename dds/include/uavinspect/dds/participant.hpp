@@ -36,6 +36,7 @@ inline constexpr const char* kPositionReply = "uavinspect/position_reply";
 inline constexpr const char* kClock = "uavinspect/clock";
 inline constexpr const char* kStatus = "uavinspect/status";
 inline constexpr const char* kAgent = "uavinspect/agent";
+inline constexpr const char* kHeartbeat = "uavinspect/heartbeat";
 inline constexpr const char* kTruth = "uavinspect/truth";
 }  // namespace topic
 
@@ -57,6 +58,11 @@ struct TransportOptions {
   std::string qos_file;                         ///< empty: the compiled-in config/qos.xml
   std::string profile = "uavinspect_loopback";  ///< participant profile name
   int expected_participants = 8;  ///< participants on one host; maxInitialPeersRange >= this + 8
+  /// Test only (--inject-loss): drop this fraction of the datagrams the participant sends, with
+  /// Fast DDS's test UDP transport in place of every other one (no shared memory, so everything
+  /// goes through it). 0: off.
+  double inject_loss = 0.0;
+  std::uint64_t inject_seed = 1;
   /// "uav-<i>", "world" or "launcher" (security.hpp): the partition this process writes into and
   /// the partitions it reads; with secure_dir also its certificate. Empty: no partitions (tests).
   std::string identity;
@@ -64,6 +70,13 @@ struct TransportOptions {
   /// with DDS Security (authentication, encryption, access control; docs/security.md).
   std::string secure_dir;
 };
+
+/// What the test transport of --inject-loss did in this process so far.
+struct InjectedLoss {
+  std::int64_t datagrams = 0;  ///< datagrams handed to it
+  std::int64_t dropped = 0;
+};
+InjectedLoss injected_loss();
 
 /// Loads Fast DDS's own default profile file first (DomainParticipantFactory::load_profiles(),
 /// so an environment's FASTRTPS_DEFAULT_PROFILES_FILE is honoured), then the project's profiles.
@@ -130,6 +143,14 @@ void check_runtime_limits(const Scenario& world);
 std::shared_ptr<const Scenario> load_runtime_scenario(
     const std::string& file, int agents, TransportOptions& transport,
     const std::function<void(const ScenarioConfig&)>& check = {});
+
+/// The shared-memory files of `domain` in /dev/shm (fastrtps_portP and sem.fastrtps_portP_mutex
+/// for the domain's RTPS ports P): what a participant killed with SIGKILL leaves behind, and
+/// `fastdds shm clean` does not always remove.
+std::vector<std::string> shared_memory_files(int domain);
+/// The participant id a new participant of `domain` takes: -1 (Fast DDS's own choice) unless the
+/// first id with free UDP ports has stale shared-memory port files, then the first id without.
+int participant_id_clear_of_stale_ports(int domain);
 
 /// True when no participant of `domain` with participant id 0..3 is bound on this host (probed
 /// by binding its UDP metatraffic unicast ports on 127.0.0.1 and on every address).

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -39,6 +40,25 @@ class ReaderEvents : public eprosima::fastdds::dds::DataReaderListener {
   std::vector<Loss> lost_;
 };
 
+/// Ends the process with `code` (std::_Exit) unless it is destroyed within `timeout`: guards the
+/// deletion of a participant, which Fast DDS 2.9 can deadlock (seen in the world at the end of a
+/// run with a restarted participant: the main thread in delete_contained_entities() waiting for
+/// the timer thread, which waited for a mutex the main thread held). Results and stats are
+/// written before, so the process only loses its clean teardown.
+class TeardownWatchdog {
+ public:
+  TeardownWatchdog(std::chrono::duration<double> timeout, int code, std::string who);
+  ~TeardownWatchdog();
+  TeardownWatchdog(const TeardownWatchdog&) = delete;
+  TeardownWatchdog& operator=(const TeardownWatchdog&) = delete;
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool done_ = false;
+  std::thread t_;
+};
+
 /// Writers' publication-matched events only wake the main loop.
 class WriterEvents : public eprosima::fastdds::dds::DataWriterListener {
  public:
@@ -62,8 +82,10 @@ std::size_t matched_count(eprosima::fastdds::dds::DataWriter* w);
 /// then silently loses the sample (seen here: one step's position never reached any reader, and
 /// a lock-step run left the in-process one). Each refusal is counted in `refused` and logged:
 /// the first refusal, then the outcome (accepted after n refusals, or giving up). `what` names
-/// the sample in the log. Returns false when every attempt failed.
+/// the sample in the log. `between` runs between attempts (the agent asserts its liveliness).
+/// Returns false when every attempt failed.
 bool write_sample(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what,
-                  std::chrono::duration<double> timeout, std::int64_t& refused);
+                  std::chrono::duration<double> timeout, std::int64_t& refused,
+                  const std::function<void()>& between = {});
 
 }  // namespace uavinspect::runtime

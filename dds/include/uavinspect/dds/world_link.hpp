@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include "uavinspect/dds/participant.hpp"
 #include "uavinspect/dds/process.hpp"
@@ -37,12 +38,21 @@ class DdsWorldLink : public WorldLink {
   [[nodiscard]] std::int64_t truth_refusals() const { return truth_refusals_; }
   /// From now on a lost agent is reported; before, it is forgotten (it may start again).
   void start() { started_ = true; }
+  /// The world declared `id` dead: its writers no longer speak for it, and the next hello that
+  /// says ready or running for it, from any writer, is taken (a stopped agent that continues,
+  /// or one restarted with this id: docs/runtime.md, "Rejoin").
+  void forget(int id);
   /// Agents that said they were ready (or running).
   [[nodiscard]] std::size_t ready_agents() const { return hello_.size(); }
   [[nodiscard]] bool ready(int id) const { return hello_.count(id) != 0; }
   /// Every agent's state reader and command writer are matched.
   [[nodiscard]] bool all_matched(std::size_t agents) const;
   [[nodiscard]] std::string matched_summary() const;
+  /// Accepted agents whose last heartbeat (or, before the first one, whose acceptance) is older
+  /// than `timeout`: their control loop is not running (hung, stopped, or killed).
+  [[nodiscard]] std::vector<int> silent(std::chrono::duration<double> timeout) const;
+  /// Accepted agents whose heartbeat is watched.
+  [[nodiscard]] std::size_t heartbeat_agents() const { return heard_.size(); }
   /// Waits (bounded) until the status reaches its readers.
   void flush_status(std::chrono::duration<double> timeout);
   [[nodiscard]] std::int64_t write_refusals() const { return write_refusals_; }
@@ -59,6 +69,7 @@ class DdsWorldLink : public WorldLink {
   std::map<eprosima::fastdds::dds::InstanceHandle_t, int> writer_uav_;  ///< accepted writers
   std::map<int, AgentHello> hello_;                                     ///< accepted agents
   std::map<int, eprosima::fastdds::dds::InstanceHandle_t> hello_writer_;
+  std::map<int, std::chrono::steady_clock::time_point> heard_;  ///< last heartbeat per agent
   bool started_ = false;
   std::int64_t write_refusals_ = 0, lost_writes_ = 0, truth_refusals_ = 0;
 };

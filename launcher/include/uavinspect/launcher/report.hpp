@@ -25,8 +25,13 @@ namespace uavinspect::launcher {
 ///  - "security_warnings": one line per process that dropped any, with the detail.
 /// A counter missing from an agent's object counts as a problem (the file is not what the agent
 /// writes).
+///    Samples lost on the links (gaps in the writers' sequence numbers: an agent's
+///    links.positions_total, links.bitsets_total and links.states, the world's command_links)
+///    break it too.
 nlohmann::json merge_agent_stats(nlohmann::json runtime, const std::vector<nlohmann::json>& agents);
 
+/// The samples an agent's --stats object says it never received (0 without "links").
+std::int64_t link_gaps(const nlohmann::json& agent);
 /// The launcher's last line from summary.json: "inspection complete: 100.0 % inspected, mission
 /// time 36.84 s, wall 61.0 s" (or "inspection incomplete: ..."; no mission time when null).
 std::string summary_line(const nlohmann::json& summary, double wall_s);

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "uavinspect/launcher/restart.hpp"
+
 namespace uavinspect::launcher {
 
 struct RunOptions {
@@ -31,6 +33,9 @@ struct RunOptions {
   bool view = false;  ///< --view given: serve the live page (docs/viewer.md, "Live")
   int view_port = 0;  ///< its port; 0: a free one
   std::string log_level = "info";
+  std::string restart = "never";  ///< --restart: never or on-failure (restart.hpp)
+  int restart_limit = 3;
+  double restart_delay = 4.0;  ///< [s]
 };
 
 /// Adds run's options to `app` (the `run` subcommand); `o` holds the defaults and receives the
@@ -42,6 +47,9 @@ void add_run_options(CLI::App& app, RunOptions& o, CLI::Option*& view_option);
 /// logs/ folder are created (and a file written and removed there) so that an unwritable --out is
 /// found now, not after the mission.
 void check_run_options(const RunOptions& o);
+
+/// The --restart options as a policy; InputError naming the option when one is bad.
+RestartPolicy restart_policy(const RunOptions& o);
 
 /// Where each child writes its end-of-run counters (uavinspect-agent --stats).
 std::filesystem::path agent_stats_file(const RunOptions& o, int id);

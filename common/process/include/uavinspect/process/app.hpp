@@ -25,6 +25,8 @@ void add_log_level(CLI::App& app, std::string& level);
 /// Option checks whose messages read like the config's: "value 'x': expected a number > 0".
 CLI::Validator positive_number();
 CLI::Validator non_negative_number();
+/// "value 'x': expected an integer in [lo, hi]".
+CLI::Validator integer_in(long long lo, long long hi);
 /// "value 'x': expected an integer >= lo".
 CLI::Validator integer_at_least(long lo);
 
