@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # uavinspect-sim --faults (the in-memory bus's seeded fault model), issue 11 acceptance:
 #  - 20 % drop plus 100 ms +- 50 ms delay (5 + U{0..10} steps at dt = 0.01 s), run twice with the
-#    same seed: every result file byte-identical (summary.json without its wall-clock lines),
+#    same seed: every result file byte-identical (summary.json without its wall-clock keys),
 #    100 % of the reachable targets, 0 violations of any kind;
 #  - agents {0, 1} partitioned from the others for 20 s (steps 100..2100), then healed: 100 %,
 #    0 violations (separation included).
@@ -38,7 +38,13 @@ check "$work/loss-a" "drop 20 % + delay 100 +- 50 ms"
 for f in timeseries.csv targets.csv facets.csv cells_t0.json; do
   cmp "$work/loss-a/$f" "$work/loss-b/$f" || { echo "loss: $f differs between two runs of seed 3"; fail=1; }
 done
-cmp <(grep -v '"wall' "$work/loss-a/summary.json") <(grep -v '"wall' "$work/loss-b/summary.json") ||
+# summary.json without its top-level wall-clock keys (wall_time_s, wall_setup: times and memory
+# of this machine), as /work/notes/byteid.sh compares it.
+python3 - "$work/loss-a/summary.json" "$work/loss-b/summary.json" <<'PY' ||
+import json, sys
+a, b = ({k: v for k, v in json.load(open(p)).items() if not k.startswith("wall")} for p in sys.argv[1:])
+sys.exit(0 if a == b else 1)
+PY
   { echo "loss: summary.json differs between two runs of seed 3"; fail=1; }
 "$sim" "$work/small.yaml" -o "$work/partition" --faults partition=100:2100:0+1 \
   > "$work/partition.log" 2>&1
