@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "runtime_fixtures.hpp"
+#include "uavinspect/dds/security.hpp"
 #include "uavinspect_msgs.h"
 
 namespace uavinspect {
@@ -120,6 +121,7 @@ class StatusWatch {
   explicit StatusWatch(int domain) {
     runtime::TransportOptions t;
     t.domain = domain;
+    t.identity = runtime::kLauncherIdentity;  // an observer: reads the world's partition
     runtime::load_qos(t);
     p_ = std::make_unique<runtime::Participant>(t, "uavinspect-test-watch");
     r_ = p_->reader(p_->topic(runtime::topic::kStatus), "uavinspect_mission_status_reader");
