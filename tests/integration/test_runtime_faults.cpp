@@ -216,11 +216,15 @@ TEST(RuntimeFaults, HungControlLoopIsDetectedByItsHeartbeatAndRejoinsWhenItRunsA
              [](int i) { return i == 1 ? "UAVINSPECT_TEST_HANG=300:4" : ""; });
   nlohmann::json rt, s;
   ASSERT_NO_FATAL_FAILURE(team.finish(600, rt, s));
-  ASSERT_EQ(rt["dead_agents"].size(), 1u) << team.logs();
-  EXPECT_EQ(rt["dead_agents"][0]["uav"], 1);
+  // The first death is the heartbeat's. A loop stopped past 2.5 s also rejoins with a new
+  // participant; when its old one's hello was readmitted first, the old writers leaving make a
+  // second, short death and a second rejoin (seen at 3d03b81): at most two of each, all agent 1's.
+  ASSERT_GE(rt["dead_agents"].size(), 1u) << team.logs();
+  ASSERT_LE(rt["dead_agents"].size(), 2u) << team.logs();
   EXPECT_TRUE(by_heartbeat(rt["dead_agents"][0])) << team.logs();
-  ASSERT_EQ(rt["rejoined_agents"].size(), 1u) << team.logs();
-  EXPECT_EQ(rt["rejoined_agents"][0]["uav"], 1);
+  ASSERT_EQ(rt["rejoined_agents"].size(), rt["dead_agents"].size()) << team.logs();
+  for (const auto& d : rt["dead_agents"]) EXPECT_EQ(d["uav"], 1);
+  for (const auto& r : rt["rejoined_agents"]) EXPECT_EQ(r["uav"], 1);
   EXPECT_EQ(rt["alive_at_end"], 5);
   ASSERT_TRUE(team.procs.wait(team.agents[1], 60) != -1);
   const nlohmann::json a1 = stats_json(tmp.path() / "agent-1.stats.json");
