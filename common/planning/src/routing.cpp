@@ -61,16 +61,21 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
                            std::span<const Vec3> projected, const RoutingOptions& options,
                            SetupProgress* progress)
     : surface_(&surface), region_(region), opt_(options), targets_(projected.size()) {
-  // Progress: a stage per phase, advance() every 64 items (the reporter throttles its output).
-  const auto begin = [&](const char* name, std::size_t total) {
-    if (progress != nullptr) progress->begin(name, total);
-  };
-  const auto advance = [&](std::size_t done) {
-    if (progress != nullptr && done % 64 == 0) progress->advance(done);
-  };
-  const auto end = [&](const std::string& counts) {
-    if (progress != nullptr) progress->end(counts);
-  };
+  resolve_options(region);
+  const Stages stages{progress};
+  place_viewpoints(projected, stages);
+  place_lattice(stages);
+  build_grid();
+  connect(candidate_pairs(stages), stages);
+  stages.begin("reachability", nodes_.size());
+  drop_patchy(progress);
+  drop_enclosed();
+  stages.end(std::to_string(targets_ - unreachable_count()) + " of " + std::to_string(targets_) +
+             " targets reachable (" + std::to_string(patchy_) + " patchy, " +
+             std::to_string(enclosed_) + " enclosed)");
+}
+
+void RoutingGraph::resolve_options(const Box& region) {
   if (!(opt_.clearance >= 0) || !(opt_.region_inset >= 0) || !(opt_.viewpoint_reach > 0) ||
       opt_.neighbours < 1 || !(opt_.lattice_spacing >= 0) || !(opt_.max_edge >= 0)) {
     throw InputError("RoutingGraph: options: value 'clearance " + std::to_string(opt_.clearance) +
@@ -86,29 +91,53 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
     opt_.lattice_spacing = std::max(10.0, std::cbrt(region.volume() / 1500.0));
   }
   if (opt_.max_edge <= 0) opt_.max_edge = 3.0 * opt_.lattice_spacing;
+}
 
+bool RoutingGraph::outside_with_margin(const Vec3& x) const {
   // A node must be outside W with a margin: for open meshes inside() can be patchy (a scan's
   // openings, the gap under walls that stop short of the ground), and a node in such a pocket
   // would lead UAVs where the next step may be inside.
-  const auto outside_with_margin = [&](const Vec3& x) {
-    if (surface_->inside(x)) return false;
-    for (int k = 0; k < 3; ++k) {
-      for (const double sgn : {-1.0, 1.0}) {
-        Vec3 y = x;
-        y[k] += sgn * kInsideMargin;
-        if (surface_->inside(y)) return false;
+  if (surface_->inside(x)) return false;
+  for (int k = 0; k < 3; ++k) {
+    for (const double sgn : {-1.0, 1.0}) {
+      Vec3 y = x;
+      y[k] += sgn * kInsideMargin;
+      if (surface_->inside(y)) return false;
+    }
+  }
+  return true;
+}
+
+bool RoutingGraph::feasible(const Vec3& x, double clearance) const {
+  return inner_.contains(x, 1e-9) && surface_->distance(x) >= clearance && outside_with_margin(x);
+}
+
+std::optional<Vec3> RoutingGraph::nearest_feasible(const Vec3& q, const Vec3& c0, double reach,
+                                                   double clearance) const {
+  // The projected target itself (clamped into the inset region) when it is feasible, else the
+  // feasible point nearest to it on a fixed set of rays, at the smallest radius that works.
+  static const std::vector<Vec3> dirs = search_directions();
+  if ((c0 - q).norm() <= reach && feasible(c0, clearance)) return c0;
+  for (const double frac : {0.25, 0.5, 0.75, 0.875, 1.0}) {
+    double best = kInf;
+    Vec3 best_x = c0;
+    for (const Vec3& d : dirs) {
+      const Vec3 x = inner_.clamp(q + frac * reach * d);
+      const double off = (x - q).norm();
+      if (off > reach || off >= best) continue;
+      if (feasible(x, clearance)) {
+        best = off;
+        best_x = x;
       }
     }
-    return true;
-  };
-  const auto feasible = [&](const Vec3& x, double clearance) {
-    return inner_.contains(x, 1e-9) && surface_->distance(x) >= clearance && outside_with_margin(x);
-  };
+    if (std::isfinite(best)) return best_x;
+  }
+  return std::nullopt;
+}
 
-  // Viewpoints: the projected target itself when it is feasible, else the feasible point nearest
-  // to it on a fixed set of rays and radii; tiers of (reach, clearance) from the preferred one to
-  // the fallbacks.
-  static const std::vector<Vec3> dirs = search_directions();
+void RoutingGraph::place_viewpoints(std::span<const Vec3> projected, const Stages& stages) {
+  // Viewpoints, one per target: tiers of (reach, clearance) from the preferred one to the
+  // fallbacks; a target none of them serves keeps an invalid node at its clamped position.
   const double reach_max = std::max(opt_.viewpoint_reach, opt_.viewpoint_reach_max);
   const double low = std::min(opt_.clearance, opt_.min_clearance);
   const std::array<std::pair<double, double>, 3> tiers{
@@ -116,34 +145,14 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
   nodes_.reserve(targets_);
   valid_.reserve(targets_);
   node_clear_.reserve(targets_);
-  begin("viewpoints", targets_);
+  stages.begin("viewpoints", targets_);
   for (const Vec3& q : projected) {
-    advance(nodes_.size());
+    stages.advance(nodes_.size());
     const Vec3 c0 = inner_.clamp(q);
     bool found = false;
     for (const auto& [reach, clearance] : tiers) {
-      if ((c0 - q).norm() <= reach && feasible(c0, clearance)) {
-        nodes_.push_back(c0);
-        node_clear_.push_back(clearance);
-        found = true;
-        break;
-      }
-      double best = kInf;
-      Vec3 best_x = c0;
-      for (const double frac : {0.25, 0.5, 0.75, 0.875, 1.0}) {
-        for (const Vec3& d : dirs) {
-          const Vec3 x = inner_.clamp(q + frac * reach * d);
-          const double off = (x - q).norm();
-          if (off > reach || off >= best) continue;
-          if (feasible(x, clearance)) {
-            best = off;
-            best_x = x;
-          }
-        }
-        if (std::isfinite(best)) break;  // the smallest radius that works
-      }
-      if (std::isfinite(best)) {
-        nodes_.push_back(best_x);
+      if (const std::optional<Vec3> x = nearest_feasible(q, c0, reach, clearance)) {
+        nodes_.push_back(*x);
         node_clear_.push_back(clearance);
         found = true;
         break;
@@ -155,20 +164,23 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
     }
     valid_.push_back(found ? 1 : 0);
   }
-  end(std::to_string(std::count(valid_.begin(), valid_.end(), 1)) + " of " +
-      std::to_string(targets_) + " targets with a viewpoint");
+  stages.end(std::to_string(std::count(valid_.begin(), valid_.end(), 1)) + " of " +
+             std::to_string(targets_) + " targets with a viewpoint");
+}
 
+void RoutingGraph::place_lattice(const Stages& stages) {
   // Free-space lattice nodes (connectivity around and over the object).
   const Vec3 isz = inner_.size();
   Eigen::Vector3i n;
   for (int k = 0; k < 3; ++k) {
     n[k] = std::max(1, static_cast<int>(std::lround(isz[k] / opt_.lattice_spacing)));
   }
-  begin("lattice", static_cast<std::size_t>(n.x()) * n.y() * n.z());
+  const std::size_t total = static_cast<std::size_t>(n.x()) * n.y() * n.z();
+  stages.begin("lattice", total);
   for (int i = 0; i < n.x(); ++i)
     for (int j = 0; j < n.y(); ++j)
       for (int k = 0; k < n.z(); ++k) {
-        advance((static_cast<std::size_t>(i) * n.y() + j) * n.z() + k);
+        stages.advance((static_cast<std::size_t>(i) * n.y() + j) * n.z() + k);
         const Vec3 x = inner_.lo + Vec3((i + 0.5) * isz.x() / n.x(), (j + 0.5) * isz.y() / n.y(),
                                         (k + 0.5) * isz.z() / n.z());
         if (feasible(x, opt_.clearance)) {
@@ -177,30 +189,36 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
           node_clear_.push_back(opt_.clearance);
         }
       }
+  stages.end(std::to_string(nodes_.size() - targets_) + " of " + std::to_string(total) +
+             " lattice nodes free");
+}
 
-  end(std::to_string(nodes_.size() - targets_) + " of " +
-      std::to_string(static_cast<std::size_t>(n.x()) * n.y() * n.z()) + " lattice nodes free");
-  build_grid();
-
+std::vector<std::pair<int, int>> RoutingGraph::candidate_pairs(const Stages& stages) const {
   // Candidate edges: the k nearest valid nodes within max_edge of each valid node; each pair is
-  // checked for clearance once.
+  // listed once, so its clearance is checked once.
   std::vector<std::pair<int, int>> pairs;
   const int nn = static_cast<int>(nodes_.size());
-  begin("edge candidates", nodes_.size());
+  stages.begin("edge candidates", nodes_.size());
   for (int v = 0; v < nn; ++v) {
-    advance(static_cast<std::size_t>(v));
+    stages.advance(static_cast<std::size_t>(v));
     if (!valid_[static_cast<std::size_t>(v)]) continue;
     for (const int w : edge_candidates(v)) pairs.emplace_back(std::min(v, w), std::max(v, w));
   }
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-  end(std::to_string(pairs.size()) + " candidate edges");
+  stages.end(std::to_string(pairs.size()) + " candidate edges");
+  return pairs;
+}
+
+void RoutingGraph::connect(const std::vector<std::pair<int, int>>& pairs, const Stages& stages) {
+  // The candidate pairs whose segment keeps its clearance become edges, stored as adjacency
+  // lists in compressed-row form (each edge in both directions, in candidate order).
   std::vector<std::pair<int, int>> edges;
   edges.reserve(pairs.size());
-  begin("edges", pairs.size());
+  stages.begin("edges", pairs.size());
   std::size_t checked = 0;
   for (const auto& [a, b] : pairs) {
-    advance(checked++);
+    stages.advance(checked++);
     // An edge keeps the planning clearance, or (to a fallback viewpoint) that of its ends.
     const double need = std::min(node_clear_[static_cast<std::size_t>(a)],
                                  node_clear_[static_cast<std::size_t>(b)]) -
@@ -217,8 +235,7 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
   adj_target_.assign(adj_offset_.back(), -1);
   adj_length_.assign(adj_offset_.back(), 0.0);
   std::vector<std::size_t> fill(adj_offset_.begin(), adj_offset_.end() - 1);
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    const auto [a, b] = edges[e];
+  for (const auto& [a, b] : edges) {
     const double len = (node(a) - node(b)).norm();
     const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
     adj_target_[fill[ua]] = b;
@@ -226,14 +243,8 @@ RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
     adj_target_[fill[ub]] = a;
     adj_length_[fill[ub]++] = len;
   }
-  end(std::to_string(edges.size()) + " of " + std::to_string(pairs.size()) +
-      " candidate edges clear");
-  begin("reachability", nodes_.size());
-  drop_patchy(progress);
-  drop_enclosed();
-  end(std::to_string(targets_ - unreachable_count()) + " of " + std::to_string(targets_) +
-      " targets reachable (" + std::to_string(patchy_) + " patchy, " + std::to_string(enclosed_) +
-      " enclosed)");
+  stages.end(std::to_string(edges.size()) + " of " + std::to_string(pairs.size()) +
+             " candidate edges clear");
 }
 
 std::vector<int> RoutingGraph::edge_candidates(int v) const {

@@ -7,12 +7,15 @@
 /// same graph from the same Scenario; nothing here depends on other UAVs. Memory is O(n k) for n
 /// nodes and k neighbours per node (no n x n table), so 10^4 targets are fine.
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "uavinspect/base/progress.hpp"
 #include "uavinspect/geometry/box.hpp"
 #include "uavinspect/object/object_model.hpp"
-#include "uavinspect/base/progress.hpp"
 
 namespace uavinspect {
 
@@ -116,6 +119,31 @@ class RoutingGraph {
   [[nodiscard]] std::vector<int> nodes_near(const Vec3& x, double radius) const;
 
  private:
+  /// Set-up progress, a stage per phase; advance() every 64 items (the reporter throttles).
+  struct Stages {
+    SetupProgress* progress = nullptr;
+    void begin(const char* name, std::size_t total) const {
+      if (progress != nullptr) progress->begin(name, total);
+    }
+    void advance(std::size_t done) const {
+      if (progress != nullptr && done % 64 == 0) progress->advance(done);
+    }
+    void end(const std::string& counts) const {
+      if (progress != nullptr) progress->end(counts);
+    }
+  };
+  // The constructor's steps, in order.
+  void resolve_options(const Box& region);
+  void place_viewpoints(std::span<const Vec3> projected, const Stages& stages);
+  void place_lattice(const Stages& stages);
+  [[nodiscard]] std::vector<std::pair<int, int>> candidate_pairs(const Stages& stages) const;
+  void connect(const std::vector<std::pair<int, int>>& pairs, const Stages& stages);
+  /// Outside W, also at kInsideMargin along each axis; feasible adds Q's inset and a clearance.
+  [[nodiscard]] bool outside_with_margin(const Vec3& x) const;
+  [[nodiscard]] bool feasible(const Vec3& x, double clearance) const;
+  /// The viewpoint for projected target q within `reach` keeping `clearance`, if any.
+  [[nodiscard]] std::optional<Vec3> nearest_feasible(const Vec3& q, const Vec3& c0, double reach,
+                                                     double clearance) const;
   void build_grid();
   /// Candidate edge ends of node v (see the constructor).
   [[nodiscard]] std::vector<int> edge_candidates(int v) const;
