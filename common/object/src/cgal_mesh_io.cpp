@@ -11,6 +11,7 @@
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -21,8 +22,6 @@
 #include <string>
 #include <system_error>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "uavinspect/object/object_model.hpp"
 
@@ -55,11 +54,16 @@ MeshFormat mesh_format(const std::filesystem::path& file) {
 
 const char* format_name(MeshFormat f) {
   switch (f) {
-    case MeshFormat::kOff: return "OFF";
-    case MeshFormat::kObj: return "OBJ";
-    case MeshFormat::kPly: return "PLY";
-    case MeshFormat::kStl: return "STL";
-    case MeshFormat::kUnknown: break;
+    case MeshFormat::kOff:
+      return "OFF";
+    case MeshFormat::kObj:
+      return "OBJ";
+    case MeshFormat::kPly:
+      return "PLY";
+    case MeshFormat::kStl:
+      return "STL";
+    case MeshFormat::kUnknown:
+      break;
   }
   return "unknown";
 }
@@ -139,9 +143,8 @@ void orient_components(const std::vector<Point>& pts, std::vector<Polygon>& poly
       edges.push_back({std::min(a, b), std::max(a, b), p});
     }
   }
-  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
-    return x.a != y.a ? x.a < y.a : x.b < y.b;
-  });
+  std::sort(edges.begin(), edges.end(),
+            [](const Edge& x, const Edge& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
   std::vector<bool> open_poly(np, false);
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i;
@@ -150,7 +153,8 @@ void orient_components(const std::vector<Point>& pts, std::vector<Polygon>& poly
       for (std::size_t k = i; k < j; ++k) open_poly[edges[k].poly] = true;
     }
     for (std::size_t k = i + 1; k < j; ++k) {
-      const std::size_t r1 = find_root(parent, edges[i].poly), r2 = find_root(parent, edges[k].poly);
+      const std::size_t r1 = find_root(parent, edges[i].poly),
+                        r2 = find_root(parent, edges[k].poly);
       if (r1 != r2) parent[r1] = r2;
     }
     i = j;
@@ -159,8 +163,8 @@ void orient_components(const std::vector<Point>& pts, std::vector<Polygon>& poly
   for (std::size_t p = 0; p < np; ++p) comps[find_root(parent, p)].push_back(p);
   for (const auto& comp : comps) {
     if (comp.empty()) continue;
-    const bool closed = std::none_of(comp.begin(), comp.end(),
-                                     [&](std::size_t p) { return open_poly[p]; });
+    const bool closed =
+        std::none_of(comp.begin(), comp.end(), [&](std::size_t p) { return open_poly[p]; });
     bool flip = false;
     if (closed) {
       const Vec3 o = to_vec(pts[polys[comp.front()].front()]);
@@ -185,15 +189,8 @@ void orient_components(const std::vector<Point>& pts, std::vector<Polygon>& poly
   }
 }
 
-// The repair pipeline; throws InputError with a reason only (the caller adds the source).
-SurfaceMesh repair_soup(std::vector<Point> pts, std::vector<Polygon> polys, MeshReport& report) {
-  report.input_vertices = pts.size();
-  report.input_faces = polys.size();
-  report.removed_duplicate_vertices = 0;
-  report.removed_degenerate_faces = 0;
-  report.reoriented = false;
-  report.closed = false;
-  report.notes.clear();
+// Throws InputError for a non-finite coordinate, a face index out of range or no face at all.
+void check_soup(const std::vector<Point>& pts, const std::vector<Polygon>& polys) {
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (!std::isfinite(pts[i].x()) || !std::isfinite(pts[i].y()) || !std::isfinite(pts[i].z()))
       throw InputError("vertex " + std::to_string(i) + " has a non-finite coordinate");
@@ -206,14 +203,12 @@ SurfaceMesh repair_soup(std::vector<Point> pts, std::vector<Polygon> polys, Mesh
     }
   }
   if (polys.empty()) throw InputError("the file has no faces");
+}
 
-  report.removed_duplicate_vertices = PMP::merge_duplicate_points_in_polygon_soup(pts, polys);
-  if (report.removed_duplicate_vertices > 0)
-    report.notes.push_back("merged " + std::to_string(report.removed_duplicate_vertices) +
-                           " duplicate vertices");
-
-  // Degenerate polygons: repeated consecutive vertices removed; fewer than three distinct
-  // vertices left, or all vertices collinear (exact predicate), means the polygon is dropped.
+// Degenerate polygons: repeated consecutive vertices removed; fewer than three distinct
+// vertices left, or all vertices collinear (exact predicate), means the polygon is dropped.
+void drop_degenerate(const std::vector<Point>& pts, std::vector<Polygon>& polys,
+                     MeshReport& report) {
   std::vector<Polygon> kept;
   kept.reserve(polys.size());
   for (const Polygon& poly : polys) {
@@ -236,18 +231,11 @@ SurfaceMesh repair_soup(std::vector<Point> pts, std::vector<Polygon> polys, Mesh
   if (report.removed_degenerate_faces > 0)
     report.notes.push_back("removed " + std::to_string(report.removed_degenerate_faces) +
                            " degenerate faces (repeated or collinear vertices)");
+}
 
-  const std::size_t dup = PMP::merge_duplicate_polygons_in_polygon_soup(pts, polys);
-  if (dup > 0) {
-    report.removed_degenerate_faces += dup;
-    report.notes.push_back("removed " + std::to_string(dup) +
-                           " duplicate faces (same vertices, either orientation)");
-  }
-  const std::size_t isolated = PMP::remove_isolated_points_in_polygon_soup(pts, polys);
-  if (isolated > 0)
-    report.notes.push_back("removed " + std::to_string(isolated) + " vertices used by no face");
-  if (polys.empty()) throw InputError("no non-degenerate face remains after repair");
-
+// Consistent orientation (closed components outward), counting the faces that were flipped;
+// faces that needed no repair come out exactly as they went in.
+void orient_soup(std::vector<Point>& pts, std::vector<Polygon>& polys, MeshReport& report) {
   std::vector<std::vector<Point>> before;
   before.reserve(polys.size());
   for (const Polygon& poly : polys) before.push_back(polygon_points(pts, poly));
@@ -261,8 +249,7 @@ SurfaceMesh repair_soup(std::vector<Point> pts, std::vector<Polygon> polys, Mesh
   std::size_t flipped = 0;
   for (std::size_t p = 0; p < polys.size(); ++p) {
     flipped += !same_cycle(before[p], polygon_points(pts, polys[p]));
-    // Reversals rotate a polygon; start it again at its input first vertex so that faces that
-    // needed no repair come out exactly as they went in.
+    // Reversals rotate a polygon; start it again at its input first vertex.
     Polygon& poly = polys[p];
     const auto first = std::find_if(poly.begin(), poly.end(),
                                     [&](std::size_t v) { return pts[v] == before[p][0]; });
@@ -274,7 +261,11 @@ SurfaceMesh repair_soup(std::vector<Point> pts, std::vector<Polygon> polys, Mesh
                            std::to_string(polys.size()) +
                            " faces for a consistent (closed: outward) orientation");
   }
+}
 
+// Triangles out: a polygon mesh is triangulated by CGAL, any other soup fan-triangulated.
+SurfaceMesh triangulate_soup(const std::vector<Point>& pts, const std::vector<Polygon>& polys,
+                             MeshReport& report) {
   SurfaceMesh out;
   const bool all_triangles =
       std::all_of(polys.begin(), polys.end(), [](const Polygon& p) { return p.size() == 3; });
@@ -302,9 +293,41 @@ SurfaceMesh repair_soup(std::vector<Point> pts, std::vector<Polygon> polys, Mesh
     for (const Point& p : pts) out.vertices.push_back(to_vec(p));
     for (const Polygon& poly : polys)
       for (std::size_t k = 1; k + 1 < poly.size(); ++k)
-        out.faces.push_back({static_cast<int>(poly[0]), static_cast<int>(poly[k]),
-                             static_cast<int>(poly[k + 1])});
+        out.faces.push_back(
+            {static_cast<int>(poly[0]), static_cast<int>(poly[k]), static_cast<int>(poly[k + 1])});
   }
+  return out;
+}
+
+// The repair pipeline; throws InputError with a reason only (the caller adds the source).
+SurfaceMesh repair_soup(std::vector<Point> pts, std::vector<Polygon> polys, MeshReport& report) {
+  report.input_vertices = pts.size();
+  report.input_faces = polys.size();
+  report.removed_duplicate_vertices = 0;
+  report.removed_degenerate_faces = 0;
+  report.reoriented = false;
+  report.closed = false;
+  report.notes.clear();
+  check_soup(pts, polys);
+
+  report.removed_duplicate_vertices = PMP::merge_duplicate_points_in_polygon_soup(pts, polys);
+  if (report.removed_duplicate_vertices > 0)
+    report.notes.push_back("merged " + std::to_string(report.removed_duplicate_vertices) +
+                           " duplicate vertices");
+  drop_degenerate(pts, polys, report);
+  const std::size_t dup = PMP::merge_duplicate_polygons_in_polygon_soup(pts, polys);
+  if (dup > 0) {
+    report.removed_degenerate_faces += dup;
+    report.notes.push_back("removed " + std::to_string(dup) +
+                           " duplicate faces (same vertices, either orientation)");
+  }
+  const std::size_t isolated = PMP::remove_isolated_points_in_polygon_soup(pts, polys);
+  if (isolated > 0)
+    report.notes.push_back("removed " + std::to_string(isolated) + " vertices used by no face");
+  if (polys.empty()) throw InputError("no non-degenerate face remains after repair");
+
+  orient_soup(pts, polys, report);
+  SurfaceMesh out = triangulate_soup(pts, polys, report);
   report.closed = out.is_closed();
   if (!report.closed)
     report.notes.push_back("the mesh is open: normals follow the orientation of its faces");
@@ -341,15 +364,24 @@ SurfaceMesh load_mesh(const std::filesystem::path& file, MeshReport* report) {
     std::ifstream in(file, std::ios::binary);
     const auto np = CGAL::parameters::verbose(false);
     switch (fmt) {
-      case MeshFormat::kOff: ok = CGAL::IO::read_OFF(in, pts, polys, np); break;
-      case MeshFormat::kObj: ok = CGAL::IO::read_OBJ(in, pts, polys, np); break;
-      case MeshFormat::kPly: ok = CGAL::IO::read_PLY(in, pts, polys, np); break;
-      case MeshFormat::kStl: ok = CGAL::IO::read_STL(in, pts, polys, np); break;
-      case MeshFormat::kUnknown: break;
+      case MeshFormat::kOff:
+        ok = CGAL::IO::read_OFF(in, pts, polys, np);
+        break;
+      case MeshFormat::kObj:
+        ok = CGAL::IO::read_OBJ(in, pts, polys, np);
+        break;
+      case MeshFormat::kPly:
+        ok = CGAL::IO::read_PLY(in, pts, polys, np);
+        break;
+      case MeshFormat::kStl:
+        ok = CGAL::IO::read_STL(in, pts, polys, np);
+        break;
+      case MeshFormat::kUnknown:
+        break;
     }
   } catch (const std::exception& e) {
-    throw mesh_read_error(file, std::string("the ") + format_name(fmt) + " parser failed (" +
-                                    e.what() + ")");
+    throw mesh_read_error(
+        file, std::string("the ") + format_name(fmt) + " parser failed (" + e.what() + ")");
   }
   if (!ok) throw mesh_read_error(file, std::string("not a valid ") + format_name(fmt) + " file");
   if (pts.empty() || polys.empty())
@@ -392,11 +424,20 @@ void save_mesh(const std::filesystem::path& file, const SurfaceMesh& mesh) {
   const auto np = CGAL::parameters::stream_precision(17);
   bool ok = false;
   switch (fmt) {
-    case MeshFormat::kOff: ok = CGAL::IO::write_OFF(out, pts, polys, np); break;
-    case MeshFormat::kObj: ok = CGAL::IO::write_OBJ(out, pts, polys, np); break;
-    case MeshFormat::kPly: ok = CGAL::IO::write_PLY(out, pts, polys, np); break;
-    case MeshFormat::kStl: ok = CGAL::IO::write_STL(out, pts, polys, np); break;
-    case MeshFormat::kUnknown: break;
+    case MeshFormat::kOff:
+      ok = CGAL::IO::write_OFF(out, pts, polys, np);
+      break;
+    case MeshFormat::kObj:
+      ok = CGAL::IO::write_OBJ(out, pts, polys, np);
+      break;
+    case MeshFormat::kPly:
+      ok = CGAL::IO::write_PLY(out, pts, polys, np);
+      break;
+    case MeshFormat::kStl:
+      ok = CGAL::IO::write_STL(out, pts, polys, np);
+      break;
+    case MeshFormat::kUnknown:
+      break;
   }
   out.flush();
   if (!ok || !out) throw mesh_write_error(file, "writing failed");

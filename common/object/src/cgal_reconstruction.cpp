@@ -5,7 +5,6 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <Eigen/Geometry>
-
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -41,8 +40,7 @@ struct CellHash {
 // One point per occupied cell of a grid of spacing h anchored at `lo`: the one nearest the
 // cell centre (ties: the earlier point). Returns indices in order of first occupancy, so the
 // result depends only on the input order (deterministic).
-std::vector<std::size_t> grid_subsample(const std::vector<Vec3>& points, const Vec3& lo,
-                                        double h) {
+std::vector<std::size_t> grid_subsample(const std::vector<Vec3>& points, const Vec3& lo, double h) {
   std::unordered_map<CellKey, std::size_t, CellHash> cell_slot;
   std::vector<std::size_t> chosen;
   std::vector<double> best;
@@ -66,10 +64,8 @@ std::vector<std::size_t> grid_subsample(const std::vector<Vec3>& points, const V
   return chosen;
 }
 
-}  // namespace
-
-SurfaceMesh reconstruct_surface(const std::vector<Vec3>& points,
-                                const ReconstructionOptions& options, MeshReport* report) {
+// Throws InputError for bad options or fewer than 4 (finite) points; returns the bounding box.
+Box check_cloud(const std::vector<Vec3>& points, const ReconstructionOptions& options) {
   if (options.max_points < 4) {
     std::ostringstream msg;
     msg << "reconstruct_surface: max_points = " << options.max_points << "; expected at least 4";
@@ -86,39 +82,53 @@ SurfaceMesh reconstruct_surface(const std::vector<Vec3>& points,
     msg << "reconstruct_surface: " << points.size() << " points; expected at least 4";
     throw InputError(msg.str());
   }
-  Vec3 lo = points.front(), hi = points.front();
+  Box box{points.front(), points.front()};
   for (std::size_t n = 0; n < points.size(); ++n) {
     if (!points[n].allFinite()) {
       std::ostringstream msg;
       msg << "reconstruct_surface: point " << n << " has a non-finite coordinate";
       throw InputError(msg.str());
     }
-    lo = lo.cwiseMin(points[n]);
-    hi = hi.cwiseMax(points[n]);
+    box.lo = box.lo.cwiseMin(points[n]);
+    box.hi = box.hi.cwiseMax(points[n]);
   }
+  return box;
+}
 
-  std::vector<std::string> notes;
+// The points the reconstruction runs on: all of them, or a grid subsample within max_points.
+std::vector<Point> reconstruction_points(const std::vector<Vec3>& points, const Box& box,
+                                         std::size_t max_points, std::vector<std::string>& notes) {
   std::vector<Point> pts;
-  if (points.size() > options.max_points) {
+  if (points.size() > max_points) {
     // Points on a surface fill about area / h^2 cells: start from that estimate and grow h
     // until the budget is met (bounded: h reaches the diameter after < 60 steps).
-    const double diameter = (hi - lo).norm();
-    double h = diameter / (2.0 * std::sqrt(static_cast<double>(options.max_points)));
-    std::vector<std::size_t> idx = grid_subsample(points, lo, h);
-    for (int iter = 0; iter < 200 && idx.size() > options.max_points; ++iter) {
+    const double diameter = (box.hi - box.lo).norm();
+    double h = diameter / (2.0 * std::sqrt(static_cast<double>(max_points)));
+    std::vector<std::size_t> idx = grid_subsample(points, box.lo, h);
+    for (int iter = 0; iter < 200 && idx.size() > max_points; ++iter) {
       h *= 1.1;
-      idx = grid_subsample(points, lo, h);
+      idx = grid_subsample(points, box.lo, h);
     }
     pts.reserve(idx.size());
     for (const std::size_t n : idx) pts.emplace_back(points[n].x(), points[n].y(), points[n].z());
     std::ostringstream note;
-    note << "subsampled " << points.size() << " points to " << pts.size() << " on a grid of "
-         << h << " m";
+    note << "subsampled " << points.size() << " points to " << pts.size() << " on a grid of " << h
+         << " m";
     notes.push_back(note.str());
   } else {
     pts.reserve(points.size());
     for (const Vec3& p : points) pts.emplace_back(p.x(), p.y(), p.z());
   }
+  return pts;
+}
+
+}  // namespace
+
+SurfaceMesh reconstruct_surface(const std::vector<Vec3>& points,
+                                const ReconstructionOptions& options, MeshReport* report) {
+  const Box box = check_cloud(points, options);
+  std::vector<std::string> notes;
+  const std::vector<Point> pts = reconstruction_points(points, box, options.max_points, notes);
 
   std::vector<std::array<std::size_t, 3>> facets;
   CGAL::advancing_front_surface_reconstruction(pts.begin(), pts.end(), std::back_inserter(facets),
