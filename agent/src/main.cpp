@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "dds_agent.hpp"
+#include "uavinspect/dds/transport_cli.hpp"
 #include "uavinspect/process/app.hpp"
 
 int main(int argc, char** argv) {
@@ -13,15 +14,9 @@ int main(int argc, char** argv) {
   CLI::App app{"uavinspect-agent: one UAV of the distributed inspection (Fast DDS)"};
   app.add_option("--config", o.config_file, "scenario YAML (docs/config.md)")->required();
   app.add_option("--id", o.id, "this UAV's id, 0..N-1")->required();
-  app.add_option("--domain", o.transport.domain, "DDS domain id")->capture_default_str();
+  runtime::add_transport_options(app, o.transport);
   app.add_option("--agents", o.agents, "override uavs.count (the first N start positions)")
       ->check(process::integer_in(1, kMaxUavs));
-  app.add_option("--qos", o.transport.qos_file,
-                 "Fast DDS XML profile file (default: the compiled-in config/qos.xml)");
-  app.add_option("--profile", o.transport.profile, "participant profile")->capture_default_str();
-  app.add_option("--secure", o.transport.secure_dir,
-                 "run with DDS Security from this fleet directory (uavinspect keys init; "
-                 "docs/security.md)");
   app.add_option("--debug-log", o.debug_log,
                  "write each step's cell and every received bitset to this CSV file");
   app.add_option("--stats", o.stats_file,
@@ -35,12 +30,6 @@ int main(int argc, char** argv) {
                  "lock-step wait for acknowledgements and for position replies [s]")
       ->capture_default_str()
       ->check(uavinspect::process::positive_number());
-  app.add_option("--inject-loss", o.transport.inject_loss,
-                 "test only: drop this fraction of the datagrams sent, with Fast DDS's test UDP "
-                 "transport instead of shared memory and UDP (docs/runtime.md)")
-      ->check(process::non_negative_number())
-      ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--inject-seed", o.transport.inject_seed, "test only: seed of --inject-loss");
   std::string level = "info";
   process::add_log_level(app, level);
   if (const auto rc = process::parse(app, argc, argv, "uavinspect-agent")) return *rc;

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "dds_world.hpp"
+#include "uavinspect/dds/transport_cli.hpp"
 #include "uavinspect/process/app.hpp"
 
 int main(int argc, char** argv) {
@@ -16,7 +17,7 @@ int main(int argc, char** argv) {
   double tilt_deg = o.world.quadrotor.max_tilt * 180.0 / M_PI;
   CLI::App app{"uavinspect-world: the world simulator of the distributed inspection (Fast DDS)"};
   app.add_option("--config", o.config_file, "scenario YAML (docs/config.md)")->required();
-  app.add_option("--domain", o.transport.domain, "DDS domain id")->capture_default_str();
+  runtime::add_transport_options(app, o.transport);
   app.add_option("--agents", o.agents, "override uavs.count (the first N start positions)")
       ->check(process::integer_in(1, kMaxUavs));
   app.add_option("--mode", mode, "clock: lockstep (deterministic) or realtime")
@@ -61,17 +62,6 @@ int main(int argc, char** argv) {
                  "range of each UAV's proximity sensor [m]; 0 = none")
       ->capture_default_str()
       ->check(process::non_negative_number());
-  app.add_option("--qos", o.transport.qos_file, "Fast DDS XML profile file (default: the compiled-in config/qos.xml)");
-  app.add_option("--profile", o.transport.profile, "participant profile")->capture_default_str();
-  app.add_option("--inject-loss", o.transport.inject_loss,
-                 "test only: drop this fraction of the datagrams sent, with Fast DDS's test UDP "
-                 "transport instead of shared memory and UDP (docs/runtime.md)")
-      ->check(process::non_negative_number())
-      ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--inject-seed", o.transport.inject_seed, "test only: seed of --inject-loss");
-  app.add_option("--secure", o.transport.secure_dir,
-                 "run with DDS Security from this fleet directory (uavinspect keys init; "
-                 "docs/security.md)");
   std::string level = "info";
   process::add_log_level(app, level);
   if (const auto rc = process::parse(app, argc, argv, "uavinspect-world")) return *rc;
