@@ -13,8 +13,8 @@
 
 #include "mesh_fixtures.hpp"
 #include "uavinspect/object/object_model.hpp"
-#include "uavinspect/planning/routing.hpp"
 #include "uavinspect/object/winding_tree.hpp"
+#include "uavinspect/planning/routing.hpp"
 
 namespace uavinspect {
 namespace {
@@ -28,7 +28,9 @@ SurfaceMesh mesh_of(int faces) {
   std::vector<Vec3> points;
   for (const Vec3& v : soup.vertices) points.push_back(3.0 * v + Vec3(60, 60, 40));
   std::vector<std::vector<std::size_t>> polygons;
-  for (const auto& f : soup.faces) polygons.push_back({static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]), static_cast<std::size_t>(f[2])});
+  for (const auto& f : soup.faces)
+    polygons.push_back({static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]),
+                        static_cast<std::size_t>(f[2])});
   return mesh_from_polygon_soup(std::move(points), std::move(polygons));
 }
 

@@ -178,8 +178,8 @@ bool AgentApp::id_is_free(std::string& who) {
     if (h.sender != opt_.id || writer == own) continue;
     if (!alive || h.phase == runtime::AgentPhase::kStopping) continue;
     // Two starting at once: the earlier start (then the lower pid) keeps the id.
-    const bool mine_first = start_ns_ < h.start_ns ||
-                            (start_ns_ == h.start_ns && ::getpid() < h.pid);
+    const bool mine_first =
+        start_ns_ < h.start_ns || (start_ns_ == h.start_ns && ::getpid() < h.pid);
     if (h.phase == runtime::AgentPhase::kStarting && mine_first) continue;
     who = "pid " + std::to_string(h.pid) + " on host " + h.host;
     return false;
@@ -199,13 +199,17 @@ bool AgentApp::claim_id() {
   sleep_for(opt_.id_check_time, stop_);
   std::string who;
   if (!id_is_free(who)) {
-    spdlog::error("agent id {} is already alive ({}) on domain {}; refusing to start a second one", opt_.id, who, opt_.transport.domain);
+    spdlog::error("agent id {} is already alive ({}) on domain {}; refusing to start a second one",
+                  opt_.id, who, opt_.transport.domain);
     return false;
   }
   publish_hello(runtime::AgentPhase::kStarting, 0);
   sleep_for(0.3, stop_);
   if (!id_is_free(who)) {
-    spdlog::error("agent id {} was claimed at the same time by {} on domain {}, which started first; refusing to start a second one", opt_.id, who, opt_.transport.domain);
+    spdlog::error(
+        "agent id {} was claimed at the same time by {} on domain {}, which started first; "
+        "refusing to start a second one",
+        opt_.id, who, opt_.transport.domain);
     return false;
   }
   return true;
@@ -293,7 +297,10 @@ bool AgentApp::wait_ready() {
     if (seconds_since(t0) > opt_.startup_timeout) {
       if (!world) return false;
       if (!ready_sent) {
-        spdlog::info("after {:.0f} s: {} of {} peers matched ({}), {} announcements; waiting for the world to start without the others", opt_.startup_timeout, matched, peers, link_->matched_summary(), announced);
+        spdlog::info(
+            "after {:.0f} s: {} of {} peers matched ({}), {} announcements; waiting for the world "
+            "to start without the others",
+            opt_.startup_timeout, matched, peers, link_->matched_summary(), announced);
         publish_hello(runtime::AgentPhase::kReady, static_cast<std::uint32_t>(matched));
         ready_sent = true;
       }
@@ -320,7 +327,8 @@ void AgentApp::pump() {
   if (driver_->waiting_for_replies() && !driver_->node().replies_complete()) {
     std::string missing;
     for (int j : driver_->node().awaited()) missing += " " + std::to_string(j);
-    spdlog::warn("step {}: no position reply from{} within {:.1f} s", driver_->node().last_step() + 1, missing, opt_.ack_timeout);
+    spdlog::warn("step {}: no position reply from{} within {:.1f} s",
+                 driver_->node().last_step() + 1, missing, opt_.ack_timeout);
     driver_->abandon_query();
   }
   if (driver_->waiting_for_replies()) driver_->pump();  // step on the replies (or without them)
@@ -373,10 +381,13 @@ int AgentApp::run_checked() {
   // 3. Ready when matched with the world and every peer.
   if (!wait_ready()) {
     if (!refused_by_.empty()) {
-      spdlog::error("agent id {} is already alive ({}) on domain {}; refusing to start a second one", opt_.id, refused_by_, opt_.transport.domain);
+      spdlog::error(
+          "agent id {} is already alive ({}) on domain {}; refusing to start a second one", opt_.id,
+          refused_by_, opt_.transport.domain);
       return kExitRefused;
     }
-    spdlog::error("no world simulator on domain {} after {:.0f} s", opt_.transport.domain, opt_.startup_timeout);
+    spdlog::error("no world simulator on domain {} after {:.0f} s", opt_.transport.domain,
+                  opt_.startup_timeout);
     return kExitWorldLost;
   }
   publish_hello(runtime::AgentPhase::kRunning, static_cast<std::uint32_t>(n - 1));
@@ -394,9 +405,24 @@ void AgentApp::print_figures(double stepping_s) const {
   const DriverCounters& dc = driver_->counters();
   const runtime::DdsLinkCounters& lc = link_->counters();
   const double steps = std::max<double>(1, static_cast<double>(c.steps));
-  spdlog::info("wall {:.3f} s stepping ({:.3f} ms per step: core {:.3f} ms, waiting for acknowledgements {:.3f} ms, for position replies {:.3f} ms); sent {} samples, {} bytes", stepping_s, 1e3 * stepping_s / steps, 1e3 * dc.compute_s / steps, 1e3 * lc.ack_s / steps, 1e3 * dc.query_s / steps, lc.sent_samples, lc.sent_bytes);
-  spdlog::info("{} steps; positions received {}, used {}; bitsets received {}, used {}; box changes {}, box uncovered {}, radius misses {}, ack timeouts {}, write refusals {}, lost writes {}, dropped peers {}", c.steps, c.positions_received, c.positions_used, c.bitsets_received, c.bitsets_used, c.box_changes, c.box_uncovered, c.radius_misses, lc.ack_timeouts, lc.write_refusals + hello_refusals_, lc.lost_writes + hello_lost_, driver_->node().dropped().size());
-  spdlog::info("position queries {}, replies received {} (with a position {}), replies sent {}, query timeouts {}, unverified steps {}, certain-box misses {}", c.queries, c.replies_received, c.reply_positions, c.replies_sent, c.query_timeouts, c.unverified_steps, c.certain_box_misses);
+  spdlog::info(
+      "wall {:.3f} s stepping ({:.3f} ms per step: core {:.3f} ms, waiting for acknowledgements "
+      "{:.3f} ms, for position replies {:.3f} ms); sent {} samples, {} bytes",
+      stepping_s, 1e3 * stepping_s / steps, 1e3 * dc.compute_s / steps, 1e3 * lc.ack_s / steps,
+      1e3 * dc.query_s / steps, lc.sent_samples, lc.sent_bytes);
+  spdlog::info(
+      "{} steps; positions received {}, used {}; bitsets received {}, used {}; box changes {}, box "
+      "uncovered {}, radius misses {}, ack timeouts {}, write refusals {}, lost writes {}, dropped "
+      "peers {}",
+      c.steps, c.positions_received, c.positions_used, c.bitsets_received, c.bitsets_used,
+      c.box_changes, c.box_uncovered, c.radius_misses, lc.ack_timeouts,
+      lc.write_refusals + hello_refusals_, lc.lost_writes + hello_lost_,
+      driver_->node().dropped().size());
+  spdlog::info(
+      "position queries {}, replies received {} (with a position {}), replies sent {}, query "
+      "timeouts {}, unverified steps {}, certain-box misses {}",
+      c.queries, c.replies_received, c.reply_positions, c.replies_sent, c.query_timeouts,
+      c.unverified_steps, c.certain_box_misses);
   spdlog::info(
       "samples dropped: {} whose sender was not the identity they came through, {} implausible",
       dds_->p->senders().total(), driver_->node().plausibility().total());

@@ -19,21 +19,21 @@ namespace uavinspect::agent {
 struct AgentOptions {
   std::string config_file;
   int id = -1;
-  int agents = 0;                      ///< > 0 overrides uavs.count
+  int agents = 0;  ///< > 0 overrides uavs.count
   runtime::TransportOptions transport;
-  double startup_timeout = 60.0;       ///< [s] wall: waiting for the world and the peers
-  double ack_timeout = 5.0;            ///< [s] wall: lock-step wait for acknowledgements (a
-                                       ///< dead reader is unmatched within the 3 s lease), and
-                                       ///< for the replies to a position query
-  double id_check_time = 1.0;          ///< [s] wall: discovery time before the id is judged free
-  double world_lost_timeout = 3.0;     ///< [s] wall: without the world before giving up
+  double startup_timeout = 60.0;    ///< [s] wall: waiting for the world and the peers
+  double ack_timeout = 5.0;         ///< [s] wall: lock-step wait for acknowledgements (a
+                                    ///< dead reader is unmatched within the 3 s lease), and
+                                    ///< for the replies to a position query
+  double id_check_time = 1.0;       ///< [s] wall: discovery time before the id is judged free
+  double world_lost_timeout = 3.0;  ///< [s] wall: without the world before giving up
   /// [s] wall: asking to rejoin this long without being readmitted, the agent rejoins with a new
   /// participant (docs/runtime.md, "Rejoin").
   double rejoin_reconnect = 2.0;
   /// [s] wall: a control loop stopped this long (near the 3 s participant lease) rejoins with a
   /// new participant too.
   double frozen_reconnect = 2.5;
-  std::string debug_log;               ///< empty: none
+  std::string debug_log;  ///< empty: none
   /// Empty: none. Else the end-of-run counters as one JSON object (the launcher merges them into
   /// runtime.json, docs/runtime.md), written when the agent stops stepping for any reason.
   std::string stats_file;
@@ -41,11 +41,11 @@ struct AgentOptions {
 
 /// Exit codes of uavinspect-agent.
 enum ExitCode : int {
-  kExitOk = 0,          ///< the world ended the mission
+  kExitOk = 0,  ///< the world ended the mission
   kExitInternal = 1,
-  kExitInput = 2,       ///< bad config or command line
-  kExitRefused = 4,     ///< id outside 0..N-1 or already alive
-  kExitWorldLost = 5,   ///< no world within startup_timeout, or the world disappeared
+  kExitInput = 2,      ///< bad config or command line
+  kExitRefused = 4,    ///< id outside 0..N-1 or already alive
+  kExitWorldLost = 5,  ///< no world within startup_timeout, or the world disappeared
 };
 
 class AgentApp {
@@ -96,11 +96,11 @@ class AgentApp {
   std::ofstream debug_;
   std::int64_t start_ns_ = 0;
   std::int64_t hello_refusals_ = 0, hello_lost_ = 0;  ///< writes of the agent-status topic
-  std::string who_;                  ///< "uavinspect-agent I", the prefix of messages
+  std::string who_;  ///< "uavinspect-agent I", the prefix of messages
   bool world_seen_ = false;
-  std::string refused_by_;  ///< set when another live agent holds this id
-  long long hang_at_ = -1;  ///< UAVINSPECT_TEST_HANG: the step after which the loop hangs
-  double hang_s_ = 0.0;     ///< ... and for how long [s]
+  std::string refused_by_;         ///< set when another live agent holds this id
+  long long hang_at_ = -1;         ///< UAVINSPECT_TEST_HANG: the step after which the loop hangs
+  double hang_s_ = 0.0;            ///< ... and for how long [s]
   std::int64_t hang_wall_ns_ = 0;  ///< runtime::wall_ns() when the hang began (for --stats)
   std::chrono::steady_clock::time_point rejoin_first_{}, rejoin_last_{};  ///< asking since, last
   int reconnects_ = 0;

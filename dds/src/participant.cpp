@@ -19,9 +19,6 @@
 #include <mutex>
 #include <stdexcept>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-
 #include "fleet_documents.hpp"
 #include "uavinspect/dds/security.hpp"
 #include "uavinspect/transport/messages.hpp"

@@ -35,7 +35,8 @@ TeardownWatchdog::~TeardownWatchdog() {
 
 void ReaderEvents::on_data_available(dds::DataReader*) { wake_.notify(); }
 
-void ReaderEvents::on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) {
+void ReaderEvents::on_subscription_matched(dds::DataReader*,
+                                           const dds::SubscriptionMatchedStatus& s) {
   if (s.current_count_change < 0) {  // a writer went away (its participant left or was lost)
     try {
       std::lock_guard<std::mutex> lock(m_);
@@ -90,7 +91,8 @@ bool write_sample(dds::DataWriter* w, void* sample, const char* what,
   std::int64_t here = 0;
   for (;;) {
     const ReturnCode_t rc = w->write(sample, dds::HANDLE_NIL);
-    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double waited =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (rc == ReturnCode_t::RETCODE_OK) {
       if (here > 0) {
         spdlog::info("write of {} accepted after {} refusals in {:.3f} s", what, here, waited);
@@ -100,7 +102,9 @@ bool write_sample(dds::DataWriter* w, void* sample, const char* what,
     ++refused;
     ++here;
     if (here == 1 || waited >= timeout.count()) {
-      spdlog::warn("write of {} refused (return code {} after {:.3f} s), {}", what, static_cast<int>(rc()), waited, waited < timeout.count() ? "retrying" : "giving up");
+      spdlog::warn("write of {} refused (return code {} after {:.3f} s), {}", what,
+                   static_cast<int>(rc()), waited,
+                   waited < timeout.count() ? "retrying" : "giving up");
     }
     if (waited >= timeout.count()) return false;
     if (between) between();

@@ -38,8 +38,7 @@ Grant grant_of(const std::string& identity) {
     g.write_partitions = {kLauncherIdentity};
     g.read_partitions = {kWorldIdentity};
   } else if (identity_speaker(identity).has_value()) {
-    g.publish = {kCommand,       kPosition, kBitset, kPositionQuery,
-                 kPositionReply, kAgent,    kHeartbeat};
+    g.publish = {kCommand, kPosition, kBitset, kPositionQuery, kPositionReply, kAgent, kHeartbeat};
     g.subscribe = {kState, kStatus, kPosition, kBitset, kPositionQuery, kPositionReply, kAgent};
     g.write_partitions = {identity};
     g.read_partitions = {kWorldIdentity, "uav-*"};

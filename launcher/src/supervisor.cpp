@@ -95,7 +95,8 @@ Child& Supervisor::start(const std::string& name, const std::vector<std::string>
     throw std::runtime_error("cannot run " + argv[0] + ": " + std::strerror(errno));
   }
   int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
+  if (pipe2(fds, O_CLOEXEC) != 0)
+    throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
   const pid_t pid = spawn(argv, fds[1], fds[0]);
   close(fds[1]);
   if (pid < 0) {
@@ -172,7 +173,8 @@ int Supervisor::poll(std::chrono::milliseconds timeout, const LineSink& sink) {
     if (fds[0].revents & POLLIN) {
       signalfd_siginfo si;
       while (read(sigfd_, &si, sizeof si) == static_cast<ssize_t>(sizeof si)) {
-        if (si.ssi_signo == SIGINT || si.ssi_signo == SIGTERM) terminate = static_cast<int>(si.ssi_signo);
+        if (si.ssi_signo == SIGINT || si.ssi_signo == SIGTERM)
+          terminate = static_cast<int>(si.ssi_signo);
       }
     }
   }

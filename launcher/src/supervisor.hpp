@@ -16,13 +16,13 @@
 namespace uavinspect::launcher {
 
 struct Child {
-  std::string name;        ///< "world", "agent 3"
+  std::string name;  ///< "world", "agent 3"
   pid_t pid = -1;
-  int fd = -1;             ///< read end of the child's stdout+stderr pipe, -1 when closed
-  std::string partial;     ///< an incomplete last line
+  int fd = -1;          ///< read end of the child's stdout+stderr pipe, -1 when closed
+  std::string partial;  ///< an incomplete last line
   std::ofstream log;
   bool exited = false;
-  int status = 0;          ///< waitpid() status when exited
+  int status = 0;  ///< waitpid() status when exited
   bool sent_term = false, sent_kill = false;
 };
 

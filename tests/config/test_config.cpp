@@ -21,7 +21,9 @@ using test::read_file;
 using test::write_file;
 namespace fs = std::filesystem;
 
-fs::path scratch_dir(const std::string& name) { return test::scratch_dir("test_config_files", name); }
+fs::path scratch_dir(const std::string& name) {
+  return test::scratch_dir("test_config_files", name);
+}
 
 /// Field-by-field equality (exact; every value is a decimal that round-trips), `source` aside.
 void expect_same(const ScenarioConfig& a, const ScenarioConfig& b) {

@@ -5,6 +5,7 @@
 // two methods (semi-analytic, adaptive cubature) against each other.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -13,8 +14,6 @@
 #include <random>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "uavinspect/density/density.hpp"
 #include "uavinspect/geometry/voronoi.hpp"
@@ -128,13 +127,16 @@ Reference halfbox_reference(const Box& box, const Vec3& n, double offset, double
           const double weight = 0.25 * hy * hz * gw[iy] * gw[iz];
           const double xp = (offset - n.y() * y - n.z() * z) / n.x();
           double x0 = box.lo.x(), x1 = box.hi.x();
-          if (side > 0) x1 = std::min(x1, xp); else x0 = std::max(x0, xp);
+          if (side > 0)
+            x1 = std::min(x1, xp);
+          else
+            x0 = std::max(x0, xp);
           if (x1 <= x0) continue;
           for (std::size_t l = 0; l < f.centers.size(); ++l) {
             const Vec3& c = f.centers[l];
-            const double eyz = f.alpha * f.weights[l] *
-                               std::exp(-f.beta * ((y - c.y()) * (y - c.y()) +
-                                                   (z - c.z()) * (z - c.z())));
+            const double eyz =
+                f.alpha * f.weights[l] *
+                std::exp(-f.beta * ((y - c.y()) * (y - c.y()) + (z - c.z()) * (z - c.z())));
             const Moments1D m = gauss_moments(x0 - c.x(), x1 - c.x(), f.beta);
             const double mass = weight * eyz * m.j0;
             r.mass += mass;
@@ -232,16 +234,16 @@ double diameter_of(const std::vector<Tetrahedron>& tets) {
 // ---------------------------------------------------------------------------------------------
 // Comparison with the stated tolerances; the measured errors are printed for the record.
 
-void expect_close(const CellIntegrals& got, const Reference& ref, double diameter,
-                  const char* what, double mass_tol = 1e-3, double centroid_tol = 1e-3) {
+void expect_close(const CellIntegrals& got, const Reference& ref, double diameter, const char* what,
+                  double mass_tol = 1e-3, double centroid_tol = 1e-3) {
   const double em = std::abs(got.mass - ref.mass) / ref.mass;
   const Vec3 c_ref = ref.first / ref.mass;
   const double ec = (got.centroid(Vec3::Zero()) - c_ref).norm() / diameter;
   const double eh = std::abs(got.cost - ref.cost) / ref.cost;
   std::cout << "[density] " << what << ": M = " << got.mass << " (ref " << ref.mass
-            << "), rel err M " << em << ", |dC|/diam " << ec << ", rel err H " << eh
-            << ", est err " << got.error_estimate << ", points " << got.points << ", exp "
-            << got.kernel_evaluations << "\n";
+            << "), rel err M " << em << ", |dC|/diam " << ec << ", rel err H " << eh << ", est err "
+            << got.error_estimate << ", points " << got.points << ", exp " << got.kernel_evaluations
+            << "\n";
   EXPECT_LT(em, mass_tol) << what;
   EXPECT_LT(ec, centroid_tol) << what;
   EXPECT_LT(eh, mass_tol) << what;
@@ -254,7 +256,7 @@ const Box kBox{Vec3(0, 0, 0), Vec3(60, 50, 30)};
 // Gaussians inside, near faces (inside and outside), near a corner, and far away.
 GaussianField mixed_field() {
   GaussianField f;
-  f.centers = {Vec3(20, 25, 15), Vec3(59, 10, 5),  Vec3(62, 40, 15), Vec3(-5, -5, 33),
+  f.centers = {Vec3(20, 25, 15),  Vec3(59, 10, 5),  Vec3(62, 40, 15),  Vec3(-5, -5, 33),
                Vec3(30, 49.5, 1), Vec3(10, 10, 10), Vec3(150, 25, 15), Vec3(45, 35, 25)};
   f.weights = {1.0, 1.0, 1.0, 1.0, 0.5, 0.0, 1.0, 1.0};
   return f;
@@ -283,7 +285,11 @@ TEST(TetrahedronRule, IntegratesAllMonomialsUpToDegreeFiveExactly) {
   const auto& rule = tetrahedron_rule();
   ASSERT_EQ(rule.weights.size(), 14u);
   EXPECT_EQ(rule.degree, 5);
-  auto fact = [](int n) { double r = 1; for (int i = 2; i <= n; ++i) r *= i; return r; };
+  auto fact = [](int n) {
+    double r = 1;
+    for (int i = 2; i <= n; ++i) r *= i;
+    return r;
+  };
   int checked = 0;
   for (int i = 0; i <= 6; ++i)
     for (int j = 0; i + j <= 6; ++j)
@@ -542,8 +548,8 @@ TEST(IntegrateCell, ExcludingHalfTheBoxHalvesASymmetricMass) {
   std::cout << "[density] exclusion of half a box: rel err M vs half the box " << err << "\n";
   EXPECT_LT(err, 1e-3);
   // Centroid and cost of the remaining half against the independent half-box reference.
-  expect_close(r, halfbox_reference(kBox, n, offset, 1.0, f, kBox.center(), 100),
-               kBox.diameter(), "box with half excluded");
+  expect_close(r, halfbox_reference(kBox, n, offset, 1.0, f, kBox.center(), 100), kBox.diameter(),
+               "box with half excluded");
 }
 
 TEST(IntegrateCell, TenThousandGaussiansMatchErfProducts) {

@@ -4,15 +4,14 @@
 // at its end. Configs are written by the tests with only the keys they change (the rest are
 // the paper's defaults), so they do not depend on the layout of config/paper-5.yaml.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <gtest/gtest.h>
-
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -21,14 +20,14 @@
 #include <sstream>
 #include <thread>
 
+#include "runtime_fixtures.hpp"
 #include "uavinspect/config/config.hpp"
-#include "uavinspect/mission/mission.hpp"
-#include "uavinspect/recorder/results.hpp"
 #include "uavinspect/dds/participant.hpp"
 #include "uavinspect/dds/process.hpp"
-#include "uavinspect_msgs.h"
-#include "runtime_fixtures.hpp"
 #include "uavinspect/geometry/voronoi.hpp"
+#include "uavinspect/mission/mission.hpp"
+#include "uavinspect/recorder/results.hpp"
+#include "uavinspect_msgs.h"
 
 namespace uavinspect {
 namespace {
@@ -60,10 +59,10 @@ void check_lockstep_run(const std::string& tag, const std::string& yaml, int dom
   const int domain = test_domain(domain_index);
   Processes procs;
   const fs::path dist = tmp.path() / "dist";
-  const pid_t l = procs.start({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "lockstep", "--out",
-                               dist.string(), "--domain", std::to_string(domain), "--agent-debug",
-                               "--stall-window", "30"},
-                              tmp.path() / "launcher.log");
+  const pid_t l = procs.start(
+      {kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "lockstep", "--out",
+       dist.string(), "--domain", std::to_string(domain), "--agent-debug", "--stall-window", "30"},
+      tmp.path() / "launcher.log");
   const int st = procs.wait(l, 400);
   ASSERT_NE(st, -1) << "launcher timed out\n" << slurp(tmp.path() / "launcher.log");
   // 5 s do not complete the inspection: exit code 3 (incomplete).
@@ -122,7 +121,8 @@ void check_lockstep_run(const std::string& tag, const std::string& yaml, int dom
         if (j != i) others.push_back({j, pos(k - 1, j)});
       }
       const Vec3 self = pos(k - 1, i);
-      EXPECT_EQ(Vec3(std::stod(gx), std::stod(gy), std::stod(gz)), self) << "agent " << i << " step " << k;
+      EXPECT_EQ(Vec3(std::stod(gx), std::stod(gy), std::stod(gz)), self)
+          << "agent " << i << " step " << k;
       const VoronoiCell truth = voronoi_cell(world->config.region, self, i, others);
       EXPECT_NEAR(std::stod(vol), truth.polytope.volume(), 1e-9 * truth.polytope.volume())
           << "agent " << i << " step " << k;
@@ -148,12 +148,13 @@ void check_lockstep_run(const std::string& tag, const std::string& yaml, int dom
       if (line.rfind("bitset,", 0) != 0) continue;
       int sender = 0, recipient = 0;
       long long at = 0, sent = 0;
-      ASSERT_EQ(std::sscanf(line.c_str(), "bitset,%lld,%d,%lld,%d", &at, &sender, &sent, &recipient), 4);
+      ASSERT_EQ(
+          std::sscanf(line.c_str(), "bitset,%lld,%d,%lld,%d", &at, &sender, &sent, &recipient), 4);
       EXPECT_EQ(recipient, i) << line;
       const auto it = neighbours.find({sender, sent});
       ASSERT_NE(it, neighbours.end()) << line;
-      EXPECT_TRUE(it->second.count(i)) << "agent " << i << " got a bitset from non-neighbour " << sender
-                                       << " sent at step " << sent;
+      EXPECT_TRUE(it->second.count(i)) << "agent " << i << " got a bitset from non-neighbour "
+                                       << sender << " sent at step " << sent;
       ++bitsets;
     }
   }
@@ -171,7 +172,8 @@ void check_lockstep_run(const std::string& tag, const std::string& yaml, int dom
   ASSERT_EQ(rt["agents"].size(), static_cast<std::size_t>(n));
   EXPECT_EQ(rt["world_lost_writes"], 0);
   for (int i = 0; i < n; ++i) {
-    const AgentFigures f = agent_figures(dist / "logs" / ("agent-" + std::to_string(i) + ".stats.json"));
+    const AgentFigures f =
+        agent_figures(dist / "logs" / ("agent-" + std::to_string(i) + ".stats.json"));
     EXPECT_EQ(f.steps, ref.steps) << "agent " << i;
     EXPECT_EQ(f.unverified_steps, 0) << "agent " << i;
     EXPECT_EQ(f.ack_timeouts, 0) << "agent " << i;
@@ -189,13 +191,13 @@ void check_lockstep_run(const std::string& tag, const std::string& yaml, int dom
     changes += f.box_changes;
     refusals += f.write_refusals;
   }
-  std::printf("%s: %d agents, %lld steps, wall %.1f s; positions received per agent per step %.3f "
-              "(in process: %.3f delivered), box changes %lld, queries %lld, write refusals %lld\n",
-              tag.c_str(), n, static_cast<long long>(ref.steps), run.wall_s,
-              run.received_per_step(),
-              static_cast<double>(ref.positions_delivered) / static_cast<double>(n * ref.steps),
-              static_cast<long long>(changes), static_cast<long long>(queries),
-              static_cast<long long>(refusals));
+  std::printf(
+      "%s: %d agents, %lld steps, wall %.1f s; positions received per agent per step %.3f "
+      "(in process: %.3f delivered), box changes %lld, queries %lld, write refusals %lld\n",
+      tag.c_str(), n, static_cast<long long>(ref.steps), run.wall_s, run.received_per_step(),
+      static_cast<double>(ref.positions_delivered) / static_cast<double>(n * ref.steps),
+      static_cast<long long>(changes), static_cast<long long>(queries),
+      static_cast<long long>(refusals));
 }
 
 std::int64_t total_box_changes(const LockstepRun& run) {
@@ -238,15 +240,17 @@ TEST(Runtime, RealtimeRunCompletesTheInspection) {
   const int domain = test_domain(2);
   Processes procs;
   const fs::path out = tmp.path() / "rt";
-  const pid_t l = procs.start({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "realtime", "--rate", "2",
-                               "--out", out.string(), "--domain", std::to_string(domain)},
-                              tmp.path() / "launcher.log");
+  const pid_t l = procs.start(
+      {kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "realtime", "--rate",
+       "2", "--out", out.string(), "--domain", std::to_string(domain)},
+      tmp.path() / "launcher.log");
   const int st = procs.wait(l, 300);
   ASSERT_NE(st, -1) << "launcher timed out\n" << slurp(tmp.path() / "launcher.log");
   const nlohmann::json s = summary(out);
   ASSERT_FALSE(s.is_null()) << slurp(tmp.path() / "launcher.log");
   EXPECT_EQ(s["runner"], "distributed-realtime");
-  EXPECT_DOUBLE_EQ(s["completeness_percent"].get<double>(), 100.0) << slurp(tmp.path() / "launcher.log");
+  EXPECT_DOUBLE_EQ(s["completeness_percent"].get<double>(), 100.0)
+      << slurp(tmp.path() / "launcher.log");
   EXPECT_EQ(exit_code(st), 0) << slurp(tmp.path() / "launcher.log");
 }
 
@@ -256,9 +260,10 @@ TEST(Runtime, KillNineOfOneAgentTheOthersFinishAndTheLauncherReportsIt) {
   const int domain = test_domain(3);
   Processes procs;
   const fs::path out = tmp.path() / "k";
-  const pid_t l = procs.start({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "realtime", "--rate", "1.5",
-                               "--out", out.string(), "--domain", std::to_string(domain)},
-                              tmp.path() / "launcher.log");
+  const pid_t l = procs.start(
+      {kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "realtime", "--rate",
+       "1.5", "--out", out.string(), "--domain", std::to_string(domain)},
+      tmp.path() / "launcher.log");
   // Kill agent 2 once the mission runs (the launcher's progress line shows t > 3 s).
   pid_t victim = -1;
   for (int i = 0; i < 1500 && victim < 0; ++i) {
@@ -296,9 +301,10 @@ TEST(Runtime, SigintToTheLauncherLeavesNoChildProcess) {
   const fs::path cfg = tmp.write("paper.yaml", paper_yaml(300.0));
   const int domain = test_domain(4);
   Processes procs;
-  const pid_t l = procs.start({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--out", (tmp.path() / "o").string(),
-                               "--domain", std::to_string(domain), "--kill-timeout", "3"},
-                              tmp.path() / "launcher.log");
+  const pid_t l = procs.start(
+      {kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--out",
+       (tmp.path() / "o").string(), "--domain", std::to_string(domain), "--kill-timeout", "3"},
+      tmp.path() / "launcher.log");
   bool running = false;
   for (int i = 0; i < 1200 && !running; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -320,7 +326,8 @@ TEST(Runtime, BadConfigMakesEveryBinaryExitWithTheMessage) {
   Processes procs;
   const int domain = test_domain(5);
   const std::vector<std::vector<std::string>> cmds = {
-      {kLauncher, "run", cfg.string(), "--domain", std::to_string(domain), "--out", (tmp.path() / "o").string()},
+      {kLauncher, "run", cfg.string(), "--domain", std::to_string(domain), "--out",
+       (tmp.path() / "o").string()},
       {kWorld, "--config", cfg.string(), "--domain", std::to_string(domain)},
       {kAgent, "--config", cfg.string(), "--id", "0", "--domain", std::to_string(domain)}};
   for (std::size_t c = 0; c < cmds.size(); ++c) {
@@ -342,8 +349,9 @@ TEST(Runtime, AgentIdOutsideTheTeamIsRefused) {
                                           log),
                               60);
     EXPECT_EQ(exit_code(st), 2) << slurp(log);
-    EXPECT_NE(slurp(log).find(std::string("--id: value '") + id + "': expected an integer in [0, 4]"),
-              std::string::npos)
+    EXPECT_NE(
+        slurp(log).find(std::string("--id: value '") + id + "': expected an integer in [0, 4]"),
+        std::string::npos)
         << slurp(log);
   }
 }
@@ -354,14 +362,16 @@ TEST(Runtime, SecondAgentWithALiveIdIsRefused) {
   const int domain = test_domain(7);
   Processes procs;
   const std::string d = std::to_string(domain);
-  const pid_t first = procs.start({kAgent, "--config", cfg.string(), "--id", "1", "--domain", d,
-                                   "--startup-timeout", "60"},
-                                  tmp.path() / "first.log");
+  const pid_t first = procs.start(
+      {kAgent, "--config", cfg.string(), "--id", "1", "--domain", d, "--startup-timeout", "60"},
+      tmp.path() / "first.log");
   std::this_thread::sleep_for(std::chrono::seconds(3));  // the first one says hello
   const fs::path log = tmp.path() / "second.log";
-  const int st = procs.wait(procs.start({kAgent, "--config", cfg.string(), "--id", "1", "--domain", d}, log), 60);
+  const int st = procs.wait(
+      procs.start({kAgent, "--config", cfg.string(), "--id", "1", "--domain", d}, log), 60);
   EXPECT_EQ(exit_code(st), 4) << slurp(log);
-  EXPECT_NE(slurp(log).find("agent id 1 is already alive (pid " + std::to_string(first)), std::string::npos)
+  EXPECT_NE(slurp(log).find("agent id 1 is already alive (pid " + std::to_string(first)),
+            std::string::npos)
       << slurp(log);
   EXPECT_EQ(kill(first, 0), 0) << "the first agent must still run";
 }
@@ -372,9 +382,9 @@ TEST(Runtime, QuadrotorDynamicsRunKeepsTheTiltLimit) {
   const int domain = test_domain(8);
   Processes procs;
   const fs::path out = tmp.path() / "q";
-  const pid_t l = procs.start({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--out", out.string(), "--domain",
-                               std::to_string(domain), "--dynamics", "quadrotor",
-                               "--world-arg=--max-tilt-deg=30"},
+  const pid_t l = procs.start({kLauncher, "run", "--progress-interval", "0.2", cfg.string(),
+                               "--out", out.string(), "--domain", std::to_string(domain),
+                               "--dynamics", "quadrotor", "--world-arg=--max-tilt-deg=30"},
                               tmp.path() / "launcher.log");
   const int st = procs.wait(l, 300);
   ASSERT_NE(st, -1) << slurp(tmp.path() / "launcher.log");
@@ -401,7 +411,8 @@ TEST(Runtime, RefusedWriteIsRetriedCountedAndReported) {
   pq.entity_factory().autoenable_created_entities = false;
   dds::Publisher* pub = p.get()->create_publisher(pq);
   ASSERT_NE(pub, nullptr);
-  dds::DataWriter* w = pub->create_datawriter(p.topic(runtime::topic::kClock), dds::DATAWRITER_QOS_DEFAULT);
+  dds::DataWriter* w =
+      pub->create_datawriter(p.topic(runtime::topic::kClock), dds::DATAWRITER_QOS_DEFAULT);
   ASSERT_NE(w, nullptr);
   msgs::Clock c;
   c.step(7);
@@ -409,9 +420,9 @@ TEST(Runtime, RefusedWriteIsRetriedCountedAndReported) {
   const auto t0 = Clock::now();
   EXPECT_FALSE(runtime::write_sample(w, &c, "clock", std::chrono::duration<double>(0.05), refused));
   const double waited = std::chrono::duration<double>(Clock::now() - t0).count();
-  EXPECT_GE(refused, 2);        // retried, not given up at the first refusal
-  EXPECT_GE(waited, 0.05);      // for the whole timeout
-  EXPECT_LT(waited, 5.0);       // and not much longer (a loose bound: this is no timing test)
+  EXPECT_GE(refused, 2);    // retried, not given up at the first refusal
+  EXPECT_GE(waited, 0.05);  // for the whole timeout
+  EXPECT_LT(waited, 5.0);   // and not much longer (a loose bound: this is no timing test)
   ASSERT_EQ(w->enable(), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
   const std::int64_t before = refused;
   EXPECT_TRUE(runtime::write_sample(w, &c, "clock", std::chrono::duration<double>(1.0), refused));
@@ -446,7 +457,9 @@ TEST(Runtime, RunSendsNothingOnNonLoopbackInterfaces) {
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   auto tx = [&]() {
     const std::string f = (tmp.path() / "tx").string();
-    sh(in + "cat /sys/class/net/va/statistics/tx_packets /sys/class/net/vb/statistics/tx_packets > " + f);
+    sh(in +
+       "cat /sys/class/net/va/statistics/tx_packets /sys/class/net/vb/statistics/tx_packets > " +
+       f);
     std::stringstream s(slurp(f));
     long long a = 0, b = 0;
     s >> a >> b;
@@ -454,10 +467,11 @@ TEST(Runtime, RunSendsNothingOnNonLoopbackInterfaces) {
   };
   const long long before = tx();
   Processes procs;
-  const pid_t l = procs.start({"/usr/bin/env", "ip", "netns", "exec", ns, kLauncher, "run", "--progress-interval", "0.2",
-                               cfg.string(), "--out", (tmp.path() / "o").string(), "--domain",
-                               std::to_string(test_domain(9))},
-                              tmp.path() / "launcher.log");
+  const pid_t l =
+      procs.start({"/usr/bin/env", "ip", "netns", "exec", ns, kLauncher, "run",
+                   "--progress-interval", "0.2", cfg.string(), "--out", (tmp.path() / "o").string(),
+                   "--domain", std::to_string(test_domain(9))},
+                  tmp.path() / "launcher.log");
   const int st = procs.wait(l, 300);
   ASSERT_NE(st, -1) << slurp(tmp.path() / "launcher.log");
   EXPECT_EQ(exit_code(st), 3) << slurp(tmp.path() / "launcher.log");  // 1 s: incomplete
@@ -482,13 +496,15 @@ TEST(Runtime, MultihostProfileRunsAcrossTwoNetworkNamespaces) {
   if (geteuid() != 0 || !have_ip) GTEST_SKIP() << "needs root and iproute2";
   TempDir tmp("multihost");
   const fs::path cfg = tmp.write("paper.yaml", paper_yaml(1.0));
-  const std::string a = "uavmha" + std::to_string(getpid()), b = "uavmhb" + std::to_string(getpid());
+  const std::string a = "uavmha" + std::to_string(getpid()),
+                    b = "uavmhb" + std::to_string(getpid());
   auto sh = [](const std::string& c) { return std::system(c.c_str()); };
   if (sh("ip netns add " + a) != 0) GTEST_SKIP() << "cannot create a network namespace here";
   struct Cleanup {
     std::vector<std::string> ns;
     ~Cleanup() {
-      for (const auto& n : ns) (void)!std::system(("ip netns delete " + n + " 2>/dev/null").c_str());
+      for (const auto& n : ns)
+        (void)!std::system(("ip netns delete " + n + " 2>/dev/null").c_str());
     }
   } cleanup{{a, b}};
   ASSERT_EQ(sh("ip netns add " + b), 0);
@@ -508,16 +524,16 @@ TEST(Runtime, MultihostProfileRunsAcrossTwoNetworkNamespaces) {
   const std::string d = std::to_string(test_domain(10));
   Processes procs;
   const fs::path out = tmp.path() / "o";
-  const pid_t w = procs.start({"/usr/bin/env", "ip", "netns", "exec", a, kWorld, "--config", cfg.string(),
-                               "--domain", d, "--profile", "uavinspect_multihost", "--out", out.string(),
-                               "--startup-timeout", "60"},
-                              tmp.path() / "world.log");
+  const pid_t w = procs.start(
+      {"/usr/bin/env", "ip", "netns", "exec", a, kWorld, "--config", cfg.string(), "--domain", d,
+       "--profile", "uavinspect_multihost", "--out", out.string(), "--startup-timeout", "60"},
+      tmp.path() / "world.log");
   std::vector<pid_t> agents;
   for (int i = 0; i < 5; ++i) {
-    agents.push_back(procs.start({"/usr/bin/env", "ip", "netns", "exec", b, kAgent, "--config", cfg.string(),
-                                  "--domain", d, "--profile", "uavinspect_multihost", "--id",
-                                  std::to_string(i), "--startup-timeout", "60"},
-                                 tmp.path() / ("agent" + std::to_string(i) + ".log")));
+    agents.push_back(procs.start(
+        {"/usr/bin/env", "ip", "netns", "exec", b, kAgent, "--config", cfg.string(), "--domain", d,
+         "--profile", "uavinspect_multihost", "--id", std::to_string(i), "--startup-timeout", "60"},
+        tmp.path() / ("agent" + std::to_string(i) + ".log")));
   }
   const int st = procs.wait(w, 200);
   ASSERT_NE(st, -1) << slurp(tmp.path() / "world.log");

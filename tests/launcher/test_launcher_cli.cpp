@@ -189,7 +189,8 @@ TEST(LauncherCli, KeysInitIsIdempotentRefusesToOverwriteWithoutForceAndChecksIts
   const test::Outcome again = launcher("keys init " + test::q(dir) + " --agents 2");
   EXPECT_EQ(again.exit_code, 0) << again.output;
   EXPECT_NE(again.output.find("nothing to do"), std::string::npos) << again.output;
-  // A broken fleet (its CA certificate overwritten): refused, named, left as it was; --force makes a new one.
+  // A broken fleet (its CA certificate overwritten): refused, named, left as it was; --force makes
+  // a new one.
   test::write_file(dir / "ca.pem", "not a certificate\n");
   const test::Outcome refused = launcher("keys init " + test::q(dir) + " --agents 2");
   EXPECT_EQ(refused.exit_code, 2) << refused.output;

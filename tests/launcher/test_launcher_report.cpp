@@ -8,9 +8,14 @@ namespace uavinspect::launcher {
 namespace {
 
 nlohmann::json clean_agent(int id) {
-  return {{"id", id},          {"steps", 500},         {"lost_writes", 0},
-          {"ack_timeouts", 0}, {"query_timeouts", 0},  {"unverified_steps", 0},
-          {"certain_box_misses", 0}, {"write_refusals", 3}};
+  return {{"id", id},
+          {"steps", 500},
+          {"lost_writes", 0},
+          {"ack_timeouts", 0},
+          {"query_timeouts", 0},
+          {"unverified_steps", 0},
+          {"certain_box_misses", 0},
+          {"write_refusals", 3}};
 }
 
 nlohmann::json world() { return {{"mode", "lockstep"}, {"world_lost_writes", 0}}; }
@@ -27,8 +32,8 @@ TEST(LauncherReport, CleanAgentsMakeACompleteRunAndKeepTheWorldsFields) {
 }
 
 TEST(LauncherReport, EachLostMessageCounterBreaksItAndNamesTheAgent) {
-  for (const char* key :
-       {"lost_writes", "ack_timeouts", "query_timeouts", "unverified_steps", "certain_box_misses"}) {
+  for (const char* key : {"lost_writes", "ack_timeouts", "query_timeouts", "unverified_steps",
+                          "certain_box_misses"}) {
     nlohmann::json bad = clean_agent(1);
     bad[key] = 2;
     const nlohmann::json j = merge_agent_stats(world(), {clean_agent(0), bad});
@@ -80,8 +85,8 @@ TEST(LauncherReport, SamplesLostOnAnAgentsLinksOrTheCommandLinksBreakIt) {
 TEST(LauncherReport, DroppedSamplesAreCountedAndWarnedAboutWithoutBreakingCompleteness) {
   nlohmann::json w = world();
   w["sender_mismatches"] = 7;
-  w["sender_mismatch_detail"] = {{{"topic", "command"}, {"sender", 3}, {"partition", "uav-2"},
-                                  {"count", 7}}};
+  w["sender_mismatch_detail"] = {
+      {{"topic", "command"}, {"sender", 3}, {"partition", "uav-2"}, {"count", 7}}};
   nlohmann::json a = clean_agent(1);
   a["sender_mismatches"] = 0;
   a["plausibility_rejections"] = 5;

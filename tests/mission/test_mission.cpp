@@ -107,7 +107,8 @@ TEST(Mission, EveryCellEqualsTheCellFromAllPositionsAndBitsetsComeOnlyFromNeighb
       EXPECT_TRUE(outs[i].diag.radius_sufficient);
       for (const BitsetMsg& b : ins[i].bitsets) {
         // Sent at the previous step to that step's Voronoi neighbours.
-        EXPECT_TRUE(std::binary_search(prev_neighbours[i].begin(), prev_neighbours[i].end(), b.sender));
+        EXPECT_TRUE(
+            std::binary_search(prev_neighbours[i].begin(), prev_neighbours[i].end(), b.sender));
         ++bitsets;
       }
       ++checked;
@@ -146,10 +147,10 @@ TEST(Mission, ResultsDirectoryHasEveryFileAndTheSummaryFields) {
   info.wall_seconds = 1.5;
   write_results(dir, *world, r, info);
   const auto j = nlohmann::json::parse(slurp(dir / "summary.json"));
-  for (const char* key : {"completeness_percent", "mission_time_s", "stalled", "peak_u_mps2",
-                          "peak_v_mps", "min_surface_distance_m", "min_uav_separation_m",
-                          "path_length_m", "wall_time_s", "entered_object", "reachable_targets",
-                          "reachable_mission_time_s"}) {
+  for (const char* key :
+       {"completeness_percent", "mission_time_s", "stalled", "peak_u_mps2", "peak_v_mps",
+        "min_surface_distance_m", "min_uav_separation_m", "path_length_m", "wall_time_s",
+        "entered_object", "reachable_targets", "reachable_mission_time_s"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["path_length_m"].size(), 5U);

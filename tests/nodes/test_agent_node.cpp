@@ -58,7 +58,8 @@ struct BusFigures {
   std::int64_t box_changes = 0, queries = 0;
 };
 
-BusFigures check_bus_run(const std::shared_ptr<const Scenario>& world, int lag, double wall_per_step) {
+BusFigures check_bus_run(const std::shared_ptr<const Scenario>& world, int lag,
+                         double wall_per_step) {
   const int n = world->config.uav_count;
   const MissionResult r = run_mission(world, MissionOptions{});
   const InProcessRun run = run_bus(world, lag, wall_per_step);
@@ -84,7 +85,8 @@ std::string corridor_yaml(double time_limit) {
   return "region:\n  min: [0, 0, 0]\n  max: [1200, 80, 40]\nobject:\n  scale: 0.5\n"
          "  center_in_region: true\nuavs:\n  count: 6\n  start:\n    - [100, 40, 20]\n"
          "    - [250, 40, 20]\n    - [400, 40, 20]\n    - [800, 40, 20]\n    - [950, 40, 20]\n"
-         "    - [1100, 40, 20]\nsimulation:\n  time_limit: " + std::to_string(time_limit) + "\n";
+         "    - [1100, 40, 20]\nsimulation:\n  time_limit: " +
+         std::to_string(time_limit) + "\n";
 }
 
 TEST(AgentNode, LockstepBusRunIsBitIdenticalToRunMission) {
@@ -175,7 +177,8 @@ TEST(AgentNode, LockstepQueriesWhenTheRequestLeavesTheCertainBoxAndStepsOnTheRep
   const Box creation = a.box();
 
   std::vector<PositionMsg> peers;
-  for (int j = 1; j < n; ++j) peers.push_back({j, -1, 0.0, world->starts[static_cast<std::size_t>(j)]});
+  for (int j = 1; j < n; ++j)
+    peers.push_back({j, -1, 0.0, world->starts[static_cast<std::size_t>(j)]});
   for (const auto& m : peers) a.on_position(m);
 
   // Step 0: the request is all of Q, inside the creation box: no query.
@@ -311,7 +314,8 @@ TEST(AgentNode, AbandonedQueryStepsAndCountsAnUnverifiedStep) {
     for (int j = 1; j < n; ++j) {
       a.on_position({j, k - 1, t_prev, world->starts[static_cast<std::size_t>(j)]});
     }
-    const auto st = lockstep_state(*world, k, world->starts[0] + Vec3(static_cast<double>(k), 0, 0));
+    const auto st =
+        lockstep_state(*world, k, world->starts[0] + Vec3(static_cast<double>(k), 0, 0));
     auto r = a.step(st, 10.0 * static_cast<double>(k));
     if (k < 2) {
       ASSERT_TRUE(r.has_value()) << k;

@@ -7,8 +7,6 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Geometry>
-
 #include "uavinspect/object/object_model.hpp"
 
 namespace uavinspect::test {

@@ -3,7 +3,9 @@
 // queries are in test_surface_distance.cpp.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -13,19 +15,15 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
-#include <Eigen/Geometry>
-
 #include "mesh_fixtures.hpp"
 #include "uavinspect/object/object_model.hpp"
 
 namespace uavinspect {
 namespace {
 
-using ::testing::HasSubstr;
 using test::box_mesh;
 using test::tetrahedron;
+using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -50,8 +48,8 @@ class TempDirTest : public ::testing::Test {
 };
 
 std::string off_text(const SurfaceMesh& m) {
-  std::string s = "OFF\n" + std::to_string(m.vertices.size()) + " " +
-                  std::to_string(m.faces.size()) + " 0\n";
+  std::string s =
+      "OFF\n" + std::to_string(m.vertices.size()) + " " + std::to_string(m.faces.size()) + " 0\n";
   char buf[128];
   for (const Vec3& v : m.vertices) {
     std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g\n", v.x(), v.y(), v.z());
@@ -75,7 +73,8 @@ std::vector<Vec3> fibonacci_sphere(std::size_t n, double radius) {
   return p;
 }
 
-// For every facet centre c with normal n of a closed mesh: c + 1e-3 n is outside, c - 1e-3 n inside.
+// For every facet centre c with normal n of a closed mesh: c + 1e-3 n is outside, c - 1e-3 n
+// inside.
 void expect_outward_normals(const SurfaceMesh& mesh, const std::string& what) {
   const SurfaceDistance sd(mesh);
   const TargetSet t = make_targets(mesh);
@@ -124,8 +123,8 @@ TEST_F(MeshIo, SoupWithDuplicateVertexFlippedFaceDegenerateAndDuplicateFaceIsRep
   // Vertex 8 duplicates vertex 0; the faces after the first two that use 0 use 8 instead.
   std::string text = "OFF\n9 15 0\n";
   for (const Vec3& v : cube.vertices)
-    text += std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) +
-            "\n";
+    text +=
+        std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
   text += "0 0 0\n";
   int uses_of_zero = 0;
   for (std::size_t f = 0; f < cube.faces.size(); ++f) {
@@ -209,8 +208,8 @@ TEST_F(MeshIo, OpenMeshKeepsTheOrientationOfMostOfItsFaces) {
 TEST_F(MeshIo, PolygonSoupInMemoryIsRepairedLikeAFile) {
   const SurfaceMesh tet = tetrahedron();
   std::vector<std::vector<std::size_t>> polys;
-  for (const auto& f : tet.faces) polys.push_back({std::size_t(f[0]), std::size_t(f[2]),
-                                                   std::size_t(f[1])});  // all inward
+  for (const auto& f : tet.faces)
+    polys.push_back({std::size_t(f[0]), std::size_t(f[2]), std::size_t(f[1])});  // all inward
   MeshReport report;
   const SurfaceMesh mesh = mesh_from_polygon_soup(tet.vertices, polys, &report);
   EXPECT_TRUE(report.reoriented);
@@ -236,14 +235,15 @@ TEST_F(MeshIo, BadFilesGiveInputErrorNamingTheFile) {
   EXPECT_THAT(message(unknown), HasSubstr("unknown extension '.foo'"));
 
   const fs::path garbage = write("garbage.off", "this is not a mesh\nat all 1 2 3\n");
-  EXPECT_THAT(message(garbage), HasSubstr(garbage.string() + ": cannot read mesh: not a valid OFF"));
+  EXPECT_THAT(message(garbage),
+              HasSubstr(garbage.string() + ": cannot read mesh: not a valid OFF"));
 
   const fs::path empty = write("empty.obj", "");
   EXPECT_THAT(message(empty), HasSubstr(empty.string() + ": cannot read mesh: the file is empty"));
 
   const fs::path bad_index = write("bad_index.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\n");
   EXPECT_THAT(message(bad_index), HasSubstr(bad_index.string() + ": cannot read mesh: face 0 "
-                                                                  "refers to vertex 2"));
+                                                                 "refers to vertex 2"));
 
   const fs::path flat = write("flat.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n");
   EXPECT_THAT(message(flat), HasSubstr("no non-degenerate face"));
@@ -251,7 +251,8 @@ TEST_F(MeshIo, BadFilesGiveInputErrorNamingTheFile) {
   EXPECT_THAT(message(dir_), HasSubstr("unknown extension"));
   const fs::path dir_off = dir_ / "folder.off";
   fs::create_directories(dir_off);
-  EXPECT_THAT(message(dir_off), HasSubstr(dir_off.string() + ": cannot read mesh: it is a directory"));
+  EXPECT_THAT(message(dir_off),
+              HasSubstr(dir_off.string() + ": cannot read mesh: it is a directory"));
 
   try {
     save_mesh(dir_ / "mesh.xyz", tetrahedron());
@@ -308,9 +309,11 @@ TEST_F(PointCloud, BadFilesGiveInputErrorNamingTheFileAndLine) {
   const fs::path words = write("words.xyz", "1 2 three\n");
   EXPECT_THAT(message(words), HasSubstr("line 1"));
   const fs::path empty = write("empty.xyz", "# nothing\n");
-  EXPECT_THAT(message(empty), HasSubstr(empty.string() + ": cannot read point cloud: the file has no points"));
+  EXPECT_THAT(message(empty),
+              HasSubstr(empty.string() + ": cannot read point cloud: the file has no points"));
   const fs::path missing = dir_ / "missing.xyz";
-  EXPECT_THAT(message(missing), HasSubstr(missing.string() + ": cannot read point cloud: no such file"));
+  EXPECT_THAT(message(missing),
+              HasSubstr(missing.string() + ": cannot read point cloud: no such file"));
   const fs::path unknown = write("cloud.las", "1 2 3\n");
   EXPECT_THAT(message(unknown), HasSubstr("unknown extension '.las'"));
   const fs::path bad_ply = write("bad.ply", "ply\nformat ascii 1.0\nelement vertex 3\nend\n");

@@ -115,7 +115,8 @@ TEST(SurfaceDistanceTest, MeshWithAHoleUsesTheWindingNumberNotTheRayParity) {
   m.faces = kept;
   const SurfaceMesh tet = tetrahedron();
   const int base = static_cast<int>(m.vertices.size());
-  for (const Vec3& v : tet.vertices) m.vertices.push_back(v + Vec3(20, 20, -7.75));  // base at z = 0
+  for (const Vec3& v : tet.vertices)
+    m.vertices.push_back(v + Vec3(20, 20, -7.75));  // base at z = 0
   for (auto f : tet.faces) m.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
   ASSERT_EQ(inside_rule_of(m), InsideRule::kWindingNumber);
   const SurfaceDistance sd(m);
@@ -127,7 +128,8 @@ TEST(SurfaceDistanceTest, MeshWithAHoleUsesTheWindingNumberNotTheRayParity) {
   EXPECT_FALSE(sd.inside(below));
   // The centre: w = 1 - (hole seen from 0.5 m) / 4 pi = 5/6.
   const Vec3 centre(0.5, 0.5, 1.5);
-  EXPECT_NEAR(std::abs(sd.winding(centre)), 1.0 - square_seen_from(0.5) / (4 * std::numbers::pi), 1e-3);
+  EXPECT_NEAR(std::abs(sd.winding(centre)), 1.0 - square_seen_from(0.5) / (4 * std::numbers::pi),
+              1e-3);
   EXPECT_TRUE(sd.inside(centre));
   EXPECT_FALSE(sd.inside(Vec3(0.5, 0.5, 3.0)));  // above the lid
   EXPECT_FALSE(sd.inside(Vec3(3.0, 0.5, 1.5)));  // beside the box

@@ -36,7 +36,8 @@ TEST(ObstacleControl, WithZeroObstacleTermControlIsPD) {
 TEST(ObstacleControl, ZeroBeyondDoAndPointsAway) {
   const std::vector<Vec3> pts = {Vec3(0, 0, 0)};
   EXPECT_EQ(obstacle_control(Vec3(12.0001, 0, 0), pts, 1000.0, 12.0), Vec3::Zero());
-  EXPECT_EQ(obstacle_control(Vec3(0, 12.0, 0), pts, 1000.0, 12.0), Vec3::Zero());  // 1/d - 1/d_o = 0
+  EXPECT_EQ(obstacle_control(Vec3(0, 12.0, 0), pts, 1000.0, 12.0),
+            Vec3::Zero());  // 1/d - 1/d_o = 0
   for (const Vec3& p : {Vec3(3, 0, 0), Vec3(-1, 2, 5), Vec3(0, 0, -11.9)}) {
     const Vec3 u = obstacle_control(p, pts, 1000.0, 12.0);
     EXPECT_GT(u.dot(p), 0.0);

@@ -40,7 +40,8 @@ TEST(DoubleIntegrator, ClosedLoopPDConvergesToTheExactSolution) {
   const double kp = 0.32, kd = 0.86, T = 5.0;
   // Continuous solution of x'' + kd x' + kp x = 0, x(0) = 1, x'(0) = 0 (underdamped).
   const double wn = std::sqrt(kp), zeta = kd / (2 * wn), wd = wn * std::sqrt(1 - zeta * zeta);
-  const double exact = std::exp(-zeta * wn * T) * (std::cos(wd * T) + zeta * wn / wd * std::sin(wd * T));
+  const double exact =
+      std::exp(-zeta * wn * T) * (std::cos(wd * T) + zeta * wn / wd * std::sin(wd * T));
   double prev_err = 0.0;
   for (double dt : {0.01, 0.005, 0.0025}) {
     KinematicState s{Vec3(1, 0, 0), Vec3::Zero()};

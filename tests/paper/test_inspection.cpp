@@ -27,7 +27,8 @@ TEST(InspectionRule, ThresholdsSeparateTheTwoReadings) {
   for (double d : {4.4, 4.5, 9.99, 10.01}) {
     const Vec3 p(d, 0, 0);
     InspectionBits half(1), radius(1);
-    inspect_segment(q, p, p, inspection_distance(InspectionRule::kPaperHalfSquare, 10), half, nullptr);
+    inspect_segment(q, p, p, inspection_distance(InspectionRule::kPaperHalfSquare, 10), half,
+                    nullptr);
     inspect_segment(q, p, p, inspection_distance(InspectionRule::kRadius, 10), radius, nullptr);
     EXPECT_EQ(half.inspected(0), d <= std::sqrt(20.0)) << d;
     EXPECT_EQ(radius.inspected(0), d <= 10.0) << d;
@@ -54,12 +55,12 @@ TEST(InspectionSegment, CatchesATargetThatPointChecksMiss) {
 
 TEST(InspectionSegment, FirstContactEdgeCases) {
   const Vec3 q(0, 0, 0);
-  EXPECT_EQ(first_contact(Vec3(1, 0, 0), Vec3(5, 0, 0), q, 2.0), 0.0);    // starts inside
-  EXPECT_LT(first_contact(Vec3(3, 0, 0), Vec3(9, 0, 0), q, 2.0), 0.0);    // moves away
-  EXPECT_LT(first_contact(Vec3(3, 0, 0), Vec3(3, 0, 0), q, 2.0), 0.0);    // still, outside
-  EXPECT_LT(first_contact(Vec3(-5, 3, 0), Vec3(5, 3, 0), q, 2.0), 0.0);   // passes 3 m away
+  EXPECT_EQ(first_contact(Vec3(1, 0, 0), Vec3(5, 0, 0), q, 2.0), 0.0);           // starts inside
+  EXPECT_LT(first_contact(Vec3(3, 0, 0), Vec3(9, 0, 0), q, 2.0), 0.0);           // moves away
+  EXPECT_LT(first_contact(Vec3(3, 0, 0), Vec3(3, 0, 0), q, 2.0), 0.0);           // still, outside
+  EXPECT_LT(first_contact(Vec3(-5, 3, 0), Vec3(5, 3, 0), q, 2.0), 0.0);          // passes 3 m away
   EXPECT_NEAR(first_contact(Vec3(6, 0, 0), Vec3(2, 0, 0), q, 2.0), 1.0, 1e-15);  // touches at end
-  EXPECT_LT(first_contact(Vec3(6, 0, 0), Vec3(3, 0, 0), q, 2.0), 0.0);    // stops short
+  EXPECT_LT(first_contact(Vec3(6, 0, 0), Vec3(3, 0, 0), q, 2.0), 0.0);           // stops short
 }
 
 TEST(InspectionBits, MergeIsCommutativeAssociativeIdempotent) {
@@ -81,7 +82,8 @@ TEST(InspectionBits, MergeIsCommutativeAssociativeIdempotent) {
     EXPECT_EQ(aa.merge(a), 0U);
     EXPECT_EQ(aa, a);
     // Union semantics: inspected by either.
-    for (std::size_t l = 0; l < n; ++l) EXPECT_EQ(ab.inspected(l), a.inspected(l) || b.inspected(l));
+    for (std::size_t l = 0; l < n; ++l)
+      EXPECT_EQ(ab.inspected(l), a.inspected(l) || b.inspected(l));
   }
 }
 

@@ -41,7 +41,7 @@ TEST(Quadrotor, Eq5ThrustVectorIsParallelToUPlusG) {
   const Vec3 want = (u + Vec3(0, 0, p.gravity)).normalized();
   EXPECT_LT(thrust_dir.cross(want).norm(), 1e-14);
   const double F = p.mass * a / (std::cos(ta.roll_d) * std::cos(ta.pitch_d));  // eq. (5) at R_d
-  const Vec3 vdot = Vec3(0, 0, -p.gravity) + F / p.mass * thrust_dir;      // eq. (2)
+  const Vec3 vdot = Vec3(0, 0, -p.gravity) + F / p.mass * thrust_dir;          // eq. (2)
   EXPECT_LT((vdot - u).norm(), 1e-12);
 }
 

@@ -1,5 +1,6 @@
-// The complete law (docs/algorithm.md, "The complete law") and the baselines over whole missions. Missions run at dt = 0.05 s to keep the suite short; the law
-// itself is written for any dt (the safety terms scale with it).
+// The complete law (docs/algorithm.md, "The complete law") and the baselines over whole missions.
+// Missions run at dt = 0.05 s to keep the suite short; the law itself is written for any dt (the
+// safety terms scale with it).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,9 +10,9 @@
 #include <numeric>
 
 #include "test_support.hpp"
-#include "uavinspect/planning/complete_law.hpp"
-#include "uavinspect/paper/control.hpp"
 #include "uavinspect/mission/mission.hpp"
+#include "uavinspect/paper/control.hpp"
+#include "uavinspect/planning/complete_law.hpp"
 #include "uavinspect/planning/tour.hpp"
 
 namespace uavinspect {
@@ -84,7 +85,8 @@ ScenarioConfig tiny_cube(LawVariant law) {
     std::ofstream o(off);
     o << "OFF\n8 10 0\n";
     for (int k = 0; k < 8; ++k)
-      o << 20 + 20 * (k & 1) << ' ' << 20 + 20 * ((k >> 1) & 1) << ' ' << 20 * ((k >> 2) & 1) << '\n';
+      o << 20 + 20 * (k & 1) << ' ' << 20 + 20 * ((k >> 1) & 1) << ' ' << 20 * ((k >> 2) & 1)
+        << '\n';
     // Outward (counter-clockwise seen from outside) faces of the cube with vertex k = (x, y, z)
     // bits (1, 2, 4).
     const int f[10][3] = {{4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4}, {2, 6, 3},
@@ -133,7 +135,8 @@ ScenarioConfig slot_world(LawVariant law) {
     o << "OFF\n16 24 0\n";
     for (const double y0 : {20.0, 39.0})
       for (int k = 0; k < 8; ++k)
-        o << 20 + 20 * (k & 1) << ' ' << y0 + 10 * ((k >> 1) & 1) << ' ' << 20 * ((k >> 2) & 1) << '\n';
+        o << 20 + 20 * (k & 1) << ' ' << y0 + 10 * ((k >> 1) & 1) << ' ' << 20 * ((k >> 2) & 1)
+          << '\n';
     const int f[12][3] = {{4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4}, {2, 6, 3}, {3, 6, 7},
                           {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}, {0, 2, 1}, {1, 2, 3}};
     for (const int b : {0, 8})

@@ -35,15 +35,18 @@ TEST(RoutingGraph, EveryEdgeKeepsItsClearanceAndViewpointsAreWithinReach) {
       const double need = std::min(g.node_clearance(static_cast<int>(v)), g.node_clearance(w));
       const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.25)));
       double worst = 1e300;
-      for (int k = 0; k <= n; ++k) worst = std::min(worst, world->surface->distance(a + (b - a) * (double(k) / n)));
+      for (int k = 0; k <= n; ++k)
+        worst = std::min(worst, world->surface->distance(a + (b - a) * (double(k) / n)));
       // Narrow edges keep min_clearance, the others the node clearance.
       EXPECT_GE(worst, std::min(need, g.options().min_clearance) - 0.06) << v << "-" << w;
     }
   }
   EXPECT_EQ(edges, g.edge_count());
   for (std::size_t l = 0; l < g.target_count(); ++l) {
-    EXPECT_LE((g.viewpoint(l) - world->projected[l]).norm(), g.options().viewpoint_reach_max + 1e-9);
-    EXPECT_GE(world->surface->distance(g.viewpoint(l)), g.node_clearance(static_cast<int>(l)) - 1e-9);
+    EXPECT_LE((g.viewpoint(l) - world->projected[l]).norm(),
+              g.options().viewpoint_reach_max + 1e-9);
+    EXPECT_GE(world->surface->distance(g.viewpoint(l)),
+              g.node_clearance(static_cast<int>(l)) - 1e-9);
   }
 }
 

@@ -61,7 +61,8 @@ PngInfo read_png(const fs::path& f) {
   PngInfo info;
   const std::string s = test::read_file(f);
   static const std::string kSignature{'\x89', 'P', 'N', 'G', '\r', '\n', '\x1a', '\n'};
-  static const std::string kIend{'\0', '\0', '\0', '\0', 'I', 'E', 'N', 'D', '\xae', 'B', '`', '\x82'};
+  static const std::string kIend{'\0', '\0', '\0',   '\0', 'I', 'E',
+                                 'N',  'D',  '\xae', 'B',  '`', '\x82'};
   if (s.size() < 8 + 25 + 12) {
     info.error = "only " + std::to_string(s.size()) + " bytes";
   } else if (s.compare(0, 8, kSignature) != 0) {
@@ -85,10 +86,15 @@ std::size_t data_lines(const fs::path& f) {
   return n;
 }
 
-const std::vector<std::string> kFigures{
-    "fig3_voronoi_t0",  "fig4a_targets_projections", "fig4b_trajectories",
-    "fig4c_facets_at_T", "fig4d_trajectories_views",  "fig4e_facet_times",
-    "fig4f_inputs",     "fig5_cost",                 "fig6_completeness"};
+const std::vector<std::string> kFigures{"fig3_voronoi_t0",
+                                        "fig4a_targets_projections",
+                                        "fig4b_trajectories",
+                                        "fig4c_facets_at_T",
+                                        "fig4d_trajectories_views",
+                                        "fig4e_facet_times",
+                                        "fig4f_inputs",
+                                        "fig5_cost",
+                                        "fig6_completeness"};
 
 TEST(Plot, WritesEveryFigureAsAValidPngWithItsScriptAndOverlaysSeveralRuns) {
   const fs::path five = make_run("five", 4.0);
@@ -113,7 +119,8 @@ TEST(Plot, WritesEveryFigureAsAValidPngWithItsScriptAndOverlaysSeveralRuns) {
   // Several runs: Figs. 5 and 6 overlay them; each run's Figs. 3-4 go to its own folder.
   const fs::path cmp = kRoot / "figures-compare";
   fs::remove_all(cmp);
-  const Outcome two = plot(test::q(three) + " " + test::q(five) + " --out " + test::q(cmp) + " --label '3 UAVs' '5 UAVs'");
+  const Outcome two = plot(test::q(three) + " " + test::q(five) + " --out " + test::q(cmp) +
+                           " --label '3 UAVs' '5 UAVs'");
   ASSERT_EQ(two.exit_code, 0) << two.output;
   for (const char* f : {"fig5_cost", "fig6_completeness"}) {
     EXPECT_EQ(read_png(cmp / (std::string(f) + ".png")).error, "") << f;
@@ -160,12 +167,13 @@ TEST(Plot, FacetsAtTimeTAndFacetTimesFollowFacetsCsv) {
   fs::remove_all(out);
   const Outcome o = plot(test::q(dir) + " --out " + test::q(out) + " --time 3.05");
   ASSERT_EQ(o.exit_code, 0) << o.output;
-  EXPECT_EQ(data_lines(out / "fig4c_facets_at_T_inspected.dat"), 16U * 3);    // 3 vertices each
+  EXPECT_EQ(data_lines(out / "fig4c_facets_at_T_inspected.dat"), 16U * 3);  // 3 vertices each
   EXPECT_EQ(data_lines(out / "fig4c_facets_at_T_uninspected.dat"), 64U * 3);
-  EXPECT_EQ(data_lines(out / "fig4e_facet_times_timed.dat"), 40U * 4);        // 2x2 pm3d grid each
+  EXPECT_EQ(data_lines(out / "fig4e_facet_times_timed.dat"), 40U * 4);  // 2x2 pm3d grid each
   EXPECT_EQ(data_lines(out / "fig4e_facet_times_never.dat"), 40U * 3);
   // The colour scale runs to the last inspection, facet 78 at 7.8 s.
-  EXPECT_NE(test::read_file(out / "fig4e_facet_times.gp").find("set cbrange [0:7.8]"), std::string::npos);
+  EXPECT_NE(test::read_file(out / "fig4e_facet_times.gp").find("set cbrange [0:7.8]"),
+            std::string::npos);
   EXPECT_EQ(read_png(out / "fig4e_facet_times.png").error, "");
 }
 
@@ -173,7 +181,8 @@ TEST(Plot, FacetsAtTimeTAndFacetTimesFollowFacetsCsv) {
 void expect_error(const std::string& args, const std::vector<std::string>& parts) {
   const Outcome o = plot(args);
   EXPECT_EQ(o.exit_code, 2) << o.output;
-  for (const std::string& p : parts) EXPECT_NE(o.output.find(p), std::string::npos) << "'" << p << "' not in: " << o.output;
+  for (const std::string& p : parts)
+    EXPECT_NE(o.output.find(p), std::string::npos) << "'" << p << "' not in: " << o.output;
 }
 
 TEST(Plot, MissingDirectoryOrFileIsAClearError) {
@@ -216,7 +225,8 @@ TEST(Plot, CorruptResultsAreClearErrorsNamingTheFile) {
   std::string text_in_number = ts;
   text_in_number.replace(row2, 1, "x");
   corrupt("timeseries.csv", text_in_number, {"line 3, column t: value 'x", "expected a number"});
-  corrupt("summary.json", "{ this is not json", {"expected the run summary (a JSON object) as valid JSON"});
+  corrupt("summary.json", "{ this is not json",
+          {"expected the run summary (a JSON object) as valid JSON"});
   corrupt("summary.json", "{\"law\": \"complete\"}\n", {"key 'uav_count': missing"});
   std::string summary = test::read_file(good / "summary.json");
   summary.replace(summary.find("\"uav_count\": 5"), 14, "\"uav_count\": 0");
@@ -227,7 +237,8 @@ TEST(Plot, CorruptResultsAreClearErrorsNamingTheFile) {
   // The last field of the first row (the reachable flag) made 2.
   std::string bad_flag = targets;
   const std::size_t row1_end = bad_flag.find('\n', bad_flag.find('\n') + 1);
-  bad_flag.replace(bad_flag.rfind(',', row1_end) + 1, row1_end - bad_flag.rfind(',', row1_end) - 1, "2");
+  bad_flag.replace(bad_flag.rfind(',', row1_end) + 1, row1_end - bad_flag.rfind(',', row1_end) - 1,
+                   "2");
   corrupt("targets.csv", bad_flag,
           {"line 2, column reachable: value '2'", "1 (reachable), 0 (not) or -1 (not known)"});
   corrupt("cells_t0.json", "[]\n", {"expected the 5 Voronoi cells at t = 0"});
@@ -239,7 +250,8 @@ TEST(Plot, BadCommandLineIsAClearError) {
   expect_error(test::q(dir) + " " + test::q(dir) + " --label only-one",
                {"--label", "expected one label per results directory (2 given, 1 labels)"});
   // A gnuplot that cannot run is reported (exit code 1), not silently skipped.
-  const Outcome o = plot(test::q(dir) + " --out " + test::q(kRoot / "out-nognuplot") + " --gnuplot /nonexistent/gnuplot");
+  const Outcome o = plot(test::q(dir) + " --out " + test::q(kRoot / "out-nognuplot") +
+                         " --gnuplot /nonexistent/gnuplot");
   EXPECT_EQ(o.exit_code, 1) << o.output;
   EXPECT_NE(o.output.find("cannot execute gnuplot"), std::string::npos) << o.output;
 }

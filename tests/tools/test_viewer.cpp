@@ -140,12 +140,14 @@ TEST(Viewer, BadInputIsOneLineNamingTheFileAndExitCode2) {
   json cells = json::parse(test::read_file(short_run().dir / "cells_series.json"));
   cells["frames"][2]["cells"][1]["f"][0][1] = 999;
   const fs::path bad_face = broken("bad-face", "cells_series.json", cells.dump());
-  expect_error(test::q(bad_face), {"cells_series.json: key 'frames[2].cells[1].f[0][1]': value '999': "
-                             "expected an integer in [0, "});
+  expect_error(test::q(bad_face),
+               {"cells_series.json: key 'frames[2].cells[1].f[0][1]': value '999': "
+                "expected an integer in [0, "});
   cells = json::parse(test::read_file(short_run().dir / "cells_series.json"));
   cells["frames"][0]["cells"].erase(4);
   const fs::path four = broken("four-cells", "cells_series.json", cells.dump());
-  expect_error(test::q(four), {"key 'frames[0].cells'", "expected 5 cells (summary.json uav_count)"});
+  expect_error(test::q(four),
+               {"key 'frames[0].cells'", "expected 5 cells (summary.json uav_count)"});
   const fs::path bad_ts = broken("bad-ts", "timeseries.csv", "t,completeness\n");
   expect_error(test::q(bad_ts), {"timeseries.csv: line 1 (header)"});
   expect_error(

@@ -49,7 +49,7 @@ fs::path make_short_run() {
   const fs::path config = kRoot / "paper-5-short.yaml";
   test::write_file(config, "simulation: {dt: 0.05, time_limit: 6.0}\n");
   const test::Outcome o = test::run_command(std::string("'") + UAVINSPECT_SIM_EXE + "' " +
-                                                  test::q(config) + " --out " + test::q(dir));
+                                            test::q(config) + " --out " + test::q(dir));
   // 3: the run ended incomplete, as a 6 s run does.
   EXPECT_TRUE(o.exit_code == 0 || o.exit_code == 3) << o.output;
   return dir;
@@ -260,7 +260,7 @@ TEST(ViewerBrowser, ShortRunLoadsWithoutErrorsShowsTheRunAndPlays) {
   const fs::path page = kRoot / (r.name + ".html");
   fs::create_directories(kRoot);
   const test::Outcome made = test::run_command(std::string("'") + UAVINSPECT_VIEW_EXE + "' " +
-                                                     test::q(r.dir) + " --out " + test::q(page));
+                                               test::q(r.dir) + " --out " + test::q(page));
   ASSERT_EQ(made.exit_code, 0) << made.output;
   r.summary = json::parse(test::read_file(r.dir / "summary.json"));
   r.cells = json::parse(test::read_file(r.dir / "cells_series.json"));

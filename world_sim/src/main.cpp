@@ -21,32 +21,44 @@ int main(int argc, char** argv) {
   app.add_option("--agents", o.agents, "override uavs.count (the first N start positions)")
       ->check(process::integer_in(1, kMaxUavs));
   app.add_option("--mode", mode, "clock: lockstep (deterministic) or realtime")
-      ->capture_default_str()->check(CLI::IsMember({"lockstep", "realtime"}));
-  app.add_option("--rate", o.rate, "real time: simulated seconds per wall second")->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--rate", o.rate, "real time: simulated seconds per wall second")
+      ->capture_default_str();
   app.add_option("--out", out, "results directory")->capture_default_str();
-  app.add_option("--step-timeout", o.step_timeout, "lock-step: an agent silent this long is dead [s]")
-      ->capture_default_str()->check(uavinspect::process::positive_number());
+  app.add_option("--step-timeout", o.step_timeout,
+                 "lock-step: an agent silent this long is dead [s]")
+      ->capture_default_str()
+      ->check(uavinspect::process::positive_number());
   app.add_option("--heartbeat-timeout", o.heartbeat_timeout,
                  "an agent whose control loop sent no heartbeat for this long is dead [s]")
-      ->capture_default_str()->check(uavinspect::process::positive_number());
+      ->capture_default_str()
+      ->check(uavinspect::process::positive_number());
   app.add_option("--startup-timeout", o.startup_timeout, "wait this long for the agents [s]")
-      ->capture_default_str()->check(uavinspect::process::positive_number());
-  app.add_option("--stall-window", o.world.mission.stall_window,
-                 "stop when nothing new was inspected for this long and every UAV is slow [s]; 0 = never")
-      ->capture_default_str()->check(uavinspect::process::non_negative_number());
+      ->capture_default_str()
+      ->check(uavinspect::process::positive_number());
+  app.add_option(
+         "--stall-window", o.world.mission.stall_window,
+         "stop when nothing new was inspected for this long and every UAV is slow [s]; 0 = never")
+      ->capture_default_str()
+      ->check(uavinspect::process::non_negative_number());
   app.add_option("--flush-period", o.flush_period,
                  "write the results directory every this many wall seconds while running; 0 = only "
                  "at the end")
       ->capture_default_str()
       ->check(uavinspect::process::non_negative_number());
   app.add_option("--dynamics", dynamics, "double-integrator (eq. 6) or quadrotor (eqs. 1-5)")
-      ->capture_default_str()->check(CLI::IsMember({"double-integrator", "quadrotor"}));
+      ->capture_default_str()
+      ->check(CLI::IsMember({"double-integrator", "quadrotor"}));
   app.add_option("--mass", o.world.quadrotor.mass, "quadrotor mass [kg]")->capture_default_str();
-  app.add_option("--thrust-max", o.world.quadrotor.thrust_max, "quadrotor thrust limit [N]")->capture_default_str();
-  app.add_option("--thrust-min", o.world.quadrotor.thrust_min, "quadrotor minimum thrust [N]")->capture_default_str();
+  app.add_option("--thrust-max", o.world.quadrotor.thrust_max, "quadrotor thrust limit [N]")
+      ->capture_default_str();
+  app.add_option("--thrust-min", o.world.quadrotor.thrust_min, "quadrotor minimum thrust [N]")
+      ->capture_default_str();
   app.add_option("--max-tilt-deg", tilt_deg, "quadrotor tilt limit [deg]")->capture_default_str();
   app.add_option("--attitude-frequency", o.world.quadrotor.attitude_frequency,
-                 "attitude loop natural frequency [rad/s]")->capture_default_str();
+                 "attitude loop natural frequency [rad/s]")
+      ->capture_default_str();
   std::string clamp = "auto";
   app.add_option("--clamp", clamp,
                  "clamp every command to a_max: auto (for the laws that respect the limits), on, "

@@ -58,7 +58,7 @@ void AgentDriver::take(runtime::AgentInbox& in) {
   for (runtime::StateMsg& s : in.states) {
     if (s.uav != id_) continue;
     state_in_.on(s.seq, counters_.states);
-    if (!node_.plausibility().accept_state(s)) continue;  // counted there
+    if (!node_.plausibility().accept_state(s)) continue;            // counted there
     if (s.mode == runtime::ClockMode::kRealtime) pending_.clear();  // the newest only
     pending_.push_back(std::move(s));
   }

@@ -13,7 +13,8 @@ Box filter_box(const PositionFilter& f) {
 }
 
 bool box_contains(const Box& outer, const Box& inner) {
-  return (inner.lo.array() >= outer.lo.array()).all() && (inner.hi.array() <= outer.hi.array()).all();
+  return (inner.lo.array() >= outer.lo.array()).all() &&
+         (inner.hi.array() <= outer.hi.array()).all();
 }
 
 namespace {
@@ -156,8 +157,8 @@ std::size_t AgentNode::settled_index(std::int64_t k) const {
   std::size_t s = 0;
   for (std::size_t i = 0; i < box_history_.size(); ++i) {
     const BoxEntry& e = box_history_[i];
-    if (e.set_at == kCreation ||
-        (e.set_at <= k - 1 - policy_.settle_steps && e.stamp + policy_.settle_wall_s <= written_after)) {
+    if (e.set_at == kCreation || (e.set_at <= k - 1 - policy_.settle_steps &&
+                                  e.stamp + policy_.settle_wall_s <= written_after)) {
       s = i;
     }
   }

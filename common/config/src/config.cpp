@@ -457,8 +457,8 @@ class Parser {
     if (c.time_limit / c.dt > kMaxSteps) {
       fail(source_, s.path("time_limit"), fmt(c.time_limit),
            "a number <= " + fmt(kMaxSteps * c.dt) + " (at most " +
-               std::to_string(static_cast<long long>(kMaxSteps)) + " steps of simulation.dt = " +
-               fmt(c.dt) + ")");
+               std::to_string(static_cast<long long>(kMaxSteps)) +
+               " steps of simulation.dt = " + fmt(c.dt) + ")");
     }
   }
 

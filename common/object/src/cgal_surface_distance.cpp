@@ -5,6 +5,7 @@
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -13,8 +14,6 @@
 #include <optional>
 #include <sstream>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "uavinspect/object/object_model.hpp"
 #include "uavinspect/object/winding_tree.hpp"
@@ -35,10 +34,10 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 // through an edge or vertex, or parallel to a vertical face, a measure-zero event; if a ray still
 // comes too close to an edge the next one is tried.
 constexpr std::array<std::array<double, 2>, 5> kTilts{{{1.4142135623e-3, 1.7320508075e-3},
-                                                        {-2.2360679775e-3, 0.8774964387e-3},
-                                                        {0.6457513110e-3, -2.6457513110e-3},
-                                                        {-1.1180339887e-3, -1.3228756555e-3},
-                                                        {3.1622776601e-3, 0.3316624790e-3}}};
+                                                       {-2.2360679775e-3, 0.8774964387e-3},
+                                                       {0.6457513110e-3, -2.6457513110e-3},
+                                                       {-1.1180339887e-3, -1.3228756555e-3},
+                                                       {3.1622776601e-3, 0.3316624790e-3}}};
 
 enum class Hit { kMiss, kHit, kAmbiguous };
 
@@ -119,9 +118,7 @@ Vec3 SurfaceDistance::closest_point(const Vec3& x) const {
 
 InsideRule SurfaceDistance::rule() const { return impl_->rule; }
 
-double SurfaceDistance::winding(const Vec3& x) const {
-  return impl_->winding->winding(x);
-}
+double SurfaceDistance::winding(const Vec3& x) const { return impl_->winding->winding(x); }
 
 bool SurfaceDistance::segment_meets(const Vec3& a, const Vec3& b) const {
   return impl_->tree.do_intersect(

@@ -2,15 +2,14 @@
 // stand-in structure, the target set Q_T = Q_c U Q_kappa with outward normals, and the outward
 // projection of the targets (Section V-B, Fig. 2). CGAL-based I/O, reconstruction and distance
 // queries live in cgal_mesh_io.cpp, cgal_reconstruction.cpp and cgal_surface_distance.cpp.
+#include "uavinspect/object/object_model.hpp"
+
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cstddef>
 #include <sstream>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Geometry>
-
-#include "uavinspect/object/object_model.hpp"
 
 namespace uavinspect {
 
@@ -159,10 +158,10 @@ SurfaceMesh make_paper_standin(const Box& region) {
   for (int k = 0; k < nring; ++k) {
     const int kn = (k + 1) % nring;
     const int g0 = k, g1 = kn;
-    const int r0 = roof(ring[static_cast<std::size_t>(k)].first,
-                        ring[static_cast<std::size_t>(k)].second);
-    const int r1 = roof(ring[static_cast<std::size_t>(kn)].first,
-                        ring[static_cast<std::size_t>(kn)].second);
+    const int r0 =
+        roof(ring[static_cast<std::size_t>(k)].first, ring[static_cast<std::size_t>(k)].second);
+    const int r1 =
+        roof(ring[static_cast<std::size_t>(kn)].first, ring[static_cast<std::size_t>(kn)].second);
     mesh.faces.push_back({g0, g1, r1});
     mesh.faces.push_back({g0, r1, r0});
   }
@@ -239,8 +238,8 @@ TargetSet make_targets(const SurfaceMesh& mesh) {
 std::vector<Vec3> project_targets(const TargetSet& targets, double offset) {
   if (targets.normals.size() != targets.points.size()) {
     std::ostringstream msg;
-    msg << "project_targets: " << targets.points.size() << " targets but "
-        << targets.normals.size() << " normals; expected one normal per target";
+    msg << "project_targets: " << targets.points.size() << " targets but " << targets.normals.size()
+        << " normals; expected one normal per target";
     throw InputError(msg.str());
   }
   std::vector<Vec3> out;

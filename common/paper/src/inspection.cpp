@@ -42,8 +42,8 @@ InspectionBits InspectionBits::from_words(std::size_t targets,
   InspectionBits b(targets);
   if (words.size() != b.words_.size()) {
     throw std::invalid_argument("inspection bitset: expected " + std::to_string(b.words_.size()) +
-                                " 64-bit words for " + std::to_string(targets) +
-                                " targets, got " + std::to_string(words.size()));
+                                " 64-bit words for " + std::to_string(targets) + " targets, got " +
+                                std::to_string(words.size()));
   }
   for (std::size_t k = 0; k < words.size(); ++k) b.words_[k] = words[k];
   const std::size_t tail = targets & 63;

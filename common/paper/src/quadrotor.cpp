@@ -87,11 +87,11 @@ ThrustAttitude feedback_linearisation(const Vec3& u, const Mat3& R, const Quadro
     a.y() *= s;
     out.tilt_limited = true;
   }
-  out.roll_d = std::atan(-a.y() / a.z());                        // eq. (5)
+  out.roll_d = std::atan(-a.y() / a.z());                         // eq. (5)
   out.pitch_d = std::atan(a.x() * std::cos(out.roll_d) / a.z());  // eq. (5)
   // c_theta c_phi of the current attitude = R(2,2) (eq. (4)); bounded away from 0.
   const double c = std::max(R(2, 2), std::cos(p.max_tilt) * 0.5);
-  const double thrust = p.mass * a.z() / c;                        // eq. (5)
+  const double thrust = p.mass * a.z() / c;  // eq. (5)
   out.thrust = std::clamp(thrust, p.thrust_min, p.thrust_max);
   out.thrust_limited = out.thrust != thrust;
   return out;

@@ -1,5 +1,5 @@
-// Centralised offline tour baseline (docs/algorithm.md, "Baselines"): route-first cluster-second with a
-// min-max local search. See tour.hpp.
+// Centralised offline tour baseline (docs/algorithm.md, "Baselines"): route-first cluster-second
+// with a min-max local search. See tour.hpp.
 #include "uavinspect/planning/tour.hpp"
 
 #include <algorithm>

@@ -1,12 +1,11 @@
 // The safety filter's QP and limits (velocity_filter.hpp; docs/algorithm.md, "The complete law").
 #include "uavinspect/planning/velocity_filter.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Dense>
 
 namespace uavinspect {
 namespace {
@@ -15,8 +14,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Solves the equality-constrained projection v = desired + A^T lambda, A v = b for the rows in
 /// `rows` (1 to 3). Returns false when the normals are (nearly) dependent.
-bool solve_active(const Vec3& desired, std::span<const VelocityConstraint> cs,
-                  const int* rows, int m, Vec3& v) {
+bool solve_active(const Vec3& desired, std::span<const VelocityConstraint> cs, const int* rows,
+                  int m, Vec3& v) {
   const auto& c0 = cs[static_cast<std::size_t>(rows[0])];
   if (m == 1) {
     v = desired + (c0.bound - c0.normal.dot(desired)) * c0.normal;
@@ -103,10 +102,11 @@ Vec3 project_velocity(const Vec3& desired, std::span<const VelocityConstraint> c
                       double v_max, bool* feasible) {
   std::vector<VelocityConstraint> cs(constraints.begin(), constraints.end());
   // Soft constraints in the order they are given up: smallest share first (stable).
-  std::stable_sort(cs.begin(), cs.end(), [](const VelocityConstraint& a, const VelocityConstraint& b) {
-    const double ka = a.hard ? 2.0 : a.share, kb = b.hard ? 2.0 : b.share;
-    return ka > kb;
-  });
+  std::stable_sort(cs.begin(), cs.end(),
+                   [](const VelocityConstraint& a, const VelocityConstraint& b) {
+                     const double ka = a.hard ? 2.0 : a.share, kb = b.hard ? 2.0 : b.share;
+                     return ka > kb;
+                   });
   Vec3 out = desired, least_bad = desired;
   double least = kInf;
   bool ok = project_exact(desired, cs, out, least_bad, least);

@@ -16,7 +16,8 @@ sigset_t watched_set() {
 }
 }  // namespace
 
-SignalWatcher::SignalWatcher(std::function<void(int)> on_signal) : on_signal_(std::move(on_signal)) {
+SignalWatcher::SignalWatcher(std::function<void(int)> on_signal)
+    : on_signal_(std::move(on_signal)) {
   const sigset_t s = watched_set();
   pthread_sigmask(SIG_BLOCK, &s, nullptr);
   thread_ = std::thread([this] {

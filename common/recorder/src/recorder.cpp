@@ -66,8 +66,8 @@ namespace {
 // Ground-truth eq. (13) along every UAV's segment of the last step; the first contact over all
 // UAVs decides the inspection time and the inspector. Returns the number of new inspections.
 std::size_t inspect_truth(const Scenario& w, const std::vector<Vec3>& from,
-                          const std::vector<Vec3>& to, double t0, double dt,
-                          InspectionBits& truth, MissionResult& r) {
+                          const std::vector<Vec3>& to, double t0, double dt, InspectionBits& truth,
+                          MissionResult& r) {
   std::size_t fresh = 0;
   for (std::size_t l = 0; l < w.projected.size(); ++l) {
     if (truth.inspected(l)) continue;
@@ -119,8 +119,8 @@ void MissionRecorder::record(std::int64_t k, double cost, const std::vector<Vec3
   if (k == 0 && cells_t0) r_.cells_t0 = *cells_t0;
   update_safety(*world_, pos_, vel_, u, r_.safety);
   if (opt_.record_series && k % std::max<std::int64_t>(1, opt_.series_stride) == 0) {
-    r_.series.push_back({static_cast<double>(k) * world_->config.dt, truth_.fraction(), cost,
-                         pos_, vel_, u});
+    r_.series.push_back(
+        {static_cast<double>(k) * world_->config.dt, truth_.fraction(), cost, pos_, vel_, u});
   }
 }
 
@@ -181,14 +181,16 @@ MissionResult MissionRecorder::finish() {
       if (truth_.inspected(l)) ++r_.reachable_inspected;
       last_reachable = std::max(last_reachable, r_.target_time[l]);
     }
-    r_.reachable_mission_time = r_.reachable_inspected == r_.reachable_targets ? last_reachable : -1.0;
+    r_.reachable_mission_time =
+        r_.reachable_inspected == r_.reachable_targets ? last_reachable : -1.0;
   }
   r_.completeness = truth_.fraction();
   r_.complete = truth_.complete();
   r_.aborted = !aborted_.empty();
   r_.mission_time = -1.0;
   for (double tt : r_.target_time) r_.mission_time = std::max(r_.mission_time, tt);
-  r_.stalled = !r_.complete && opt_.stall_window > 0 && r_.end_time - last_new_ >= opt_.stall_window;
+  r_.stalled =
+      !r_.complete && opt_.stall_window > 0 && r_.end_time - last_new_ >= opt_.stall_window;
   return r_;
 }
 

@@ -53,7 +53,8 @@ std::string normals_counts(const Scenario& w) {
 
 }  // namespace
 
-std::shared_ptr<const Scenario> Scenario::build(const ScenarioConfig& config, SetupProgress* progress) {
+std::shared_ptr<const Scenario> Scenario::build(const ScenarioConfig& config,
+                                                SetupProgress* progress) {
   auto w = std::make_shared<Scenario>();
   w->config = config;
   stage(
@@ -119,8 +120,8 @@ void check_tour_size(const ScenarioConfig& config, std::size_t reachable, std::s
 }
 
 PlanningView Scenario::planning_view() const {
-  return PlanningView{config, *surface, projected, starts, inspection_radius, routing.get(),
-                      tour.get()};
+  return PlanningView{config,        *surface,  projected, starts, inspection_radius,
+                      routing.get(), tour.get()};
 }
 
 }  // namespace uavinspect

@@ -219,8 +219,8 @@ std::vector<MemoryBus::Envelope> MemoryBus::take_due(int to) {
   auto& q = queues_[static_cast<std::size_t>(to == kWorld ? agents_ : to)];
   std::vector<Envelope> due;
   if (to != kWorld && gone_[static_cast<std::size_t>(to)]) return due;
-  const auto split = std::stable_partition(q.begin(), q.end(),
-                                           [&](const Envelope& e) { return e.due > step_; });
+  const auto split =
+      std::stable_partition(q.begin(), q.end(), [&](const Envelope& e) { return e.due > step_; });
   due.assign(std::make_move_iterator(split), std::make_move_iterator(q.end()));
   q.erase(split, q.end());
   std::sort(due.begin(), due.end(), [](const Envelope& a, const Envelope& b) {
@@ -237,8 +237,8 @@ void MemoryBus::set_box(int reader, const Box& box) {
     h.push_back({step_, box});
   }
   // Keep the newest box that every queued position may still need, and the later ones.
-  const std::int64_t oldest = step_ - faults_.box_lag_steps - faults_.delay_steps -
-                              faults_.jitter_steps - 2;
+  const std::int64_t oldest =
+      step_ - faults_.box_lag_steps - faults_.delay_steps - faults_.jitter_steps - 2;
   std::size_t keep = 0;
   while (keep + 1 < h.size() && h[keep + 1].step <= oldest) ++keep;
   h.erase(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(keep));

@@ -21,8 +21,8 @@ struct DriverCounters {
   std::int64_t queries_sent = 0;
   std::int64_t replies_sent = 0;
   std::int64_t rejoin_requests = 0;  ///< hellos sent after the world declared this agent dead
-  double compute_s = 0.0;  ///< [s] wall in AgentNode::step (from the injected clock)
-  double query_s = 0.0;    ///< [s] wall between sending a query and the step it served
+  double compute_s = 0.0;            ///< [s] wall in AgentNode::step (from the injected clock)
+  double query_s = 0.0;              ///< [s] wall between sending a query and the step it served
   /// What arrived on each link (transport/sequence.hpp): positions and bitsets per peer, and
   /// this UAV's states from the world. Position gaps across which the peer may have been
   /// outside this agent's box count as filtered, not lost.

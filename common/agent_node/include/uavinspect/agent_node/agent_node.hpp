@@ -59,32 +59,32 @@ struct BoxPolicy {
 
 struct NodeCounters {
   std::int64_t steps = 0;
-  std::int64_t box_changes = 0;        ///< set_expression_parameters calls asked for
-  std::int64_t box_uncovered = 0;      ///< steps whose core request was not inside the box
-                                       ///< certainly in force (lock-step: each one is a query)
-  std::int64_t queries = 0;            ///< position queries asked (lock-step)
-  std::int64_t replies_received = 0;   ///< replies to this node's queries
-  std::int64_t reply_positions = 0;    ///< of those, replies carrying a position (inside)
-  std::int64_t replies_sent = 0;       ///< answers to peers' queries
-  std::int64_t query_timeouts = 0;     ///< queries abandoned before every live peer answered
-  std::int64_t unverified_steps = 0;   ///< steps taken with the request outside the certain box
-                                       ///< and without every reply: the cell may be wrong
-  std::int64_t certain_box_misses = 0; ///< replied positions inside the certain box that the
-                                       ///< reader had not received: the settle assumption failed
-  std::int64_t radius_misses = 0;      ///< steps whose filter did not cover the adaptive radius
+  std::int64_t box_changes = 0;         ///< set_expression_parameters calls asked for
+  std::int64_t box_uncovered = 0;       ///< steps whose core request was not inside the box
+                                        ///< certainly in force (lock-step: each one is a query)
+  std::int64_t queries = 0;             ///< position queries asked (lock-step)
+  std::int64_t replies_received = 0;    ///< replies to this node's queries
+  std::int64_t reply_positions = 0;     ///< of those, replies carrying a position (inside)
+  std::int64_t replies_sent = 0;        ///< answers to peers' queries
+  std::int64_t query_timeouts = 0;      ///< queries abandoned before every live peer answered
+  std::int64_t unverified_steps = 0;    ///< steps taken with the request outside the certain box
+                                        ///< and without every reply: the cell may be wrong
+  std::int64_t certain_box_misses = 0;  ///< replied positions inside the certain box that the
+                                        ///< reader had not received: the settle assumption failed
+  std::int64_t radius_misses = 0;       ///< steps whose filter did not cover the adaptive radius
   std::int64_t positions_received = 0, bitsets_received = 0;
   std::int64_t positions_used = 0, bitsets_used = 0, bitset_words_used = 0;
-  std::int64_t stale_states = 0;       ///< states older than the last one stepped (ignored)
-  std::int64_t stale_positions = 0;    ///< real time: peer-steps whose newest position was too
-                                       ///< old to be a generator (LossPolicy::silent_steps)
-  std::int64_t late_bitsets = 0;       ///< real time: bitsets older than one already merged
-  std::int64_t sensed_used = 0;        ///< peer-steps separated by the proximity sensor alone
-  std::int64_t lost_used = 0;          ///< peer-steps separated from a lost peer's braking region
-  std::int64_t readmitted_peers = 0;   ///< dropped peers taken back (alive again, or heard again)
+  std::int64_t stale_states = 0;      ///< states older than the last one stepped (ignored)
+  std::int64_t stale_positions = 0;   ///< real time: peer-steps whose newest position was too
+                                      ///< old to be a generator (LossPolicy::silent_steps)
+  std::int64_t late_bitsets = 0;      ///< real time: bitsets older than one already merged
+  std::int64_t sensed_used = 0;       ///< peer-steps separated by the proximity sensor alone
+  std::int64_t lost_used = 0;         ///< peer-steps separated from a lost peer's braking region
+  std::int64_t readmitted_peers = 0;  ///< dropped peers taken back (alive again, or heard again)
 };
 
 struct StepResult {
-  AgentInput input;            ///< what the core was given (for observers and tests)
+  AgentInput input;  ///< what the core was given (for observers and tests)
   AgentOutput out;
   runtime::CommandMsg command;
   std::optional<Box> new_box;  ///< set the position reader's filter parameters to this box
@@ -188,12 +188,12 @@ class AgentNode {
     double stamp;         ///< [s] wall at the first step() call after it was set (+inf: not yet)
     Box box;
   };
-  std::vector<BoxEntry> box_history_;  ///< newest last; pruned below the newest settled one
+  std::vector<BoxEntry> box_history_;         ///< newest last; pruned below the newest settled one
   std::map<std::int64_t, double> step_wall_;  ///< step -> wall [s] of its first step() call
   std::map<std::int64_t, PositionMsg> published_;  ///< own positions by step (the last few)
   struct Pending {
     runtime::PositionQueryMsg query;
-    std::set<int> awaited;                           ///< peers alive at the query's state
+    std::set<int> awaited;                             ///< peers alive at the query's state
     std::map<int, runtime::PositionReplyMsg> replies;  ///< responder -> reply
     bool abandoned = false;
   };
@@ -209,7 +209,8 @@ class AgentNode {
   bool rejoining_ = false;
   NodeCounters counters_;
   std::ostream* debug_ = nullptr;
-  Vec3 generator_of_step_ = Vec3::Zero();  ///< own position of the last step (the next cell's generator)
+  Vec3 generator_of_step_ =
+      Vec3::Zero();  ///< own position of the last step (the next cell's generator)
 };
 
 /// The box [centre - half_width, centre + half_width] of a PositionFilter.

@@ -1,5 +1,6 @@
 #pragma once
-/// @file density.hpp The Gaussian density of eq. (12) and its integrals over a cell, eqs. (9), (11).
+/// @file density.hpp The Gaussian density of eq. (12) and its integrals over a cell, eqs. (9),
+/// (11).
 ///
 /// Two methods (IntegrationOptions::method):
 ///
@@ -78,7 +79,7 @@ struct IntegrationOptions {
   IntegrationMethod method = IntegrationMethod::kAuto;
   /// Target relative error on the mass and first moment (both methods; see kAnalytic).
   double rel_tol = 1e-5;
-  double abs_tol = 1e-12; ///< cubature: absolute floor on the mass error [1 * m^3]
+  double abs_tol = 1e-12;  ///< cubature: absolute floor on the mass error [1 * m^3]
   /// Cubature: maximum recursive subdivisions of a tetrahedron: the finest tetrahedra evaluated
   /// have edges 2^-max_depth of the cell's own tetrahedra. Must be in [1, 12].
   int max_depth = 6;
@@ -106,9 +107,9 @@ struct IntegrationOptions {
 
 /// Integrals of phi over a cell, with respect to a reference point p (the UAV position).
 struct CellIntegrals {
-  double mass = 0.0;                       ///< M_V = int phi, eq. (11)
-  Vec3 first_moment = Vec3::Zero();        ///< int q phi dq
-  double cost = 0.0;                       ///< int 1/2 |q - p|^2 phi dq, the cell's term of eq. (9)
+  double mass = 0.0;                 ///< M_V = int phi, eq. (11)
+  Vec3 first_moment = Vec3::Zero();  ///< int q phi dq
+  double cost = 0.0;                 ///< int 1/2 |q - p|^2 phi dq, the cell's term of eq. (9)
   /// Estimated error, in mass units. Cubature: the sum over the final regions of
   /// max(|dM|, |d int (q - c) phi| / R, |dH| / (D^2 / 2)) (d: children minus parent, times 1/8,
   /// or times 1 with an exclusion), with c, R the centre and radius of the cell's bounding sphere

@@ -10,7 +10,10 @@ struct Box {
 
   [[nodiscard]] Vec3 size() const { return hi - lo; }
   [[nodiscard]] Vec3 center() const { return 0.5 * (lo + hi); }
-  [[nodiscard]] double volume() const { const Vec3 s = size(); return s.x() * s.y() * s.z(); }
+  [[nodiscard]] double volume() const {
+    const Vec3 s = size();
+    return s.x() * s.y() * s.z();
+  }
   [[nodiscard]] double diameter() const { return size().norm(); }
   /// True when x lies in the closed box grown by tol on every side.
   [[nodiscard]] bool contains(const Vec3& x, double tol = 0.0) const {

@@ -71,17 +71,17 @@ struct PointCloud {
 PointCloud load_point_cloud_with_normals(const std::filesystem::path& file);
 
 struct ReconstructionOptions {
-  std::size_t max_points = 20000;  ///< points beyond this are subsampled (grid) before meshing
-  double radius_ratio_bound = 5.0; ///< CGAL advancing-front priority bound
-  double beta = 0.52;              ///< CGAL advancing-front angle bound [rad]
+  std::size_t max_points = 20000;   ///< points beyond this are subsampled (grid) before meshing
+  double radius_ratio_bound = 5.0;  ///< CGAL advancing-front priority bound
+  double beta = 0.52;               ///< CGAL advancing-front angle bound [rad]
 };
 /// Delaunay-based surface reconstruction (CGAL advancing front) of a point cloud on a surface
 /// (Section III-B). More than max_points points are first thinned on a regular grid (one point
 /// per cell, the one nearest the cell centre; the cell grows until the budget is met). The facets
 /// go through mesh_from_polygon_soup, so a closed result is oriented outward; an open one is
 /// turned so that its area-weighted normals point away from its bounding-box centre overall.
-/// `report->closed` tells whether it is closed. Throws InputError for fewer than 4 points, non-finite points, bad
-/// options or an empty reconstruction.
+/// `report->closed` tells whether it is closed. Throws InputError for fewer than 4 points,
+/// non-finite points, bad options or an empty reconstruction.
 SurfaceMesh reconstruct_surface(const std::vector<Vec3>& points,
                                 const ReconstructionOptions& options = {},
                                 MeshReport* report = nullptr);

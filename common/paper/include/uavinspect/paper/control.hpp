@@ -2,8 +2,8 @@
 /// @file control.hpp The paper's control law: eqs. (15), (18), (19), (20).
 #include <span>
 
-#include "uavinspect/base/variants.hpp"
 #include "uavinspect/base/types.hpp"
+#include "uavinspect/base/variants.hpp"
 
 namespace uavinspect {
 

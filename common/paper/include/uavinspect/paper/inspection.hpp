@@ -4,8 +4,8 @@
 #include <span>
 #include <vector>
 
-#include "uavinspect/base/variants.hpp"
 #include "uavinspect/base/types.hpp"
+#include "uavinspect/base/variants.hpp"
 
 namespace uavinspect {
 
@@ -42,8 +42,8 @@ class InspectionBits {
   std::vector<std::uint64_t> words_;
 };
 
-/// The inspection distance: eq. (13) as written, 1/2 |qbar - p|^2 <= r, means |qbar - p| <= sqrt(2 r);
-/// the plain reading is |qbar - p| <= r.
+/// The inspection distance: eq. (13) as written, 1/2 |qbar - p|^2 <= r, means |qbar - p| <= sqrt(2
+/// r); the plain reading is |qbar - p| <= r.
 double inspection_distance(InspectionRule rule, double r);
 
 /// Smallest parameter s in [0, 1] at which a + s (b - a) is within `radius` of q, or a negative

@@ -6,23 +6,23 @@
 /// Frames: E earth-fixed, z up; B body-fixed at the centre of mass (Section II). Units SI.
 #include <Eigen/Core>
 
-#include "uavinspect/paper/dynamics.hpp"
 #include "uavinspect/base/types.hpp"
+#include "uavinspect/paper/dynamics.hpp"
 
 namespace uavinspect {
 
 using Mat3 = Eigen::Matrix3d;
 
 struct QuadrotorParams {
-  double mass = 1.5;                         ///< m [kg], > 0
-  Vec3 inertia = Vec3(0.03, 0.03, 0.05);     ///< diagonal of I [kg m^2], each > 0
-  double gravity = 9.81;                     ///< g [m/s^2], > 0
-  double thrust_min = 0.5;                   ///< [N], >= 0: the rotors never stop
-  double thrust_max = 2.5 * 1.5 * 9.81;      ///< [N], > m g: thrust-to-weight 2.5
-  double max_tilt = 0.785398163397448;       ///< [rad] in (0, pi/2): 45 deg between z_B and z_E
-  double attitude_frequency = 25.0;          ///< attitude loop natural frequency [rad/s], > 0
-  double attitude_damping = 0.9;             ///< attitude loop damping ratio, > 0
-  double max_substep = 1e-3;                 ///< [s] integration and attitude-loop step, > 0
+  double mass = 1.5;                      ///< m [kg], > 0
+  Vec3 inertia = Vec3(0.03, 0.03, 0.05);  ///< diagonal of I [kg m^2], each > 0
+  double gravity = 9.81;                  ///< g [m/s^2], > 0
+  double thrust_min = 0.5;                ///< [N], >= 0: the rotors never stop
+  double thrust_max = 2.5 * 1.5 * 9.81;   ///< [N], > m g: thrust-to-weight 2.5
+  double max_tilt = 0.785398163397448;    ///< [rad] in (0, pi/2): 45 deg between z_B and z_E
+  double attitude_frequency = 25.0;       ///< attitude loop natural frequency [rad/s], > 0
+  double attitude_damping = 0.9;          ///< attitude loop damping ratio, > 0
+  double max_substep = 1e-3;              ///< [s] integration and attitude-loop step, > 0
 };
 
 /// Throws InputError naming the parameter when a value is out of range; `source` prefixes the
@@ -30,10 +30,10 @@ struct QuadrotorParams {
 void validate(const QuadrotorParams& p, const std::string& source);
 
 struct QuadrotorState {
-  Vec3 p = Vec3::Zero();        ///< position [m], frame E
-  Vec3 v = Vec3::Zero();        ///< velocity [m/s], frame E
-  Mat3 R = Mat3::Identity();    ///< attitude: body to earth, eq. (4)
-  Vec3 omega = Vec3::Zero();    ///< angular velocity Omega [rad/s], frame B
+  Vec3 p = Vec3::Zero();      ///< position [m], frame E
+  Vec3 v = Vec3::Zero();      ///< velocity [m/s], frame E
+  Mat3 R = Mat3::Identity();  ///< attitude: body to earth, eq. (4)
+  Vec3 omega = Vec3::Zero();  ///< angular velocity Omega [rad/s], frame B
 };
 
 /// eq. (4): R(phi, theta, psi) = Rx(phi) Ry(theta) Rz(psi) (roll, pitch, yaw).
@@ -45,9 +45,9 @@ double tilt_angle(const Mat3& R);
 
 /// The output of eq. (5) after the limits.
 struct ThrustAttitude {
-  double thrust = 0.0;      ///< F [N]
-  double roll_d = 0.0;      ///< phi_d [rad]
-  double pitch_d = 0.0;     ///< theta_d [rad]
+  double thrust = 0.0;          ///< F [N]
+  double roll_d = 0.0;          ///< phi_d [rad]
+  double pitch_d = 0.0;         ///< theta_d [rad]
   bool tilt_limited = false;    ///< the horizontal part of u was scaled down to the tilt limit
   bool thrust_limited = false;  ///< F was clamped to [thrust_min, thrust_max]
 };

@@ -72,12 +72,12 @@ struct LostPeer {
 
 /// What one step of the law is given: all local (own state, own cell, the positions delivered).
 struct LawInput {
-  double t = 0.0;                  ///< [s] simulated time of the measurement
-  KinematicState measured;         ///< own measured state
-  std::span<const PeerFix> peers;  ///< positions the transport delivered this step
-  const VoronoiCell& cell;         ///< V_i of this step (eq. (8))
-  double mass = 0.0;               ///< M_V of eq. (11)
-  Vec3 centroid = Vec3::Zero();    ///< C_V of eq. (11) (or the fallback when M_V ~ 0)
+  double t = 0.0;                      ///< [s] simulated time of the measurement
+  KinematicState measured;             ///< own measured state
+  std::span<const PeerFix> peers;      ///< positions the transport delivered this step
+  const VoronoiCell& cell;             ///< V_i of this step (eq. (8))
+  double mass = 0.0;                   ///< M_V of eq. (11)
+  Vec3 centroid = Vec3::Zero();        ///< C_V of eq. (11) (or the fallback when M_V ~ 0)
   std::span<const SensedPeer> sensed;  ///< peers without a usable position, sensed on board
   std::span<const LostPeer> lost;      ///< lost peers not sensed: their braking regions
 };

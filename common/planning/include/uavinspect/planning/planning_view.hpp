@@ -17,9 +17,9 @@ struct TourPlan;
 struct PlanningView {
   const ScenarioConfig& config;
   const SurfaceDistance& surface;
-  std::span<const Vec3> projected;  ///< qbar_l, Section V-B
-  std::span<const Vec3> starts;     ///< one per UAV
-  double inspection_radius = 0.0;   ///< eq. (13) as a distance [m]
+  std::span<const Vec3> projected;        ///< qbar_l, Section V-B
+  std::span<const Vec3> starts;           ///< one per UAV
+  double inspection_radius = 0.0;         ///< eq. (13) as a distance [m]
   const RoutingGraph* routing = nullptr;  ///< nullptr: the law builds its own
   const TourPlan* tour = nullptr;         ///< nullptr: centralised-tour plans its own
 };

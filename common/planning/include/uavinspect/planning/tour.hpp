@@ -23,8 +23,8 @@ struct TourOptions {
 struct TourPlan {
   /// Per UAV, the target ids in visiting order (open path from the UAV's start).
   std::vector<std::vector<int>> routes;
-  std::vector<double> lengths;  ///< [m] planned path length of each route, start included
-  double longest = 0.0;         ///< [m] max of lengths
+  std::vector<double> lengths;          ///< [m] planned path length of each route, start included
+  double longest = 0.0;                 ///< [m] max of lengths
   std::size_t skipped_unreachable = 0;  ///< targets without a feasible viewpoint (not routed)
 };
 

@@ -2,9 +2,9 @@
 /// @file log.hpp The binaries' log: spdlog on stderr, one line per message, each naming the
 /// process's role and id ("[12:00:01.234] [uavinspect-agent 3] [warning] ..."), at the level the
 /// --log-level option of every binary sets. The core does not log: it returns values.
-#include <string>
-
 #include <spdlog/spdlog.h>
+
+#include <string>
 
 namespace uavinspect::log {
 

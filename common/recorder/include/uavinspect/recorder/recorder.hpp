@@ -19,10 +19,10 @@ struct MissionOptions {
   /// stall_stop_speed (the law has settled), or every reachable target (a safe viewpoint in the
   /// routing graph, goal-seeking laws only) is inspected and nothing new came for this long.
   /// 0 disables.
-  double stall_window = 30.0;       ///< [s]
-  double stall_stop_speed = 0.05;   ///< [m/s]
-  bool record_series = true;        ///< one row per step in MissionResult::series
-  std::int64_t series_stride = 1;   ///< keep every n-th step
+  double stall_window = 30.0;      ///< [s]
+  double stall_stop_speed = 0.05;  ///< [m/s]
+  bool record_series = true;       ///< one row per step in MissionResult::series
+  std::int64_t series_stride = 1;  ///< keep every n-th step
 };
 
 struct StepRecord {
@@ -34,13 +34,13 @@ struct StepRecord {
 
 /// Worst safety figures over a run, and whether each configured limit was violated.
 struct SafetyReport {
-  double min_clearance = 1e300;    ///< [m] to the object's surface, over all steps and UAVs
-  double min_separation = 1e300;   ///< [m] between two UAVs
-  double peak_speed = 0.0;         ///< [m/s]
-  double peak_accel = 0.0;         ///< [m/s^2] |u|
-  bool entered_object = false;     ///< any UAV inside W at any step
-  double max_penetration = 0.0;    ///< [m] deepest point inside W
-  bool left_region = false;        ///< any UAV outside Q
+  double min_clearance = 1e300;   ///< [m] to the object's surface, over all steps and UAVs
+  double min_separation = 1e300;  ///< [m] between two UAVs
+  double peak_speed = 0.0;        ///< [m/s]
+  double peak_accel = 0.0;        ///< [m/s^2] |u|
+  bool entered_object = false;    ///< any UAV inside W at any step
+  double max_penetration = 0.0;   ///< [m] deepest point inside W
+  bool left_region = false;       ///< any UAV outside Q
   std::int64_t clearance_violations = 0, separation_violations = 0, speed_violations = 0,
                accel_violations = 0, region_violations = 0;  ///< counts of (step, UAV) samples
   /// The same against object.reference_mesh (the truth a scan was taken of), when there is one:
@@ -62,11 +62,11 @@ struct SafetyReport {
 
 struct MissionResult {
   std::int64_t steps = 0;
-  double end_time = 0.0;         ///< [s] simulated time when the run stopped
-  bool complete = false;         ///< every target inspected (ground truth)
-  double completeness = 0.0;     ///< fraction at the end
-  double mission_time = -1.0;    ///< [s] time of the last new inspection (t_f); -1 when none
-  bool stalled = false;          ///< incomplete, and nothing new inspected in the last stall_window
+  double end_time = 0.0;       ///< [s] simulated time when the run stopped
+  bool complete = false;       ///< every target inspected (ground truth)
+  double completeness = 0.0;   ///< fraction at the end
+  double mission_time = -1.0;  ///< [s] time of the last new inspection (t_f); -1 when none
+  bool stalled = false;        ///< incomplete, and nothing new inspected in the last stall_window
   /// Targets with a safe viewpoint in the routing graph (Scenario::routing); -1 when the law builds
   /// none (paper laws). The rest cannot be inspected without breaking clearance or leaving Q.
   std::int64_t reachable_targets = -1;
@@ -75,15 +75,15 @@ struct MissionResult {
   /// otherwise. mission_time can be later: a UAV may pass within reach of an "unreachable"
   /// target's projection by chance after the reachable ones are done.
   double reachable_mission_time = -1.0;
-  bool diverged = false;         ///< a state became non-finite or left Q by more than |Q|
-  bool aborted = false;          ///< stopped for an outside reason (MissionRecorder::abort)
+  bool diverged = false;            ///< a state became non-finite or left Q by more than |Q|
+  bool aborted = false;             ///< stopped for an outside reason (MissionRecorder::abort)
   std::vector<double> target_time;  ///< [s] ground-truth first inspection time; -1 never
   std::vector<int> target_by;       ///< UAV that first inspected it; -1 never
   std::vector<double> path_length;  ///< [m] per UAV
   std::vector<VoronoiCell> cells_t0;
   std::vector<StepRecord> series;
   SafetyReport safety;
-  std::int64_t radius_misses = 0;   ///< agent steps whose filter did not cover the needed radius
+  std::int64_t radius_misses = 0;  ///< agent steps whose filter did not cover the needed radius
   std::int64_t positions_delivered = 0, bitsets_delivered = 0, bitset_words_delivered = 0;
 };
 

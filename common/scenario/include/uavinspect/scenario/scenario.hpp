@@ -1,8 +1,8 @@
 #pragma once
-/// @file scenario.hpp Everything a scenario fixes before the first step: Q, the object W, its targets
-/// and their projections, the surface-distance structure and the start positions. Built once per
-/// process from a ScenarioConfig; shared read-only by every agent core in that process. (Called
-/// `World` before; renamed so that it does not read as the world simulator.)
+/// @file scenario.hpp Everything a scenario fixes before the first step: Q, the object W, its
+/// targets and their projections, the surface-distance structure and the start positions. Built
+/// once per process from a ScenarioConfig; shared read-only by every agent core in that process.
+/// (Called `World` before; renamed so that it does not read as the world simulator.)
 #include <Eigen/Core>
 #include <memory>
 #include <optional>
@@ -23,10 +23,10 @@ struct Scenario {
   SurfaceMesh mesh;
   MeshReport mesh_report;
   TargetSet targets;
-  std::vector<Vec3> projected;        ///< qbar_l, Section V-B
+  std::vector<Vec3> projected;  ///< qbar_l, Section V-B
   std::unique_ptr<SurfaceDistance> surface;
-  std::vector<Vec3> starts;           ///< one per UAV
-  double inspection_radius = 0.0;     ///< eq. (13) as a distance [m]
+  std::vector<Vec3> starts;        ///< one per UAV
+  double inspection_radius = 0.0;  ///< eq. (13) as a distance [m]
   /// Routing graph of the goal-seeking laws (complete, greedy, centralised-tour; complete_law.hpp),
   /// built by build() for those laws: static map knowledge every agent derives identically.
   std::shared_ptr<const RoutingGraph> routing;

@@ -20,13 +20,13 @@ namespace uavinspect::runtime {
 
 /// What reached one agent since its last receive().
 struct AgentInbox {
-  std::vector<StateMsg> states;            ///< its own UAV's measured states, in arrival order
-  std::vector<PositionMsg> positions;      ///< peers' positions inside its box
-  std::vector<BitsetMsg> bitsets;          ///< addressed to it (recipients = {its id})
-  std::vector<PositionQueryMsg> queries;   ///< peers asking for positions (lock-step)
-  std::vector<PositionReplyMsg> replies;   ///< answers to its own queries
-  std::vector<StatusMsg> status;           ///< the world's mission status
-  std::vector<int> peers_lost;             ///< peers whose transport reported them gone
+  std::vector<StateMsg> states;           ///< its own UAV's measured states, in arrival order
+  std::vector<PositionMsg> positions;     ///< peers' positions inside its box
+  std::vector<BitsetMsg> bitsets;         ///< addressed to it (recipients = {its id})
+  std::vector<PositionQueryMsg> queries;  ///< peers asking for positions (lock-step)
+  std::vector<PositionReplyMsg> replies;  ///< answers to its own queries
+  std::vector<StatusMsg> status;          ///< the world's mission status
+  std::vector<int> peers_lost;            ///< peers whose transport reported them gone
 
   void clear();
   [[nodiscard]] bool empty() const;

@@ -47,13 +47,13 @@ struct ProcessFault {
 /// world_links, to states and commands too).
 struct FaultModel {
   std::uint64_t seed = 1;
-  double drop = 0.0;          ///< probability that a sample is lost on one link
-  int delay_steps = 0;        ///< fixed extra delay [steps]
-  int jitter_steps = 0;       ///< plus a uniform integer in [0, jitter_steps]: samples overtake
-  double duplicate = 0.0;     ///< probability that a sample arrives twice (each copy delayed)
+  double drop = 0.0;       ///< probability that a sample is lost on one link
+  int delay_steps = 0;     ///< fixed extra delay [steps]
+  int jitter_steps = 0;    ///< plus a uniform integer in [0, jitter_steps]: samples overtake
+  double duplicate = 0.0;  ///< probability that a sample arrives twice (each copy delayed)
   std::vector<Partition> partitions;
-  bool world_links = false;   ///< also drop / delay the world's states and the agents' commands
-  int box_lag_steps = 0;      ///< how late a new position box reaches the writers [steps]
+  bool world_links = false;  ///< also drop / delay the world's states and the agents' commands
+  int box_lag_steps = 0;     ///< how late a new position box reaches the writers [steps]
   std::vector<ProcessFault> processes;  ///< agents that crash or hang (the runner's business)
   /// True when nothing is lost, late, duplicated or cut (box_lag_steps aside).
   [[nodiscard]] bool ideal() const;
