@@ -1,4 +1,4 @@
-// Geometric queries and the routing graph's build at 10^3, 10^4 and 10^5 faces (issue 12): the
+// Geometric queries and the routing graph's build at 10^3, 10^4 and 10^5 faces: the
 // fast inside test against the brute-force winding number, distance, segment clearance, and
 // RoutingGraph construction. Meshes: tests/mesh_fixtures.hpp's holey spheres (radius 10 m,
 // scaled x3), so that inside() uses the winding-number rule.

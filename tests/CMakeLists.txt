@@ -56,7 +56,7 @@ uavinspect_test(tools test_plot LIBS uavinspect_mission)
 add_dependencies(test_plot uavinspect-plot)
 target_compile_definitions(test_plot PRIVATE UAVINSPECT_PLOT_EXE="$<TARGET_FILE:uavinspect-plot>")
 
-# uavinspect-sim --faults: loss + delay reproducible byte for byte, a healed partition (issue 11).
+# uavinspect-sim --faults: loss + delay reproducible byte for byte, a healed partition.
 add_test(NAME Tools.SimFaultsLossDelayReproducibleAndPartitionHealed
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/sim_faults_reproducible.sh $<TARGET_FILE:uavinspect-sim>
           ${CMAKE_CURRENT_BINARY_DIR}/sim-faults)

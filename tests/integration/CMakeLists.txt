@@ -13,7 +13,7 @@ add_dependencies(test_runtime uavinspect uavinspect-world uavinspect-agent)
 gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS integration)
 
-# One bounded test per fault class of issue 11 (crash, hang, stop/continue, restart, datagram
+# One bounded test per fault class (crash, hang, stop/continue, restart, datagram
 # loss), each on its own domain; also label `faults`.
 add_executable(test_runtime_faults test_runtime_faults.cpp)
 target_link_libraries(test_runtime_faults PRIVATE uavinspect_dds nlohmann_json::nlohmann_json
@@ -46,7 +46,7 @@ gtest_discover_tests(test_live_view DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS integration)
 gtest_discover_tests(test_live_browser DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS browser)
-# The attacker of the security tests (issue 13): forges and eavesdrops on a mission's domain.
+# The attacker of the security tests: forges and eavesdrops on a mission's domain.
 add_executable(uavinspect-rogue rogue.cpp)
 target_link_libraries(uavinspect-rogue PRIVATE uavinspect_dds CLI11::CLI11
   nlohmann_json::nlohmann_json uavinspect_warnings)

@@ -1,5 +1,5 @@
-// uavinspect-rogue: the attacker of issue 13, for the security tests (test_security.cpp) only.
-// A Fast DDS participant built against the project's types that joins a mission's domain and
+// uavinspect-rogue: the attacker of docs/security.md, for the security tests (test_security.cpp)
+// only. A Fast DDS participant built against the project's types that joins a mission's domain and
 //  - listens (--listen) on every topic in every partition and counts what it discovers and
 //    receives;
 //  - forges, every --period seconds (10 ms) for --duration seconds, samples that claim another

@@ -1,6 +1,6 @@
-// One bounded integration test per fault class of issue 11 over real Fast DDS on loopback: a
-// crashed agent (kill -9), a hung control loop (the test hook), a stopped and continued agent
-// (SIGSTOP / SIGCONT), an agent killed and restarted with its id by the launcher's --restart
+// One bounded integration test per fault class (docs/reliability.md) over real Fast DDS on
+// loopback: a crashed agent (kill -9), a hung control loop (the test hook), a stopped and continued
+// agent (SIGSTOP / SIGCONT), an agent killed and restarted with its id by the launcher's --restart
 // (and no shared memory of the domain left), a forged command, and lost datagrams (Fast DDS's
 // test UDP transport). Each test uses its own DDS domain, waits are bounded, and every process
 // it started is killed at its end. The figures each test prints (detection times, counters) are

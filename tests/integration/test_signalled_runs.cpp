@@ -1,4 +1,4 @@
-// Partial results of the real binaries (issue 12, item 6): a run signalled half way leaves a
+// Partial results of the real binaries: a run signalled half way leaves a
 // complete, readable results directory whose summary.json says how it ended. uavinspect-sim
 // needs no DDS; it is here because it shares these tests' process fixtures.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Surfaces the right way out and safety against the truth (issue 12, items 2 and 3): a
+// Surfaces the right way out and safety against the truth: a
 // synthetic airborne scan (points on the roofs, the walls and the ground around them: seen
 // from above and the sides, never from below) of two box buildings, reconstructed with
 // object.sensor_side: above and object.reference_mesh = the buildings. The roofs must face up,

@@ -1,4 +1,4 @@
-// Partial results (issue 12, item 6): a run stopped from outside ends as the time limit would
+// Partial results: a run stopped from outside ends as the time limit would
 // end it, summary.json says how a run ended, and the results directory is complete while the
 // run goes. The real binaries, signalled, are tested in tests/integration/test_signalled_runs.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Orientation per connected piece (issue 12, item 2): volume for closed pieces, the file's
+// Orientation per connected piece: volume for closed pieces, the file's
 // normals, visibility from Q (floor excluded), the undecided case, and the independent normals
 // check, on meshes whose outside is known.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// object.rotate (issue 12, item 4): the up-axis key and axis-angle rotations, checked against
+// object.rotate: the up-axis key and axis-angle rotations, checked against
 // the rotations worked out by hand, the order rotate -> scale -> centring -> offset, and the
 // FILE: KEY: value: expected messages of docs/config.md.
 #include <gtest/gtest.h>

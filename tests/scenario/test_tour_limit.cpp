@@ -1,4 +1,4 @@
-// The centralised-tour baseline's size limit (issue 12, item 5, its message only): the
+// The centralised-tour baseline's size limit: the
 // FILE: KEY: value: expected form of docs/config.md, with advice that fits the object's kind.
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 /// @file results_check.hpp Whether a results directory is complete and readable
 /// (docs/results-format.md): every file there, none half-written, every file parsed, and the
 /// files agreeing with each other and with summary.json. Used on directories of runs that were
-/// stopped from outside (partial results, issue 12).
+/// stopped from outside (partial results).
 #include <gtest/gtest.h>
 
 #include <cmath>

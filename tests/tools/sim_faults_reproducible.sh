@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# uavinspect-sim --faults (the in-memory bus's seeded fault model), issue 11 acceptance:
+# uavinspect-sim --faults (the in-memory bus's seeded fault model), what docs/reliability.md claims:
 #  - 20 % drop plus 100 ms +- 50 ms delay (5 + U{0..10} steps at dt = 0.01 s), run twice with the
 #    same seed: every result file byte-identical (summary.json without its wall-clock keys),
 #    100 % of the reachable targets, 0 violations of any kind;

@@ -1,4 +1,4 @@
-// Outward orientation per connected piece (issue 12, item 2; docs/algorithm.md, "Orientation")
+// Outward orientation per connected piece (docs/algorithm.md, "Orientation")
 // and the independent check of the target normals. CGAL-free: the ray queries are
 // SurfaceDistance's (cgal_surface_distance.cpp).
 #include "uavinspect/object/orientation.hpp"

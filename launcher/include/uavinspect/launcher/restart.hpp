@@ -2,7 +2,7 @@
 /// @file restart.hpp The launcher's `--restart` policy (docs/runtime.md, "Rejoin"): an agent
 /// process that ends while the world still runs (killed, crashed) is started again with the same
 /// id after a delay, at most `limit` times per id; the new process claims the id, asks the world
-/// to readmit it and rejoins (issue 11 item 4). No DDS here, so it is tested on its own.
+/// to readmit it and rejoins (docs/runtime.md). No DDS here, so it is tested on its own.
 #include <chrono>
 #include <string>
 #include <vector>

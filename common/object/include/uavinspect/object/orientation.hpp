@@ -1,5 +1,5 @@
 #pragma once
-/// @file orientation.hpp Which side of a surface is outside (issue 12, item 2), decided per
+/// @file orientation.hpp Which side of a surface is outside, decided per
 /// connected piece by methods that do not depend on how much of the object a scan covered:
 /// a closed piece by its signed volume, an open one by the normals its file gave, or else by
 /// visibility from the region: rays from the piece that reach Q's walls or ceiling without
