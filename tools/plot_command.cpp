@@ -43,7 +43,6 @@ using nlohmann::json;
 using uavinspect::InputError;
 using P3 = std::array<double, 3>;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 using namespace uavinspect::runfiles;  // NOLINT: the results files' types and readers
 
 struct Run : RunFiles {

@@ -72,7 +72,7 @@ bool same_participant(const InstanceHandle_t& a, const InstanceHandle_t& b) {
 
 SenderCheck::SenderCheck(const WriterRegistry& registry,
                          const eprosima::fastrtps::rtps::GuidPrefix_t& own,
-                         std::string own_identity)
+                         const std::string& own_identity)
     : registry_(registry), own_(own), own_speaker_(identity_speaker(own_identity)) {}
 
 bool SenderCheck::accept(const char* topic, int claimed, const InstanceHandle_t& writer) {

@@ -53,7 +53,7 @@ std::string init_json(const Scenario& w, const RunOptions& o) {
 
 }  // namespace
 
-LiveView::LiveView(std::shared_ptr<const Scenario> world, const RunOptions& o)
+LiveView::LiveView(const std::shared_ptr<const Scenario>& world, const RunOptions& o)
     : server_(o.view_port), feed_(world->config.region, world->config.uav_count) {
   const std::string title = fs::path(o.out).lexically_normal().filename().string() + " (" +
                             std::to_string(world->config.uav_count) + " UAVs, law " +

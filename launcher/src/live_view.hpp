@@ -19,7 +19,7 @@ class LiveView {
  public:
   /// Makes the page and the stream's init event for `world` and binds o.view_port (InputError
   /// when it is taken); serving starts at once (the page waits for the mission's frames).
-  LiveView(std::shared_ptr<const Scenario> world, const RunOptions& o);
+  LiveView(const std::shared_ptr<const Scenario>& world, const RunOptions& o);
   /// "http://127.0.0.1:PORT/"
   [[nodiscard]] std::string url() const { return server_.origin() + "/"; }
   void on_truth(const runtime::TruthMsg& m);

@@ -30,6 +30,7 @@ sigset_t supervised_signals() {
 // async-signal-safe calls.
 pid_t spawn(const std::vector<std::string>& argv, int out_fd, int close_fd) {
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   const pid_t parent = getpid();

@@ -277,7 +277,7 @@ std::string viewer_html(const ViewOptions& o) {
 }
 
 fs::path write_viewer(const ViewOptions& o) {
-  const fs::path out = o.out.empty() ? o.run_dir / "view.html" : o.out;
+  fs::path out = o.out.empty() ? o.run_dir / "view.html" : o.out;
   const std::string html = viewer_html(o);
   std::ofstream f(out, std::ios::binary);
   if (!f)

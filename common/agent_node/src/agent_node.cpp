@@ -42,13 +42,13 @@ std::string fmt17(double x) {
 
 AgentNode::AgentNode(std::shared_ptr<const Scenario> world, int id, BoxPolicy policy,
                      PlausibilityLimits limits, LossPolicy loss)
-    : world_(world),
+    : world_(std::move(world)),
       id_(id),
       policy_(policy),
       loss_(loss),
-      core_(world, id),
+      core_(world_, id),
       peers_(world_->config, id, loss),
-      plausible_(world, id, limits) {}
+      plausible_(world_, id, limits) {}
 
 Box AgentNode::first_box() const {
   // The core's first request is all of Q (AgentCore::announce()).
@@ -61,7 +61,7 @@ Box AgentNode::first_box() const {
 PositionMsg AgentNode::announce() {
   KinematicState s;
   s.p = world_->starts[static_cast<std::size_t>(id_)];
-  const PositionMsg m = core_.announce(s);
+  PositionMsg m = core_.announce(s);
   box_ = first_box();
   box_history_.assign(1, BoxEntry{kCreation, -kInf, box_});
   published_[m.step] = m;

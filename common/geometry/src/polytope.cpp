@@ -95,7 +95,7 @@ double ConvexPolytope::volume() const {
 }
 
 Vec3 ConvexPolytope::centroid() const {
-  const Vec3 c = vertex_mean(vertices);
+  Vec3 c = vertex_mean(vertices);
   if (empty()) return c;
   double six_v = 0.0;
   Vec3 moment = Vec3::Zero();  // sum of 6 vol_t * (a + b + d), apex c at the origin

@@ -336,7 +336,7 @@ SurfaceMesh repair_soup(std::vector<Point> pts, std::vector<Polygon> polys, Mesh
 
 }  // namespace
 
-SurfaceMesh mesh_from_polygon_soup(std::vector<Vec3> points,
+SurfaceMesh mesh_from_polygon_soup(const std::vector<Vec3>& points,
                                    std::vector<std::vector<std::size_t>> polygons,
                                    MeshReport* report) {
   std::vector<Point> pts;

@@ -509,7 +509,6 @@ ShortestPaths RoutingGraph::from_point(const Vec3& x) const {
       // filter of the law keeps the UAV clear while it moves.
       if (!near.empty()) {
         sp.dist[static_cast<std::size_t>(near.front())] = (node(near.front()) - x).norm();
-        joined = 1;
       }
       break;
     }

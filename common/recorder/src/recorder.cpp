@@ -10,7 +10,7 @@ namespace {
 // Clearance and "inside" of p against the reference mesh (SafetyReport::reference).
 void update_reference_safety(const SurfaceDistance& reference, const Vec3& p, double margin,
                              SafetyReport& r) {
-  if (!r.reference) r.reference.emplace();
+  if (!r.reference) r.reference = SafetyReport::Reference{};
   SafetyReport::Reference& ref = *r.reference;
   const double clearance = reference.distance(p);
   const bool inside = reference.inside(p);

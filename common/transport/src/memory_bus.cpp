@@ -63,7 +63,7 @@ class MemoryBus::AgentEnd : public AgentLink {
   void receive(AgentInbox& in) override {
     for (Envelope& e : bus_.take_due(id_)) {
       std::visit(
-          [&](auto&& m) {
+          [&](auto& m) {  // the envelope is ours: its payload is moved into the inbox
             using T = std::decay_t<decltype(m)>;
             if constexpr (std::is_same_v<T, PositionMsg>) {
               if (!bus_.inside_box(id_, e)) {

@@ -61,7 +61,7 @@ class SenderCheck {
  public:
   /// `own` and `own_identity`: this participant (its writers speak for its identity).
   SenderCheck(const WriterRegistry& registry, const eprosima::fastrtps::rtps::GuidPrefix_t& own,
-              std::string own_identity);
+              const std::string& own_identity);
   /// True when a sample of `topic` that claims sender `claimed` (kWorldSender for the world)
   /// came through writer `writer` of the identity that may speak for it: a writer of this
   /// participant when `claimed` is its own identity, or a remote writer whose only partition is

@@ -51,7 +51,7 @@ void save_mesh(const std::filesystem::path& file, const SurfaceMesh& mesh);
 /// polygons dropped, unused points removed, orientation made consistent as in load_mesh, and
 /// polygons with more than three vertices triangulated. Fills `report` (except `source`).
 /// Throws InputError if an index is out of range or no face remains.
-SurfaceMesh mesh_from_polygon_soup(std::vector<Vec3> points,
+SurfaceMesh mesh_from_polygon_soup(const std::vector<Vec3>& points,
                                    std::vector<std::vector<std::size_t>> polygons,
                                    MeshReport* report = nullptr);
 
