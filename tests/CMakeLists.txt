@@ -101,6 +101,14 @@ if(UAVINSPECT_BUILD_DDS)
   add_subdirectory(integration)
 endif()
 
+# Style, part of every CI run (docs/architecture.md, "Checks"): every tracked C++ file as
+# clang-format writes it, and no function body over 80 lines without a "long function:" reason.
+find_program(UAVINSPECT_CLANG_FORMAT clang-format)
+if(UAVINSPECT_CLANG_FORMAT)
+  add_test(NAME Style.EveryFileIsClangFormatted COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format)
+endif()
+add_test(NAME Style.NoFunctionOver80Lines COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/long-functions)
+
 # The dependency order of docs/architecture.md, checked by text on the source tree, and the check
 # itself on a tree with deliberately wrong includes (it must fail there).
 add_test(NAME Architecture.LayerOrder
