@@ -552,9 +552,9 @@ TEST(IntegrateCell, ExcludingHalfTheBoxHalvesASymmetricMass) {
                "box with half excluded");
 }
 
-TEST(IntegrateCell, TenThousandGaussiansMatchErfProducts) {
-  // 10^4 Gaussians spread over the paper's 180 x 180 x 40 m region (deterministic lattice with a
-  // multiplicative-hash jitter), integrated over one 60 x 60 x 40 m cell.
+// 10^4 Gaussians spread over the paper's 180 x 180 x 40 m region: a deterministic lattice with a
+// multiplicative-hash jitter, every third one of weight 0.
+GaussianField lattice_field_10k() {
   GaussianField f;
   for (int i = 0; i < 10000; ++i) {
     const double u = std::fmod(i * 0.6180339887498949, 1.0);
@@ -563,6 +563,13 @@ TEST(IntegrateCell, TenThousandGaussiansMatchErfProducts) {
     f.centers.emplace_back(180 * u, 180 * v, 40 * w);
     f.weights.push_back(i % 3 == 0 ? 0.0 : 1.0);
   }
+  return f;
+}
+
+TEST(IntegrateCell, TenThousandGaussiansMatchErfProducts) {
+  // 10^4 Gaussians spread over the paper's 180 x 180 x 40 m region (deterministic lattice with a
+  // multiplicative-hash jitter), integrated over one 60 x 60 x 40 m cell.
+  const GaussianField f = lattice_field_10k();
   const Box cell{Vec3(60, 60, 0), Vec3(120, 120, 40)};
   const Vec3 p(75, 100, 20);
   const CellIntegrals r = integrate_cell(make_box_polytope(cell), f, p);
@@ -907,14 +914,7 @@ TEST(AnalyticCell, GaussiansWiderThanTheCellStayAccurate) {
 // skipped mass is at most tail_tol |M| against the exact erf products, the error estimate covers
 // it, fewer nodes are used, and a negative tail_tol is refused.
 TEST(AnalyticCell, TailCutSkipsAtMostItsShareOfTheMass) {
-  GaussianField f;
-  for (int i = 0; i < 10000; ++i) {
-    const double u = std::fmod(i * 0.6180339887498949, 1.0);
-    const double v = std::fmod(i * 0.7548776662466927, 1.0);
-    const double w = std::fmod(i * 0.5698402909980532, 1.0);
-    f.centers.emplace_back(180 * u, 180 * v, 40 * w);
-    f.weights.push_back(i % 3 == 0 ? 0.0 : 1.0);
-  }
+  const GaussianField f = lattice_field_10k();
   const Box box{Vec3(60, 60, 0), Vec3(120, 120, 40)};
   const Vec3 p(75, 100, 20);
   const Reference ref = box_reference(box, f, p);
