@@ -289,7 +289,7 @@ bool AgentApp::wait_ready() {
     const bool world = link_->world_matched();
     if (world) world_seen_ = true;
     const std::size_t matched = link_->peers_matched();
-    const std::size_t announced = link_->peers_announced();
+    const std::size_t announced = driver_->node().peers_announced();
     if (world && matched >= peers && announced >= peers && !ready_sent) {
       publish_hello(runtime::AgentPhase::kReady, static_cast<std::uint32_t>(matched));
       ready_sent = true;

@@ -253,14 +253,6 @@ std::size_t DdsAgentLink::peers_matched() const {
   return all > 0 ? all - 1 : 0;
 }
 
-std::size_t DdsAgentLink::peers_announced() const {
-  std::size_t n = 0;
-  for (const auto& [handle, sender] : e_->pos_writer_sender) {
-    if (sender != id_) ++n;
-  }
-  return n;
-}
-
 std::string DdsAgentLink::matched_summary() const {
   const Entities& d = *e_;
   char buf[160];

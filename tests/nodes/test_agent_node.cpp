@@ -365,6 +365,20 @@ TEST(AgentNode, LockstepDropsADeadPeerOnlyFromTheWorldsMask) {
   EXPECT_EQ(a.counters().stale_states, 1);
 }
 
+TEST(AgentNode, OnlyAnAnnouncementThatPassesTheChecksCountsAPeerAsAnnounced) {
+  const auto world = paper_world(1.0);
+  agent::AgentNode a(world, 0);
+  a.announce();
+  // A forger speaking for UAV 2 (unsecured) announces it far from its start: not counted, so
+  // the agent does not report ready before the real announcement is in.
+  a.on_position(PositionMsg{2, -1, 0.0, world->starts[2] + Vec3(10.0, 0.0, 0.0)});
+  EXPECT_EQ(a.peers_announced(), 0u);
+  a.on_position(PositionMsg{2, -1, 0.0, world->starts[2]});
+  a.on_position(PositionMsg{3, -1, 0.0, world->starts[3]});
+  a.on_position(PositionMsg{3, -1, 0.0, world->starts[3]});  // a duplicate counts once
+  EXPECT_EQ(a.peers_announced(), 2u);
+}
+
 TEST(WorldCore, LockstepWaitsForEveryLiveAgentAndDeadOnesBrake) {
   const auto world = paper_world(1.0);
   worldsim::WorldCore wc(world, worldsim::WorldOptions{});

@@ -24,6 +24,14 @@ PositionMsg pos(int sender, std::int64_t step, const Vec3& p, double dt = 0.01) 
   return PositionMsg{sender, step, static_cast<double>(std::max<std::int64_t>(step, 0)) * dt, p};
 }
 
+/// This agent's clock far ahead of every sample, so that only the jump and range checks apply.
+constexpr std::int64_t kLateClock = 1'000'000;
+
+bool accept(Plausibility& p, const PositionMsg& m, std::int64_t latest_step = kLateClock,
+            bool realtime = false) {
+  return p.accept_position(m, latest_step, realtime);
+}
+
 BitsetMsg bitset(const Scenario& w, int sender, std::int64_t step,
                  const std::vector<std::size_t>& targets) {
   InspectionBits bits(w.targets.size());
@@ -58,16 +66,16 @@ TEST(Plausibility, PositionsWithinTheSpeedLimitPassAndATeleportIsRejectedAndCoun
   // v_lim = 3 v_max = 45 m/s: 0.45 m per 0.01 s step.
   ASSERT_DOUBLE_EQ(p.speed_limit(), 45.0);
   const Vec3 s = w->starts[2];
-  const Vec3 dir = Vec3(1, 2, 2) / 3.0;           // unit
-  EXPECT_TRUE(p.accept_position(pos(2, -1, s)));  // the announcement: the start itself
-  EXPECT_TRUE(p.accept_position(pos(2, 0, s)));
-  EXPECT_TRUE(p.accept_position(pos(2, 1, s + 0.449 * dir)));
+  const Vec3 dir = Vec3(1, 2, 2) / 3.0;   // unit
+  EXPECT_TRUE(accept(p, pos(2, -1, s)));  // the announcement: the start itself
+  EXPECT_TRUE(accept(p, pos(2, 0, s)));
+  EXPECT_TRUE(accept(p, pos(2, 1, s + 0.449 * dir)));
   // 10 m in one step: a teleport.
-  EXPECT_FALSE(p.accept_position(pos(2, 2, s + 10.0 * dir)));
+  EXPECT_FALSE(accept(p, pos(2, 2, s + 10.0 * dir)));
   // The reference stays the last accepted sample: the honest next one passes.
-  EXPECT_TRUE(p.accept_position(pos(2, 2, s + 0.898 * dir)));
+  EXPECT_TRUE(accept(p, pos(2, 2, s + 0.898 * dir)));
   // Just over the limit from it.
-  EXPECT_FALSE(p.accept_position(pos(2, 3, s + (0.898 + 0.4501) * dir)));
+  EXPECT_FALSE(accept(p, pos(2, 3, s + (0.898 + 0.4501) * dir)));
   ASSERT_EQ(p.rejections().size(), 1u);
   EXPECT_EQ(p.rejections().at(2).positions_jump, 2);
   EXPECT_EQ(p.total(), 2);
@@ -78,24 +86,46 @@ TEST(Plausibility, TheFirstReferenceIsTheStartSoAForgerCannotSeedAHistory) {
   Plausibility p(w, 0);
   // UAV 3's first sample seen is of step 100 (1 s): it may be at most 45 m from its start.
   const Vec3 s = w->starts[3];
-  EXPECT_FALSE(p.accept_position(pos(3, 100, s + Vec3(45.1, 0, 0))));
-  EXPECT_TRUE(p.accept_position(pos(3, 100, s + Vec3(44.9, 0, 0))));
+  EXPECT_FALSE(accept(p, pos(3, 100, s + Vec3(45.1, 0, 0))));
+  EXPECT_TRUE(accept(p, pos(3, 100, s + Vec3(44.9, 0, 0))));
   // The world's start positions decide, not the first sample that arrives.
-  EXPECT_FALSE(p.accept_position(pos(4, -1, w->starts[4] + Vec3(0, 0, 0.01))));
+  EXPECT_FALSE(accept(p, pos(4, -1, w->starts[4] + Vec3(0, 0, 0.01))));
   EXPECT_EQ(p.rejections().at(3).positions_jump, 1);
   EXPECT_EQ(p.rejections().at(4).positions_jump, 1);
+}
+
+TEST(Plausibility, APositionStampedAheadOfThisAgentsClockIsRefusedAndSeedsNoReference) {
+  const auto w = paper_world();
+  Plausibility p(w, 0);
+  // The attack that needs the lead check: before the agents start, a forger stamps a point 10 m
+  // from UAV 2's start with step 40 (0.4 s: 18 m of reach at 45 m/s). Were it accepted, it would
+  // become the reference, and the honest samples of steps 0, 1, ... would be judged by it.
+  const Vec3 s = w->starts[2];
+  const Vec3 c = s + Vec3(6.0, 8.0, 0.0);
+  EXPECT_FALSE(accept(p, pos(2, 40, c), -1));
+  EXPECT_EQ(p.rejections().at(2).positions_invalid, 1);
+  // Lock-step: up to two steps ahead of the newest state (none yet, -1, counts as step 0) pass.
+  EXPECT_TRUE(accept(p, pos(2, 0, s), -1));
+  EXPECT_TRUE(accept(p, pos(2, 2, s), -1));
+  EXPECT_FALSE(accept(p, pos(2, 3, s), -1));
+  EXPECT_TRUE(accept(p, pos(2, 3, s), 1));
+  // Real time: up to lead_s = 1 s (100 steps) ahead.
+  EXPECT_TRUE(accept(p, pos(2, 100, s), 0, true));
+  EXPECT_FALSE(accept(p, pos(2, 102, s), 0, true));
+  EXPECT_EQ(p.rejections().at(2).positions_invalid, 3);
+  EXPECT_EQ(p.rejections().at(2).positions_jump, 0);
 }
 
 TEST(Plausibility, OfTwoSamplesOfOneStepOnlyTheFirstPassesUnlessEqual) {
   const auto w = paper_world();
   Plausibility p(w, 0);
   const Vec3 s = w->starts[1];
-  EXPECT_TRUE(p.accept_position(pos(1, 1, s + Vec3(0.1, 0, 0))));
-  EXPECT_TRUE(p.accept_position(pos(1, 1, s + Vec3(0.1, 0, 0))));   // a duplicate
-  EXPECT_FALSE(p.accept_position(pos(1, 1, s + Vec3(0.2, 0, 0))));  // a second version
+  EXPECT_TRUE(accept(p, pos(1, 1, s + Vec3(0.1, 0, 0))));
+  EXPECT_TRUE(accept(p, pos(1, 1, s + Vec3(0.1, 0, 0))));   // a duplicate
+  EXPECT_FALSE(accept(p, pos(1, 1, s + Vec3(0.2, 0, 0))));  // a second version
   // A late sample of an older step is checked against the newest (0.45 m per step of distance).
-  EXPECT_TRUE(p.accept_position(pos(1, 3, s + Vec3(0.5, 0, 0))));
-  EXPECT_TRUE(p.accept_position(pos(1, 2, s + Vec3(0.3, 0, 0))));
+  EXPECT_TRUE(accept(p, pos(1, 3, s + Vec3(0.5, 0, 0))));
+  EXPECT_TRUE(accept(p, pos(1, 2, s + Vec3(0.3, 0, 0))));
   EXPECT_EQ(p.rejections().at(1).positions_jump, 1);
 }
 
@@ -103,17 +133,17 @@ TEST(Plausibility, NanOutOfRangeOrMistimedPositionsAreInvalid) {
   const auto w = paper_world();
   Plausibility p(w, 0);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_FALSE(p.accept_position(pos(1, 5, Vec3(nan, 0, 0))));
-  EXPECT_FALSE(p.accept_position(pos(1, 5, Vec3(1e9, 0, 0))));
+  EXPECT_FALSE(accept(p, pos(1, 5, Vec3(nan, 0, 0))));
+  EXPECT_FALSE(accept(p, pos(1, 5, Vec3(1e9, 0, 0))));
   PositionMsg late = pos(1, 5, w->starts[1]);
   late.t = 0.5;  // step 5 is t = 0.05 s
-  EXPECT_FALSE(p.accept_position(late));
-  EXPECT_FALSE(p.accept_position(pos(1, -2, w->starts[1])));
+  EXPECT_FALSE(accept(p, late));
+  EXPECT_FALSE(accept(p, pos(1, -2, w->starts[1])));
   EXPECT_EQ(p.rejections().at(1).positions_invalid, 4);
   EXPECT_EQ(p.rejections().at(1).positions_jump, 0);
   // Own samples and senders outside the team are not the checks' business (not counted).
-  EXPECT_FALSE(p.accept_position(pos(0, 5, w->starts[0])));
-  EXPECT_FALSE(p.accept_position(pos(7, 5, w->starts[0])));
+  EXPECT_FALSE(accept(p, pos(0, 5, w->starts[0])));
+  EXPECT_FALSE(accept(p, pos(7, 5, w->starts[0])));
   EXPECT_EQ(p.total(), 4);
 }
 
@@ -135,8 +165,8 @@ TEST(Plausibility, AForgedAllInspectedBitsetIsRejectedAndAnExplainedOnePasses) {
   const auto steps = static_cast<std::int64_t>(std::ceil((d - 0.5 * r) / 0.15));
   for (std::int64_t k = 1; k <= steps; ++k) {
     const double f = std::min(1.0, 0.15 * static_cast<double>(k) / d);
-    ASSERT_TRUE(p.accept_position(pos(2, k, a + f * (q - a)))) << k;
-    for (int j : {1, 3, 4}) ASSERT_TRUE(p.accept_position(pos(j, k, w->starts[j])));
+    ASSERT_TRUE(accept(p, pos(2, k, a + f * (q - a)))) << k;
+    for (int j : {1, 3, 4}) ASSERT_TRUE(accept(p, pos(j, k, w->starts[j])));
     p.own_position(k, w->starts[0]);
   }
   EXPECT_TRUE(p.accept_bitset(bitset(*w, 3, steps, {l}), steps, false));
@@ -200,8 +230,8 @@ TEST(Plausibility, AHeldClaimIsRejectedOnceThePositionsOfItsStepShowNobodyWasThe
   const auto k = static_cast<std::int64_t>(std::ceil((stop - a).norm() / 0.15)) + 1;
   for (std::int64_t s = 0; s < k; ++s) {
     const double f = std::min(1.0, 0.15 * static_cast<double>(s) / (stop - a).norm());
-    ASSERT_TRUE(p.accept_position(pos(1, s, a + f * (stop - a)))) << s;
-    for (int j : {2, 3, 4}) ASSERT_TRUE(p.accept_position(pos(j, s, w->starts[j])));
+    ASSERT_TRUE(accept(p, pos(1, s, a + f * (stop - a)))) << s;
+    for (int j : {2, 3, 4}) ASSERT_TRUE(accept(p, pos(j, s, w->starts[j])));
     p.own_position(s, w->starts[0]);
   }
   // Claimed at step k, when UAV 1's newest known position (step k - 1) is within v_lim dt + r:
@@ -209,7 +239,7 @@ TEST(Plausibility, AHeldClaimIsRejectedOnceThePositionsOfItsStepShowNobodyWasThe
   EXPECT_FALSE(p.accept_bitset(bitset(*w, 1, k, {l}), k, false));
   EXPECT_EQ(p.total(), 0);
   // UAV 1's position of step k: still r + 0.2 m away, so it did not inspect l.
-  ASSERT_TRUE(p.accept_position(pos(1, k, stop)));
+  ASSERT_TRUE(accept(p, pos(1, k, stop)));
   EXPECT_TRUE(p.release(k + 1, false).empty());
   EXPECT_EQ(p.rejections().at(1).bitsets_unexplained, 1);
 }

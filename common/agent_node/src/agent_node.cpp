@@ -72,10 +72,11 @@ PositionMsg AgentNode::announce() {
 void AgentNode::on_position(const PositionMsg& m) {
   if (m.sender == id_ || m.sender < 0 || m.sender >= world_->config.uav_count) return;
   ++counters_.positions_received;
-  if (!plausible_.accept_position(m)) return;  // counted there
+  if (!plausible_.accept_position(m, last_step_, mode_ == Mode::kRealtime)) return;  // counted
   // Real time: a peer the transport lost that speaks again is back.
   if (m.step >= 0 && link_lost_.erase(m.sender) > 0) update_drop(m.sender);
   peers_.heard(m);
+  announced_peers_.insert(m.sender);
   auto& per = positions_[m.sender];
   per[m.step] = m;
   // Keep the few newest steps: lock-step needs k-1 while k may already have arrived.
@@ -185,7 +186,9 @@ void AgentNode::on_reply(const runtime::PositionReplyMsg& r) {
   if (!pending_ || r.recipient != id_ || r.step != pending_->query.step) return;
   if (!pending_->awaited.count(r.sender) || pending_->replies.count(r.sender)) return;
   if (r.inside && (r.position.sender != r.sender || r.position.step != r.step)) return;
-  if (r.inside && !plausible_.accept_position(r.position)) return;  // counted there
+  if (r.inside && !plausible_.accept_position(r.position, last_step_, mode_ == Mode::kRealtime)) {
+    return;  // counted there
+  }
   ++counters_.replies_received;
   if (r.inside) ++counters_.reply_positions;
   pending_->replies.emplace(r.sender, r);

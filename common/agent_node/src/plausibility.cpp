@@ -27,17 +27,23 @@ double Plausibility::time_of(std::int64_t step) const {
   return static_cast<double>(std::max<std::int64_t>(step, 0)) * world_->config.dt;
 }
 
+double Plausibility::lead_cap(std::int64_t latest_step, bool realtime) const {
+  return time_of(latest_step) +
+         (realtime ? limits_.lead_s : limits_.lead_steps * world_->config.dt);
+}
+
 bool Plausibility::in_range(const Vec3& p) const {
   const Box& q = world_->config.region;
   return p.allFinite() && (p - q.center()).norm() <= 3.0 * q.diameter();
 }
 
-bool Plausibility::accept_position(const PositionMsg& m) {
+bool Plausibility::accept_position(const PositionMsg& m, std::int64_t latest_step, bool realtime) {
   const int n = world_->config.uav_count;
   if (m.sender < 0 || m.sender >= n || m.sender == self_) return false;
   const double dt = world_->config.dt;
   if (!in_range(m.position) || !std::isfinite(m.t) || m.step < -1 ||
-      std::abs(m.t - time_of(m.step)) > 0.5 * dt) {
+      std::abs(m.t - time_of(m.step)) > 0.5 * dt ||
+      time_of(m.step) > lead_cap(latest_step, realtime) + 0.5 * dt) {
     ++rejections_[m.sender].positions_invalid;
     return false;
   }
@@ -113,8 +119,7 @@ Plausibility::Verdict Plausibility::judge(const BitsetMsg& m, std::int64_t lates
                                           bool realtime) const {
   // The sender's own claims are of its step; what it merged was sent a step earlier (lock-step;
   // real time may merge a peer's set of the same step). No honest peer is more than a lead ahead.
-  const double dt = world_->config.dt;
-  const double cap = time_of(latest_step) + (realtime ? limits_.lead_s : limits_.lead_steps * dt);
+  const double cap = lead_cap(latest_step, realtime);
   const double t_sender = std::min(time_of(m.step), cap);
   const double t_others = std::min(time_of(realtime ? m.step : m.step - 1), cap);
   Verdict v = Verdict::kAccept;

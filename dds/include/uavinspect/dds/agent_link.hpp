@@ -67,8 +67,6 @@ class DdsAgentLink : public AgentLink {
   /// Peers matched on every data-path topic (own writer and reader of a topic match each other,
   /// so this is the smallest matched count less one).
   [[nodiscard]] std::size_t peers_matched() const;
-  /// Peers whose announcement (or any position) arrived.
-  [[nodiscard]] std::size_t peers_announced() const;
   /// The state reader still sees the world.
   [[nodiscard]] bool world_present() const;
   /// Matched counts, for the start-up diagnostics.

@@ -153,6 +153,10 @@ class AgentNode {
   [[nodiscard]] const Plausibility& plausibility() const { return plausible_; }
   Plausibility& plausibility() { return plausible_; }
   [[nodiscard]] std::int64_t last_step() const { return last_step_; }
+  /// Peers whose position (the announcement, or any later one) passed the checks. The start-up
+  /// waits for all of them: counting writers instead let an unsecured forger speaking for a peer
+  /// stand in for that peer's announcement, and step 0 then missed the real one.
+  [[nodiscard]] std::size_t peers_announced() const { return announced_peers_.size(); }
   /// Debug log (CSV lines, docs/runtime.md): "cell,k,volume,n1;n2;..,gx,gy,gz" per step and
   /// "bitset,k,sender,sent_step,recipient" per received bitset. nullptr disables.
   void set_debug_log(std::ostream* os) { debug_ = os; }
@@ -199,7 +203,8 @@ class AgentNode {
   };
   std::optional<Pending> pending_;
   std::map<int, std::map<std::int64_t, PositionMsg>> positions_;  ///< sender -> step -> sample
-  std::map<int, std::map<std::int64_t, BitsetMsg>> bitsets_;      ///< sender -> step -> sample
+  std::set<int> announced_peers_;                             ///< senders with an accepted position
+  std::map<int, std::map<std::int64_t, BitsetMsg>> bitsets_;  ///< sender -> step -> sample
   std::set<int> dropped_;     ///< out of the cells: world_dead_ and link_lost_
   std::set<int> world_dead_;  ///< dead in the newest alive mask
   std::set<int> link_lost_;   ///< real time: the transport saw them go, not heard since

@@ -7,7 +7,10 @@
 /// - Positions: finite, within 3 diameters of Q's centre (the world stops a run beyond 2), and
 ///   reachable from the sender's last accepted position at speed_factor * v_max. Every UAV's
 ///   first reference is its start position (the config fixes it for every process), so a
-///   forger cannot seed a history. Of two samples of one step only the first can be accepted.
+///   forger cannot seed a history, and a sample stamped further ahead of this agent's clock than
+///   an honest peer can be (the lead below) is refused: otherwise a forged far-future sample
+///   would pass by the long span and become the reference that the honest ones are then judged
+///   by. Of two samples of one step only the first can be accepted.
 /// - Bitsets: the size and count of a well-formed set, and every claimed target "explained":
 ///   some UAV may have come within r of it. From each UAV's accepted positions (this agent's own
 ///   measured states included): between the samples of two consecutive steps, exactly the
@@ -44,8 +47,8 @@ struct PlausibilityLimits {
   double speed_factor = 3.0;
   /// [m] rounding allowance on every distance bound.
   double tolerance = 1e-6;
-  /// A bitset's time may lead this agent's latest state by this many steps (lock-step: a peer
-  /// may have stepped once more) ...
+  /// A position's or bitset's time may lead this agent's latest state by this many steps
+  /// (lock-step: a peer may have stepped once more) ...
   int lead_steps = 2;
   /// ... or by this long in real time [s].
   double lead_s = 1.0;
@@ -53,7 +56,8 @@ struct PlausibilityLimits {
 
 /// Rejections of one sender's samples, by reason.
 struct Rejections {
-  std::int64_t positions_invalid = 0;    ///< NaN, out of range, time not that of the step
+  std::int64_t positions_invalid = 0;    ///< NaN, out of range, time not that of the step or
+                                         ///< further ahead of this agent's clock than the lead
   std::int64_t positions_jump = 0;       ///< farther than v_lim allows from the last one
   std::int64_t bitsets_malformed = 0;    ///< size, count or time
   std::int64_t bitsets_unexplained = 0;  ///< a target no UAV could have reached
@@ -69,8 +73,9 @@ class Plausibility {
   /// `self`: this agent's id (its own positions come through own_position()).
   Plausibility(std::shared_ptr<const Scenario> world, int self, PlausibilityLimits limits = {});
 
-  /// A peer's position (from the position reader or a query reply). True: use it.
-  bool accept_position(const PositionMsg& m);
+  /// A peer's position (from the position reader or a query reply); `latest_step` is this
+  /// agent's newest state step (-1 before the first), `realtime` its mode. True: use it.
+  bool accept_position(const PositionMsg& m, std::int64_t latest_step, bool realtime);
   /// This agent's own measured position at `step` (explains its own inspections).
   void own_position(std::int64_t step, const Vec3& p);
   /// A peer's bitset; `latest_step` is this agent's newest state step, `realtime` its mode.
@@ -93,6 +98,8 @@ class Plausibility {
     Vec3 p = Vec3::Zero();
   };
   [[nodiscard]] double time_of(std::int64_t step) const;
+  /// The latest time a peer's sample may claim while this agent's newest state is `latest_step`.
+  [[nodiscard]] double lead_cap(std::int64_t latest_step, bool realtime) const;
   [[nodiscard]] bool in_range(const Vec3& p) const;
   /// Marks the targets of the stretch between two accepted samples of one UAV.
   void explain(const Sample& a, const Sample& b);
