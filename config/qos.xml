@@ -48,6 +48,10 @@
         </interfaceWhiteList>
         <maxInitialPeersRange>32</maxInitialPeersRange>
       </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>uavinspect_udp_any</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
     </transport_descriptors>
 
     <participant profile_name="uavinspect_loopback" is_default_profile="true">
@@ -98,6 +102,25 @@
       </rtps>
     </participant>
 
+    <!-- The multi-host profile without shared memory: every sample goes through the network
+         stack, even between processes of one machine in different network namespaces (which
+         share /dev/shm). scripts/netloss uses it so that nftables sees, and drops, all traffic. -->
+    <participant profile_name="uavinspect_multihost_udp">
+      <rtps>
+        <name>uavinspect</name>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>uavinspect_udp_any</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
     <participant profile_name="uavinspect_multihost">
       <rtps>
         <name>uavinspect</name>
@@ -132,7 +155,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>5000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
       </times>
     </data_writer>
@@ -180,7 +203,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>5000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
       </times>
     </data_writer>
@@ -229,7 +252,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
       </times>
     </data_writer>
@@ -277,7 +300,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
       </times>
     </data_writer>
@@ -401,22 +424,20 @@
       </times>
     </data_reader>
 
-    <!-- uavinspect/heartbeat: agent -> world, every 100 ms from the agent's control loop.
-         Reliable, keep last 1: only the newest matters, and a lost datagram must not look like
-         a hung agent. -->
+    <!-- uavinspect/heartbeat: agent -> world, every 50 ms from the agent's control loop.
+         Best effort, keep last 1: only the newest matters, a repair would only delay it, and
+         one sample is one datagram, so the gaps in its seq measure the datagram loss from each
+         agent to the world (runtime.json heartbeat_links). A hung agent is one silent for 1 s:
+         20 heartbeats in a row lost, 1e-8 at 40 % loss. -->
     <data_writer profile_name="uavinspect_heartbeat_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
-        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
-      </times>
     </data_writer>
     <data_reader profile_name="uavinspect_heartbeat_reader">
       <topic>
@@ -427,14 +448,10 @@
         </resourceLimitsQos>
       </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <times>
-        <initialAcknackDelay><sec>0</sec><nanosec>0</nanosec></initialAcknackDelay>
-        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
-      </times>
     </data_reader>
 
     <!-- uavinspect/agent: hello and readiness; TRANSIENT_LOCAL so a late agent sees who is
@@ -453,6 +470,12 @@
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <!-- Fast DDS's default heartbeat is 3 s: a lost final status was repaired too late for
+           the world's 5 s flush under 40 % loss (scripts/netloss). -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
     </data_writer>
     <!-- Depth 8 per instance: a second agent with a live id writes to the same instance, and
          the first one's hello must stay visible next to it. -->
@@ -490,6 +513,12 @@
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <!-- Fast DDS's default heartbeat is 3 s: a lost final status was repaired too late for
+           the world's 5 s flush under 40 % loss (scripts/netloss). -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
     </data_writer>
     <data_reader profile_name="uavinspect_mission_status_reader">
       <topic>

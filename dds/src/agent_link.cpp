@@ -165,7 +165,7 @@ void DdsAgentLink::set_position_box(const Box& box) {
 
 void DdsAgentLink::keepalive() {
   const auto now = std::chrono::steady_clock::now();
-  if (now - asserted_ < std::chrono::milliseconds(100)) return;
+  if (now - asserted_ < std::chrono::milliseconds(50)) return;
   longest_silence_ = std::max(longest_silence_, std::chrono::duration<double>(now - asserted_));
   asserted_ = now;
   msgs::Heartbeat h;
@@ -173,12 +173,12 @@ void DdsAgentLink::keepalive() {
   h.step(step_);
   h.seq(++heartbeat_seq_);
   h.stamp_ns(wall_ns());
-  // Not retried: the next one follows in 100 ms, and a retry must not hold the loop up.
+  // Not retried: the next one follows in 50 ms, and a retry must not hold the loop up.
   if (!e_->heartbeat_w->write(&h)) ++counters_.write_refusals;
 }
 
 bool DdsAgentLink::acknowledged(dds::DataWriter* w) {
-  // In slices of 100 ms with a heartbeat between them: a wait for a dead reader (up to its
+  // In slices of 50 ms with a heartbeat between them: a wait for a dead reader (up to its
   // participant's 3 s lease) must not make this agent look dead too.
   const auto t0 = std::chrono::steady_clock::now();
   for (;;) {
@@ -187,7 +187,7 @@ bool DdsAgentLink::acknowledged(dds::DataWriter* w) {
         retry_.count() -
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (left <= 0.0) return false;
-    if (w->wait_for_acknowledgments(duration(std::min(0.1, left))) == ReturnCode_t::RETCODE_OK) {
+    if (w->wait_for_acknowledgments(duration(std::min(0.05, left))) == ReturnCode_t::RETCODE_OK) {
       return true;
     }
   }

@@ -73,7 +73,8 @@ void load_qos(const TransportOptions& o) {
   if (factory->get_participant_qos_from_profile(o.profile, q) != ReturnCode_t::RETCODE_OK) {
     throw InputError("--profile: value '" + o.profile +
                      "': expected a participant profile of the QoS file (uavinspect_loopback, "
-                     "uavinspect_loopback_udp or uavinspect_multihost in config/qos.xml)");
+                     "uavinspect_loopback_udp, uavinspect_multihost or uavinspect_multihost_udp in "
+                     "config/qos.xml)");
   }
 }
 

@@ -343,6 +343,13 @@ TEST(RuntimeFaults, TwentyPercentDatagramLossIsSurvivedAndReported) {
   const double dropped = rt["injected_loss"]["dropped"].get<double>();
   ASSERT_GT(sent, 1000);
   EXPECT_NEAR(dropped / sent, 0.2, 0.03);  // the seeded hash drops what it was asked to
+  // The world measures the loss itself from the gaps in the agents' best-effort heartbeats
+  // (one datagram each): 20 % of the agents' datagrams are dropped, so 20 % of those.
+  const nlohmann::json& hb = rt["heartbeat_links"];
+  ASSERT_GT(hb["expected"].get<double>(), 500) << hb;
+  EXPECT_NEAR(hb["loss_percent"].get<double>(), 20.0, 5.0) << hb;
+  std::printf("heartbeats: %lld of %lld received, loss %.2f %%\n", hb["received"].get<long long>(),
+              hb["expected"].get<long long>(), hb["loss_percent"].get<double>());
   for (int i = 0; i < 5; ++i) {
     ASSERT_TRUE(team.procs.wait(team.agents[static_cast<std::size_t>(i)], 60) != -1);
     const nlohmann::json a =

@@ -262,6 +262,7 @@ void WorldApp::write_runtime_json(const MissionResult& r, double wall,
   j["alive_at_end"] = core_->alive_count();
   j["autopilot"] = autopilot_json(*core_, opt_.world);
   j["command_links"] = command_links_json(core_->command_links());
+  j["heartbeat_links"] = heartbeat_links_json(link_->heartbeat_links());
   j["injected_loss"] = {{"datagrams", runtime::injected_loss().datagrams},
                         {"dropped", runtime::injected_loss().dropped}};
   j["world_write_refusals"] = link_->write_refusals();
@@ -271,6 +272,24 @@ void WorldApp::write_runtime_json(const MissionResult& r, double wall,
   j["sender_mismatch_detail"] = participant_->senders().to_json();
   std::ofstream f(opt_.out_dir / "runtime.json");
   f << j.dump(2) << "\n";
+}
+
+nlohmann::json heartbeat_links_json(
+    const std::map<int, runtime::DdsWorldLink::HeartbeatLink>& links) {
+  nlohmann::json per = nlohmann::json::object();
+  std::int64_t received = 0, expected = 0;
+  for (const auto& [id, l] : links) {
+    per[std::to_string(id)] = {{"received", l.received}, {"expected", l.expected}};
+    received += l.received;
+    expected += l.expected;
+  }
+  // The measured datagram loss from the agents to the world (docs/reliability.md).
+  return {{"agents", per},
+          {"received", received},
+          {"expected", expected},
+          {"loss_percent", expected > 0 ? 100.0 * static_cast<double>(expected - received) /
+                                              static_cast<double>(expected)
+                                        : 0.0}};
 }
 
 nlohmann::json autopilot_json(const WorldCore& core, const WorldOptions& options) {
@@ -356,7 +375,7 @@ int WorldApp::run_checked() {
   if (!info.error.empty()) message = info.error;
   publish_status(phase, message, true);
   while (core_->truth_pending()) publish_truth(seconds_since(t0_), runtime::wall_ns());
-  link_->flush_status(std::chrono::seconds(1));
+  link_->flush_status(std::chrono::seconds(5));
   spdlog::info(
       "{}: {:.1f} % inspected, mission time {:.2f} s, end {:.2f} s, {} steps, wall {:.2f} s "
       "({:.3f} wall s per simulated s), {} of {} agents alive, write refusals {}, lost writes {} "

@@ -94,5 +94,9 @@ class WorldApp {
 nlohmann::json autopilot_json(const WorldCore& core, const WorldOptions& options);
 /// runtime.json's "command_links": what the world received of each agent's commands.
 nlohmann::json command_links_json(const runtime::LinkTable& links);
+/// runtime.json's "heartbeat_links": the agents' heartbeats received and expected, and the
+/// datagram loss they measure.
+nlohmann::json heartbeat_links_json(
+    const std::map<int, runtime::DdsWorldLink::HeartbeatLink>& links);
 
 }  // namespace uavinspect::worldsim

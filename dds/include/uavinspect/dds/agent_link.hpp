@@ -53,7 +53,7 @@ class DdsAgentLink : public AgentLink {
   void receive(AgentInbox& inbox) override;
 
   /// Writes a heartbeat (topic uavinspect/heartbeat, with the newest step published) when the
-  /// last one is 100 ms old. The agent's control loop calls it whenever it waits, so the world
+  /// last one is 50 ms old. The agent's control loop calls it whenever it waits, so the world
   /// sees it alive exactly while that loop runs.
   void keepalive();
   /// The longest time between two heartbeats since the last call (and resets it): longer than

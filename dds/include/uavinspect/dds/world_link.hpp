@@ -53,6 +53,17 @@ class DdsWorldLink : public WorldLink {
   [[nodiscard]] std::vector<int> silent(std::chrono::duration<double> timeout) const;
   /// Accepted agents whose heartbeat is watched.
   [[nodiscard]] std::size_t heartbeat_agents() const { return heard_.size(); }
+  /// Heartbeats of one agent: received, and expected from the seq numbers since the first one
+  /// received (a best-effort sample is one datagram, so 1 - received / expected is the
+  /// datagram loss from that agent to the world). A restarted agent counts on from its seq 1.
+  struct HeartbeatLink {
+    std::int64_t received = 0;
+    std::int64_t expected = 0;
+    std::uint32_t last_seq = 0;
+  };
+  [[nodiscard]] const std::map<int, HeartbeatLink>& heartbeat_links() const {
+    return heartbeat_links_;
+  }
   /// Waits (bounded) until the status reaches its readers.
   void flush_status(std::chrono::duration<double> timeout);
   [[nodiscard]] std::int64_t write_refusals() const { return write_refusals_; }
@@ -70,6 +81,7 @@ class DdsWorldLink : public WorldLink {
   std::map<int, AgentHello> hello_;                                     ///< accepted agents
   std::map<int, eprosima::fastdds::dds::InstanceHandle_t> hello_writer_;
   std::map<int, std::chrono::steady_clock::time_point> heard_;  ///< last heartbeat per agent
+  std::map<int, HeartbeatLink> heartbeat_links_;                ///< kept across deaths and rejoins
   bool started_ = false;
   std::int64_t write_refusals_ = 0, lost_writes_ = 0, truth_refusals_ = 0;
 };
