@@ -391,6 +391,7 @@ int AgentApp::run_checked() {
     return kExitWorldLost;
   }
   publish_hello(runtime::AgentPhase::kRunning, static_cast<std::uint32_t>(n - 1));
+  runtime::arm_injected_loss();
   // 4. Step on every state until the world ends the mission.
   const auto run0 = Clock::now();
   const int rc = run_mission_loop();

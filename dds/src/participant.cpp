@@ -81,6 +81,7 @@ void load_qos(const TransportOptions& o) {
 namespace {
 
 std::atomic<std::int64_t> g_datagrams{0}, g_dropped{0};
+std::atomic<bool> g_loss_armed{false};
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ULL;
@@ -99,6 +100,7 @@ void inject_loss(dds::DomainParticipantQos& q, const TransportOptions& o, std::u
       o.inject_loss >= 1.0 ? ~0ULL : static_cast<std::uint64_t>(o.inject_loss * 0x1.0p64);
   const std::uint64_t seed = o.inject_seed;
   t->messages_filter_ = [threshold, seed](eprosima::fastrtps::rtps::CDRMessage_t&) {
+    if (!g_loss_armed.load(std::memory_order_relaxed)) return false;
     const auto n = static_cast<std::uint64_t>(g_datagrams.fetch_add(1));
     const bool drop = splitmix64(seed * 0x100000001b3ULL + n) < threshold;
     if (drop) g_dropped.fetch_add(1);
@@ -128,6 +130,8 @@ bool port_bindable(std::uint32_t addr, int port) {
 }  // namespace
 
 InjectedLoss injected_loss() { return {g_datagrams.load(), g_dropped.load()}; }
+
+void arm_injected_loss() { g_loss_armed.store(true); }
 
 Participant::Participant(const TransportOptions& o, const std::string& name) {
   check_domain(o.domain);

@@ -348,6 +348,7 @@ int WorldApp::run_checked() {
   if (!ready) error = "stopped by a signal before the start";
   started_ = true;
   link_->start();
+  runtime::arm_injected_loss();
   t0_ = Clock::now();
   partial_ = std::make_unique<PartialResults>(opt_.out_dir, opt_.flush_period,
                                               [this] { return seconds_since(t0_); });

@@ -60,7 +60,7 @@ struct TransportOptions {
   int expected_participants = 8;  ///< participants on one host; maxInitialPeersRange >= this + 8
   /// Test only (--inject-loss): drop this fraction of the datagrams the participant sends, with
   /// Fast DDS's test UDP transport in place of every other one (no shared memory, so everything
-  /// goes through it). 0: off.
+  /// goes through it), from arm_injected_loss() on (the mission's start). 0: off.
   double inject_loss = 0.0;
   std::uint64_t inject_seed = 1;
   /// "uav-<i>", "world" or "launcher" (security.hpp): the partition this process writes into and
@@ -71,12 +71,17 @@ struct TransportOptions {
   std::string secure_dir;
 };
 
-/// What the test transport of --inject-loss did in this process so far.
+/// What the test transport of --inject-loss did in this process so far (since it was armed).
 struct InjectedLoss {
   std::int64_t datagrams = 0;  ///< datagrams handed to it
   std::int64_t dropped = 0;
 };
 InjectedLoss injected_loss();
+/// Starts dropping: the world calls it when it starts the clock, an agent at its first state.
+/// Discovery under Fast DDS's test transport's loss took the whole 120 s start-up timeout on the
+/// loopback profile and once left an agent that never matched the world; discovery under loss
+/// is measured on the multi-host path instead (scripts/netloss: nftables from the first packet).
+void arm_injected_loss();
 
 /// Loads Fast DDS's own default profile file first (DomainParticipantFactory::load_profiles(),
 /// so an environment's FASTRTPS_DEFAULT_PROFILES_FILE is honoured), then the project's profiles.

@@ -36,8 +36,12 @@ class DdsWorldLink : public WorldLink {
   /// waited for; a refused write is only counted (truth_refusals()).
   void send_truth(const TruthMsg& m);
   [[nodiscard]] std::int64_t truth_refusals() const { return truth_refusals_; }
-  /// From now on a lost agent is reported; before, it is forgotten (it may start again).
-  void start() { started_ = true; }
+  /// From now on a lost agent is reported; before, it is forgotten (it may start again). The
+  /// heartbeat links count from here: they measure the mission's loss.
+  void start() {
+    started_ = true;
+    heartbeat_links_.clear();
+  }
   /// The world declared `id` dead: its writers no longer speak for it, and the next hello that
   /// says ready or running for it, from any writer, is taken (a stopped agent that continues,
   /// or one restarted with this id: docs/runtime.md, "Rejoin").
@@ -55,7 +59,8 @@ class DdsWorldLink : public WorldLink {
   [[nodiscard]] std::size_t heartbeat_agents() const { return heard_.size(); }
   /// Heartbeats of one agent: received, and expected from the seq numbers since the first one
   /// received (a best-effort sample is one datagram, so 1 - received / expected is the
-  /// datagram loss from that agent to the world). A restarted agent counts on from its seq 1.
+  /// datagram loss from that agent to the world), from start() on. A restarted agent counts on
+  /// from its seq 1.
   struct HeartbeatLink {
     std::int64_t received = 0;
     std::int64_t expected = 0;
