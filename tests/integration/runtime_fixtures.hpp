@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -38,6 +39,31 @@ inline std::string small_complete_yaml(double time_limit) {
   return "object:\n  scale: 0.5\n  center_in_region: true\ncontrol:\n  law: complete\n"
          "simulation:\n  time_limit: " +
          std::to_string(time_limit) + "\n";
+}
+
+// Real-time rate arguments for a test that runs at `rate` simulated s per wall s. A sanitizer
+// build is several times slower, and the failsafe's command validity is 3 simulated steps, so
+// scripts/sanitize sets UAVINSPECT_IT_SLOWDOWN=k to run every real-time test at rate / k: what
+// the sanitizers check (memory, races) does not depend on the rate. Unset: the test's own rate.
+inline std::vector<std::string> rate_args(double rate) {
+  const char* env = std::getenv("UAVINSPECT_IT_SLOWDOWN");
+  double k = 1.0;
+  if (env != nullptr) {
+    char* end = nullptr;
+    k = std::strtod(env, &end);
+    if (end == env || *end != '\0' || !(k >= 1.0 && k <= 100.0)) {
+      ADD_FAILURE() << "UAVINSPECT_IT_SLOWDOWN: value '" << env << "': expected a number in [1, 100]";
+      k = 1.0;
+    }
+  }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", rate / k);
+  return {"--rate", buf};
+}
+// `a` followed by `b`: a command line with more arguments.
+inline std::vector<std::string> cat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
 }
 
 class TempDir {

@@ -241,8 +241,9 @@ TEST(Runtime, RealtimeRunCompletesTheInspection) {
   Processes procs;
   const fs::path out = tmp.path() / "rt";
   const pid_t l = procs.start(
-      {kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "realtime", "--rate",
-       "2", "--out", out.string(), "--domain", std::to_string(domain)},
+      cat({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "realtime",
+           "--out", out.string(), "--domain", std::to_string(domain)},
+          rate_args(2)),
       tmp.path() / "launcher.log");
   const int st = procs.wait(l, 300);
   ASSERT_NE(st, -1) << "launcher timed out\n" << slurp(tmp.path() / "launcher.log");
@@ -261,8 +262,9 @@ TEST(Runtime, KillNineOfOneAgentTheOthersFinishAndTheLauncherReportsIt) {
   Processes procs;
   const fs::path out = tmp.path() / "k";
   const pid_t l = procs.start(
-      {kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "realtime", "--rate",
-       "1.5", "--out", out.string(), "--domain", std::to_string(domain)},
+      cat({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "realtime",
+           "--out", out.string(), "--domain", std::to_string(domain)},
+          rate_args(1.5)),
       tmp.path() / "launcher.log");
   // Kill agent 2 once the mission runs (the launcher's progress line shows t > 3 s).
   pid_t victim = -1;

@@ -59,6 +59,7 @@ struct Team {
         kWorld, "--config", cfg.string(),           "--domain",          domain, "--mode",
         mode,   "--out",    (dir / "out").string(), "--startup-timeout", "120",  "--stall-window",
         "20"};
+    if (mode == "realtime") a = cat(a, rate_args(1.0));
     a.insert(a.end(), world_extra.begin(), world_extra.end());
     world = procs.start(a, dir / "world.log");
   }
@@ -276,8 +277,9 @@ TEST(RuntimeFaults, LauncherRestartsAKilledAgentWhichRejoinsAndLeavesNoSharedMem
   const fs::path out = tmp.path() / "o";
   Processes procs;
   const pid_t l = procs.start(
-      {kLauncher, "run", "--progress-interval", "0.5", cfg.string(), "--mode", "realtime", "--out",
-       out.string(), "--domain", std::to_string(domain), "--restart", "on-failure"},
+      cat({kLauncher, "run", "--progress-interval", "0.5", cfg.string(), "--mode", "realtime",
+           "--out", out.string(), "--domain", std::to_string(domain), "--restart", "on-failure"},
+          rate_args(1.0)),
       tmp.path() / "launcher.log");
   const auto log = [&] { return slurp(tmp.path() / "launcher.log"); };
   {
