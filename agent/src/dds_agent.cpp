@@ -290,7 +290,12 @@ bool AgentApp::wait_ready() {
     if (world) world_seen_ = true;
     const std::size_t matched = link_->peers_matched();
     const std::size_t announced = driver_->node().peers_announced();
-    if (world && matched >= peers && announced >= peers && !ready_sent) {
+    // Peers the world gave up on before the start (never started, or left) are not waited for.
+    const std::size_t absent = driver_->peers_absent();
+    if (world && matched + absent >= peers && driver_->peers_accounted() >= peers && !ready_sent) {
+      if (absent > 0) {
+        spdlog::info("ready without {} peer(s) that the world started without", absent);
+      }
       publish_hello(runtime::AgentPhase::kReady, static_cast<std::uint32_t>(matched));
       ready_sent = true;
     }

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iterator>
 
@@ -89,6 +90,11 @@ void DdsWorldLink::receive(WorldInbox& in) {
       const AgentHello h = from_wire(s);
       if (h.sender < 0 || h.sender >= agents_) continue;
       if (!who.accept("agent", h.sender, info.publication_handle)) continue;
+      if (h.phase == AgentPhase::kStopping) {
+        present_.erase(info.publication_handle);
+      } else if (!started_) {
+        present_[info.publication_handle] = h.sender;
+      }
       if (h.phase != AgentPhase::kReady && h.phase != AgentPhase::kRunning) continue;
       // The first writer that became ready for an id is the agent; a refused duplicate never
       // gets here (it exits before it says ready).
@@ -141,6 +147,7 @@ void DdsWorldLink::receive(WorldInbox& in) {
   std::vector<ReaderEvents::Loss> lost = d.cmd_ev.take_lost();
   for (const auto& h : d.hello_ev.take_lost()) lost.push_back(h);
   for (const auto& loss : lost) {
+    present_.erase(loss.writer);
     const auto it = writer_uav_.find(loss.writer);
     spdlog::debug("writer {} {} ({})", it == writer_uav_.end() ? -1 : it->second,
                   loss.unmatched ? "left" : "lost its liveliness",
@@ -175,6 +182,11 @@ void DdsWorldLink::forget(int id) {
   for (auto it = writer_uav_.begin(); it != writer_uav_.end();) {
     it = it->second == id ? writer_uav_.erase(it) : std::next(it);
   }
+}
+
+bool DdsWorldLink::present(int id) const {
+  return std::any_of(present_.begin(), present_.end(),
+                     [id](const auto& w) { return w.second == id; });
 }
 
 bool DdsWorldLink::all_matched(std::size_t agents) const {

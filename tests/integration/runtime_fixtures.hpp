@@ -52,7 +52,8 @@ inline std::vector<std::string> rate_args(double rate) {
     char* end = nullptr;
     k = std::strtod(env, &end);
     if (end == env || *end != '\0' || !(k >= 1.0 && k <= 100.0)) {
-      ADD_FAILURE() << "UAVINSPECT_IT_SLOWDOWN: value '" << env << "': expected a number in [1, 100]";
+      ADD_FAILURE() << "UAVINSPECT_IT_SLOWDOWN: value '" << env
+                    << "': expected a number in [1, 100]";
       k = 1.0;
     }
   }

@@ -240,11 +240,11 @@ TEST(Runtime, RealtimeRunCompletesTheInspection) {
   const int domain = test_domain(2);
   Processes procs;
   const fs::path out = tmp.path() / "rt";
-  const pid_t l = procs.start(
-      cat({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "realtime",
-           "--out", out.string(), "--domain", std::to_string(domain)},
-          rate_args(2)),
-      tmp.path() / "launcher.log");
+  const pid_t l =
+      procs.start(cat({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode",
+                       "realtime", "--out", out.string(), "--domain", std::to_string(domain)},
+                      rate_args(2)),
+                  tmp.path() / "launcher.log");
   const int st = procs.wait(l, 300);
   ASSERT_NE(st, -1) << "launcher timed out\n" << slurp(tmp.path() / "launcher.log");
   const nlohmann::json s = summary(out);
@@ -261,11 +261,11 @@ TEST(Runtime, KillNineOfOneAgentTheOthersFinishAndTheLauncherReportsIt) {
   const int domain = test_domain(3);
   Processes procs;
   const fs::path out = tmp.path() / "k";
-  const pid_t l = procs.start(
-      cat({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "realtime",
-           "--out", out.string(), "--domain", std::to_string(domain)},
-          rate_args(1.5)),
-      tmp.path() / "launcher.log");
+  const pid_t l =
+      procs.start(cat({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode",
+                       "realtime", "--out", out.string(), "--domain", std::to_string(domain)},
+                      rate_args(1.5)),
+                  tmp.path() / "launcher.log");
   // Kill agent 2 once the mission runs (the launcher's progress line shows t > 3 s).
   pid_t victim = -1;
   for (int i = 0; i < 1500 && victim < 0; ++i) {

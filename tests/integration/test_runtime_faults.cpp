@@ -52,13 +52,23 @@ struct Team {
   std::string domain;
   fs::path dir;
   std::vector<std::string> world_extra, agent_extra;
+  std::string world_startup = "120";  ///< the world's --startup-timeout [s]
   std::function<std::vector<std::string>(int)> agent_extra_for;  ///< more arguments for agent I
 
   void start_world(const fs::path& cfg, const std::string& mode) {
-    std::vector<std::string> a = {
-        kWorld, "--config", cfg.string(),           "--domain",          domain, "--mode",
-        mode,   "--out",    (dir / "out").string(), "--startup-timeout", "120",  "--stall-window",
-        "20"};
+    std::vector<std::string> a = {kWorld,
+                                  "--config",
+                                  cfg.string(),
+                                  "--domain",
+                                  domain,
+                                  "--mode",
+                                  mode,
+                                  "--out",
+                                  (dir / "out").string(),
+                                  "--startup-timeout",
+                                  world_startup,
+                                  "--stall-window",
+                                  "20"};
     if (mode == "realtime") a = cat(a, rate_args(1.0));
     a.insert(a.end(), world_extra.begin(), world_extra.end());
     world = procs.start(a, dir / "world.log");
@@ -203,6 +213,35 @@ TEST(RuntimeFaults, KillNineOfFourOfFiveAgentsTheSurvivorFinishesAndNobodyViolat
                 d["t_s"].get<double>());
   }
   EXPECT_EQ(rt["alive_at_end"], 1);
+  expect_reachable_done(s, team.logs());
+  expect_no_violation(s, team.logs());
+}
+
+// An agent that crashes while the team starts (kill -9 one second after its start: before or
+// after its first hello), lock-step: at its start-up timeout the world gives up on it, tells the
+// waiting agents, and the other four start and inspect; its UAV is held where it stands.
+TEST(RuntimeFaults, AgentCrashedAtStartUpIsGivenUpOnAndTheOthersInspect) {
+  TempDir tmp("ft-startup");
+  Team team;
+  team.world_startup = "8";
+  const auto t0 = Clock::now();
+  team.start(tmp, 27, "lockstep", 200.0);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  ASSERT_EQ(kill(team.agents[4], SIGKILL), 0);
+  StatusWatch watch(std::stoi(team.domain));
+  // The agents' own start-up timeout is 120 s: the start must come from the world's 8 s.
+  ASSERT_TRUE(watch.wait_until(0.5, 60)) << team.logs();
+  const double started_after = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::printf("the mission ran %.1f s (wall) after the team was started\n", started_after);
+  EXPECT_LT(started_after, 60.0);
+  nlohmann::json rt, s;
+  ASSERT_NO_FATAL_FAILURE(team.finish(400, rt, s));
+  ASSERT_EQ(rt["dead_agents"].size(), 1u) << team.logs();
+  EXPECT_EQ(rt["dead_agents"][0]["uav"], 4) << team.logs();
+  EXPECT_EQ(rt["dead_agents"][0]["step"], 0) << rt["dead_agents"].dump();
+  EXPECT_EQ(rt["alive_at_end"], 4) << team.logs();
+  EXPECT_NE(slurp(tmp.path() / "world.log").find("agent 4: no hello after 8 s"), std::string::npos)
+      << team.logs();
   expect_reachable_done(s, team.logs());
   expect_no_violation(s, team.logs());
 }

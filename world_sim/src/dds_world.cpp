@@ -144,24 +144,53 @@ void WorldApp::publish_states() {
   }
 }
 
+int WorldApp::excuse_absent_agents() {
+  int excused = 0;
+  for (int i = 0; i < world_->config.uav_count; ++i) {
+    if (link_->ready(i) || link_->present(i) || !core_->alive(i)) continue;
+    death_wall_ns_[i].push_back(runtime::wall_ns());
+    core_->declare_dead(i, "never started, or left before the start");
+    link_->forget(i);
+    spdlog::warn("agent {}: no hello after {:.0f} s (never started, or left); starting without it",
+                 i, opt_.startup_timeout);
+    ++excused;
+  }
+  // Still waiting: the agents that wait for an excused peer's announcement read it here.
+  if (excused > 0) publish_status(Phase::kWaiting, "starting without absent agents", true);
+  return excused;
+}
+
 bool WorldApp::wait_for_agents() {
   const int n = world_->config.uav_count;
   std::uint64_t seen = 0;
   const auto wait0 = Clock::now();
+  bool excused = false;
   while (!stop_.load()) {
     pump();
     publish_status(Phase::kWaiting, "", false);
-    const bool matched = link_->all_matched(static_cast<std::size_t>(n));
-    if (static_cast<int>(link_->ready_agents()) == n && matched) break;
-    if (seconds_since(wait0) > opt_.startup_timeout) {
-      spdlog::warn("start-up timeout: {} of {} agents ready; {}", link_->ready_agents(), n,
+    int alive = 0, ready = 0;
+    for (int i = 0; i < n; ++i) {
+      alive += core_->alive(i) ? 1 : 0;
+      ready += core_->alive(i) && link_->ready(i) ? 1 : 0;
+    }
+    if (ready == alive && link_->all_matched(static_cast<std::size_t>(alive))) break;
+    const double waited = seconds_since(wait0);
+    // At the start-up timeout, agents that never said hello (or left) are given up on, and the
+    // others, which wait for every peer's announcement, are told; those still starting get the
+    // grace (docs/runtime.md, "Start-up").
+    if (!excused && waited > opt_.startup_timeout) {
+      excused = true;
+      if (excuse_absent_agents() > 0) continue;
+    }
+    if (waited > opt_.startup_timeout + (excused ? opt_.startup_grace : 0.0)) {
+      spdlog::warn("start-up timeout: {} of {} agents ready; {}", ready, alive,
                    link_->matched_summary());
       break;
     }
     wake_.wait(seen, std::chrono::milliseconds(20));
   }
   for (int i = 0; i < n; ++i) {
-    if (!link_->ready(i)) {
+    if (core_->alive(i) && !link_->ready(i)) {
       death_wall_ns_[i].push_back(runtime::wall_ns());
       core_->declare_dead(i, "not ready within the start-up timeout");
       link_->forget(i);

@@ -26,6 +26,7 @@ struct WorldAppOptions {
   double rate = 1.0;               ///< real time: simulated seconds per wall second
   double step_timeout = 10.0;      ///< [s] wall: lock-step wait for one step's commands
   double startup_timeout = 60.0;   ///< [s] wall: waiting for the agents to be ready
+  double startup_grace = 30.0;     ///< [s] wall: after it, for agents that are still starting
   double status_period = 0.1;      ///< [s] wall: status and clock publication period
   double heartbeat_timeout = 1.0;  ///< [s] wall: no heartbeat this long: dead
   double flush_period = 10.0;      ///< [s] wall: partial results while running; 0: none
@@ -58,6 +59,9 @@ class WorldApp {
   void publish_truth(double wall_elapsed, std::int64_t stamp_ns);
   /// Waits until every agent is ready (or the start-up timeout passes); false when stopped.
   bool wait_for_agents();
+  /// At the start-up timeout: declares dead the agents without a hello (never started, or left
+  /// before the start) and tells the others; the number of them.
+  int excuse_absent_agents();
   /// Lock-step: waits for every live agent's command of the step (or declares the missing dead).
   void await_commands();
   /// Real time: pumps until the wall-clock deadline of the step; counts an overrun when late.

@@ -34,9 +34,15 @@ int main(int argc, char** argv) {
                  "an agent whose control loop sent no heartbeat for this long is dead [s]")
       ->capture_default_str()
       ->check(uavinspect::process::positive_number());
-  app.add_option("--startup-timeout", o.startup_timeout, "wait this long for the agents [s]")
+  app.add_option(
+         "--startup-timeout", o.startup_timeout,
+         "wait this long for the agents, then start without those that never said hello [s]")
       ->capture_default_str()
       ->check(uavinspect::process::positive_number());
+  app.add_option("--startup-grace", o.startup_grace,
+                 "after the start-up timeout, wait this long more for agents still starting [s]")
+      ->capture_default_str()
+      ->check(uavinspect::process::non_negative_number());
   app.add_option(
          "--stall-window", o.world.mission.stall_window,
          "stop when nothing new was inspected for this long and every UAV is slow [s]; 0 = never")

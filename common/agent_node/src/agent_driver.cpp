@@ -80,6 +80,13 @@ void AgentDriver::take(runtime::AgentInbox& in) {
   for (const runtime::PositionReplyMsg& r : in.replies) node_.on_reply(r);
   for (const runtime::StatusMsg& s : in.status) {
     mission_phase_ = static_cast<int>(s.phase);
+    if (s.phase == runtime::Phase::kWaiting) {
+      world_absent_.clear();
+      for (std::size_t j = 0; j < s.alive.size(); ++j) {
+        if (s.alive[j] == 0 && static_cast<int>(j) != id_)
+          world_absent_.insert(static_cast<int>(j));
+      }
+    }
     // The world declared this agent dead (it was stopped, hung or too slow): ask to come back.
     const auto self = static_cast<std::size_t>(id_);
     if (s.phase == runtime::Phase::kRunning && self < s.alive.size() && s.alive[self] == 0) {
@@ -87,6 +94,12 @@ void AgentDriver::take(runtime::AgentInbox& in) {
     }
   }
   for (const int j : in.peers_lost) node_.on_peer_lost(j);
+}
+
+std::size_t AgentDriver::peers_accounted() const {
+  std::size_t n = world_absent_.size();
+  for (const int j : node_.announced_peer_ids()) n += j != id_ && !world_absent_.count(j) ? 1 : 0;
+  return n;
 }
 
 int AgentDriver::pump() {

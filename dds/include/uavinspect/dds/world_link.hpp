@@ -49,6 +49,9 @@ class DdsWorldLink : public WorldLink {
   /// Agents that said they were ready (or running).
   [[nodiscard]] std::size_t ready_agents() const { return hello_.size(); }
   [[nodiscard]] bool ready(int id) const { return hello_.count(id) != 0; }
+  /// Before start(): agent `id` said hello in any phase from a writer that has not left or
+  /// stopped since (an agent that is still starting, not one that never came or crashed).
+  [[nodiscard]] bool present(int id) const;
   /// Every agent's state reader and command writer are matched.
   [[nodiscard]] bool all_matched(std::size_t agents) const;
   [[nodiscard]] std::string matched_summary() const;
@@ -85,8 +88,9 @@ class DdsWorldLink : public WorldLink {
   std::map<eprosima::fastdds::dds::InstanceHandle_t, int> writer_uav_;  ///< accepted writers
   std::map<int, AgentHello> hello_;                                     ///< accepted agents
   std::map<int, eprosima::fastdds::dds::InstanceHandle_t> hello_writer_;
-  std::map<int, std::chrono::steady_clock::time_point> heard_;  ///< last heartbeat per agent
-  std::map<int, HeartbeatLink> heartbeat_links_;                ///< kept across deaths and rejoins
+  std::map<eprosima::fastdds::dds::InstanceHandle_t, int> present_;  ///< before start: any hello
+  std::map<int, std::chrono::steady_clock::time_point> heard_;       ///< last heartbeat per agent
+  std::map<int, HeartbeatLink> heartbeat_links_;  ///< kept across deaths and rejoins
   bool started_ = false;
   std::int64_t write_refusals_ = 0, lost_writes_ = 0, truth_refusals_ = 0;
 };

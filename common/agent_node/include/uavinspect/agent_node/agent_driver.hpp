@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 
 #include "uavinspect/agent_node/agent_node.hpp"
 #include "uavinspect/transport/link.hpp"
@@ -57,6 +58,11 @@ class AgentDriver {
   [[nodiscard]] const StepResult* last() const { return last_ ? &*last_ : nullptr; }
   /// Phase of the newest mission status received (-1: none yet).
   [[nodiscard]] int mission_phase() const { return mission_phase_; }
+  /// Peers the world, still waiting, has given up on (never started, or left before the start:
+  /// docs/runtime.md, "Start-up"): they are not waited for.
+  [[nodiscard]] std::size_t peers_absent() const { return world_absent_.size(); }
+  /// Peers that announced themselves or that the world gave up on before the start.
+  [[nodiscard]] std::size_t peers_accounted() const;
   [[nodiscard]] const DriverCounters& counters() const { return counters_; }
 
  private:
@@ -81,6 +87,7 @@ class AgentDriver {
   std::int64_t queried_step_ = -2;  ///< the state step whose query was sent
   double query_sent_at_ = 0.0;
   int mission_phase_ = -1;
+  std::set<int> world_absent_;      ///< peers dead in the world's newest waiting status
   std::int64_t dead_at_ = -1;       ///< status step at which the world had this agent dead
   std::int64_t rejoin_asked_ = -1;  ///< status step of the last rejoin request
   DriverCounters counters_;

@@ -157,6 +157,8 @@ class AgentNode {
   /// waits for all of them: counting writers instead let an unsecured forger speaking for a peer
   /// stand in for that peer's announcement, and step 0 then missed the real one.
   [[nodiscard]] std::size_t peers_announced() const { return announced_peers_.size(); }
+  /// The peers whose position passed the checks at least once.
+  [[nodiscard]] const std::set<int>& announced_peer_ids() const { return announced_peers_; }
   /// Debug log (CSV lines, docs/runtime.md): "cell,k,volume,n1;n2;..,gx,gy,gz" per step and
   /// "bitset,k,sender,sent_step,recipient" per received bitset. nullptr disables.
   void set_debug_log(std::ostream* os) { debug_ = os; }
