@@ -79,34 +79,36 @@ void DdsWorldLink::send_truth(const TruthMsg& m) {
   if (e_->truth_w->write(&w, dds::HANDLE_NIL) != ReturnCode_t::RETCODE_OK) ++truth_refusals_;
 }
 
+void DdsWorldLink::take_hellos(WorldInbox& in) {
+  msgs::AgentStatus s;
+  dds::SampleInfo info;
+  while (e_->hello_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    const AgentHello h = from_wire(s);
+    if (h.sender < 0 || h.sender >= agents_) continue;
+    if (!p_.senders().accept("agent", h.sender, info.publication_handle)) continue;
+    if (h.phase == AgentPhase::kStopping) {
+      present_.erase(info.publication_handle);
+    } else if (!started_) {
+      present_[info.publication_handle] = h.sender;
+    }
+    if (h.phase != AgentPhase::kReady && h.phase != AgentPhase::kRunning) continue;
+    // The first writer that became ready for an id is the agent; a refused duplicate never
+    // gets here (it exits before it says ready).
+    const auto it = hello_writer_.find(h.sender);
+    if (it != hello_writer_.end() && it->second != info.publication_handle) continue;
+    if (!hello_.count(h.sender)) heard_[h.sender] = std::chrono::steady_clock::now();
+    hello_writer_[h.sender] = info.publication_handle;
+    hello_[h.sender] = h;
+    writer_uav_[info.publication_handle] = h.sender;
+    in.hellos.push_back(h);
+  }
+}
+
 void DdsWorldLink::receive(WorldInbox& in) {
   Entities& d = *e_;
   SenderCheck& who = p_.senders();
-  {
-    msgs::AgentStatus s;
-    dds::SampleInfo info;
-    while (d.hello_r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      const AgentHello h = from_wire(s);
-      if (h.sender < 0 || h.sender >= agents_) continue;
-      if (!who.accept("agent", h.sender, info.publication_handle)) continue;
-      if (h.phase == AgentPhase::kStopping) {
-        present_.erase(info.publication_handle);
-      } else if (!started_) {
-        present_[info.publication_handle] = h.sender;
-      }
-      if (h.phase != AgentPhase::kReady && h.phase != AgentPhase::kRunning) continue;
-      // The first writer that became ready for an id is the agent; a refused duplicate never
-      // gets here (it exits before it says ready).
-      const auto it = hello_writer_.find(h.sender);
-      if (it != hello_writer_.end() && it->second != info.publication_handle) continue;
-      if (!hello_.count(h.sender)) heard_[h.sender] = std::chrono::steady_clock::now();
-      hello_writer_[h.sender] = info.publication_handle;
-      hello_[h.sender] = h;
-      writer_uav_[info.publication_handle] = h.sender;
-      in.hellos.push_back(h);
-    }
-  }
+  take_hellos(in);
   {
     msgs::Command s;
     dds::SampleInfo info;

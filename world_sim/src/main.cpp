@@ -10,22 +10,10 @@
 #include "uavinspect/dds/transport_cli.hpp"
 #include "uavinspect/process/app.hpp"
 
-int main(int argc, char** argv) {
-  using namespace uavinspect;
-  worldsim::WorldAppOptions o;
-  std::string mode = "lockstep", dynamics = "double-integrator", out = "results/run";
-  double tilt_deg = o.world.quadrotor.max_tilt * 180.0 / M_PI;
-  CLI::App app{"uavinspect-world: the world simulator of the distributed inspection (Fast DDS)"};
-  app.add_option("--config", o.config_file, "scenario YAML (docs/config.md)")->required();
-  runtime::add_transport_options(app, o.transport);
-  app.add_option("--agents", o.agents, "override uavs.count (the first N start positions)")
-      ->check(process::integer_in(1, kMaxUavs));
-  app.add_option("--mode", mode, "clock: lockstep (deterministic) or realtime")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"lockstep", "realtime"}));
-  app.add_option("--rate", o.rate, "real time: simulated seconds per wall second")
-      ->capture_default_str();
-  app.add_option("--out", out, "results directory")->capture_default_str();
+namespace {
+
+// The waits and periods of the world's loop [s].
+void add_timing_options(CLI::App& app, uavinspect::worldsim::WorldAppOptions& o) {
   app.add_option("--step-timeout", o.step_timeout,
                  "lock-step: an agent silent this long is dead [s]")
       ->capture_default_str()
@@ -53,6 +41,27 @@ int main(int argc, char** argv) {
                  "at the end")
       ->capture_default_str()
       ->check(uavinspect::process::non_negative_number());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace uavinspect;
+  worldsim::WorldAppOptions o;
+  std::string mode = "lockstep", dynamics = "double-integrator", out = "results/run";
+  double tilt_deg = o.world.quadrotor.max_tilt * 180.0 / M_PI;
+  CLI::App app{"uavinspect-world: the world simulator of the distributed inspection (Fast DDS)"};
+  app.add_option("--config", o.config_file, "scenario YAML (docs/config.md)")->required();
+  runtime::add_transport_options(app, o.transport);
+  app.add_option("--agents", o.agents, "override uavs.count (the first N start positions)")
+      ->check(process::integer_in(1, kMaxUavs));
+  app.add_option("--mode", mode, "clock: lockstep (deterministic) or realtime")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--rate", o.rate, "real time: simulated seconds per wall second")
+      ->capture_default_str();
+  app.add_option("--out", out, "results directory")->capture_default_str();
+  add_timing_options(app, o);
   app.add_option("--dynamics", dynamics, "double-integrator (eq. 6) or quadrotor (eqs. 1-5)")
       ->capture_default_str()
       ->check(CLI::IsMember({"double-integrator", "quadrotor"}));

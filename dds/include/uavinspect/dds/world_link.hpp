@@ -80,6 +80,8 @@ class DdsWorldLink : public WorldLink {
  private:
   struct Entities;
   void put(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what);
+  /// The agents' hellos: present_, and the ready or running ones accepted (hello_).
+  void take_hellos(WorldInbox& in);
 
   Participant& p_;
   int agents_;
