@@ -138,12 +138,11 @@ void DdsWorldLink::receive(WorldInbox& in) {
       if (!same_participant(info.publication_handle, hello_writer_[s.sender()])) continue;
       heard_[s.sender()] = std::chrono::steady_clock::now();
       HeartbeatLink& l = heartbeat_links_[s.sender()];
-      if (s.seq() == l.last_seq) continue;  // a duplicate
-      // Newer: the gap since the last one was lost. Older: a new process (seq from 1) or a
-      // reordered datagram; either way one more expected and received.
-      l.expected += s.seq() > l.last_seq && l.last_seq != 0 ? s.seq() - l.last_seq : 1;
-      ++l.received;
-      l.last_seq = s.seq();
+      if (l.writer != info.publication_handle) {  // a new process or participant: seq from 1
+        l.seq = SequenceTracker{};
+        l.writer = info.publication_handle;
+      }
+      l.seq.on(s.seq(), l.counters);
     }
   }
   std::vector<ReaderEvents::Loss> lost = d.cmd_ev.take_lost();

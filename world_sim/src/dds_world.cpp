@@ -308,9 +308,9 @@ nlohmann::json heartbeat_links_json(
   nlohmann::json per = nlohmann::json::object();
   std::int64_t received = 0, expected = 0;
   for (const auto& [id, l] : links) {
-    per[std::to_string(id)] = {{"received", l.received}, {"expected", l.expected}};
-    received += l.received;
-    expected += l.expected;
+    per[std::to_string(id)] = {{"received", l.received()}, {"expected", l.expected()}};
+    received += l.received();
+    expected += l.expected();
   }
   // The measured datagram loss from the agents to the world (docs/reliability.md).
   return {{"agents", per},

@@ -13,6 +13,7 @@
 #include "uavinspect/dds/participant.hpp"
 #include "uavinspect/dds/process.hpp"
 #include "uavinspect/transport/link.hpp"
+#include "uavinspect/transport/sequence.hpp"
 
 namespace uavinspect::runtime {
 
@@ -60,14 +61,17 @@ class DdsWorldLink : public WorldLink {
   [[nodiscard]] std::vector<int> silent(std::chrono::duration<double> timeout) const;
   /// Accepted agents whose heartbeat is watched.
   [[nodiscard]] std::size_t heartbeat_agents() const { return heard_.size(); }
-  /// Heartbeats of one agent: received, and expected from the seq numbers since the first one
-  /// received (a best-effort sample is one datagram, so 1 - received / expected is the
-  /// datagram loss from that agent to the world), from start() on. A restarted agent counts on
-  /// from its seq 1.
+  /// Heartbeats of one agent from start() on (a best-effort sample is one datagram, so
+  /// 1 - received / expected is the datagram loss from that agent to the world). The counters
+  /// add up over every writer that had the id; the numbers are tracked per writer (a restarted
+  /// or reconnected agent numbers from 1 again).
   struct HeartbeatLink {
-    std::int64_t received = 0;
-    std::int64_t expected = 0;
-    std::uint32_t last_seq = 0;
+    LinkCounters counters;
+    SequenceTracker seq;  ///< of `writer`
+    eprosima::fastdds::dds::InstanceHandle_t writer;
+    /// Distinct heartbeats received, and those plus the ones never received.
+    [[nodiscard]] std::int64_t received() const { return counters.received - counters.duplicates; }
+    [[nodiscard]] std::int64_t expected() const { return received() + counters.gaps; }
   };
   [[nodiscard]] const std::map<int, HeartbeatLink>& heartbeat_links() const {
     return heartbeat_links_;
