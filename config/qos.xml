@@ -425,10 +425,13 @@
     </data_reader>
 
     <!-- uavinspect/heartbeat: agent -> world, every 50 ms from the agent's control loop.
-         Best effort, keep last 1: only the newest matters, a repair would only delay it, and
-         one sample is one datagram, so the gaps in its seq measure the datagram loss from each
-         agent to the world (runtime.json heartbeat_links). A hung agent is one silent for 1 s:
-         20 heartbeats in a row lost, 1e-8 at 40 % loss. -->
+         Best effort: a repair would only delay it, and one sample is one datagram, so the
+         gaps in its seq measure the datagram loss from each agent to the world (runtime.json
+         heartbeat_links). The writer keeps the last 1; the reader keeps 16 per agent (0.8 s):
+         with 1, a world whose loop was slow to take them counted overwritten ones as lost
+         (29.4 % read for 20 % injected under ThreadSanitizer, 0.2-0.6 % on a loss-free
+         loopback). A hung agent is one silent for 1 s: 20 heartbeats in a row lost, 1e-8 at
+         40 % loss. -->
     <data_writer profile_name="uavinspect_heartbeat_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -441,10 +444,10 @@
     </data_writer>
     <data_reader profile_name="uavinspect_heartbeat_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>300</max_samples><max_instances>257</max_instances>
-          <max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples>
+          <max_samples>4112</max_samples><max_instances>257</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance><allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
