@@ -10,6 +10,7 @@
 #include <numeric>
 
 #include "test_support.hpp"
+#include "uavinspect/geometry/voronoi.hpp"
 #include "uavinspect/mission/mission.hpp"
 #include "uavinspect/paper/control.hpp"
 #include "uavinspect/planning/complete_law.hpp"
@@ -259,6 +260,44 @@ TEST(CompleteLaw, UavPushedTowardsQsFaceByAFollowerBrakesForTheFaceFirst) {
   EXPECT_FALSE(r.safety.any_violation());
   EXPECT_GE(w.clearance, c.clearance_margin);
   EXPECT_GE(w.separation, c.separation);
+}
+
+// Real time: a peer's autopilot may brake at a_max at any step, unannounced (the failsafe when
+// its commands are late, docs/runtime.md), so a follower keeps the room to stop behind it. The
+// follower at 12 m/s along +x, 8 m behind a sensed peer at the same velocity: the shared pair
+// envelope sees no closing speed (bound v_x <= 12 + sqrt(2 decel room)), the stop-behind bound is
+// v_x <= sqrt(2 decel (room + 12^2 / (2 a_max))) ~ 10.9 m/s < 12, so only real time brakes.
+TEST(CompleteLaw, InRealTimeAFollowerKeepsTheRoomToStopBehindAPeerThatMayBrake) {
+  const auto world = Scenario::build(test::paper_scenario(10.0, LawVariant::kComplete));
+  const ScenarioConfig& c = world->config;
+  // A point with free space around it: 40 m from the surface, and from Q's faces along x.
+  Vec3 p = Vec3::Zero();
+  bool found = false;
+  for (double x = c.region.lo.x() + 40.0; x <= c.region.hi.x() - 40.0 && !found; x += 5.0) {
+    for (double z = c.region.hi.z() - 10.0; z >= c.region.lo.z() + 10.0 && !found; z -= 5.0) {
+      for (double y = c.region.lo.y() + 10.0; y <= c.region.hi.y() - 10.0 && !found; y += 5.0) {
+        const Vec3 q(x, y, z);
+        if (!world->surface->inside(q) && world->surface->distance(q) > 40.0) {
+          p = q;
+          found = true;
+        }
+      }
+    }
+  }
+  ASSERT_TRUE(found) << "no free point in Q";
+  const Vec3 v(12.0, 0.0, 0.0);
+  const std::vector<SensedPeer> ahead{{1, 0.0, p + Vec3(8.0, 0.0, 0.0), v, true}};
+  const VoronoiCell cell = voronoi_cell(c.region, p, 0, {});
+  const InspectionBits bits(world->targets.size());
+  const auto command = [&](bool may_brake) {
+    CompleteLaw law(world->planning_view(), 0);
+    const LawInput in{0.0, {p, v}, {}, cell, 1.0, p, ahead, {}, may_brake};
+    return law.command(in, bits).u;
+  };
+  const Vec3 lockstep = command(false), realtime = command(true);
+  EXPECT_LE(realtime.norm(), c.a_max + 1e-9);
+  EXPECT_LT(realtime.x(), -0.5 * c.a_max) << realtime.transpose();  // brakes behind the peer
+  EXPECT_GT(lockstep.x(), realtime.x() + 1.0) << lockstep.transpose();
 }
 
 TEST(Baselines, GreedyAndCentralisedTourFinishTheStandinWithoutViolation) {

@@ -178,8 +178,9 @@ Vec3 AgentCore::command(const AgentInput& in, AgentDiagnostics& d) {
   if (complete_) {
     peers_.clear();
     for (const PositionMsg& m : in.positions) peers_.push_back({m.sender, m.t, m.position});
-    const LawInput law_in{in.t,       in.measured, peers_, d.cell, d.integrals.mass,
-                          d.centroid, in.sensed,   in.lost};
+    const LawInput law_in{in.t,      in.measured,      peers_,
+                          d.cell,    d.integrals.mass, d.centroid,
+                          in.sensed, in.lost,          in.peers_may_brake};
     const LawOutput o = complete_->command(law_in, bits_);
     d.attraction = o.attraction;
     d.repulsion = o.repulsion;

@@ -257,6 +257,7 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state, double
   in.step = k;
   in.t = state.t;
   in.measured = state.s;
+  in.peers_may_brake = mode_ == Mode::kRealtime;
   collect_positions(k, filter, certain, in);
   collect_bitsets(k, in);
   peers_.inputs(

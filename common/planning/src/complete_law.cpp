@@ -345,6 +345,19 @@ void CompleteLaw::region_constraints(const Vec3& p, const Envelope& e,
   }
 }
 
+double CompleteLaw::stop_behind(const LawInput& in, const Vec3& n, const Vec3& vj, double room,
+                                double decel) const {
+  if (!in.peers_may_brake) return -std::numeric_limits<double>::infinity();
+  // Real time: the pair envelopes assume the peer keeps its velocity for a step, and share the
+  // correction. But a peer whose commands are late is braked to a hover at up to a_max by its
+  // autopilot (the failsafe, docs/runtime.md), unannounced: seen as 57 steps below the
+  // separation (2.50 m) in a fault-free real-time run under load, a follower at 13 m/s behind
+  // a leader that braked. So this UAV also keeps the room to stop behind a peer that moves away
+  // and brakes now: it travels away^2 / (2 a_max) more before it is at rest.
+  const double away = std::max(0.0, -n.dot(vj));
+  return -approach_limit(room + away * away / (2.0 * view_.config.a_max), decel);
+}
+
 void CompleteLaw::uav_constraints(const LawInput& in, const Envelope& e,
                                   std::vector<VelocityConstraint>& out) const {
   const ScenarioConfig& c = view_.config;
@@ -375,6 +388,7 @@ void CompleteLaw::uav_constraints(const LawInput& in, const Envelope& e,
     const double share = std::clamp(
         0.5 + 0.5 * (mine - theirs) / (std::abs(mine) + std::abs(theirs) + 1.0), 0.1, 0.9);
     VelocityConstraint k{n, n.dot(v) - share * g0, false, share};
+    k.bound = std::max(k.bound, stop_behind(in, n, vj, room, e.decel));
     if (k.bound > e.never) out.push_back(k);
   }
 }
@@ -400,7 +414,9 @@ void CompleteLaw::unheard_constraints(const LawInput& in,
     const Vec3 pj = s.p + s.v * std::max(0.0, in.t - s.t);
     const auto [n, dist] = away(pj, id_ < s.id ? -1.0 : 1.0);
     const double room = dist - floor_u - (speed + s.v.norm()) * c.dt - c.a_max * c.dt * c.dt;
-    const VelocityConstraint k{n, n.dot(s.v) - approach_limit(room, decel), !s.cooperates, 1.0};
+    const VelocityConstraint k{
+        n, std::max(n.dot(s.v) - approach_limit(room, decel), stop_behind(in, n, s.v, room, decel)),
+        !s.cooperates, 1.0};
     if (k.bound > never) out.push_back(k);
   }
   // Lost peers: static capsules (the peer brakes to a hold somewhere inside).

@@ -56,6 +56,7 @@ struct AgentInput {
   /// every peer is heard, so they change nothing in such a run.
   std::vector<SensedPeer> sensed;
   std::vector<LostPeer> lost;
+  bool peers_may_brake = false;  ///< real time (LawInput::peers_may_brake)
 };
 
 /// What the agent asks of the transport for the next step: positions inside the axis-aligned box

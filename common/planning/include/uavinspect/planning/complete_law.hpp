@@ -80,6 +80,9 @@ struct LawInput {
   Vec3 centroid = Vec3::Zero();        ///< C_V of eq. (11) (or the fallback when M_V ~ 0)
   std::span<const SensedPeer> sensed;  ///< peers without a usable position, sensed on board
   std::span<const LostPeer> lost;      ///< lost peers not sensed: their braking regions
+  /// Real time: a peer's autopilot may brake at a_max at any step (the failsafe when its
+  /// commands are late), so the pair envelopes also keep the room to stop behind a braking peer.
+  bool peers_may_brake = false;
 };
 
 struct LawOutput {
@@ -153,6 +156,10 @@ class CompleteLaw {
                        std::vector<VelocityConstraint>& out) const;
   /// Separation constraints for the sensed and the lost peers of `in` (none in a run where every
   /// peer is heard: the inputs are empty then).
+  /// The bound on n.v that keeps the room to stop behind a peer at velocity vj braking at a_max
+  /// from now on (real time only; -inf otherwise).
+  [[nodiscard]] double stop_behind(const LawInput& in, const Vec3& n, const Vec3& vj, double room,
+                                   double decel) const;
   void unheard_constraints(const LawInput& in, std::vector<VelocityConstraint>& out) const;
   /// Braking constraint for the first inside-W point along `dir` within the braking horizon.
   bool inside_constraint(const Vec3& p, const Vec3& dir, double speed,
