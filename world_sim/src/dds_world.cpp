@@ -177,12 +177,12 @@ bool WorldApp::wait_for_agents() {
     const double waited = seconds_since(wait0);
     // At the start-up timeout, agents that never said hello (or left) are given up on, and the
     // others, which wait for every peer's announcement, are told; those still starting get the
-    // grace (docs/runtime.md, "Start-up").
+    // grace (docs/runtime.md, "Start-up with a missing agent").
     if (!excused && waited > opt_.startup_timeout) {
       excused = true;
       if (excuse_absent_agents() > 0) continue;
     }
-    if (waited > opt_.startup_timeout + (excused ? opt_.startup_grace : 0.0)) {
+    if (waited > opt_.startup_timeout + opt_.startup_grace) {
       spdlog::warn("start-up timeout: {} of {} agents ready; {}", ready, alive,
                    link_->matched_summary());
       break;
