@@ -59,7 +59,7 @@ class AgentDriver {
   /// Phase of the newest mission status received (-1: none yet).
   [[nodiscard]] int mission_phase() const { return mission_phase_; }
   /// Peers the world, still waiting, has given up on (never started, or left before the start:
-  /// docs/runtime.md, "Start-up"): they are not waited for.
+  /// docs/runtime.md, "Start-up with a missing agent"): they are not waited for.
   [[nodiscard]] std::size_t peers_absent() const { return world_absent_.size(); }
   /// Peers that announced themselves or that the world gave up on before the start.
   [[nodiscard]] std::size_t peers_accounted() const;
