@@ -160,17 +160,20 @@ void DdsWorldLink::receive(WorldInbox& in) {
       hello_writer_.erase(uav);
       continue;
     }
-    in.agents_lost.push_back(
-        {uav, loss.unmatched ? "its writer left (process ended or participant lease expired)"
-                             : "liveliness lost"});
+    if (loss.unmatched) {
+      in.agents_lost.push_back(
+          {uav, "its writer left (process ended or participant lease expired)", false});
+    } else {
+      in.agents_lost.push_back({uav, "liveliness lost", true});
+    }
   }
 }
 
-std::vector<int> DdsWorldLink::silent(std::chrono::duration<double> timeout) const {
-  std::vector<int> out;
+std::map<int, double> DdsWorldLink::heartbeat_ages() const {
+  std::map<int, double> out;
   const auto now = std::chrono::steady_clock::now();
   for (const auto& [id, t] : heard_) {
-    if (hello_.count(id) && now - t > timeout) out.push_back(id);
+    if (hello_.count(id)) out[id] = std::chrono::duration<double>(now - t).count();
   }
   return out;
 }

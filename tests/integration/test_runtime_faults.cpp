@@ -279,6 +279,24 @@ TEST(RuntimeFaults, HungControlLoopIsDetectedByItsHeartbeatAndRejoinsWhenItRunsA
   expect_no_violation(s, team.logs());
 }
 
+// Every agent's control loop stops for 1.5 s at the same step, real time: what the world sees
+// when something they all share stalls (a shared-memory port whose lock a killed process held:
+// docs/runtime.md, "Detection"). The world calls it a shared stall and declares nobody dead; the
+// UAVs hold in their failsafe and the mission completes.
+TEST(RuntimeFaults, EveryAgentSilentAtOnceIsASharedStallAndNobodyIsDeclaredDead) {
+  TempDir tmp("ft-stall");
+  Team team;
+  team.start(tmp, 28, "realtime", 200.0, [](int) { return "UAVINSPECT_TEST_HANG=300:1.5"; });
+  nlohmann::json rt, s;
+  ASSERT_NO_FATAL_FAILURE(team.finish(400, rt, s));
+  EXPECT_TRUE(rt["dead_agents"].empty()) << team.logs();
+  EXPECT_NE(slurp(tmp.path() / "world.log").find("a shared stall"), std::string::npos)
+      << team.logs();
+  EXPECT_EQ(rt["alive_at_end"], 5);
+  expect_reachable_done(s, team.logs());
+  expect_no_violation(s, team.logs());
+}
+
 // SIGSTOP for 10 s, then SIGCONT, real time: dead by its heartbeat while stopped (its UAV braked
 // to a hover and held, its peers kept it as an obstacle), back after the continue.
 TEST(RuntimeFaults, StoppedForTenSecondsAndContinuedAgentIsHeldThenRejoins) {

@@ -227,6 +227,41 @@ runtime::StateMsg state_at(std::int64_t k, const Vec3& p, std::vector<SensedPeer
   return s;
 }
 
+// The world's judgement of heartbeat silence (worldsim::silent_agents): the kill matrix's real
+// time seed 1 at 3e4f650 had agents 0 and 4 declared dead with the killed agent 3, all three
+// silent from the same instant (a shared-memory port mutex held by the killed process).
+std::vector<int> dead_of(const std::map<int, double>& age, const worldsim::SilenceRule& r) {
+  return worldsim::silent_agents(age, r).dead;
+}
+
+TEST(Silence, AgentSilentForTheTimeoutIsDeadWhileOthersAreHeard) {
+  const worldsim::SilenceRule rule;  // 1 s, 0.3 s, 3 s
+  EXPECT_EQ(dead_of({{0, 0.02}, {3, 1.05}, {4, 0.01}}, rule), std::vector<int>{3});
+  EXPECT_TRUE(dead_of({{0, 0.02}, {3, 0.95}}, rule).empty());
+  // One agent alone: the timeout alone (nobody else can tell a stall apart).
+  EXPECT_EQ(dead_of({{2, 1.01}}, rule), std::vector<int>{2});
+  EXPECT_TRUE(dead_of({}, rule).empty());
+}
+
+TEST(Silence, EveryAgentSilentAtOnceIsAStallAndOnlyTheLongTimeoutCounts) {
+  const worldsim::SilenceRule rule;
+  // The seed-1 pattern: silent from within 20 ms of each other, 1.0x s ago.
+  EXPECT_TRUE(worldsim::silent_agents({{0, 1.02}, {3, 1.0}, {4, 1.03}}, rule).stalled);
+  EXPECT_FALSE(worldsim::silent_agents({{0, 0.2}, {3, 1.0}}, rule).stalled);
+  EXPECT_FALSE(worldsim::silent_agents({{3, 1.0}}, rule).stalled);
+  EXPECT_TRUE(dead_of({{0, 1.02}, {3, 1.0}, {4, 1.03}}, rule).empty());
+  EXPECT_TRUE(dead_of({{0, 0.31}, {3, 2.9}}, rule).empty());
+  EXPECT_EQ(dead_of({{0, 0.31}, {3, 3.2}}, rule), std::vector<int>{3});
+  // The stall ended (agent 0 heard again) 0.1 s ago: the others it held get stall_window to be
+  // heard (every agent hung together for 1.5 s was declared dead the instant the first one was
+  // heard again); after it the killed agent is judged by the timeout.
+  EXPECT_TRUE(worldsim::silent_agents({{0, 0.0}, {3, 1.3}, {4, 1.2}}, rule, 0.1).dead.empty());
+  EXPECT_EQ(worldsim::silent_agents({{0, 0.0}, {3, 1.34}, {4, 0.01}}, rule, 0.31).dead,
+            std::vector<int>{3});
+  // Just inside the window the ordinary rule holds.
+  EXPECT_EQ(dead_of({{0, 0.29}, {3, 1.2}}, rule), std::vector<int>{3});
+}
+
 TEST(PeerWatch, LockstepSensesAPeerOnlyWhenItsPositionShouldHaveArrivedAndDidNot) {
   const ScenarioConfig c = test::paper_scenario(1.0, LawVariant::kComplete);
   agent::PeerWatch w(c, 0);

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "uavinspect/dds/security.hpp"
@@ -113,19 +114,50 @@ void WorldApp::pump() {
   runtime::WorldInbox in;
   link_->receive(in);
   for (const runtime::CommandMsg& c : in.commands) core_->on_command(c);
-  for (const runtime::AgentLoss& loss : in.agents_lost) declare_dead(loss.id, loss.reason);
-  if (!started_) return;
-  std::vector<int> silent = link_->silent(std::chrono::duration<double>(opt_.heartbeat_timeout));
-  // Every agent silent at once is this process's own receive path stalling (seen for about 1 s
-  // under load while a new participant was discovered: Fast DDS's receive thread waited for the
-  // discovery mutex), not every agent hanging at the same moment: then only a silence as long as
-  // the participant lease (3 s) counts. One agent left is judged by the timeout alone.
-  if (silent.size() >= 2 && silent.size() == link_->heartbeat_agents()) {
-    silent = link_->silent(std::chrono::duration<double>(3.0 * opt_.heartbeat_timeout));
+  for (const runtime::AgentLoss& loss : in.agents_lost) {
+    // During a shared stall the heartbeat judges (its liveliness expired because nobody was
+    // heard: in the real-time kill matrix, seed 5, two live agents were declared dead so).
+    if (loss.liveliness && stalled_) {
+      spdlog::info("agent {}: liveliness lost during a shared stall, left to its heartbeat",
+                   loss.id);
+      continue;
+    }
+    declare_dead(loss.id, loss.reason);
   }
-  for (const int uav : silent) {
-    declare_dead(uav, fmt::format("no heartbeat for {:.1f} s (its control loop is not running)",
-                                  opt_.heartbeat_timeout));
+  if (!started_) return;
+  // Every agent silent at once is a shared stall, not every agent hanging at the same moment
+  // (seen for about 1 s: Fast DDS's receive thread waiting for the discovery mutex while a new
+  // participant was discovered; a port mutex held by an agent killed inside it). The rule and
+  // its reasons: worldsim::silent_agents().
+  worldsim::SilenceRule rule;
+  rule.timeout = opt_.heartbeat_timeout;
+  rule.stall_window = std::min(rule.stall_window, 0.5 * opt_.heartbeat_timeout);
+  rule.stalled_timeout = 3.0 * opt_.heartbeat_timeout;
+  const std::map<int, double> ages = link_->heartbeat_ages();
+  const double since_stall =
+      stall_ended_ ? seconds_since(stall_t1_) : std::numeric_limits<double>::infinity();
+  worldsim::SilenceVerdict v = worldsim::silent_agents(ages, rule, since_stall);
+  if (stalled_ && !v.stalled) v = worldsim::silent_agents(ages, rule, 0.0);  // it ends now
+  if (v.stalled != stalled_) {  // said once each way, so a run's log shows every shared stall
+    stalled_ = v.stalled;
+    if (stalled_) {
+      stall_t0_ = Clock::now();
+    } else {
+      stall_t1_ = Clock::now();
+      stall_ended_ = true;
+    }
+    if (stalled_) {
+      spdlog::warn(
+          "every agent silent for {:.1f} s at step {}: a shared stall; {:.0f} s of silence "
+          "counts until one is heard again",
+          rule.stall_window, core_->step(), rule.stalled_timeout);
+    } else {
+      spdlog::warn("the shared stall ended after {:.2f} s", seconds_since(stall_t0_));
+    }
+  }
+  for (const int uav : v.dead) {
+    declare_dead(
+        uav, fmt::format("no heartbeat for {:.1f} s (its control loop is not running)", v.limit));
   }
   for (const runtime::AgentHello& h : in.hellos) {
     if (core_->alive(h.sender)) continue;
@@ -221,8 +253,9 @@ void WorldApp::await_commands() {
 void WorldApp::await_tick(std::int64_t& overruns) {
   std::uint64_t seen = 0;
   const auto deadline =
-      t0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                static_cast<double>(core_->step() + 1) * world_->config.dt / opt_.rate));
+      t0_ + paused_ +
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+          static_cast<double>(core_->step() + 1) * world_->config.dt / opt_.rate));
   if (Clock::now() > deadline) ++overruns;
   while (!stop_.load() && Clock::now() < deadline) {
     pump();
@@ -233,12 +266,27 @@ void WorldApp::await_tick(std::int64_t& overruns) {
   pump();
 }
 
+void WorldApp::await_rejoin() {
+  if (core_->alive_count() > 0 || core_->readmit_pending() || opt_.rejoin_grace <= 0.0) return;
+  const auto w0 = Clock::now();
+  std::uint64_t seen = 0;
+  spdlog::warn("every agent is dead at step {}: waiting {:.1f} s for one to rejoin", core_->step(),
+               opt_.rejoin_grace);
+  while (!stop_.load() && !core_->readmit_pending() && seconds_since(w0) < opt_.rejoin_grace) {
+    pump();
+    publish_status(Phase::kRunning, "", false);
+    wake_.wait(seen, std::chrono::milliseconds(20));
+  }
+  paused_ += Clock::now() - w0;
+}
+
 std::string WorldApp::run_clock(std::int64_t& overruns) {
   const bool lockstep = opt_.world.mode == runtime::ClockMode::kLockstep;
   const auto stopped = [this] {
     return "stopped by a signal at step " + std::to_string(core_->step());
   };
   for (;;) {
+    await_rejoin();
     if (core_->begin_step()) return "";
     // Step k ends the run as the time limit would (ground truth up to k), then the results.
     if (stop_.load()) return stopped();

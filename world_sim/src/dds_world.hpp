@@ -29,7 +29,10 @@ struct WorldAppOptions {
   double startup_grace = 30.0;     ///< [s] wall: after it, for agents that are still starting
   double status_period = 0.1;      ///< [s] wall: status and clock publication period
   double heartbeat_timeout = 1.0;  ///< [s] wall: no heartbeat this long: dead
-  double flush_period = 10.0;      ///< [s] wall: partial results while running; 0: none
+  /// [s] wall: every agent dead, wait this long for one that asks to rejoin before the run ends
+  /// (an agent declared dead in a shared stall asks within a heartbeat; docs/runtime.md, "Rejoin")
+  double rejoin_grace = 3.0;
+  double flush_period = 10.0;  ///< [s] wall: partial results while running; 0: none
 };
 
 enum ExitCode : int {
@@ -66,6 +69,9 @@ class WorldApp {
   void await_commands();
   /// Real time: pumps until the wall-clock deadline of the step; counts an overrun when late.
   void await_tick(std::int64_t& overruns);
+  /// Every agent dead and none readmitted: pumps (the clock paused, every UAV in its hold) until
+  /// one asks to rejoin or `rejoin_grace` passes.
+  void await_rejoin();
   /// Runs the clock until the mission ends; the error text when it was stopped.
   std::string run_clock(std::int64_t& overruns);
   void write_runtime_json(const MissionResult& r, double wall, std::int64_t overruns) const;
@@ -85,9 +91,14 @@ class WorldApp {
   std::atomic<int> signal_{0};
   std::unique_ptr<PartialResults> partial_;
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  /// Real time: wall time the clock stood still in await_rejoin(), added to each step's deadline.
+  std::chrono::steady_clock::duration paused_{};
   std::chrono::steady_clock::time_point last_status_ =
       std::chrono::steady_clock::now() - std::chrono::hours(1);
   bool started_ = false;
+  bool stalled_ = false;  ///< in a shared stall (worldsim::silent_agents()) since stall_t0_
+  std::chrono::steady_clock::time_point stall_t0_, stall_t1_;  ///< the last stall's start, end
+  bool stall_ended_ = false;
   /// runtime::wall_ns() of each declare_dead, per UAV in order: runtime.json's
   /// dead_agents[].wall_ns, so a test that killed an agent can measure how long the world took to
   /// see it.

@@ -31,6 +31,10 @@ void add_timing_options(CLI::App& app, uavinspect::worldsim::WorldAppOptions& o)
                  "after the start-up timeout, wait this long more for agents still starting [s]")
       ->capture_default_str()
       ->check(uavinspect::process::non_negative_number());
+  app.add_option("--rejoin-grace", o.rejoin_grace,
+                 "every agent dead: wait this long for one to rejoin before the run ends [s]")
+      ->capture_default_str()
+      ->check(uavinspect::process::non_negative_number());
   app.add_option(
          "--stall-window", o.world.mission.stall_window,
          "stop when nothing new was inspected for this long and every UAV is slow [s]; 0 = never")

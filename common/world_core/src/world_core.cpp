@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "uavinspect/planning/velocity_filter.hpp"
 
@@ -314,6 +315,20 @@ runtime::TruthMsg WorldCore::take_truth() {
 
 bool WorldCore::truth_pending() const {
   return !truth_queue_.empty() || rec_.truth().count() != truth_seen_;
+}
+
+SilenceVerdict silent_agents(const std::map<int, double>& age, const SilenceRule& rule,
+                             double since_stall) {
+  double youngest = std::numeric_limits<double>::infinity();
+  for (const auto& [id, a] : age) youngest = std::min(youngest, a);
+  SilenceVerdict v;
+  v.stalled = age.size() >= 2 && youngest > rule.stall_window;
+  const bool settling = v.stalled || since_stall < rule.stall_window;
+  v.limit = settling ? rule.stalled_timeout : rule.timeout;
+  for (const auto& [id, a] : age) {
+    if (a > v.limit) v.dead.push_back(id);
+  }
+  return v;
 }
 
 }  // namespace uavinspect::worldsim

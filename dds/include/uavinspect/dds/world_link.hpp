@@ -56,11 +56,9 @@ class DdsWorldLink : public WorldLink {
   /// Every agent's state reader and command writer are matched.
   [[nodiscard]] bool all_matched(std::size_t agents) const;
   [[nodiscard]] std::string matched_summary() const;
-  /// Accepted agents whose last heartbeat (or, before the first one, whose acceptance) is older
-  /// than `timeout`: their control loop is not running (hung, stopped, or killed).
-  [[nodiscard]] std::vector<int> silent(std::chrono::duration<double> timeout) const;
-  /// Accepted agents whose heartbeat is watched.
-  [[nodiscard]] std::size_t heartbeat_agents() const { return heard_.size(); }
+  /// Per accepted agent, the wall seconds since its last heartbeat (or, before the first one,
+  /// since its acceptance): worldsim::silent_agents() judges them.
+  [[nodiscard]] std::map<int, double> heartbeat_ages() const;
   /// Heartbeats of one agent from start() on (a best-effort sample is one datagram, so
   /// 1 - received / expected is the datagram loss from that agent to the world). The counters
   /// add up over every writer that had the id; the numbers are tracked per writer (a restarted

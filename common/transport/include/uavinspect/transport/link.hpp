@@ -59,6 +59,9 @@ class AgentLink {
 struct AgentLoss {
   int id = 0;
   std::string reason;
+  /// A writer's liveliness lost (not its leaving): it also expires for a live agent while the
+  /// world hears nobody, so the world does not count it during a shared stall.
+  bool liveliness = false;
 };
 
 /// What reached the world since its last receive().

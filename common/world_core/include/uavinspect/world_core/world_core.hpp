@@ -9,6 +9,7 @@
 /// Lock-step: end_step() only when all_answered() or the missing agents were declared dead.
 /// Real time: end_step() on the wall-clock tick with each UAV's newest command (zero-order hold).
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -72,6 +73,30 @@ struct Death {
   std::string reason;
 };
 
+/// When the world declares a silent agent dead (docs/runtime.md, "Silence and a stalled receive
+/// path"). `age` is, per accepted agent, the wall seconds since its last heartbeat. An agent
+/// silent for `timeout` is dead, unless every heard agent (two or more) has been silent for
+/// `stall_window`: then the silence is most likely this process's own receive path, or a
+/// shared-memory port every agent writes to, stalling (Fast DDS locks a port's interprocess
+/// mutex with a 1 s timeout, and a process killed while it holds one blocks everyone who touches
+/// that port for that second), and only a silence of `stalled_timeout` counts; also for
+/// `stall_window` after the stall ended (`since_stall`, wall seconds; infinite when none was),
+/// so that the agents the stall held are heard again before they are judged. Agents keep
+/// heartbeating at least every 50 ms (in every wait), so live agents are never all silent for
+/// `stall_window` unless something shared stalls. One agent alone is judged by `timeout`.
+struct SilenceRule {
+  double timeout = 1.0;          ///< [s] wall
+  double stall_window = 0.3;     ///< [s] wall: every agent silent this long: a shared stall
+  double stalled_timeout = 3.0;  ///< [s] wall: the timeout while the stall lasts
+};
+struct SilenceVerdict {
+  std::vector<int> dead;  ///< the agents to declare dead now, in increasing id
+  bool stalled = false;   ///< every heard agent silent for stall_window: a shared stall
+  double limit = 0.0;     ///< [s] the silence that counted: timeout or stalled_timeout
+};
+SilenceVerdict silent_agents(const std::map<int, double>& age, const SilenceRule& rule,
+                             double since_stall = std::numeric_limits<double>::infinity());
+
 class WorldCore {
  public:
   WorldCore(std::shared_ptr<const Scenario> world, WorldOptions options);
@@ -94,6 +119,8 @@ class WorldCore {
   /// A dead agent asked to come back: it is alive again from the next begin_step() on (its UAV
   /// starts from the hold; lock-step waits for it again). Ignored for a live UAV.
   void readmit(int uav);
+  /// A readmit() not yet applied (it applies at the next begin_step()).
+  [[nodiscard]] bool readmit_pending() const { return !readmit_.empty(); }
   /// Ends step k: records the step and integrates every UAV over dt. Returns true when the
   /// mission must stop (divergence, or settled with nothing new inspected).
   bool end_step();
