@@ -10,10 +10,67 @@
 #include <stdexcept>
 #include <string>
 
+#include "tour_parts.hpp"
+
 namespace uavinspect {
+namespace tour_detail {
+
+std::vector<int> match_under(const std::vector<std::vector<double>>& cost, double limit) {
+  const std::size_t nu = cost.size();
+  const std::size_t nc = nu ? cost[0].size() : 0;
+  std::vector<int> chunk_uav(nc, -1);
+  std::function<bool(std::size_t, std::vector<char>&)> augment = [&](std::size_t c,
+                                                                     std::vector<char>& seen) {
+    for (std::size_t u = 0; u < nu; ++u) {
+      if (cost[u][c] > limit || seen[u]) continue;
+      seen[u] = 1;
+      if (chunk_uav[u] < 0 || augment(static_cast<std::size_t>(chunk_uav[u]), seen)) {
+        chunk_uav[u] = static_cast<int>(c);
+        return true;
+      }
+    }
+    return false;
+  };
+  // chunk_uav is indexed by UAV here (size nu >= nc).
+  chunk_uav.assign(nu, -1);
+  for (std::size_t c = 0; c < nc; ++c) {
+    std::vector<char> seen(nu, 0);
+    if (!augment(c, seen)) return {};
+  }
+  return chunk_uav;
+}
+
+std::vector<std::vector<int>> cut_tour(const std::vector<int>& tour,
+                                       const std::vector<double>& prefix, std::size_t o,
+                                       std::size_t chunks) {
+  const std::size_t n = tour.size();
+  const double total = prefix[n];
+  std::vector<std::vector<int>> pieces(chunks);
+  std::size_t c = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t idx = (o + k) % n;
+    // Arc position of this target relative to the offset.
+    double arc = prefix[idx] - prefix[o];
+    if (arc < 0) arc += total;
+    const std::size_t remaining_targets = n - k;
+    const std::size_t remaining_chunks = chunks - c;
+    while (c + 1 < chunks && !pieces[c].empty() &&
+           (arc >= total * static_cast<double>(c + 1) / static_cast<double>(chunks) ||
+            remaining_targets <= remaining_chunks - 1)) {
+      ++c;
+    }
+    pieces[c].push_back(tour[idx]);
+  }
+  return pieces;
+}
+
+}  // namespace tour_detail
+
 namespace {
 
-constexpr double kEps = 1e-7;
+using tour_detail::ClosedTour;
+using tour_detail::kEps;
+using tour_detail::route_cost;
 constexpr float kUnreachable = 1e7F;  // [m] stands for "no path" in the table
 
 /// Path lengths between the routed targets and from each start.
@@ -27,16 +84,10 @@ struct Table {
   [[nodiscard]] double start(std::size_t i, int b) const {
     return s[i][static_cast<std::size_t>(b)];
   }
+  [[nodiscard]] double bound(int a, int b) const { return (*this)(a, b); }  // exact here
 };
 
 // ---- open routes with a fixed start ---------------------------------------------------------
-
-double route_cost(const Table& t, std::size_t uav, const std::vector<int>& r) {
-  if (r.empty()) return 0.0;
-  double c = t.start(uav, r.front());
-  for (std::size_t k = 1; k < r.size(); ++k) c += t(r[k - 1], r[k]);
-  return c;
-}
 
 /// Cost of the edge into position a (from the start when a == 0).
 double in_edge(const Table& t, std::size_t uav, const std::vector<int>& r, std::size_t a, int x) {
@@ -179,60 +230,6 @@ std::vector<std::vector<int>> neighbour_lists(const Table& t, std::size_t kn) {
   return nbr;
 }
 
-/// A closed tour with the position of each target in it.
-struct ClosedTour {
-  std::vector<int> tour;
-  std::vector<std::size_t> pos;
-
-  void reindex() {
-    for (std::size_t k = 0; k < tour.size(); ++k) pos[static_cast<std::size_t>(tour[k])] = k;
-  }
-  /// Reverses tour positions i..j (cyclic, inclusive).
-  void reverse_cyclic(std::size_t i, std::size_t j) {
-    const std::size_t n = tour.size();
-    std::size_t len = (j + n - i) % n + 1;
-    if (2 * len > n) {  // reversing the complement gives the same cycle, cheaper
-      const std::size_t ni = (j + 1) % n, nj = (i + n - 1) % n;
-      i = ni;
-      j = nj;
-      len = n - len;
-    }
-    for (std::size_t k = 0; k < len / 2; ++k) {
-      const std::size_t a = (i + k) % n, b = (j + n - k) % n;
-      std::swap(tour[a], tour[b]);
-      pos[static_cast<std::size_t>(tour[a])] = a;
-      pos[static_cast<std::size_t>(tour[b])] = b;
-    }
-  }
-};
-
-/// 2-opt with neighbour lists on the closed tour, first improvement, up to `rounds` passes.
-void two_opt_closed(const Table& t, const std::vector<std::vector<int>>& nbr, ClosedTour& ct,
-                    int rounds) {
-  const std::size_t n = ct.tour.size();
-  const std::vector<int>& tour = ct.tour;
-  for (int pass = 0; pass < rounds; ++pass) {
-    bool improved = false;
-    for (std::size_t i = 0; i < n; ++i) {
-      const int a = tour[i];
-      const int b = tour[(i + 1) % n];
-      for (const int c : nbr[static_cast<std::size_t>(a)]) {
-        if (t(a, c) >= t(a, b)) break;
-        const std::size_t j = ct.pos[static_cast<std::size_t>(c)];
-        const int d = tour[(j + 1) % n];
-        if (c == b || d == a) continue;
-        const double delta = t(a, c) + t(b, d) - t(a, b) - t(c, d);
-        if (delta < -kEps) {
-          ct.reverse_cyclic((ct.pos[static_cast<std::size_t>(a)] + 1) % n, j);
-          improved = true;
-          break;
-        }
-      }
-    }
-    if (!improved) break;
-  }
-}
-
 /// The best place, by the neighbour lists, to put the segment of `len` targets at tour position
 /// i back into the rest of the tour: after target *at, reversed or not; false when none gains.
 bool best_reinsertion(const Table& t, const std::vector<std::vector<int>>& nbr,
@@ -308,39 +305,14 @@ std::vector<int> giant_tour(const Table& t, int rounds) {
   if (n < 4) return ct.tour;
   const std::vector<std::vector<int>> nbr = neighbour_lists(t, std::min<std::size_t>(16, n - 1));
   ct.reindex();
-  two_opt_closed(t, nbr, ct, rounds);
+  tour_detail::two_opt_closed(
+      t, [&](int a) -> const std::vector<int>& { return nbr[static_cast<std::size_t>(a)]; }, ct,
+      rounds);
   or_opt_closed(t, nbr, ct, rounds);
   return ct.tour;
 }
 
 // ---- bottleneck assignment of chunks to UAVs ------------------------------------------------
-
-/// Kuhn's augmenting paths on the bipartite graph {cost <= limit}. Returns the chunk of each UAV
-/// (-1 none) when every chunk can be matched, else an empty vector.
-std::vector<int> match_under(const std::vector<std::vector<double>>& cost, double limit) {
-  const std::size_t nu = cost.size();
-  const std::size_t nc = nu ? cost[0].size() : 0;
-  std::vector<int> chunk_uav(nc, -1);
-  std::function<bool(std::size_t, std::vector<char>&)> augment = [&](std::size_t c,
-                                                                     std::vector<char>& seen) {
-    for (std::size_t u = 0; u < nu; ++u) {
-      if (cost[u][c] > limit || seen[u]) continue;
-      seen[u] = 1;
-      if (chunk_uav[u] < 0 || augment(static_cast<std::size_t>(chunk_uav[u]), seen)) {
-        chunk_uav[u] = static_cast<int>(c);
-        return true;
-      }
-    }
-    return false;
-  };
-  // chunk_uav is indexed by UAV here (size nu >= nc).
-  chunk_uav.assign(nu, -1);
-  for (std::size_t c = 0; c < nc; ++c) {
-    std::vector<char> seen(nu, 0);
-    if (!augment(c, seen)) return {};
-  }
-  return chunk_uav;
-}
 
 /// The path table over the routed targets `ids` and from each start; "no path" is kUnreachable.
 Table path_table(const RoutingGraph& g, const std::vector<int>& ids, std::span<const Vec3> starts) {
@@ -371,103 +343,6 @@ Table path_table(const RoutingGraph& g, const std::vector<int>& ids, std::span<c
     }
   }
   return t;
-}
-
-/// The closed tour cut into `chunks` pieces of about equal arc length from tour position o
-/// (prefix[k]: length tour[0] -> tour[k], cyclic; total = prefix[n]).
-std::vector<std::vector<int>> cut_tour(const std::vector<int>& tour,
-                                       const std::vector<double>& prefix, std::size_t o,
-                                       std::size_t chunks) {
-  const std::size_t n = tour.size();
-  const double total = prefix[n];
-  std::vector<std::vector<int>> pieces(chunks);
-  std::size_t c = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t idx = (o + k) % n;
-    // Arc position of this target relative to the offset.
-    double arc = prefix[idx] - prefix[o];
-    if (arc < 0) arc += total;
-    const std::size_t remaining_targets = n - k;
-    const std::size_t remaining_chunks = chunks - c;
-    while (c + 1 < chunks && !pieces[c].empty() &&
-           (arc >= total * static_cast<double>(c + 1) / static_cast<double>(chunks) ||
-            remaining_targets <= remaining_chunks - 1)) {
-      ++c;
-    }
-    pieces[c].push_back(tour[idx]);
-  }
-  return pieces;
-}
-
-/// The pieces assigned to the UAVs by bottleneck matching (each flown from its start, in the
-/// cheaper direction); *span is the longest assigned open path.
-std::vector<std::vector<int>> assign_pieces(const Table& t,
-                                            const std::vector<std::vector<int>>& pieces,
-                                            std::size_t nu, double* span) {
-  const std::size_t chunks = pieces.size();
-  std::vector<std::vector<double>> cost(nu, std::vector<double>(chunks, 0.0));
-  std::vector<std::vector<char>> reversed(nu, std::vector<char>(chunks, 0));
-  std::vector<double> all;
-  for (std::size_t u = 0; u < nu; ++u) {
-    for (std::size_t k = 0; k < chunks; ++k) {
-      const auto& pc = pieces[k];
-      double inner = 0.0;
-      for (std::size_t m = 1; m < pc.size(); ++m) inner += t(pc[m - 1], pc[m]);
-      const double fwd = t.start(u, pc.front()) + inner;
-      const double rev = t.start(u, pc.back()) + inner;
-      cost[u][k] = std::min(fwd, rev);
-      reversed[u][k] = rev < fwd ? 1 : 0;
-      all.push_back(cost[u][k]);
-    }
-  }
-  std::sort(all.begin(), all.end());
-  all.erase(std::unique(all.begin(), all.end()), all.end());
-  // Smallest threshold with a perfect matching of the chunks.
-  std::size_t lo = 0, hi = all.size() - 1;
-  std::vector<int> assign = match_under(cost, all[hi]);
-  while (lo < hi) {
-    const std::size_t mid = (lo + hi) / 2;
-    std::vector<int> a = match_under(cost, all[mid]);
-    if (!a.empty()) {
-      hi = mid;
-      assign = std::move(a);
-    } else {
-      lo = mid + 1;
-    }
-  }
-  *span = all[hi];
-  std::vector<std::vector<int>> routes(nu);
-  for (std::size_t u = 0; u < nu; ++u) {
-    if (assign[u] < 0) continue;
-    const auto k = static_cast<std::size_t>(assign[u]);
-    routes[u] = pieces[k];
-    if (reversed[u][k]) std::reverse(routes[u].begin(), routes[u].end());
-  }
-  return routes;
-}
-
-/// Route-first cluster-second: the giant tour cut at up to 400 offsets into min(nu, n) pieces,
-/// keeping the assignment with the shortest longest route.
-std::vector<std::vector<int>> split_giant_tour(const Table& t, std::size_t nu, int rounds) {
-  const std::vector<int> tour = giant_tour(t, rounds);
-  const std::size_t n = tour.size();
-  const std::size_t chunks = std::min(nu, n);
-  std::vector<double> prefix(n + 1, 0.0);  // prefix[k]: length tour[0] -> tour[k] (cyclic)
-  for (std::size_t k = 1; k <= n; ++k) prefix[k] = prefix[k - 1] + t(tour[k - 1], tour[k % n]);
-  double best_span = std::numeric_limits<double>::infinity();
-  std::vector<std::vector<int>> best_routes(nu);
-  const std::size_t samples = std::min<std::size_t>(n, 400);
-  for (std::size_t sidx = 0; sidx < samples; ++sidx) {
-    const std::size_t o = sidx * n / samples;
-    double span = 0.0;
-    std::vector<std::vector<int>> routes =
-        assign_pieces(t, cut_tour(tour, prefix, o, chunks), nu, &span);
-    if (span < best_span - kEps) {
-      best_span = span;
-      best_routes = std::move(routes);
-    }
-  }
-  return best_routes;
 }
 
 /// Moves the one target out of the longest route into another that shortens the longest of the
@@ -598,20 +473,24 @@ TourPlan plan_centralised_tours(const RoutingGraph& g, std::span<const Vec3> sta
   if (ids.size() > opt.max_targets) {
     throw InputError("control.law: value 'centralised-tour': expected at most " +
                      std::to_string(opt.max_targets) +
-                     " reachable targets for the centralised tour baseline (its path table is "
-                     "n x n); the object has " +
+                     " reachable targets for the centralised tour baseline; the object has " +
                      std::to_string(ids.size()) + " (lower object.max_points)");
   }
-  const Table t = path_table(g, ids, starts);
   std::vector<std::vector<int>> routes(nu);
-  if (t.n > 0) {
-    routes = split_giant_tour(t, nu, opt.max_rounds);
-    min_max_search(t, routes, opt.max_rounds);
+  plan.lengths.assign(nu, 0.0);
+  if (ids.size() <= opt.dense_max_targets) {
+    const Table t = path_table(g, ids, starts);
+    if (t.n > 0) {
+      routes = tour_detail::split_tour(t, giant_tour(t, opt.max_rounds), nu);
+      min_max_search(t, routes, opt.max_rounds);
+    }
+    for (std::size_t u = 0; u < nu; ++u) plan.lengths[u] = route_cost(t, u, routes[u]);
+  } else {
+    routes =
+        tour_detail::plan_sparse(g, ids, starts, opt.neighbours, opt.max_rounds, &plan.lengths);
   }
   plan.routes.resize(nu);
-  plan.lengths.assign(nu, 0.0);
   for (std::size_t u = 0; u < nu; ++u) {
-    plan.lengths[u] = route_cost(t, u, routes[u]);
     for (const int x : routes[u]) plan.routes[u].push_back(ids[static_cast<std::size_t>(x)]);
     plan.longest = std::max(plan.longest, plan.lengths[u]);
   }

@@ -5,7 +5,10 @@
 /// neighbour, then 2-opt and Or-opt), cut into N contiguous chunks assigned to the UAVs by a
 /// bottleneck matching, then a min-max local search (relocate a target out of the longest route,
 /// 2-opt and Or-opt inside each open route). Distances are shortest paths on the RoutingGraph,
-/// so no leg passes through the object. Deterministic.
+/// so no leg passes through the object. Deterministic. Up to TourOptions::dense_max_targets the
+/// searches see every pair (an n x n table); above, the same stages run on neighbour lists (k
+/// nearest by path length) with other legs' lengths computed on demand, in about n k log n time
+/// and O(n (k + N)) memory.
 #include <span>
 #include <vector>
 
@@ -14,10 +17,16 @@
 namespace uavinspect {
 
 struct TourOptions {
-  /// Largest number of reachable targets accepted: the planner keeps an n x n table of path
-  /// lengths (4 bytes each), 36 MB at 3000.
-  std::size_t max_targets = 3000;
-  int max_rounds = 200;  ///< bound on improvement rounds of each local search
+  /// Largest number of reachable targets accepted (the sparse planner's memory is about
+  /// n (k + N) x 12 bytes plus a cache of the path lengths it queried; docs/algorithm.md).
+  std::size_t max_targets = 100000;
+  /// Up to this many reachable targets the dense planner runs: an n x n table of path lengths
+  /// (4 bytes each, 36 MB at 3000) and local searches over all pairs. Above it, the sparse one:
+  /// the `neighbours` nearest targets of each by path length, other legs' lengths computed on
+  /// demand, and the same searches restricted to moves that make a neighbour-list edge.
+  std::size_t dense_max_targets = 3000;
+  std::size_t neighbours = 12;  ///< k of the sparse planner's neighbour lists
+  int max_rounds = 200;         ///< bound on improvement rounds of each local search
 };
 
 struct TourPlan {
@@ -36,7 +45,8 @@ std::vector<int> order_open_path(std::span<const float> dist, std::span<const do
                                  int rounds);
 
 /// Plans the routes for UAVs starting at `starts`. Throws InputError when more than
-/// options.max_targets targets are reachable or `starts` is empty.
+/// options.max_targets targets are reachable or `starts` is empty. TourPlan::lengths are the
+/// routing-graph path lengths of the legs (start to first target, then viewpoint to viewpoint).
 TourPlan plan_centralised_tours(const RoutingGraph& graph, std::span<const Vec3> starts,
                                 const TourOptions& options = {});
 
