@@ -473,8 +473,11 @@ TourPlan plan_centralised_tours(const RoutingGraph& g, std::span<const Vec3> sta
   if (ids.size() > opt.max_targets) {
     throw InputError("control.law: value 'centralised-tour': expected at most " +
                      std::to_string(opt.max_targets) +
-                     " reachable targets for the centralised tour baseline; the object has " +
-                     std::to_string(ids.size()) + " (lower object.max_points)");
+                     " reachable targets for the centralised tour baseline (its sparse planner "
+                     "is measured up to that size); the object has " +
+                     std::to_string(ids.size()) +
+                     " (use control.law: complete, or a smaller "
+                     "object)");
   }
   std::vector<std::vector<int>> routes(nu);
   plan.lengths.assign(nu, 0.0);

@@ -114,8 +114,8 @@ void check_tour_size(const ScenarioConfig& config, std::size_t reachable, std::s
                                                 : "a smaller object";
   text::fail(config.source, "control.law", to_string(config.law),
              "at most " + std::to_string(limit) +
-                 " reachable targets for the centralised tour baseline (it keeps an n x n table "
-                 "of path lengths); this object has " +
+                 " reachable targets for the centralised tour baseline (its sparse planner is "
+                 "measured up to that size); this object has " +
                  std::to_string(reachable) + ". Use control.law: complete, or " + coarser);
 }
 
