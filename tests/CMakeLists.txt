@@ -36,6 +36,8 @@ uavinspect_test(planning test_velocity_filter LIBS uavinspect_planning)
 uavinspect_test(planning test_goal_policy LIBS uavinspect_planning)
 uavinspect_test(planning test_routing LIBS uavinspect_scenario)
 uavinspect_test(planning test_routing_segments LIBS uavinspect_planning)
+# The tour baseline's sparse planner at 20,000 targets and against the dense one.
+uavinspect_test(planning test_tour_large LIBS uavinspect_planning)
 target_include_directories(test_routing_segments PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/object)
 uavinspect_test(planning test_complete_law LIBS uavinspect_mission)
 uavinspect_test(transport test_memory_bus LIBS uavinspect_transport)
