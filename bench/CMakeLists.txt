@@ -7,3 +7,8 @@ target_compile_definitions(bench_agent_step PRIVATE UAVINSPECT_SOURCE_DIR="${PRO
 add_executable(bench_geometry bench_geometry.cpp)
 target_include_directories(bench_geometry PRIVATE ${PROJECT_SOURCE_DIR}/tests/object)
 target_link_libraries(bench_geometry PRIVATE uavinspect_scenario benchmark::benchmark uavinspect_warnings)
+
+# The centralised tour baseline's planners (dense and sparse); uses the tests' tour world.
+add_executable(bench_tour bench_tour.cpp)
+target_include_directories(bench_tour PRIVATE ${PROJECT_SOURCE_DIR}/tests/planning)
+target_link_libraries(bench_tour PRIVATE uavinspect_planning benchmark::benchmark uavinspect_warnings)
