@@ -109,6 +109,24 @@ void inject_loss(dds::DomainParticipantQos& q, const TransportOptions& o, std::u
   q.transport().use_builtin_transports = false;
   q.transport().user_transports.clear();
   q.transport().user_transports.push_back(t);
+  // Fast DDS 2.9's test transport builds its UDPv4 base from a default descriptor, so the
+  // maxInitialPeersRange set above is not used: a port-less initial peer is probed for
+  // participant ids 0..3 only, and two participants with ids >= 4 never found each other (the
+  // 20 % loss test waited the world's 120 s start-up timeout for an agent every run). So the
+  // initial peers are listed with their metatraffic ports, one per participant id.
+  auto& peers_list = q.wire_protocol().builtin.initialPeersList;
+  std::vector<eprosima::fastrtps::rtps::Locator_t> hosts(peers_list.begin(), peers_list.end());
+  peers_list.clear();
+  for (auto host : hosts) {
+    if (host.port != 0) {
+      peers_list.push_back(host);
+      continue;
+    }
+    for (std::uint32_t id = 0; id < peers; ++id) {  // RTPS: 7400 + 250 d + 10 + 2 id
+      host.port = 7400 + 250 * static_cast<std::uint32_t>(o.domain) + 10 + 2 * id;
+      peers_list.push_back(host);
+    }
+  }
 }
 
 }  // namespace

@@ -74,8 +74,10 @@ class TempDir {
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
-  ~TempDir() {
-    if (!::testing::Test::HasFailure()) fs::remove_all(path_);
+  ~TempDir() {  // kept when the test failed, or always with UAVINSPECT_IT_KEEP set (to read logs)
+    if (!::testing::Test::HasFailure() && std::getenv("UAVINSPECT_IT_KEEP") == nullptr) {
+      fs::remove_all(path_);
+    }
   }
   [[nodiscard]] const fs::path& path() const { return path_; }
   fs::path write(const std::string& name, const std::string& text) const {
