@@ -298,6 +298,37 @@ TEST(PeerWatch, LockstepSensesAPeerOnlyWhenItsPositionShouldHaveArrivedAndDidNot
   EXPECT_FALSE(dropped.sensed[0].cooperates);
 }
 
+// Real time: a peer silent for more than hold_steps (SIGSTOPped, hung) brakes on its own; its
+// last position is not used where the sensor sees it (the SIGSTOP CTest at 83def86 came within
+// 1.45 m following a stopped peer's 1 s old position).
+TEST(PeerWatch, RealtimePeerLateByMoreThanItsHoldIsTheSensorsNonCooperatingReading) {
+  const ScenarioConfig c = test::paper_scenario(1.0, LawVariant::kComplete);
+  agent::PeerWatch w(c, 0);  // hold_steps 4
+  PositionFilter all;
+  all.centre = Vec3(90, 90, 20);
+  all.half_width = 200;
+  const Vec3 me(10, 10, 10), old_fix(20, 10, 10), now(24, 10, 10);
+  w.heard(PositionMsg{1, 10, 0.10, old_fix});
+  // Step 14: its step-10 position is 4 steps old: still the peer's own word.
+  const auto s14 = state_at(14, me, {{1, 0.14, now, Vec3(2, 0, 0), true}});
+  w.sensed(s14);
+  AgentInput fresh;
+  fresh.positions.push_back(PositionMsg{1, 10, 0.10, old_fix});
+  w.inputs(s14, ClockMode::kRealtime, all, {}, fresh);
+  ASSERT_EQ(fresh.positions.size(), 1u);
+  EXPECT_TRUE(fresh.sensed.empty());
+  // Step 16: 6 steps old: the sensed state replaces it, and the peer does not yield.
+  const auto s16 = state_at(16, me, {{1, 0.16, now, Vec3(2, 0, 0), true}});
+  w.sensed(s16);
+  AgentInput late;
+  late.positions.push_back(PositionMsg{1, 10, 0.10, old_fix});
+  w.inputs(s16, ClockMode::kRealtime, all, {}, late);
+  EXPECT_TRUE(late.positions.empty());
+  ASSERT_EQ(late.sensed.size(), 1u);
+  EXPECT_EQ(late.sensed[0].p, now);
+  EXPECT_FALSE(late.sensed[0].cooperates);
+}
+
 TEST(PeerWatch, DeadPeerOutOfSensingRangeIsItsBrakingRegion) {
   const ScenarioConfig c = test::paper_scenario(1.0, LawVariant::kComplete);
   agent::LossPolicy policy;
