@@ -298,9 +298,9 @@ TEST(PeerWatch, LockstepSensesAPeerOnlyWhenItsPositionShouldHaveArrivedAndDidNot
   EXPECT_FALSE(dropped.sensed[0].cooperates);
 }
 
-// Real time: a peer silent for more than hold_steps (SIGSTOPped, hung) brakes on its own; its
-// last position is not used where the sensor sees it (the SIGSTOP CTest at 83def86 came within
-// 1.45 m following a stopped peer's 1 s old position).
+// Real time: a peer silent for more than hold_steps (SIGSTOPped, hung) brakes on its own; where
+// the sensor sees it, its sensed state is a separation constraint of a peer that does not yield
+// (the SIGSTOP CTest at 83def86 came within 1.45 m following a stopped peer's 1 s old position).
 TEST(PeerWatch, RealtimePeerLateByMoreThanItsHoldIsTheSensorsNonCooperatingReading) {
   const ScenarioConfig c = test::paper_scenario(1.0, LawVariant::kComplete);
   agent::PeerWatch w(c, 0);  // hold_steps 4
@@ -323,7 +323,7 @@ TEST(PeerWatch, RealtimePeerLateByMoreThanItsHoldIsTheSensorsNonCooperatingReadi
   AgentInput late;
   late.positions.push_back(PositionMsg{1, 10, 0.10, old_fix});
   w.inputs(s16, ClockMode::kRealtime, all, {}, late);
-  EXPECT_TRUE(late.positions.empty());
+  EXPECT_EQ(late.positions.size(), 1u);  // still its generator (cells), not its separation alone
   ASSERT_EQ(late.sensed.size(), 1u);
   EXPECT_EQ(late.sensed[0].p, now);
   EXPECT_FALSE(late.sensed[0].cooperates);

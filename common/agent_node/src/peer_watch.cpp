@@ -84,31 +84,24 @@ void PeerWatch::inputs(const runtime::StateMsg& state, runtime::ClockMode mode,
     return std::any_of(in.positions.begin(), in.positions.end(),
                        [j](const PositionMsg& m) { return m.sender == j; });
   };
-  if (mode == runtime::ClockMode::kRealtime) {
-    // A peer whose newest position is more than hold_steps old sends no commands either, so its
-    // autopilot is braking on its own: that position (up to silent_steps old) no longer says
-    // where it is, and it does not yield. Where the sensor sees it, the sensed state replaces the
-    // position (SIGSTOP test at 83def86: UAV 4 followed UAV 3 at 11.6 m/s on UAV 3's 1 s old
-    // position while UAV 3 braked, and came within 1.45 m).
-    const auto late_and_sensed = [&](const PositionMsg& m) {
-      return m.step < k - policy_.hold_steps &&
-             std::any_of(state.nearby.begin(), state.nearby.end(), [&](const SensedPeer& s) {
-               return s.id == m.sender && s.p.allFinite() && s.v.allFinite();
-             });
-    };
-    std::erase_if(in.positions, late_and_sensed);
-  }
   std::set<int> sensed_now;
   for (const SensedPeer& s : state.nearby) {
-    if (s.id == id_ || !s.p.allFinite() || !s.v.allFinite() || used(s.id)) continue;
-    bool unheard = dropped.count(s.id) != 0;
+    if (s.id == id_ || !s.p.allFinite() || !s.v.allFinite()) continue;
+    // Real time: a peer whose newest position is more than hold_steps old sends no commands
+    // either, so its autopilot may be braking it on its own while that position (up to
+    // silent_steps old) stays its generator: the sensed state is a separation constraint too,
+    // of a peer that does not yield (SIGSTOP test at 83def86: UAV 4 followed UAV 3 at 11.6 m/s on
+    // UAV 3's 1 s old position while UAV 3 braked, and came within 1.45 m).
+    const auto it_known = known_.find(s.id);
+    const bool late =
+        mode == runtime::ClockMode::kRealtime &&
+        (it_known == known_.end() || it_known->second.heard_step < k - policy_.hold_steps);
+    if (used(s.id) && !late) continue;
+    bool unheard = dropped.count(s.id) != 0 || late;
     if (!unheard && mode == runtime::ClockMode::kLockstep) {
       const auto before = sensed_before_.find(s.id);
       unheard =
           sensed_step_ == k - 1 && before != sensed_before_.end() && filter.passes(before->second);
-    } else if (!unheard) {
-      const auto it = known_.find(s.id);
-      unheard = it == known_.end() || it->second.heard_step < k - policy_.hold_steps;
     }
     if (!unheard) continue;
     SensedPeer p = s;
