@@ -297,7 +297,9 @@ TEST(Mission, RunStopsOnceEveryReachableTargetIsInspected) {
   EXPECT_DOUBLE_EQ(r.reachable_mission_time, last_reachable);
   EXPECT_LE(r.reachable_mission_time, r.mission_time);
   EXPECT_LT(r.end_time, c.time_limit);
-  EXPECT_NEAR(r.end_time, r.mission_time + opt.stall_window, c.dt + 1e-9);
+  // The window counts from the last reachable inspection: a roof target the law happens to
+  // inspect later (from a place without the clearance) does not keep the run going.
+  EXPECT_NEAR(r.end_time, r.reachable_mission_time + opt.stall_window, c.dt + 1e-9);
   EXPECT_FALSE(r.safety.any_violation());
 }
 

@@ -64,11 +64,14 @@ void update_safety(const Scenario& world, const std::vector<Vec3>& positions,
 namespace {
 
 // Ground-truth eq. (13) along every UAV's segment of the last step; the first contact over all
-// UAVs decides the inspection time and the inspector. Returns the number of new inspections.
-std::size_t inspect_truth(const Scenario& w, const std::vector<Vec3>& from,
-                          const std::vector<Vec3>& to, double t0, double dt, InspectionBits& truth,
-                          MissionResult& r) {
-  std::size_t fresh = 0;
+// UAVs decides the inspection time and the inspector. Returns the number of new inspections, of
+// all targets and of the reachable ones (routing graph; none without one).
+struct Fresh {
+  std::size_t all = 0, reachable = 0;
+};
+Fresh inspect_truth(const Scenario& w, const std::vector<Vec3>& from, const std::vector<Vec3>& to,
+                    double t0, double dt, InspectionBits& truth, MissionResult& r) {
+  Fresh fresh;
   for (std::size_t l = 0; l < w.projected.size(); ++l) {
     if (truth.inspected(l)) continue;
     double best = 2.0;
@@ -84,7 +87,8 @@ std::size_t inspect_truth(const Scenario& w, const std::vector<Vec3>& from,
     truth.mark(l);
     r.target_time[l] = t0 + best * dt;
     r.target_by[l] = by;
-    ++fresh;
+    ++fresh.all;
+    if (w.routing && w.routing->reachable(l)) ++fresh.reachable;
   }
   return fresh;
 }
@@ -99,6 +103,11 @@ MissionRecorder::MissionRecorder(std::shared_ptr<const Scenario> world, MissionO
   r_.target_by.assign(world_->targets.size(), -1);
   r_.path_length.assign(n, 0.0);
   max_steps_ = static_cast<std::int64_t>(std::ceil(c.time_limit / c.dt - 1e-9));
+  if (world_->routing) {
+    for (std::size_t l = 0; l < world_->targets.size(); ++l) {
+      if (world_->routing->reachable(l)) ++reachable_left_;
+    }
+  }
 }
 
 bool MissionRecorder::observe(std::int64_t k, const std::vector<Vec3>& p,
@@ -108,7 +117,12 @@ bool MissionRecorder::observe(std::int64_t k, const std::vector<Vec3>& p,
   k_ = k;
   pos_ = p;
   vel_ = v;
-  if (k > 0 && inspect_truth(*world_, prev_, pos_, t - dt, dt, truth_, r_) > 0) last_new_ = t;
+  if (k > 0) {
+    const Fresh fresh = inspect_truth(*world_, prev_, pos_, t - dt, dt, truth_, r_);
+    if (fresh.all > 0) last_new_ = t;
+    if (fresh.reachable > 0) last_new_reachable_ = t;
+    reachable_left_ -= fresh.reachable;
+  }
   r_.steps = k;
   r_.end_time = t;
   return truth_.complete() || k >= max_steps_;
@@ -142,7 +156,7 @@ bool MissionRecorder::after_integration(const std::vector<Vec3>& p_next,
   if (diverged) {
     r_.diverged = true;
   }
-  const bool quiet = opt_.stall_window > 0 && t_next - last_new_ >= opt_.stall_window;
+  const bool quiet = opt_.stall_window > 0 && t_next - quiet_since() >= opt_.stall_window;
   const bool settled = quiet && (max_speed < opt_.stall_stop_speed || reachable_done());
   if (diverged || settled) {
     r_.steps = k_ + 1;
@@ -153,11 +167,14 @@ bool MissionRecorder::after_integration(const std::vector<Vec3>& p_next,
 }
 
 bool MissionRecorder::reachable_done() const {
-  if (!world_->routing) return false;
-  for (std::size_t l = 0; l < world_->targets.size(); ++l) {
-    if (world_->routing->reachable(l) && !truth_.inspected(l)) return false;
-  }
-  return true;
+  return world_->routing != nullptr && reachable_left_ == 0;
+}
+
+double MissionRecorder::quiet_since() const {
+  // Once every reachable target is done, an unreachable one inspected now and then (from an
+  // unsafe or unrouted place the law happened to pass) does not keep the run going: the window
+  // counts from the last reachable inspection.
+  return reachable_done() ? last_new_reachable_ : last_new_;
 }
 
 MissionResult MissionRecorder::finish() {
@@ -190,7 +207,7 @@ MissionResult MissionRecorder::finish() {
   r_.mission_time = -1.0;
   for (double tt : r_.target_time) r_.mission_time = std::max(r_.mission_time, tt);
   r_.stalled =
-      !r_.complete && opt_.stall_window > 0 && r_.end_time - last_new_ >= opt_.stall_window;
+      !r_.complete && opt_.stall_window > 0 && r_.end_time - quiet_since() >= opt_.stall_window;
   return r_;
 }
 

@@ -17,8 +17,9 @@ namespace uavinspect {
 struct MissionOptions {
   /// Stop early when nothing new was inspected for this long and every UAV is slower than
   /// stall_stop_speed (the law has settled), or every reachable target (a safe viewpoint in the
-  /// routing graph, goal-seeking laws only) is inspected and nothing new came for this long.
-  /// 0 disables.
+  /// routing graph, goal-seeking laws only) is inspected and no reachable one was newly
+  /// inspected for this long (an unreachable target inspected now and then does not reset the
+  /// window then). 0 disables.
   double stall_window = 30.0;      ///< [s]
   double stall_stop_speed = 0.05;  ///< [m/s]
   bool record_series = true;       ///< one row per step in MissionResult::series
@@ -114,6 +115,9 @@ class MissionRecorder {
   MissionResult& result() { return r_; }
   /// Every reachable target inspected (false without a routing graph).
   [[nodiscard]] bool reachable_done() const;
+  /// Where the stall window counts from: the last new inspection, or the last new reachable one
+  /// once every reachable target is done.
+  [[nodiscard]] double quiet_since() const;
 
  private:
   std::shared_ptr<const Scenario> world_;
@@ -123,6 +127,8 @@ class MissionRecorder {
   std::vector<Vec3> prev_, pos_, vel_;
   std::int64_t k_ = 0, max_steps_ = 0;
   double last_new_ = 0.0;
+  double last_new_reachable_ = 0.0;
+  std::size_t reachable_left_ = 0;  ///< reachable targets not inspected yet
   std::string aborted_;
 };
 
