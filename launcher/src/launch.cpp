@@ -89,7 +89,7 @@ int Launch::run() {
 
 void Launch::start_children() {
   sup_->start("world", world_command(o_, domain_),
-              (fs::path(o_.out) / "logs" / "world.log").string());
+              (fs::path(o_.out) / "logs" / "world.log").string(), o_.exit_reports);
   for (int i = 0; i < n_; ++i) {
     std::error_code ec;
     fs::remove(agent_stats_file(o_, i), ec);  // a stale file must not stand in for a crashed agent
@@ -138,12 +138,28 @@ void Launch::report_exits() {
         world_done_ = true;
         world_exit_at_ = Clock::now();
       } else {  // "agent I"
-        const std::string line = restarts_->on_exit(std::stoi(c.name.substr(6)), c.status,
-                                                    !world_done_ && !stopping_, Clock::now());
+        const int id = std::stoi(c.name.substr(6));
+        tell_world_exit(id, c.status);
+        const std::string line =
+            restarts_->on_exit(id, c.status, !world_done_ && !stopping_, Clock::now());
         if (!line.empty()) out_.info(line);
       }
     }
     ++idx;
+  }
+}
+
+void Launch::tell_world_exit(int id, int status) {
+  // While the world runs, an agent's exit is a death the world should not have to wait a
+  // heartbeat timeout for: on one host the launcher sees it at once (docs/runtime.md,
+  // "Detection"). The line's form: worldsim::parse_exit_report().
+  if (!o_.exit_reports || world_done_ || stopping_) return;
+  for (Child& w : sup_->children()) {
+    if (w.name != "world") continue;
+    if (!sup_->tell(w, "exited " + std::to_string(id) + " " + describe_status(status))) {
+      out_.info("could not tell the world that agent " + std::to_string(id) +
+                " exited; it will notice by the heartbeat");
+    }
   }
 }
 

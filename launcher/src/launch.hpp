@@ -40,6 +40,7 @@ class Launch {
   void supervise();
   void on_signal(int sig);
   void report_exits();
+  void tell_world_exit(int id, int status);
   void take_observations();
   void show_progress();
   void stop_when_due();

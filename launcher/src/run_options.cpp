@@ -87,6 +87,9 @@ void add_run_options(CLI::App& r, RunOptions& o, CLI::Option*& view_option) {
   add_timing_options(r, o);
   r.add_flag("--agent-debug", o.agent_debug,
              "agents write their cells and received bitsets to DIR/logs/agent-I.debug.csv");
+  r.add_flag("!--no-exit-reports", o.exit_reports,
+             "do not tell the world when an agent process exits: it then notices the death by the "
+             "heartbeat alone (docs/runtime.md, \"Detection\")");
   r.add_option("--qos", o.qos,
                "Fast DDS XML profile file (default: the compiled-in config/qos.xml)");
   r.add_option("--profile", o.profile, "participant profile")->capture_default_str();
@@ -165,6 +168,7 @@ std::vector<std::string> world_command(const RunOptions& o, int domain) {
   a.insert(a.end(), {"--mode", o.mode, "--out", o.out, "--rate", number(o.rate), "--dynamics",
                      o.dynamics, "--step-timeout", number(o.step_timeout), "--startup-timeout",
                      number(o.startup_timeout), "--stall-window", number(o.stall_window)});
+  if (o.exit_reports) a.push_back("--exit-reports");
   a.insert(a.end(), o.world_args.begin(), o.world_args.end());
   return a;
 }

@@ -28,7 +28,8 @@ sigset_t supervised_signals() {
 
 // fork + exec with the child's output on `out_fd`. Between fork and exec only
 // async-signal-safe calls.
-pid_t spawn(const std::vector<std::string>& argv, int out_fd, int close_fd) {
+pid_t spawn(const std::vector<std::string>& argv, int out_fd, int close_fd, int in_fd,
+            int close_in_fd) {
   std::vector<char*> args;
   args.reserve(argv.size() + 1);
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -43,14 +44,16 @@ pid_t spawn(const std::vector<std::string>& argv, int out_fd, int close_fd) {
     setpgid(0, 0);
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(127);  // the launcher died before prctl took effect
+    signal(SIGPIPE, SIG_DFL);             // the launcher ignores it (tell()); an exec keeps SIG_IGN
     if (close_fd >= 0) close(close_fd);
+    if (close_in_fd >= 0) close(close_in_fd);
     dup2(out_fd, STDOUT_FILENO);
     dup2(out_fd, STDERR_FILENO);
     if (out_fd > STDERR_FILENO) close(out_fd);
-    const int devnull = open("/dev/null", O_RDONLY);
-    if (devnull >= 0) {
-      dup2(devnull, STDIN_FILENO);
-      close(devnull);
+    const int in = in_fd >= 0 ? in_fd : open("/dev/null", O_RDONLY);
+    if (in >= 0) {
+      dup2(in, STDIN_FILENO);
+      if (in > STDERR_FILENO) close(in);
     }
     execv(args[0], args.data());
     const char msg[] = "exec failed\n";
@@ -72,6 +75,7 @@ std::string describe_status(int status) {
 }
 
 Supervisor::Supervisor() {
+  signal(SIGPIPE, SIG_IGN);  // a child's stdin closed under tell(): EPIPE, not the launcher's end
   const sigset_t s = supervised_signals();
   pthread_sigmask(SIG_BLOCK, &s, nullptr);
   sigfd_ = signalfd(-1, &s, SFD_CLOEXEC | SFD_NONBLOCK);
@@ -86,31 +90,50 @@ Supervisor::~Supervisor() {
       c.exited = true;
     }
     if (c.fd >= 0) close(c.fd);
+    if (c.in_fd >= 0) close(c.in_fd);
   }
   if (sigfd_ >= 0) close(sigfd_);
 }
 
 Child& Supervisor::start(const std::string& name, const std::vector<std::string>& argv,
-                         const std::string& log_file) {
+                         const std::string& log_file, bool with_input) {
   if (access(argv.at(0).c_str(), X_OK) != 0) {
     throw std::runtime_error("cannot run " + argv[0] + ": " + std::strerror(errno));
   }
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0)
     throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
-  const pid_t pid = spawn(argv, fds[1], fds[0]);
+  int in[2] = {-1, -1};
+  if (with_input && pipe2(in, O_CLOEXEC) != 0) {
+    close(fds[0]);
+    close(fds[1]);
+    throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
+  }
+  const pid_t pid = spawn(argv, fds[1], fds[0], in[0], in[1]);
   close(fds[1]);
+  if (in[0] >= 0) close(in[0]);
   if (pid < 0) {
     close(fds[0]);
+    if (in[1] >= 0) close(in[1]);
     throw std::runtime_error("fork: " + std::string(std::strerror(errno)));
   }
   fcntl(fds[0], F_SETFL, fcntl(fds[0], F_GETFL) | O_NONBLOCK);
+  if (in[1] >= 0) fcntl(in[1], F_SETFL, fcntl(in[1], F_GETFL) | O_NONBLOCK);
   Child& c = children_.emplace_back();
   c.name = name;
   c.pid = pid;
   c.fd = fds[0];
+  c.in_fd = in[1];
   c.log.open(log_file);
   return c;
+}
+
+bool Supervisor::tell(Child& c, const std::string& line) {
+  if (c.in_fd < 0 || c.exited) return false;
+  const std::string text = line + "\n";
+  // A line is far below PIPE_BUF, so the write is whole or nothing (EAGAIN: the pipe is full).
+  const ssize_t n = write(c.in_fd, text.data(), text.size());
+  return n == static_cast<ssize_t>(text.size());
 }
 
 void Supervisor::read_child(Child& c, const LineSink& sink) {
@@ -219,7 +242,7 @@ int run_and_wait(const std::vector<std::string>& argv, const std::string& log_fi
                  std::chrono::seconds timeout) {
   const int fd = open(log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) return -1;
-  const pid_t pid = spawn(argv, fd, -1);
+  const pid_t pid = spawn(argv, fd, -1, -1, -1);
   close(fd);
   if (pid < 0) return -1;
   const auto t0 = std::chrono::steady_clock::now();

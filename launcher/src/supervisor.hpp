@@ -19,6 +19,7 @@ struct Child {
   std::string name;  ///< "world", "agent 3"
   pid_t pid = -1;
   int fd = -1;          ///< read end of the child's stdout+stderr pipe, -1 when closed
+  int in_fd = -1;       ///< write end of the child's stdin pipe (start(..., true)), else -1
   std::string partial;  ///< an incomplete last line
   std::ofstream log;
   bool exited = false;
@@ -38,10 +39,14 @@ class Supervisor {
   Supervisor(const Supervisor&) = delete;
   Supervisor& operator=(const Supervisor&) = delete;
 
-  /// Starts `argv[0]` with `argv`; its output is logged to `log_file`. Throws std::runtime_error
+  /// Starts `argv[0]` with `argv`; its output is logged to `log_file`. Its stdin is /dev/null,
+  /// or with `with_input` a pipe the launcher writes with tell(). Throws std::runtime_error
   /// when the program cannot be started.
   Child& start(const std::string& name, const std::vector<std::string>& argv,
-               const std::string& log_file);
+               const std::string& log_file, bool with_input = false);
+  /// Writes `line` and a newline to the child's stdin pipe, without blocking; false when the
+  /// child has none, has exited or its pipe is full (the line is dropped).
+  bool tell(Child& c, const std::string& line);
   /// Waits up to `timeout` for output, exits or signals; forwards complete output lines to
   /// `sink`, reaps exited children. Returns the termination signal received (SIGINT / SIGTERM)
   /// or 0.

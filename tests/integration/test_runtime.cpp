@@ -287,6 +287,10 @@ TEST(Runtime, KillNineOfOneAgentTheOthersFinishAndTheLauncherReportsIt) {
   const nlohmann::json rt = nlohmann::json::parse(slurp(out / "runtime.json"));
   ASSERT_EQ(rt["dead_agents"].size(), 1u);
   EXPECT_EQ(rt["dead_agents"][0]["uav"], 2);
+  // The launcher saw the exit and told the world (--exit-reports), before any heartbeat timeout.
+  EXPECT_EQ(rt["dead_agents"][0]["reason"],
+            "its process exited (killed by signal 9 (Killed)), as the launcher saw")
+      << rt["dead_agents"].dump();
   EXPECT_EQ(rt["alive_at_end"], 4);
   // The killed agent wrote no counters; the launcher says so and keeps the survivors' counters.
   EXPECT_FALSE(rt["messages_complete"].get<bool>());

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <map>
 
 #include "test_support.hpp"
 #include "uavinspect/agent_node/peer_watch.hpp"
@@ -230,6 +232,8 @@ runtime::StateMsg state_at(std::int64_t k, const Vec3& p, std::vector<SensedPeer
 // The world's judgement of heartbeat silence (worldsim::silent_agents): the kill matrix's real
 // time seed 1 at 3e4f650 had agents 0 and 4 declared dead with the killed agent 3, all three
 // silent from the same instant (a shared-memory port mutex held by the killed process).
+constexpr double kNever = std::numeric_limits<double>::infinity();
+
 std::vector<int> dead_of(const std::map<int, double>& age, const worldsim::SilenceRule& r) {
   return worldsim::silent_agents(age, r).dead;
 }
@@ -260,6 +264,58 @@ TEST(Silence, EveryAgentSilentAtOnceIsAStallAndOnlyTheLongTimeoutCounts) {
             std::vector<int>{3});
   // Just inside the window the ordinary rule holds.
   EXPECT_EQ(dead_of({{0, 0.29}, {3, 1.2}}, rule), std::vector<int>{3});
+}
+
+TEST(Silence, AgentsSilentTogetherWhileOthersAreHeardShareACauseAndGetTheLongTimeout) {
+  // The pattern of an agent killed while it held a shared-memory port's mutex (reproduced with
+  // an LD_PRELOAD hook, docs/reliability.md): the writers into that port (agents 0, 1, 3) block
+  // from the same instant as the killed agent 4 falls silent; agent 2, who owns the port, is heard.
+  const worldsim::SilenceRule rule;  // 1 s, 0.3 s, 3 s, together 0.15 s
+  const std::map<int, double> age{{0, 1.04}, {1, 1.01}, {2, 0.02}, {3, 1.06}, {4, 1.08}};
+  const worldsim::SilenceVerdict v = worldsim::silent_agents(age, rule);
+  EXPECT_FALSE(v.stalled);  // agent 2 is heard: not every agent
+  EXPECT_EQ(v.together, (std::vector<int>{0, 1, 3, 4}));
+  EXPECT_TRUE(v.dead.empty());
+  // After the long timeout they are judged, each with the limit that counted.
+  const worldsim::SilenceVerdict late =
+      worldsim::silent_agents({{0, 3.04}, {1, 0.01}, {2, 0.02}, {3, 3.06}, {4, 3.08}}, rule);
+  EXPECT_EQ(late.dead, (std::vector<int>{0, 3, 4}));
+  EXPECT_EQ(late.dead_limit, (std::vector<double>{3.0, 3.0, 3.0}));
+  // Silences that began 0.2 s apart are separate causes: each agent by the ordinary timeout.
+  const worldsim::SilenceVerdict apart =
+      worldsim::silent_agents({{0, 0.01}, {3, 1.05}, {4, 1.25}}, rule);
+  EXPECT_TRUE(apart.together.empty());
+  EXPECT_EQ(apart.dead, (std::vector<int>{3, 4}));
+  EXPECT_EQ(apart.dead_limit, (std::vector<double>{1.0, 1.0}));
+  // A chain of close silences is one group (0.1 s steps, 0.2 s end to end).
+  EXPECT_EQ(worldsim::silent_agents({{0, 0.5}, {1, 0.6}, {2, 0.7}, {3, 0.0}}, rule).together,
+            (std::vector<int>{0, 1, 2}));
+  // A member of a group that dissolved (the others heard again) 0.1 s ago keeps the long
+  // timeout for stall_window; after that the ordinary one.
+  EXPECT_TRUE(worldsim::silent_agents({{0, 0.0}, {4, 1.3}}, rule, kNever, {{4, 0.1}}).dead.empty());
+  EXPECT_EQ(worldsim::silent_agents({{0, 0.0}, {4, 1.3}}, rule, kNever, {{4, 0.31}}).dead,
+            std::vector<int>{4});
+  // Not yet silent for stall_window: not grouped, whatever the ages.
+  EXPECT_TRUE(worldsim::silent_agents({{0, 0.25}, {1, 0.26}, {2, 0.0}}, rule).together.empty());
+}
+
+TEST(ExitReport, TheLaunchersLineNamesTheAgentAndHowItsProcessEnded) {
+  std::string error;
+  const auto r = worldsim::parse_exit_report("exited 3 killed by signal 9 (Killed)", &error);
+  ASSERT_TRUE(r.has_value()) << error;
+  EXPECT_EQ(r->uav, 3);
+  EXPECT_EQ(r->how, "killed by signal 9 (Killed)");
+  EXPECT_EQ(worldsim::parse_exit_report("exited 255 exit code 1", &error)->uav, 255);
+  // Anything else is refused with what was expected; nothing is declared dead for it.
+  for (const char* bad : {"", "exited", "exited 3", "exited 3 ", "exited x killed",
+                          "exited -1 killed", "exited 256 exit code 0", "exited 99999 killed",
+                          "died 3 killed", " exited 3 killed", "exited 3killed"}) {
+    error.clear();
+    EXPECT_FALSE(worldsim::parse_exit_report(bad, &error).has_value()) << bad;
+    EXPECT_NE(error.find("expected \"exited <agent id 0..255> <how it exited>\""),
+              std::string::npos)
+        << bad << ": " << error;
+  }
 }
 
 TEST(PeerWatch, LockstepSensesAPeerOnlyWhenItsPositionShouldHaveArrivedAndDidNot) {

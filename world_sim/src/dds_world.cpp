@@ -1,6 +1,8 @@
 #include "dds_world.hpp"
 
+#include <fcntl.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -21,6 +23,12 @@ namespace {
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+
+std::string ids_text(const std::vector<int>& ids) {
+  std::string s;
+  for (const int id : ids) s += (s.empty() ? "" : ", ") + std::to_string(id);
+  return s;
+}
 }  // namespace
 
 WorldApp::WorldApp(WorldAppOptions options) : opt_(std::move(options)) {
@@ -28,6 +36,9 @@ WorldApp::WorldApp(WorldAppOptions options) : opt_(std::move(options)) {
   runtime::check_domain(opt_.transport.domain);
   check_out_dir(opt_.out_dir);
   opt_.transport.identity = runtime::kWorldIdentity;  // --secure: the world's files
+  if (opt_.exit_reports) {                            // read at every pump, never waited for
+    fcntl(STDIN_FILENO, F_SETFL, fcntl(STDIN_FILENO, F_GETFL) | O_NONBLOCK);
+  }
   world_ = runtime::load_runtime_scenario(opt_.config_file, opt_.agents, opt_.transport);
   if (opt_.world.dynamics == Dynamics::kQuadrotor) validate(opt_.world.quadrotor, "--quadrotor");
   if (!(opt_.rate > 0)) {
@@ -110,7 +121,31 @@ void WorldApp::publish_truth(double wall_elapsed, std::int64_t stamp_ns) {
   link_->send_truth(m);
 }
 
+void WorldApp::read_exit_reports() {
+  if (!opt_.exit_reports || !exit_input_open_) return;
+  char buf[1024];
+  for (;;) {
+    const ssize_t n = ::read(STDIN_FILENO, buf, sizeof buf);
+    if (n == 0) exit_input_open_ = false;  // the launcher closed it
+    if (n <= 0) break;                     // EOF, EAGAIN or an error: again at the next pump
+    exit_input_.append(buf, static_cast<std::size_t>(n));
+  }
+  std::size_t pos;
+  while ((pos = exit_input_.find('\n')) != std::string::npos) {
+    const std::string line = exit_input_.substr(0, pos);
+    exit_input_.erase(0, pos + 1);
+    std::string error;
+    const std::optional<ExitReport> r = parse_exit_report(line, &error);
+    if (!r) {
+      spdlog::warn("stdin (--exit-reports): \"{}\": not an exit report, {}; ignored", line, error);
+      continue;
+    }
+    declare_dead(r->uav, "its process exited (" + r->how + "), as the launcher saw");
+  }
+}
+
 void WorldApp::pump() {
+  read_exit_reports();
   runtime::WorldInbox in;
   link_->receive(in);
   for (const runtime::CommandMsg& c : in.commands) core_->on_command(c);
@@ -136,8 +171,22 @@ void WorldApp::pump() {
   const std::map<int, double> ages = link_->heartbeat_ages();
   const double since_stall =
       stall_ended_ ? seconds_since(stall_t1_) : std::numeric_limits<double>::infinity();
-  worldsim::SilenceVerdict v = worldsim::silent_agents(ages, rule, since_stall);
-  if (stalled_ && !v.stalled) v = worldsim::silent_agents(ages, rule, 0.0);  // it ends now
+  std::map<int, double> since_together;
+  for (const auto& [uav, at] : together_at_) since_together[uav] = seconds_since(at);
+  worldsim::SilenceVerdict v = worldsim::silent_agents(ages, rule, since_stall, since_together);
+  if (stalled_ && !v.stalled) {
+    v = worldsim::silent_agents(ages, rule, 0.0, since_together);  // it ends now
+  }
+  for (const int uav : v.together) together_at_[uav] = Clock::now();
+  if (v.together != together_) {
+    together_ = v.together;
+    if (!together_.empty()) {
+      spdlog::warn(
+          "agents {} fell silent within {:.2f} s of each other at step {}: a shared cause; {:.0f} "
+          "s of silence counts for them",
+          ids_text(together_), rule.together, core_->step(), rule.stalled_timeout);
+    }
+  }
   if (v.stalled != stalled_) {  // said once each way, so a run's log shows every shared stall
     stalled_ = v.stalled;
     if (stalled_) {
@@ -155,9 +204,10 @@ void WorldApp::pump() {
       spdlog::warn("the shared stall ended after {:.2f} s", seconds_since(stall_t0_));
     }
   }
-  for (const int uav : v.dead) {
-    declare_dead(
-        uav, fmt::format("no heartbeat for {:.1f} s (its control loop is not running)", v.limit));
+  for (std::size_t k = 0; k < v.dead.size(); ++k) {
+    declare_dead(v.dead[k],
+                 fmt::format("no heartbeat for {:.1f} s (its control loop is not running)",
+                             v.dead_limit[k]));
   }
   for (const runtime::AgentHello& h : in.hellos) {
     if (core_->alive(h.sender)) continue;

@@ -33,6 +33,8 @@ struct WorldAppOptions {
   /// (an agent declared dead in a shared stall asks within a heartbeat; docs/runtime.md, "Rejoin")
   double rejoin_grace = 3.0;
   double flush_period = 10.0;  ///< [s] wall: partial results while running; 0: none
+  /// Read the launcher's reports of agent exits on stdin (worldsim::parse_exit_report()).
+  bool exit_reports = false;
 };
 
 enum ExitCode : int {
@@ -77,6 +79,7 @@ class WorldApp {
   void write_runtime_json(const MissionResult& r, double wall, std::int64_t overruns) const;
   /// Declares `uav` dead (once): the core holds its UAV, the link forgets its writers, the
   /// status says so at once.
+  void read_exit_reports();
   void declare_dead(int uav, const std::string& reason);
   /// InputError unless `dir` can be created and written.
   static void check_out_dir(const std::filesystem::path& dir);
@@ -99,6 +102,11 @@ class WorldApp {
   bool stalled_ = false;  ///< in a shared stall (worldsim::silent_agents()) since stall_t0_
   std::chrono::steady_clock::time_point stall_t0_, stall_t1_;  ///< the last stall's start, end
   bool stall_ended_ = false;
+  std::string exit_input_;  ///< an incomplete line of the launcher's exit reports
+  bool exit_input_open_ = true;
+  /// The last time each agent was in a group of agents silent together (silent_agents()).
+  std::map<int, std::chrono::steady_clock::time_point> together_at_;
+  std::vector<int> together_;  ///< the group last logged
   /// runtime::wall_ns() of each declare_dead, per UAV in order: runtime.json's
   /// dead_agents[].wall_ns, so a test that killed an agent can measure how long the world took to
   /// see it.

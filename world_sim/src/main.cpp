@@ -40,6 +40,9 @@ void add_timing_options(CLI::App& app, uavinspect::worldsim::WorldAppOptions& o)
          "stop when nothing new was inspected for this long and every UAV is slow [s]; 0 = never")
       ->capture_default_str()
       ->check(uavinspect::process::non_negative_number());
+  app.add_flag("--exit-reports", o.exit_reports,
+               "read the launcher's reports of agent process exits on stdin (\"exited ID HOW\"); "
+               "uavinspect run passes it");
   app.add_option("--flush-period", o.flush_period,
                  "write the results directory every this many wall seconds while running; 0 = only "
                  "at the end")

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "uavinspect/config/config.hpp"
 #include "uavinspect/planning/velocity_filter.hpp"
 
 namespace uavinspect::worldsim {
@@ -318,17 +319,61 @@ bool WorldCore::truth_pending() const {
 }
 
 SilenceVerdict silent_agents(const std::map<int, double>& age, const SilenceRule& rule,
-                             double since_stall) {
+                             double since_stall, const std::map<int, double>& since_together) {
   double youngest = std::numeric_limits<double>::infinity();
   for (const auto& [id, a] : age) youngest = std::min(youngest, a);
   SilenceVerdict v;
   v.stalled = age.size() >= 2 && youngest > rule.stall_window;
   const bool settling = v.stalled || since_stall < rule.stall_window;
   v.limit = settling ? rule.stalled_timeout : rule.timeout;
+  // Silent agents in increasing age; neighbours in that order closer than `together` form a
+  // group (single linkage: a chain of close silences is one cause).
+  std::vector<std::pair<double, int>> silent;
   for (const auto& [id, a] : age) {
-    if (a > v.limit) v.dead.push_back(id);
+    if (a > rule.stall_window) silent.emplace_back(a, id);
+  }
+  std::sort(silent.begin(), silent.end());
+  for (std::size_t k = 0; k < silent.size(); ++k) {
+    const bool near_prev = k > 0 && silent[k].first - silent[k - 1].first <= rule.together;
+    const bool near_next =
+        k + 1 < silent.size() && silent[k + 1].first - silent[k].first <= rule.together;
+    if (near_prev || near_next) v.together.push_back(silent[k].second);
+  }
+  std::sort(v.together.begin(), v.together.end());
+  for (const auto& [id, a] : age) {
+    const auto was = since_together.find(id);
+    const bool grouped = std::binary_search(v.together.begin(), v.together.end(), id) ||
+                         (was != since_together.end() && was->second < rule.stall_window);
+    const double limit = grouped ? rule.stalled_timeout : v.limit;
+    if (a > limit) {
+      v.dead.push_back(id);
+      v.dead_limit.push_back(limit);
+    }
   }
   return v;
+}
+
+std::optional<ExitReport> parse_exit_report(const std::string& line, std::string* error) {
+  const std::string expected =
+      "expected \"exited <agent id 0.." + std::to_string(kMaxUavs - 1) + "> <how it exited>\"";
+  const std::string head = "exited ";
+  if (line.rfind(head, 0) != 0) {
+    if (error) *error = expected;
+    return std::nullopt;
+  }
+  std::size_t k = head.size();
+  const std::size_t digits = k;
+  int uav = 0;
+  while (k < line.size() && line[k] >= '0' && line[k] <= '9' && k - digits < 4) {
+    uav = 10 * uav + (line[k] - '0');
+    ++k;
+  }
+  if (k == digits || k >= line.size() || line[k] != ' ' || uav >= kMaxUavs ||
+      k + 1 >= line.size()) {
+    if (error) *error = expected;
+    return std::nullopt;
+  }
+  return ExitReport{uav, line.substr(k + 1)};
 }
 
 }  // namespace uavinspect::worldsim

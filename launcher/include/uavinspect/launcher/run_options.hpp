@@ -26,6 +26,8 @@ struct RunOptions {
   double agent_grace = 10.0;
   double progress_interval = 5.0;
   bool agent_debug = false;
+  /// Tell the world at once when an agent process exits (its stdin; docs/runtime.md, "Detection").
+  bool exit_reports = true;
   std::string qos, profile = "uavinspect_loopback";
   std::string secure;  ///< empty: unsecured; else the fleet directory (docs/security.md)
   std::string world_bin, agent_bin;

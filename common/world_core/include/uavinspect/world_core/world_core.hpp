@@ -75,27 +75,45 @@ struct Death {
 
 /// When the world declares a silent agent dead (docs/runtime.md, "Silence and a stalled receive
 /// path"). `age` is, per accepted agent, the wall seconds since its last heartbeat. An agent
-/// silent for `timeout` is dead, unless every heard agent (two or more) has been silent for
-/// `stall_window`: then the silence is most likely this process's own receive path, or a
-/// shared-memory port every agent writes to, stalling (Fast DDS locks a port's interprocess
-/// mutex with a 1 s timeout, and a process killed while it holds one blocks everyone who touches
-/// that port for that second), and only a silence of `stalled_timeout` counts; also for
-/// `stall_window` after the stall ended (`since_stall`, wall seconds; infinite when none was),
-/// so that the agents the stall held are heard again before they are judged. Agents keep
-/// heartbeating at least every 50 ms (in every wait), so live agents are never all silent for
-/// `stall_window` unless something shared stalls. One agent alone is judged by `timeout`.
+/// silent for `timeout` is dead, unless its silence has a shared cause:
+/// - every heard agent (two or more) has been silent for `stall_window`: this process's own
+///   receive path, or a shared-memory port every agent writes to, is stalling; or
+/// - the agent is one of two or more silent agents (each for `stall_window`) whose silences
+///   began within `together` of each other: they are all blocked on one thing, most likely a
+///   shared-memory port whose interprocess mutex a killed process held (Fast DDS 2.9 locks it
+///   with a 1 s timeout, so every write into that port waits a second and fails, until the dead
+///   participant's lease removes it; a killed agent is also told by the launcher, at once).
+/// Then only a silence of `stalled_timeout` counts, and also for `stall_window` after the stall
+/// ended (`since_stall`) or after the agent was last in such a group (`since_together`, per
+/// agent; absent: never), so that the agents it held are heard again before they are judged.
+/// Agents heartbeat at least every 50 ms in every wait, so live agents do not fall silent for
+/// `stall_window` unless something blocks them. One agent alone is judged by `timeout`.
 struct SilenceRule {
   double timeout = 1.0;          ///< [s] wall
   double stall_window = 0.3;     ///< [s] wall: every agent silent this long: a shared stall
   double stalled_timeout = 3.0;  ///< [s] wall: the timeout while the stall lasts
+  double together = 0.15;        ///< [s] wall: silences that began this close share a cause
 };
 struct SilenceVerdict {
-  std::vector<int> dead;  ///< the agents to declare dead now, in increasing id
-  bool stalled = false;   ///< every heard agent silent for stall_window: a shared stall
-  double limit = 0.0;     ///< [s] the silence that counted: timeout or stalled_timeout
+  std::vector<int> dead;           ///< the agents to declare dead now, in increasing id
+  std::vector<double> dead_limit;  ///< [s] per dead agent, the silence that counted
+  bool stalled = false;            ///< every heard agent silent for stall_window: a shared stall
+  double limit = 0.0;              ///< [s] the silence that counted for an ungrouped agent
+  std::vector<int> together;       ///< silent agents in a group (increasing id)
 };
 SilenceVerdict silent_agents(const std::map<int, double>& age, const SilenceRule& rule,
-                             double since_stall = std::numeric_limits<double>::infinity());
+                             double since_stall = std::numeric_limits<double>::infinity(),
+                             const std::map<int, double>& since_together = {});
+
+/// An agent process's exit as the launcher reports it on the world's stdin (uavinspect run
+/// starts the world with --exit-reports): one line "exited ID HOW", HOW as the launcher
+/// describes the wait status ("killed by signal 9 (Killed)", "exit code 1").
+struct ExitReport {
+  int uav = -1;
+  std::string how;
+};
+/// Parses one such line; std::nullopt, with `error` saying what was expected, otherwise.
+std::optional<ExitReport> parse_exit_report(const std::string& line, std::string* error);
 
 class WorldCore {
  public:
