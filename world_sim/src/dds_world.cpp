@@ -145,14 +145,31 @@ void WorldApp::read_exit_reports() {
 }
 
 void WorldApp::pump() {
+  // This loop itself held (its writes into a stuck shared-memory port, or the machine): what
+  // it sees now piled up while it could not look, so it is judged as after a shared stall.
+  const auto now = Clock::now();
+  const double held = pumped_ ? std::chrono::duration<double>(now - last_pump_).count() : 0.0;
+  last_pump_ = now;
+  pumped_ = true;
+  const double stall_window =
+      std::min(worldsim::SilenceRule{}.stall_window, 0.5 * opt_.heartbeat_timeout);
+  if (started_ && held > stall_window) {
+    spdlog::warn(
+        "the world's own loop was held {:.2f} s (its writes, writing results, or the machine): "
+        "judged as after a shared stall",
+        held);
+    stall_ended_ = true;
+    stall_t1_ = now;
+  }
   read_exit_reports();
   runtime::WorldInbox in;
   link_->receive(in);
   for (const runtime::CommandMsg& c : in.commands) core_->on_command(c);
   for (const runtime::AgentLoss& loss : in.agents_lost) {
-    // During a shared stall the heartbeat judges (its liveliness expired because nobody was
-    // heard: in the real-time kill matrix, seed 5, two live agents were declared dead so).
-    if (loss.liveliness && stalled_) {
+    // During a shared stall, or just after this loop was held, the heartbeat judges (liveliness
+    // expires when nobody was heard: in the real-time kill matrix, seed 5, two live agents were
+    // declared dead so).
+    if (loss.liveliness && (stalled_ || held > stall_window)) {
       spdlog::info("agent {}: liveliness lost during a shared stall, left to its heartbeat",
                    loss.id);
       continue;
@@ -166,8 +183,10 @@ void WorldApp::pump() {
   // its reasons: worldsim::silent_agents().
   worldsim::SilenceRule rule;
   rule.timeout = opt_.heartbeat_timeout;
-  rule.stall_window = std::min(rule.stall_window, 0.5 * opt_.heartbeat_timeout);
-  rule.stalled_timeout = 3.0 * opt_.heartbeat_timeout;
+  rule.stall_window = stall_window;
+  // Longer than a dead participant's 3 s lease, which is how long a port it left locked stays
+  // stuck (docs/reliability.md, "Killed holding a shared-memory lock").
+  rule.stalled_timeout = 5.0 * opt_.heartbeat_timeout;
   const std::map<int, double> ages = link_->heartbeat_ages();
   const double since_stall =
       stall_ended_ ? seconds_since(stall_t1_) : std::numeric_limits<double>::infinity();

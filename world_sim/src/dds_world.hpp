@@ -102,6 +102,8 @@ class WorldApp {
   bool stalled_ = false;  ///< in a shared stall (worldsim::silent_agents()) since stall_t0_
   std::chrono::steady_clock::time_point stall_t0_, stall_t1_;  ///< the last stall's start, end
   bool stall_ended_ = false;
+  std::chrono::steady_clock::time_point last_pump_;
+  bool pumped_ = false;
   std::string exit_input_;  ///< an incomplete line of the launcher's exit reports
   bool exit_input_open_ = true;
   /// The last time each agent was in a group of agents silent together (silent_agents()).
