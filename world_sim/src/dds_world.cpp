@@ -144,16 +144,18 @@ void WorldApp::read_exit_reports() {
   }
 }
 
-void WorldApp::pump() {
+double WorldApp::stall_window() const {
+  return std::min(worldsim::SilenceRule{}.stall_window, 0.5 * opt_.heartbeat_timeout);
+}
+
+double WorldApp::note_held_loop() {
   // This loop itself held (its writes into a stuck shared-memory port, or the machine): what
   // it sees now piled up while it could not look, so it is judged as after a shared stall.
   const auto now = Clock::now();
   const double held = pumped_ ? std::chrono::duration<double>(now - last_pump_).count() : 0.0;
   last_pump_ = now;
   pumped_ = true;
-  const double stall_window =
-      std::min(worldsim::SilenceRule{}.stall_window, 0.5 * opt_.heartbeat_timeout);
-  if (started_ && held > stall_window) {
+  if (started_ && held > stall_window()) {
     spdlog::warn(
         "the world's own loop was held {:.2f} s (its writes, writing results, or the machine): "
         "judged as after a shared stall",
@@ -161,6 +163,11 @@ void WorldApp::pump() {
     stall_ended_ = true;
     stall_t1_ = now;
   }
+  return held;
+}
+
+void WorldApp::pump() {
+  const double held = note_held_loop();
   read_exit_reports();
   runtime::WorldInbox in;
   link_->receive(in);
@@ -169,7 +176,7 @@ void WorldApp::pump() {
     // During a shared stall, or just after this loop was held, the heartbeat judges (liveliness
     // expires when nobody was heard: in the real-time kill matrix, seed 5, two live agents were
     // declared dead so).
-    if (loss.liveliness && (stalled_ || held > stall_window)) {
+    if (loss.liveliness && (stalled_ || held > stall_window())) {
       spdlog::info("agent {}: liveliness lost during a shared stall, left to its heartbeat",
                    loss.id);
       continue;
@@ -177,13 +184,24 @@ void WorldApp::pump() {
     declare_dead(loss.id, loss.reason);
   }
   if (!started_) return;
+  judge_silence();
+  for (const runtime::AgentHello& h : in.hellos) {
+    if (core_->alive(h.sender)) continue;
+    core_->readmit(h.sender);  // alive again from the next step on, its UAV from the hold
+    spdlog::info("agent {} (pid {} on {}) rejoins at step {}", h.sender, h.pid, h.host,
+                 core_->step() + 1);
+    publish_status(Phase::kRunning, "agent " + std::to_string(h.sender) + " rejoins", true);
+  }
+}
+
+void WorldApp::judge_silence() {
   // Every agent silent at once is a shared stall, not every agent hanging at the same moment
   // (seen for about 1 s: Fast DDS's receive thread waiting for the discovery mutex while a new
   // participant was discovered; a port mutex held by an agent killed inside it). The rule and
   // its reasons: worldsim::silent_agents().
   worldsim::SilenceRule rule;
   rule.timeout = opt_.heartbeat_timeout;
-  rule.stall_window = stall_window;
+  rule.stall_window = stall_window();
   // Longer than a dead participant's 3 s lease, which is how long a port it left locked stays
   // stuck (docs/reliability.md, "Killed holding a shared-memory lock").
   rule.stalled_timeout = 5.0 * opt_.heartbeat_timeout;
@@ -210,16 +228,13 @@ void WorldApp::pump() {
     stalled_ = v.stalled;
     if (stalled_) {
       stall_t0_ = Clock::now();
-    } else {
-      stall_t1_ = Clock::now();
-      stall_ended_ = true;
-    }
-    if (stalled_) {
       spdlog::warn(
           "every agent silent for {:.1f} s at step {}: a shared stall; {:.0f} s of silence "
           "counts until one is heard again",
           rule.stall_window, core_->step(), rule.stalled_timeout);
     } else {
+      stall_t1_ = Clock::now();
+      stall_ended_ = true;
       spdlog::warn("the shared stall ended after {:.2f} s", seconds_since(stall_t0_));
     }
   }
@@ -227,13 +242,6 @@ void WorldApp::pump() {
     declare_dead(v.dead[k],
                  fmt::format("no heartbeat for {:.1f} s (its control loop is not running)",
                              v.dead_limit[k]));
-  }
-  for (const runtime::AgentHello& h : in.hellos) {
-    if (core_->alive(h.sender)) continue;
-    core_->readmit(h.sender);  // alive again from the next step on, its UAV from the hold
-    spdlog::info("agent {} (pid {} on {}) rejoins at step {}", h.sender, h.pid, h.host,
-                 core_->step() + 1);
-    publish_status(Phase::kRunning, "agent " + std::to_string(h.sender) + " rejoins", true);
   }
 }
 

@@ -80,6 +80,11 @@ class WorldApp {
   /// Declares `uav` dead (once): the core holds its UAV, the link forgets its writers, the
   /// status says so at once.
   void read_exit_reports();
+  /// Wall seconds since the last pump; a gap over stall_window() starts a settling.
+  double note_held_loop();
+  /// Declares dead the agents silent too long (worldsim::silent_agents()).
+  void judge_silence();
+  [[nodiscard]] double stall_window() const;
   void declare_dead(int uav, const std::string& reason);
   /// InputError unless `dir` can be created and written.
   static void check_out_dir(const std::filesystem::path& dir);
