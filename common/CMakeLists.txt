@@ -56,7 +56,8 @@ uavinspect_component(scenario SOURCES scenario.cpp load_object.cpp start_positio
 uavinspect_component(agent SOURCES agent_core.cpp
   DEPS uavinspect_scenario uavinspect_density)
 # The transport seam: what agents and the world send and receive, and the in-memory bus.
-uavinspect_component(transport SOURCES memory_bus.cpp fault_model.cpp sequence.cpp DEPS uavinspect_agent)
+uavinspect_component(transport SOURCES memory_bus.cpp fault_model.cpp sequence.cpp send_queue.cpp
+  DEPS uavinspect_agent Threads::Threads)
 # Ground truth, safety figures, stop rules and the results files every runner writes.
 uavinspect_component(recorder SOURCES recorder.cpp results.cpp partial_results.cpp
   DEPS uavinspect_transport PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -41,22 +41,34 @@ DdsWorldLink::DdsWorldLink(Participant& p, int agents, Wakeup& wake,
                        static_cast<std::size_t>(agents));
 }
 
-DdsWorldLink::~DdsWorldLink() = default;
+DdsWorldLink::~DdsWorldLink() { close(); }
 
-void DdsWorldLink::put(dds::DataWriter* w, void* sample, const char* what) {
-  if (!write_sample(w, sample, what, retry_, write_refusals_)) ++lost_writes_;
+void DdsWorldLink::close() { sender_.stop(); }
+
+namespace {
+// Keys of the sender queue: one per UAV's state, one for the status, one for the clock.
+constexpr std::uint64_t kStatusKey = 1ULL << 32, kClockKey = kStatusKey + 1;
+}  // namespace
+
+template <class Wire>
+void DdsWorldLink::put(std::uint64_t key, dds::DataWriter* w, Wire sample, const char* what) {
+  // Runs on the sender thread (transport/send_queue.hpp): the write may block, the loop not.
+  sender_.push(key, [this, w, what, sample = std::move(sample)]() mutable {
+    std::int64_t refused = 0;
+    const bool ok = write_sample(w, &sample, what, retry_, refused);
+    write_refusals_ += refused;
+    if (!ok) ++lost_writes_;
+  });
 }
 
 void DdsWorldLink::send(const StateMsg& m) {
   StateMsg s = m;
   if (s.stamp_ns == 0) s.stamp_ns = wall_ns();
-  msgs::MeasuredState w = to_wire(s);
-  put(e_->state_w, &w, "measured state");
+  put(static_cast<std::uint32_t>(s.uav), e_->state_w, to_wire(s), "measured state");
 }
 
 void DdsWorldLink::send(const StatusMsg& m) {
-  msgs::MissionStatus w = to_wire(m);
-  put(e_->status_w, &w, "mission status");
+  put(kStatusKey, e_->status_w, to_wire(m), "mission status");
 }
 
 void DdsWorldLink::send_clock(std::int64_t step, double t, double dt, ClockMode mode, double rate,
@@ -70,13 +82,15 @@ void DdsWorldLink::send_clock(std::int64_t step, double t, double dt, ClockMode 
   c.rate(rate);
   c.wall_elapsed(wall_elapsed);
   c.stamp_ns(stamp_ns);
-  put(e_->clock_w, &c, "clock");
+  put(kClockKey, e_->clock_w, std::move(c), "clock");
 }
 
 void DdsWorldLink::send_truth(const TruthMsg& m) {
-  msgs::GroundTruth w = to_wire(m);
-  // Once, without the retry of put(): an observer's sample must never hold up the step loop.
-  if (e_->truth_w->write(&w, dds::HANDLE_NIL) != ReturnCode_t::RETCODE_OK) ++truth_refusals_;
+  // Once, without the retry of put(), and never merged with a newer one (a sample carries the
+  // inspections since the last): queued without a key, the oldest dropped past the bound.
+  sender_.push([this, w = to_wire(m)]() mutable {
+    if (e_->truth_w->write(&w, dds::HANDLE_NIL) != ReturnCode_t::RETCODE_OK) ++truth_refusals_;
+  });
 }
 
 void DdsWorldLink::take_hellos(WorldInbox& in) {
@@ -205,9 +219,19 @@ std::string DdsWorldLink::matched_summary() const {
 }
 
 void DdsWorldLink::flush_status(std::chrono::duration<double> timeout) {
-  const auto sec = static_cast<std::int32_t>(timeout.count());
-  e_->status_w->wait_for_acknowledgments(
-      {sec, static_cast<std::uint32_t>((timeout.count() - sec) * 1e9)});
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!sender_.drain(timeout)) {
+    spdlog::warn("{} writes still queued after {:.1f} s", sender_.pending(), timeout.count());
+  }
+  const double left = std::max(
+      0.0, timeout.count() -
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  const auto sec = static_cast<std::int32_t>(left);
+  e_->status_w->wait_for_acknowledgments({sec, static_cast<std::uint32_t>((left - sec) * 1e9)});
+}
+
+std::int64_t DdsWorldLink::truth_refusals() const {
+  return truth_refusals_ + sender_.counters().dropped;
 }
 
 }  // namespace uavinspect::runtime

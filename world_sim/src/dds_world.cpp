@@ -88,13 +88,16 @@ int WorldApp::run() {
   try {
     rc = run_checked();
   } catch (...) {
+    if (link_) link_->close();
     participant_.reset();
     link_.reset();
     throw;
   }
-  // The participant first (delete_contained_entities(), then delete_participant()): the link
-  // holds the listeners its readers call.
+  // The link's sender thread first (it writes with the participant's writers), then the
+  // participant (delete_contained_entities(), then delete_participant()), then the link: it
+  // holds the listeners the readers call.
   const runtime::TeardownWatchdog watchdog(std::chrono::seconds(10), rc, "uavinspect-world");
+  if (link_) link_->close();
   participant_.reset();
   link_.reset();
   return rc;
@@ -149,21 +152,36 @@ double WorldApp::stall_window() const {
 }
 
 double WorldApp::note_held_loop() {
-  // This loop itself held (its writes into a stuck shared-memory port, or the machine): what
-  // it sees now piled up while it could not look, so it is judged as after a shared stall.
+  // This loop itself held (writing results, or the machine), or one of its writes blocked on
+  // the sender thread (a stuck shared-memory port: every agent writing into it blocks too):
+  // what it sees now piled up, or was held up, so it is judged as after a shared stall.
   const auto now = Clock::now();
   const double held = pumped_ ? std::chrono::duration<double>(now - last_pump_).count() : 0.0;
+  const double blocked = link_->write_blocked_for();
   last_pump_ = now;
   pumped_ = true;
-  if (started_ && held > stall_window()) {
+  if (!started_) return 0.0;
+  if (held > stall_window()) {
     spdlog::warn(
-        "the world's own loop was held {:.2f} s (its writes, writing results, or the machine): "
-        "judged as after a shared stall",
+        "the world's own loop was held {:.2f} s (writing results, or the machine): judged as "
+        "after a shared stall",
         held);
+  }
+  const bool stuck = blocked > stall_window();
+  if (stuck && !write_stuck_) {
+    spdlog::warn(
+        "a write of the world's has been blocked for {:.2f} s (a stuck shared-memory port?): "
+        "judged as a shared stall until {:.1f} s after the last blocked write returns",
+        blocked, opt_.heartbeat_timeout + stall_window());
+  }
+  if (!stuck && write_stuck_) spdlog::info("the world's writes go out again");
+  write_stuck_ = stuck;
+  if (stuck) write_stuck_at_ = now;
+  if (held > stall_window()) {
     stall_ended_ = true;
     stall_t1_ = now;
   }
-  return held;
+  return std::max(held, blocked);
 }
 
 void WorldApp::pump() {
@@ -173,12 +191,15 @@ void WorldApp::pump() {
   link_->receive(in);
   for (const runtime::CommandMsg& c : in.commands) core_->on_command(c);
   for (const runtime::AgentLoss& loss : in.agents_lost) {
-    // During a shared stall, or just after this loop was held, the heartbeat judges (liveliness
-    // expires when nobody was heard: in the real-time kill matrix, seed 5, two live agents were
-    // declared dead so).
-    if (loss.liveliness && (stalled_ || held > stall_window())) {
-      spdlog::info("agent {}: liveliness lost during a shared stall, left to its heartbeat",
-                   loss.id);
+    // During a shared stall, just after this loop was held, or while its writes block, the
+    // heartbeat judges: liveliness expires when nobody was heard (in the real-time kill matrix,
+    // seed 5, two live agents were declared dead so), and a participant whose sends all waited
+    // on a stuck port for its lease "left" (scripts/shm-kill/run: three live agents so).
+    const bool writes_held = write_stuck_at_ && seconds_since(*write_stuck_at_) <
+                                                    opt_.heartbeat_timeout + stall_window();
+    if ((loss.liveliness && (stalled_ || held > stall_window())) || writes_held) {
+      spdlog::info("agent {}: {} during a shared stall, left to its heartbeat", loss.id,
+                   loss.reason);
       continue;
     }
     declare_dead(loss.id, loss.reason);
@@ -206,8 +227,13 @@ void WorldApp::judge_silence() {
   // stuck (docs/reliability.md, "Killed holding a shared-memory lock").
   rule.stalled_timeout = 5.0 * opt_.heartbeat_timeout;
   const std::map<int, double> ages = link_->heartbeat_ages();
-  const double since_stall =
+  double since_stall =
       stall_ended_ ? seconds_since(stall_t1_) : std::numeric_limits<double>::infinity();
+  // A stuck port blocks one write after another, each for Fast DDS's 1 s lock timeout, with
+  // short gaps between them: its stall ends a heartbeat timeout after the last blocked write.
+  if (write_stuck_at_) {
+    since_stall = std::min(since_stall, seconds_since(*write_stuck_at_) - opt_.heartbeat_timeout);
+  }
   std::map<int, double> since_together;
   for (const auto& [uav, at] : together_at_) since_together[uav] = seconds_since(at);
   worldsim::SilenceVerdict v = worldsim::silent_agents(ages, rule, since_stall, since_together);

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "uavinspect/dds/participant.hpp"
@@ -107,6 +108,8 @@ class WorldApp {
   bool stalled_ = false;  ///< in a shared stall (worldsim::silent_agents()) since stall_t0_
   std::chrono::steady_clock::time_point stall_t0_, stall_t1_;  ///< the last stall's start, end
   bool stall_ended_ = false;
+  bool write_stuck_ = false;  ///< a write has blocked longer than the stall window
+  std::optional<std::chrono::steady_clock::time_point> write_stuck_at_;  ///< last seen so
   std::chrono::steady_clock::time_point last_pump_;
   bool pumped_ = false;
   std::string exit_input_;  ///< an incomplete line of the launcher's exit reports

@@ -3,7 +3,10 @@
 /// (transport/link.hpp): states (filtered per UAV at the writer), mission status and clock out;
 /// commands and agent status in. The link decides which writer speaks for an id: the first one
 /// whose agent said it was ready (a refused duplicate never gets there), and it reports an
-/// accepted agent lost when its writers' liveliness is lost or they leave.
+/// accepted agent lost when its writers' liveliness is lost or they leave. Every write goes
+/// through one sender thread (transport/send_queue.hpp): send*() only enqueue, newest per
+/// state, status and clock; a write that blocks holds up that thread, never the caller.
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -13,6 +16,7 @@
 #include "uavinspect/dds/participant.hpp"
 #include "uavinspect/dds/process.hpp"
 #include "uavinspect/transport/link.hpp"
+#include "uavinspect/transport/send_queue.hpp"
 #include "uavinspect/transport/sequence.hpp"
 
 namespace uavinspect::runtime {
@@ -34,9 +38,12 @@ class DdsWorldLink : public WorldLink {
   void send_clock(std::int64_t step, double t, double dt, ClockMode mode, double rate,
                   double wall_elapsed, std::int64_t stamp_ns);
   /// The ground-truth topic for observers (docs/topics.md): written once, never retried or
-  /// waited for; a refused write is only counted (truth_refusals()).
+  /// waited for; a refused write, or one dropped while 256 wait, is only counted.
   void send_truth(const TruthMsg& m);
-  [[nodiscard]] std::int64_t truth_refusals() const { return truth_refusals_; }
+  [[nodiscard]] std::int64_t truth_refusals() const;
+  /// Stops the sender thread (what is still queued is dropped); before the participant's
+  /// writers are deleted. The destructor calls it too.
+  void close();
   /// From now on a lost agent is reported; before, it is forgotten (it may start again). The
   /// heartbeat links count from here: they measure the mission's loss.
   void start() {
@@ -74,14 +81,20 @@ class DdsWorldLink : public WorldLink {
   [[nodiscard]] const std::map<int, HeartbeatLink>& heartbeat_links() const {
     return heartbeat_links_;
   }
-  /// Waits (bounded) until the status reaches its readers.
+  /// Waits (bounded, `timeout` in all) until the queued writes are written and the status has
+  /// reached its readers.
   void flush_status(std::chrono::duration<double> timeout);
+  /// Seconds the write now being written has taken (0 when none is): a write that blocks for
+  /// long is a stuck shared-memory port (docs/runtime.md, "Silence with a shared cause").
+  [[nodiscard]] double write_blocked_for() const { return sender_.running_for(); }
   [[nodiscard]] std::int64_t write_refusals() const { return write_refusals_; }
   [[nodiscard]] std::int64_t lost_writes() const { return lost_writes_; }
 
  private:
   struct Entities;
-  void put(eprosima::fastdds::dds::DataWriter* w, void* sample, const char* what);
+  /// Enqueues the write of `sample` (retried up to `retry`) under `key`.
+  template <class Wire>
+  void put(std::uint64_t key, eprosima::fastdds::dds::DataWriter* w, Wire sample, const char* what);
   /// The agents' hellos: present_, and the ready or running ones accepted (hello_).
   void take_hellos(WorldInbox& in);
 
@@ -96,7 +109,8 @@ class DdsWorldLink : public WorldLink {
   std::map<int, std::chrono::steady_clock::time_point> heard_;       ///< last heartbeat per agent
   std::map<int, HeartbeatLink> heartbeat_links_;  ///< kept across deaths and rejoins
   bool started_ = false;
-  std::int64_t write_refusals_ = 0, lost_writes_ = 0, truth_refusals_ = 0;
+  std::atomic<std::int64_t> write_refusals_{0}, lost_writes_{0}, truth_refusals_{0};
+  SendQueue sender_;  ///< last: its thread stops before the rest goes
 };
 
 }  // namespace uavinspect::runtime
