@@ -191,13 +191,14 @@ void WorldApp::pump() {
   link_->receive(in);
   for (const runtime::CommandMsg& c : in.commands) core_->on_command(c);
   for (const runtime::AgentLoss& loss : in.agents_lost) {
-    // During a shared stall, just after this loop was held, or while its writes block, the
-    // heartbeat judges: liveliness expires when nobody was heard (in the real-time kill matrix,
-    // seed 5, two live agents were declared dead so), and a participant whose sends all waited
-    // on a stuck port for its lease "left" (scripts/shm-kill/run: three live agents so).
+    // During a shared stall, just after this loop was held, or while its writes block, lost
+    // liveliness is left to the heartbeat: it expires when nobody was heard (in the real-time
+    // kill matrix, seed 5, two live agents were declared dead so). A writer that left is gone
+    // even then: an agent whose loop a stuck port stopped for seconds reconnects with a new
+    // participant, and the world must forget the old one before it can readmit the agent.
     const bool writes_held = write_stuck_at_ && seconds_since(*write_stuck_at_) <
                                                     opt_.heartbeat_timeout + stall_window();
-    if ((loss.liveliness && (stalled_ || held > stall_window())) || writes_held) {
+    if (loss.liveliness && (stalled_ || held > stall_window() || writes_held)) {
       spdlog::info("agent {}: {} during a shared stall, left to its heartbeat", loss.id,
                    loss.reason);
       continue;
