@@ -15,11 +15,6 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
-eprosima::fastrtps::Duration_t duration(double s) {
-  const auto sec = static_cast<std::int32_t>(s);
-  return {sec, static_cast<std::uint32_t>((s - sec) * 1e9)};
-}
-
 /// Takes every valid sample of `r` and hands it to `f(sample, info)`.
 template <class Sample, class F>
 void take_all(dds::DataReader* r, F&& f) {
@@ -187,7 +182,8 @@ bool DdsAgentLink::acknowledged(dds::DataWriter* w) {
         retry_.count() -
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (left <= 0.0) return false;
-    if (w->wait_for_acknowledgments(duration(std::min(0.05, left))) == ReturnCode_t::RETCODE_OK) {
+    if (w->wait_for_acknowledgments(dds_duration(std::min(0.05, left))) ==
+        ReturnCode_t::RETCODE_OK) {
       return true;
     }
   }

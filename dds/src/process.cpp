@@ -71,6 +71,11 @@ void WriterEvents::on_publication_matched(dds::DataWriter*, const dds::Publicati
   wake_.notify();
 }
 
+eprosima::fastrtps::Duration_t dds_duration(double s) {
+  const auto sec = static_cast<std::int32_t>(s);
+  return {sec, static_cast<std::uint32_t>((s - sec) * 1e9)};
+}
+
 std::size_t matched_count(dds::DataReader* r) {
   dds::SubscriptionMatchedStatus st;
   r->get_subscription_matched_status(st);

@@ -226,8 +226,7 @@ void DdsWorldLink::flush_status(std::chrono::duration<double> timeout) {
   const double left = std::max(
       0.0, timeout.count() -
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  const auto sec = static_cast<std::int32_t>(left);
-  e_->status_w->wait_for_acknowledgments({sec, static_cast<std::uint32_t>((left - sec) * 1e9)});
+  e_->status_w->wait_for_acknowledgments(dds_duration(left));
 }
 
 std::int64_t DdsWorldLink::truth_refusals() const {

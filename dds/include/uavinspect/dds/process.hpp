@@ -70,6 +70,9 @@ class WriterEvents : public eprosima::fastdds::dds::DataWriterListener {
   Wakeup& wake_;
 };
 
+/// `s` seconds (>= 0) as a Fast DDS duration.
+eprosima::fastrtps::Duration_t dds_duration(double s);
+
 /// Endpoints matched now (the publication / subscription matched status's current_count). A
 /// participant's own writer and reader of one topic match each other and count here. (Fast DDS
 /// 2.9 does not implement get_matched_publications() / get_matched_subscriptions().)
