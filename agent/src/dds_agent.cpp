@@ -343,6 +343,7 @@ int AgentApp::run_mission_loop() {
   std::uint64_t seen = 0;
   auto world_missing_since = Clock::now();
   bool world_missing = false;
+  bool world_reconnected = false;       // during this absence of the world
   (void)link_->take_longest_silence();  // the start-up's pauses are no freeze
   while (!stop_.load()) {
     pump();
@@ -363,8 +364,18 @@ int AgentApp::run_mission_loop() {
       world_missing = false;
     } else if (!world_missing) {
       world_missing = true;
+      world_reconnected = false;
       world_missing_since = Clock::now();
-    } else if (seconds_since(world_missing_since) > opt_.world_lost_timeout) {
+    } else if (!world_reconnected && seconds_since(world_missing_since) > opt_.world_reconnect) {
+      // The world's participant removed this one while a stuck shared-memory port blocked it,
+      // and neither found the other again (docs/runtime.md, "Rejoin"): once, a new participant;
+      // the world lost timeout counts from there.
+      spdlog::warn("no world simulator matched for {:.1f} s at step {}", opt_.world_reconnect,
+                   driver_->node().last_step());
+      reconnect_due_ = true;
+      world_reconnected = true;
+      world_missing_since = Clock::now();
+    } else if (world_reconnected && seconds_since(world_missing_since) > opt_.world_lost_timeout) {
       spdlog::error("the world simulator disappeared at step {}", driver_->node().last_step());
       write_stats("world lost");
       return kExitWorldLost;
@@ -485,6 +496,7 @@ void AgentApp::write_stats(const char* outcome) const {
       {"lost_used", c.lost_used},
       {"readmitted_peers", c.readmitted_peers},
       {"rejoin_requests", driver_->counters().rejoin_requests},
+      {"states_before_death", driver_->counters().states_before_death},
       {"reconnects", reconnects_},
       {"links", link_json(driver_->counters())},
       {"injected_loss",

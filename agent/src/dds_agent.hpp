@@ -21,11 +21,14 @@ struct AgentOptions {
   int id = -1;
   int agents = 0;  ///< > 0 overrides uavs.count
   runtime::TransportOptions transport;
-  double startup_timeout = 60.0;    ///< [s] wall: waiting for the world and the peers
-  double ack_timeout = 5.0;         ///< [s] wall: lock-step wait for acknowledgements (a
-                                    ///< dead reader is unmatched within the 3 s lease), and
-                                    ///< for the replies to a position query
-  double id_check_time = 1.0;       ///< [s] wall: discovery time before the id is judged free
+  double startup_timeout = 60.0;  ///< [s] wall: waiting for the world and the peers
+  double ack_timeout = 5.0;       ///< [s] wall: lock-step wait for acknowledgements (a
+                                  ///< dead reader is unmatched within the 3 s lease), and
+                                  ///< for the replies to a position query
+  double id_check_time = 1.0;     ///< [s] wall: discovery time before the id is judged free
+  /// [s] wall: the world unmatched this long, the agent rejoins with a new participant; then
+  /// world_lost_timeout more without it, it gives up (exit 5).
+  double world_reconnect = 1.5;
   double world_lost_timeout = 3.0;  ///< [s] wall: without the world before giving up
   /// [s] wall: asking to rejoin this long without being readmitted, the agent rejoins with a new
   /// participant (docs/runtime.md, "Rejoin").

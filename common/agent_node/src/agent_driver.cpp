@@ -58,7 +58,15 @@ void AgentDriver::take(runtime::AgentInbox& in) {
   for (runtime::StateMsg& s : in.states) {
     if (s.uav != id_) continue;
     state_in_.on(s.seq, counters_.states);
-    if (!node_.plausibility().accept_state(s)) continue;            // counted there
+    if (!node_.plausibility().accept_state(s)) continue;  // counted there
+    if (s.step <= rejoin_asked_) {
+      // Written before the world declared this agent dead (it sends a dead UAV no state), read
+      // only now, after a stop or a hang: lock-step, a backlog of them stepped on one by one,
+      // each waiting for position replies its peers no longer give, held back the step of the
+      // readmission, which the world waits for.
+      ++counters_.states_before_death;
+      continue;
+    }
     if (s.mode == runtime::ClockMode::kRealtime) pending_.clear();  // the newest only
     pending_.push_back(std::move(s));
   }

@@ -22,8 +22,11 @@ struct DriverCounters {
   std::int64_t queries_sent = 0;
   std::int64_t replies_sent = 0;
   std::int64_t rejoin_requests = 0;  ///< hellos sent after the world declared this agent dead
-  double compute_s = 0.0;            ///< [s] wall in AgentNode::step (from the injected clock)
-  double query_s = 0.0;              ///< [s] wall between sending a query and the step it served
+  /// States skipped after a rejoin request because they were written before the status that had
+  /// this agent dead (a backlog from before a stop or hang; the world wants no command for them).
+  std::int64_t states_before_death = 0;
+  double compute_s = 0.0;  ///< [s] wall in AgentNode::step (from the injected clock)
+  double query_s = 0.0;    ///< [s] wall between sending a query and the step it served
   /// What arrived on each link (transport/sequence.hpp): positions and bitsets per peer, and
   /// this UAV's states from the world. Position gaps across which the peer may have been
   /// outside this agent's box count as filtered, not lost.
@@ -87,9 +90,11 @@ class AgentDriver {
   std::int64_t queried_step_ = -2;  ///< the state step whose query was sent
   double query_sent_at_ = 0.0;
   int mission_phase_ = -1;
-  std::set<int> world_absent_;      ///< peers dead in the world's newest waiting status
-  std::int64_t dead_at_ = -1;       ///< status step at which the world had this agent dead
-  std::int64_t rejoin_asked_ = -1;  ///< status step of the last rejoin request
+  std::set<int> world_absent_;  ///< peers dead in the world's newest waiting status
+  std::int64_t dead_at_ = -1;   ///< status step at which the world had this agent dead
+  /// Status step of the last rejoin request; states up to it are from before the death (the
+  /// world sends none to a dead UAV) and are skipped (docs/runtime.md, "Rejoin").
+  std::int64_t rejoin_asked_ = -1;
   DriverCounters counters_;
   // Sequence numbers: written (per link) and read.
   std::uint32_t position_seq_ = 0, command_seq_ = 0;
