@@ -123,6 +123,13 @@ nlohmann::json merge_agent_stats(nlohmann::json runtime,
     problems.push_back("world: " + std::to_string(w->get<long long>()) +
                        " writes given up after the retry (samples never sent)");
   }
+  if (const long long streaks = integer(runtime, "all_held_streaks"); streaks > 0) {
+    problems.push_back("world: every live UAV held by the failsafe in " +
+                       std::to_string(integer(runtime, "all_held_steps")) + " steps (" +
+                       std::to_string(streaks) +
+                       " streak(s) of 1 s or more): the agents' commands came too late to fly "
+                       "(the machine cannot keep up with this --rate)");
+  }
   runtime["agents"] = list;
   runtime["messages_complete"] = problems.empty();
   runtime["message_problems"] = problems;

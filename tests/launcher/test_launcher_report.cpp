@@ -62,6 +62,23 @@ TEST(LauncherReport, MissingCountersOrAMissingFileOrTheWorldsLostWritesBreakIt) 
   EXPECT_EQ(j["message_problems"][0].get<std::string>().rfind("world: 1 ", 0), 0u);
 }
 
+TEST(LauncherReport, EveryUavHeldByTheFailsafeForASecondBreaksItShorterHoldsDoNot) {
+  nlohmann::json w = world();
+  w["mode"] = "realtime";
+  w["all_held_steps"] = 40;  // short holds, none of 1 s: the run went on
+  w["all_held_streaks"] = 0;
+  EXPECT_TRUE(merge_agent_stats(w, {clean_agent(0)})["messages_complete"].get<bool>());
+  w["all_held_steps"] = 29897;  // ten agents at rate 1 on two cores (docs/reliability.md)
+  w["all_held_streaks"] = 3;
+  const nlohmann::json j = merge_agent_stats(w, {clean_agent(0)});
+  EXPECT_FALSE(j["messages_complete"].get<bool>());
+  ASSERT_EQ(j["message_problems"].size(), 1u);
+  EXPECT_EQ(j["message_problems"][0].get<std::string>().rfind(
+                "world: every live UAV held by the failsafe in 29897 steps (3 streak(s)", 0),
+            0u)
+      << j["message_problems"][0];
+}
+
 TEST(LauncherReport, SamplesLostOnAnAgentsLinksOrTheCommandLinksBreakIt) {
   nlohmann::json lossy = clean_agent(1);
   lossy["links"] = {{"positions_total", {{"received", 90}, {"gaps", 7}, {"late", 2}}},

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -184,6 +185,13 @@ double WorldApp::note_held_loop() {
   return std::max(held, blocked);
 }
 
+double WorldApp::since_writes_stuck() const {
+  // A stuck port blocks one write after another, each for Fast DDS's 1 s lock timeout, with
+  // short gaps between them: its stall ends a heartbeat timeout after the last blocked write.
+  if (!write_stuck_at_) return std::numeric_limits<double>::infinity();
+  return seconds_since(*write_stuck_at_) - opt_.heartbeat_timeout;
+}
+
 void WorldApp::pump() {
   const double held = note_held_loop();
   read_exit_reports();
@@ -196,8 +204,7 @@ void WorldApp::pump() {
     // kill matrix, seed 5, two live agents were declared dead so). A writer that left is gone
     // even then: an agent whose loop a stuck port stopped for seconds reconnects with a new
     // participant, and the world must forget the old one before it can readmit the agent.
-    const bool writes_held = write_stuck_at_ && seconds_since(*write_stuck_at_) <
-                                                    opt_.heartbeat_timeout + stall_window();
+    const bool writes_held = since_writes_stuck() < stall_window();
     if (loss.liveliness && (stalled_ || held > stall_window() || writes_held)) {
       spdlog::info("agent {}: {} during a shared stall, left to its heartbeat", loss.id,
                    loss.reason);
@@ -230,11 +237,7 @@ void WorldApp::judge_silence() {
   const std::map<int, double> ages = link_->heartbeat_ages();
   double since_stall =
       stall_ended_ ? seconds_since(stall_t1_) : std::numeric_limits<double>::infinity();
-  // A stuck port blocks one write after another, each for Fast DDS's 1 s lock timeout, with
-  // short gaps between them: its stall ends a heartbeat timeout after the last blocked write.
-  if (write_stuck_at_) {
-    since_stall = std::min(since_stall, seconds_since(*write_stuck_at_) - opt_.heartbeat_timeout);
-  }
+  since_stall = std::min(since_stall, since_writes_stuck());
   std::map<int, double> since_together;
   for (const auto& [uav, at] : together_at_) since_together[uav] = seconds_since(at);
   worldsim::SilenceVerdict v = worldsim::silent_agents(ages, rule, since_stall, since_together);
@@ -384,6 +387,34 @@ void WorldApp::await_rejoin() {
   paused_ += Clock::now() - w0;
 }
 
+void WorldApp::watch_failsafe() {
+  const std::vector<AutopilotCounters>& ap = core_->autopilot();
+  failsafe_before_.resize(ap.size(), 0);
+  int live = 0, held = 0;
+  for (std::size_t i = 0; i < ap.size(); ++i) {
+    if (core_->alive(static_cast<int>(i))) {
+      ++live;
+      held += ap[i].failsafe_steps > failsafe_before_[i] ? 1 : 0;
+    }
+    failsafe_before_[i] = ap[i].failsafe_steps;
+  }
+  if (live == 0 || held < live) {
+    all_held_streak_ = 0;
+    return;
+  }
+  ++all_held_steps_;
+  // Said once per streak, a simulated second into it: the mission then stands still while the
+  // run goes on (measured: ten agents at rate 1 on two cores ended at 0 %, "stalled").
+  if (++all_held_streak_ == std::max<std::int64_t>(1, std::llround(1.0 / world_->config.dt))) {
+    ++all_held_long_;
+    spdlog::warn(
+        "every live UAV has been held by the failsafe for 1 s at step {}: their commands come "
+        "more than {} steps late (the agents cannot keep up with --rate {} here; a lower --rate "
+        "or --mode lockstep)",
+        core_->step(), opt_.world.autopilot.command_validity_steps, opt_.rate);
+  }
+}
+
 std::string WorldApp::run_clock(std::int64_t& overruns) {
   const bool lockstep = opt_.world.mode == runtime::ClockMode::kLockstep;
   const auto stopped = [this] {
@@ -403,6 +434,7 @@ std::string WorldApp::run_clock(std::int64_t& overruns) {
       await_tick(overruns);
     }
     if (core_->end_step()) return "";
+    if (!lockstep) watch_failsafe();
     RunInfo info;
     info.runner = lockstep ? "distributed-lockstep" : "distributed-realtime";
     info.wall_seconds = seconds_since(t0_);
@@ -423,6 +455,9 @@ void WorldApp::write_runtime_json(const MissionResult& r, double wall,
   j["simulated_seconds"] = r.end_time;
   j["wall_per_simulated_second"] = r.end_time > 0 ? wall / r.end_time : 0.0;
   j["realtime_overruns"] = overruns;
+  // Real time: steps with every live UAV in the failsafe hold, and such streaks of 1 s or more.
+  j["all_held_steps"] = all_held_steps_;
+  j["all_held_streaks"] = all_held_long_;
   j["peak_tilt_rad"] = core_->peak_tilt();
   nlohmann::json deaths = nlohmann::json::array();
   std::map<int, std::size_t> nth;  // the how-many-th death of each UAV

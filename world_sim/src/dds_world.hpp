@@ -86,6 +86,11 @@ class WorldApp {
   /// Declares dead the agents silent too long (worldsim::silent_agents()).
   void judge_silence();
   [[nodiscard]] double stall_window() const;
+  /// Real time, after each step: counts the steps in which the failsafe held every live UAV
+  /// (their commands too late to fly) and warns once such a streak lasts 1 s.
+  void watch_failsafe();
+  /// [s] since the stall of a stuck write ended (negative while it lasts; infinity: never).
+  [[nodiscard]] double since_writes_stuck() const;
   void declare_dead(int uav, const std::string& reason);
   /// InputError unless `dir` can be created and written.
   static void check_out_dir(const std::filesystem::path& dir);
@@ -121,6 +126,11 @@ class WorldApp {
   /// dead_agents[].wall_ns, so a test that killed an agent can measure how long the world took to
   /// see it.
   std::map<int, std::vector<std::int64_t>> death_wall_ns_;
+  /// Real time: steps in which every live UAV was in the failsafe hold, the current such streak,
+  /// the streaks that lasted 1 s, and each UAV's failsafe_steps before the step
+  /// (watch_failsafe()).
+  std::int64_t all_held_steps_ = 0, all_held_streak_ = 0, all_held_long_ = 0;
+  std::vector<std::int64_t> failsafe_before_;
 };
 
 /// runtime.json's "autopilot" object: the options and what each UAV's autopilot did.
