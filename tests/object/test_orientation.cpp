@@ -3,6 +3,8 @@
 // check, on meshes whose outside is known.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "mesh_fixtures.hpp"
 #include "uavinspect/object/orientation.hpp"
 
@@ -95,6 +97,48 @@ TEST(Orientation, SymmetricPlateIsUndecidedUnlessTheFileGivesNormals) {
   const Vec3 normal = (m.vertices[m.faces[0][1]] - m.vertices[m.faces[0][0]])
                           .cross(m.vertices[m.faces[0][2]] - m.vertices[m.faces[0][0]]);
   EXPECT_LT(normal.x(), 0.0);
+}
+
+// A small plate beside a large open box: undecided, and removed when it has at most the
+// fraction of the area; a plate above the fraction stays undecided (the caller refuses it).
+TEST(Orientation, SmallUndecidedPieceIsRemovedALargeOneIsNot) {
+  const auto scene = [](double plate_half) {
+    SurfaceMesh m = open_box({100, 100, 0}, {140, 120, 20});  // 2400 m^2 without the bottom
+    const int off = static_cast<int>(m.vertices.size());
+    const double y0 = 150.0 - plate_half, y1 = 150.0 + plate_half;
+    m.vertices.insert(
+        m.vertices.end(),
+        {{30, y0, 10}, {30, y1, 10}, {30, y1, 10 + 2 * plate_half}, {30, y0, 10 + 2 * plate_half}});
+    m.faces.push_back({off, off + 1, off + 2});
+    m.faces.push_back({off, off + 2, off + 3});
+    return m;
+  };
+  OrientationOptions o;
+  o.region = kRegion;
+  o.drop_undecided_below = 1e-3;
+  SurfaceMesh small = scene(0.5);  // 1 m^2: 0.04 % of the surface
+  const std::size_t faces = small.faces.size();
+  const OrientationReport r = orient_outward(small, o);
+  ASSERT_EQ(r.pieces.size(), 2u);
+  EXPECT_TRUE(r.undecided().empty());
+  ASSERT_EQ(r.dropped(), std::vector<std::size_t>{1});
+  EXPECT_EQ(r.dropped_faces, 2u);
+  EXPECT_EQ(small.faces.size(), faces - 2);
+  EXPECT_EQ(small.vertices.size(), 8u) << "the open box's vertices only";
+  std::vector<bool> used(small.vertices.size(), false);
+  for (const auto& f : small.faces) {
+    for (const int v : f) used[static_cast<std::size_t>(v)] = true;
+  }
+  EXPECT_EQ(std::count(used.begin(), used.end(), true), 8);
+  EXPECT_NE(r.summary().find("removed 1 small piece(s) whose side could not be told (2 faces): "
+                             "piece 1 (2 faces, 1 m^2"),
+            std::string::npos)
+      << r.summary();
+  SurfaceMesh large = scene(2.5);  // 25 m^2: 1 % of the surface
+  const OrientationReport l = orient_outward(large, o);
+  EXPECT_EQ(l.undecided(), std::vector<std::size_t>{1});
+  EXPECT_TRUE(l.dropped().empty());
+  EXPECT_EQ(large.faces.size(), faces);
 }
 
 // A loaded open mesh keeps its faces; visibility only disputes an inside-out one.

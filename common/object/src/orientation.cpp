@@ -230,6 +230,44 @@ const char* to_string(PieceMethod m) {
   return "undecided";
 }
 
+namespace {
+/// Removes the undecided pieces of at most `fraction` of the surface's area from `mesh`.
+void drop_small_undecided(SurfaceMesh& mesh, const Pieces& pieces, double fraction,
+                          OrientationReport& report) {
+  if (fraction <= 0.0) return;
+  double total = 0.0;
+  for (const PieceOrientation& p : report.pieces) total += p.area;
+  std::vector<bool> drop(mesh.faces.size(), false);
+  for (std::size_t i = 0; i < report.pieces.size(); ++i) {
+    PieceOrientation& p = report.pieces[i];
+    if (p.method != PieceMethod::kUndecided || p.area > fraction * total) continue;
+    p.dropped = true;
+    report.dropped_faces += pieces.faces[i].size();
+    for (const std::size_t f : pieces.faces[i]) drop[f] = true;
+  }
+  if (report.dropped_faces == 0) return;
+  std::size_t kept = 0;
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (!drop[f]) mesh.faces[kept++] = mesh.faces[f];
+  }
+  mesh.faces.resize(kept);
+  // Vertices only the removed faces used go too (every vertex of a mesh is a target's).
+  std::vector<int> index(mesh.vertices.size(), -1);
+  std::vector<Vec3> vertices;
+  for (auto& face : mesh.faces) {
+    for (int& v : face) {
+      int& i = index[static_cast<std::size_t>(v)];
+      if (i < 0) {
+        i = static_cast<int>(vertices.size());
+        vertices.push_back(mesh.vertices[static_cast<std::size_t>(v)]);
+      }
+      v = i;
+    }
+  }
+  mesh.vertices = std::move(vertices);
+}
+}  // namespace
+
 OrientationReport orient_outward(SurfaceMesh& mesh, const OrientationOptions& options) {
   OrientationReport report;
   if (mesh.faces.empty()) return report;
@@ -262,13 +300,22 @@ OrientationReport orient_outward(SurfaceMesh& mesh, const OrientationOptions& op
     for (const std::size_t f : pieces.faces[i]) std::swap(mesh.faces[f][1], mesh.faces[f][2]);
     report.flipped_faces += pieces.faces[i].size();
   }
+  drop_small_undecided(mesh, pieces, options.drop_undecided_below, report);
   return report;
 }
 
 std::vector<std::size_t> OrientationReport::undecided() const {
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < pieces.size(); ++i) {
-    if (pieces[i].method == PieceMethod::kUndecided) out.push_back(i);
+    if (pieces[i].method == PieceMethod::kUndecided && !pieces[i].dropped) out.push_back(i);
+  }
+  return out;
+}
+
+std::vector<std::size_t> OrientationReport::dropped() const {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    if (pieces[i].dropped) out.push_back(i);
   }
   return out;
 }
@@ -293,6 +340,10 @@ std::string OrientationReport::summary() const {
     first = false;
   }
   s << "), " << flipped_faces << " faces flipped";
+  if (const auto d = dropped(); !d.empty()) {
+    s << "; removed " << d.size() << " small piece(s) whose side could not be told ("
+      << dropped_faces << " faces): " << describe(d);
+  }
   if (const auto d = disputed(); !d.empty()) {
     s << "; visibility disputes the file's faces of " << describe(d);
   }

@@ -141,8 +141,12 @@ void check_inside_region(const ScenarioConfig& config, const SurfaceMesh& mesh) 
   }
 }
 
+/// An undecided piece of a reconstruction with at most this fraction of its area is removed.
+constexpr double kDropUndecidedBelow = 1e-3;
+
 /// Orients the placed mesh's pieces (docs/algorithm.md, "Orientation"); a point cloud with a
-/// piece whose side cannot be told is refused, naming the pieces.
+/// piece whose side cannot be told is refused, naming the pieces, unless the piece is small
+/// (kDropUndecidedBelow), which is removed.
 OrientationReport orient(const ScenarioConfig& config, const std::string& key,
                          const Placement& placement, const PointCloud& cloud, SurfaceMesh& read,
                          SurfaceMesh& mesh) {
@@ -151,6 +155,9 @@ OrientationReport orient(const ScenarioConfig& config, const std::string& key,
   opt.region = config.region;
   opt.from_above = o.sensor_side == SensorSide::kAbove;
   opt.keep_open_faces = o.kind == ObjectKind::kMesh;
+  // A reconstruction's fragment too small to tell its side (the b9 airborne scan: one face of
+  // 1.6 m^2 among ~43,000) is removed, and said so on the set-up line, not a reason to refuse.
+  if (o.kind == ObjectKind::kPointCloud) opt.drop_undecided_below = kDropUndecidedBelow;
   if (!cloud.normals.empty()) {
     opt.vertex_normals = vertex_normals_from_cloud(read, cloud);
     for (Vec3& n : opt.vertex_normals) n = placement.rotation * n;
@@ -163,7 +170,8 @@ OrientationReport orient(const ScenarioConfig& config, const std::string& key,
              std::string(opt.from_above ? " going up" : "") + "); " + std::to_string(bad.size()) +
              " of " + std::to_string(report.pieces.size()) + " cannot: " + report.describe(bad) +
              ". Give normals in the file (x y z nx ny nz), object.sensor_side: above for an "
-             "airborne scan, or remove those pieces");
+             "airborne scan, or remove those pieces (pieces of at most 0.1 % of the surface's "
+             "area are removed by themselves)");
   }
   return report;
 }

@@ -36,6 +36,9 @@ struct PieceOrientation {
   double outward = 0.0, inward = 0.0;
   /// kFileFaces: the visibility disagrees with the file's faces (a warning).
   bool disputed = false;
+  /// Undecided and small enough to be removed (OrientationOptions::drop_undecided_below): its
+  /// faces are no longer in the mesh.
+  bool dropped = false;
 };
 
 struct OrientationOptions {
@@ -47,12 +50,18 @@ struct OrientationOptions {
   bool keep_open_faces = false;
   /// One side's evidence must be at least this many times the other's to decide.
   double decisive_ratio = 2.0;
+  /// An undecided piece whose area is at most this fraction of the whole surface's is removed
+  /// from the mesh (a reconstruction's fragment, too small to tell its side); 0: none is.
+  double drop_undecided_below = 0.0;
 };
 
 struct OrientationReport {
   std::vector<PieceOrientation> pieces;  ///< by their first face, in face order
   std::size_t flipped_faces = 0;
+  std::size_t dropped_faces = 0;  ///< faces of the dropped pieces, removed from the mesh
+  /// Undecided pieces that were not dropped.
   [[nodiscard]] std::vector<std::size_t> undecided() const;
+  [[nodiscard]] std::vector<std::size_t> dropped() const;
   [[nodiscard]] std::vector<std::size_t> disputed() const;
   /// One line: pieces by method, flipped faces, disputed pieces.
   [[nodiscard]] std::string summary() const;
