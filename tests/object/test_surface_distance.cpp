@@ -135,6 +135,42 @@ TEST(SurfaceDistanceTest, MeshWithAHoleUsesTheWindingNumberNotTheRayParity) {
   EXPECT_FALSE(sd.inside(Vec3(3.0, 0.5, 1.5)));  // beside the box
 }
 
+// An airborne scan's kind of surface: a ground sheet with a courtyard's four walls standing on it
+// (10 x 10 m, 40 m tall, open at the top). From the courtyard's floor the ground and the walls
+// fill almost the whole sphere (the top opening subtends 4 asin(25 / 1546) = 0.065 sr), so the
+// winding number calls the air there inside; the upward ray leaves through the opening and
+// calls it outside, and under the ground inside.
+TEST(SurfaceDistanceTest, AirborneScanUsesTheUpwardRayNotTheWindingNumber) {
+  SurfaceMesh m;
+  const auto quad = [&m](Vec3 a, Vec3 b, Vec3 c, Vec3 d, const Vec3& normal) {
+    if ((b - a).cross(c - a).dot(normal) < 0) std::swap(b, d);
+    const int k = static_cast<int>(m.vertices.size());
+    m.vertices.insert(m.vertices.end(), {a, b, c, d});
+    m.faces.push_back({k, k + 1, k + 2});
+    m.faces.push_back({k, k + 2, k + 3});
+  };
+  quad({-100, -100, 0}, {100, -100, 0}, {100, 100, 0}, {-100, 100, 0}, {0, 0, 1});
+  quad({-5, -5, 0}, {-5, 5, 0}, {-5, 5, 40}, {-5, -5, 40}, {1, 0, 0});
+  quad({5, -5, 0}, {5, 5, 0}, {5, 5, 40}, {5, -5, 40}, {-1, 0, 0});
+  quad({-5, -5, 0}, {5, -5, 0}, {5, -5, 40}, {-5, -5, 40}, {0, 1, 0});
+  quad({-5, 5, 0}, {5, 5, 0}, {5, 5, 40}, {-5, 5, 40}, {0, -1, 0});
+  const Vec3 courtyard(0, 0, 1);
+  const SurfaceDistance by_winding(m);
+  ASSERT_EQ(by_winding.rule(), InsideRule::kWindingNumber);
+  // Every direction but the opening's meets the ground or a wall (those just below the horizon,
+  // towards the walls' lowest metre, meet both): |w| >= 1 - opening / 4 pi, well above 1/2.
+  const double opening = 4.0 * std::asin(25.0 / (25.0 + 39.0 * 39.0));
+  EXPECT_GE(std::abs(by_winding.winding(courtyard)), 1.0 - opening / (4 * std::numbers::pi) - 1e-3);
+  EXPECT_TRUE(by_winding.inside(courtyard)) << "the winding number's mistake";
+  const SurfaceDistance by_ray(m, InsideRule::kUpwardParity);
+  EXPECT_EQ(by_ray.rule(), InsideRule::kUpwardParity);
+  EXPECT_FALSE(by_ray.inside(courtyard));
+  EXPECT_FALSE(by_ray.inside(Vec3(50, 50, 1)));   // open ground
+  EXPECT_FALSE(by_ray.inside(Vec3(0, 0, 45)));    // above the walls
+  EXPECT_TRUE(by_ray.inside(Vec3(0, 0, -1)));     // under the courtyard's floor
+  EXPECT_TRUE(by_ray.inside(Vec3(50, -30, -2)));  // under the open ground
+}
+
 // The stand-in's kind of open mesh (open only along the ground) keeps the ray parity with the
 // ground closing it, and a closed mesh keeps the plain parity.
 TEST(SurfaceDistanceTest, InsideRuleFollowsWhereTheMeshIsOpen) {

@@ -74,7 +74,8 @@ struct SurfaceDistance::Impl {
   InsideRule rule = InsideRule::kRayParity;
 };
 
-SurfaceDistance::SurfaceDistance(const SurfaceMesh& mesh) : impl_(std::make_unique<Impl>()) {
+SurfaceDistance::SurfaceDistance(const SurfaceMesh& mesh, std::optional<InsideRule> rule)
+    : impl_(std::make_unique<Impl>()) {
   if (mesh.faces.empty())
     throw InputError("SurfaceDistance: the mesh has no face; expected a non-empty triangle mesh");
   const auto nv = static_cast<long long>(mesh.vertices.size());
@@ -96,7 +97,7 @@ SurfaceDistance::SurfaceDistance(const SurfaceMesh& mesh) : impl_(std::make_uniq
   }
   impl_->bounds = mesh.bounding_box();
   impl_->zmin = impl_->bounds.lo.z();
-  impl_->rule = inside_rule_of(mesh);
+  impl_->rule = rule ? *rule : inside_rule_of(mesh);
   impl_->winding.emplace(mesh.vertices, mesh.faces);
   // Build the tree (rebuild) and its distance kd-tree now, so const queries never build lazily.
   impl_->tree.rebuild(impl_->triangles.cbegin(), impl_->triangles.cend());
@@ -135,7 +136,8 @@ bool SurfaceDistance::inside(const Vec3& x) const {
   }
   // An open mesh standing on the ground bounds a volume together with the plane z = zmin;
   // below that plane is outside. For either kind, a ray going up from x crosses the boundary an
-  // odd number of times iff x is inside (the ground plane is never crossed going up).
+  // odd number of times iff x is inside (the ground plane is never crossed going up). An
+  // airborne scan's solid is by definition what the upward ray finds covered (kUpwardParity).
   if (impl_->rule == InsideRule::kGroundParity && x.z() < impl_->zmin) return false;
   const Point o(x.x(), x.y(), x.z());
   int votes_inside = 0, votes = 0;

@@ -27,13 +27,21 @@ std::string mesh_counts(const SurfaceMesh& m, const MeshReport& r) {
          (r.reoriented ? ", reoriented" : "") + (r.closed ? ", closed)" : ", open)");
 }
 
+/// The inside rule for the object and its reference mesh: an airborne scan's solid is what lies
+/// under the surface seen from above (docs/algorithm.md, "Inside the object"); otherwise the
+/// mesh's own (inside_rule_of).
+std::optional<InsideRule> inside_rule(const ScenarioConfig& config) {
+  if (config.object.sensor_side == SensorSide::kAbove) return InsideRule::kUpwardParity;
+  return std::nullopt;
+}
+
 /// The independent check of the target normals (orientation.hpp), against the object and, when
 /// given, the reference mesh (whose surface index it builds).
 void check_scenario_normals(Scenario& w) {
   const double probe = normals_probe(w.mesh);
   w.normals = check_normals(w.targets, w.projected, *w.surface, probe);
   if (w.reference_mesh) {
-    w.reference = std::make_unique<SurfaceDistance>(*w.reference_mesh);
+    w.reference = std::make_unique<SurfaceDistance>(*w.reference_mesh, inside_rule(w.config));
     w.normals_reference = check_normals(w.targets, w.projected, *w.reference, probe);
   }
 }
@@ -78,7 +86,8 @@ std::shared_ptr<const Scenario> Scenario::build(const ScenarioConfig& config,
       },
       [&] { return std::to_string(w->targets.size()) + " targets"; });
   stage(
-      progress, "surface index", [&] { w->surface = std::make_unique<SurfaceDistance>(w->mesh); },
+      progress, "surface index",
+      [&] { w->surface = std::make_unique<SurfaceDistance>(w->mesh, inside_rule(config)); },
       [&] { return std::to_string(w->mesh.faces.size()) + " triangles"; });
   stage(
       progress, "normals check", [&] { check_scenario_normals(*w); },

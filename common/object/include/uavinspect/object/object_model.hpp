@@ -5,6 +5,7 @@
 #include <array>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -117,6 +118,9 @@ enum class InsideRule {
   kWindingNumber,  ///< holes away from the ground (a scan's reconstruction): |generalised
                    ///< winding number| >= 1/2; below the ground or outside the bounding box
                    ///< is outside
+  kUpwardParity,   ///< an airborne scan (object.sensor_side: above), open or not: parity of an
+                   ///< upward ray's crossings, so the solid is what lies under the surface as
+                   ///< the sensor saw it (below the ground is inside)
 };
 /// The rule for a mesh: kRayParity when closed (every edge in two faces), kGroundParity when
 /// every boundary edge lies on the plane z = min z (within 1e-9 of the mesh's size), otherwise
@@ -129,7 +133,8 @@ class SurfaceDistance {
   /// Builds the AABB tree (with accelerated distance queries) over a copy of the mesh's faces.
   /// Throws InputError if the mesh has no face or a face index is out of range. All queries are
   /// const and safe to call from several threads at once.
-  explicit SurfaceDistance(const SurfaceMesh& mesh);
+  /// `rule`: the inside rule; none: inside_rule_of(mesh).
+  explicit SurfaceDistance(const SurfaceMesh& mesh, std::optional<InsideRule> rule = {});
   ~SurfaceDistance();
   SurfaceDistance(SurfaceDistance&&) noexcept;
   SurfaceDistance& operator=(SurfaceDistance&&) noexcept;
