@@ -207,7 +207,7 @@ Series read_series(const fs::path& dir, int n) {
 std::vector<Target> read_targets(const fs::path& dir, const Summary& sum) {
   const Csv csv = read_csv(dir / "targets.csv",
                            {"id", "kind", "x", "y", "z", "nx", "ny", "nz", "px", "py", "pz",
-                            "inspected_time", "inspected_by", "reachable"},
+                            "inspected_time", "inspected_by", "reachable", "unreachable"},
                            "one row per target");
   if (csv.rows.size() != sum.targets) {
     throw InputError(csv.file.string() + ": " + std::to_string(csv.rows.size()) +
@@ -234,6 +234,14 @@ std::vector<Target> read_targets(const fs::path& dir, const Summary& sum) {
                     "-1 (never) or a UAV id in [0, " + std::to_string(sum.uav_count - 1) + "]"));
     t.reachable =
         static_cast<int>(csv.integer(k, 13, -1, 1, "1 (reachable), 0 (not) or -1 (not known)"));
+    t.unreachable = csv.field(k, 14);
+    const bool known = t.unreachable == "projection_outside_q" || t.unreachable == "no_clearance" ||
+                       t.unreachable == "patchy" || t.unreachable == "enclosed";
+    if ((t.reachable == 0) != known || (!known && !t.unreachable.empty())) {
+      throw InputError(csv.where(k, 14) + ": value '" + shorten(t.unreachable) +
+                       "': expected, for an unreachable target only, one of "
+                       "projection_outside_q, no_clearance, patchy, enclosed");
+    }
     if (!std::isfinite(t.time) || (t.time < 0) != (t.by < 0)) {
       throw InputError(csv.where(k, 11) + ": value '" + csv.field(k, 11) +
                        "': expected a time >= 0 with an inspector, or -1 with inspected_by -1");

@@ -37,7 +37,8 @@ struct Target {  // targets.csv
   P3 q{}, n{}, qbar{};
   double time = -1.0;  // [s], -1 never inspected
   int by = -1;
-  int reachable = -1;  // 1 / 0: a safe viewpoint exists or not; -1 not known
+  int reachable = -1;       // 1 / 0: a safe viewpoint exists or not; -1 not known
+  std::string unreachable;  // why not (RoutingGraph::unreachable_reason), when reachable == 0
 };
 
 struct Facet {                       // facets.csv

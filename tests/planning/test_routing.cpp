@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "../object/mesh_fixtures.hpp"
 #include "test_support.hpp"
 #include "uavinspect/planning/complete_law.hpp"
 #include "uavinspect/planning/tour.hpp"
@@ -48,6 +49,35 @@ TEST(RoutingGraph, EveryEdgeKeepsItsClearanceAndViewpointsAreWithinReach) {
     EXPECT_GE(world->surface->distance(g.viewpoint(l)),
               g.node_clearance(static_cast<int>(l)) - 1e-9);
   }
+}
+
+// Each way of having no reachable viewpoint, named: a shell (a 60 m box with a 20 m cavity,
+// its inner faces turned inward) in Q = 100 x 100 x 80 m, and four projected targets.
+TEST(RoutingGraph, EachUnreachableTargetSaysWhy) {
+  SurfaceMesh shell = test::box_mesh({20, 20, 10}, {80, 80, 70});
+  SurfaceMesh cavity = test::box_mesh({40, 40, 30}, {60, 60, 50});
+  const int off = static_cast<int>(shell.vertices.size());
+  shell.vertices.insert(shell.vertices.end(), cavity.vertices.begin(), cavity.vertices.end());
+  for (const auto& f : cavity.faces) shell.faces.push_back({f[0] + off, f[2] + off, f[1] + off});
+  const SurfaceDistance surface(shell);
+  const Box region{{0, 0, 0}, {100, 100, 80}};
+  const std::vector<Vec3> projected = {
+      {10, 50, 40},   // open space beside the shell: reachable
+      {10, 50, -40},  // 40 m under Q's floor: nothing within reach
+      {30, 50, 40},   // in the shell's wall, 10 m deep: no point within reach keeps clearance
+      {50, 50, 40},   // in the middle of the cavity: feasible, but shut in
+  };
+  const RoutingGraph g(surface, region, projected, RoutingOptions{});
+  ASSERT_EQ(g.target_count(), 4u);
+  EXPECT_TRUE(g.reachable(0));
+  EXPECT_EQ(g.unreachable_reason(0), Unreachable::kNo);
+  EXPECT_EQ(g.unreachable_reason(1), Unreachable::kProjectionOutsideQ);
+  EXPECT_EQ(g.unreachable_reason(2), Unreachable::kNoClearance);
+  EXPECT_EQ(g.unreachable_reason(3), Unreachable::kEnclosed);
+  EXPECT_EQ(g.unreachable_count(), 3u);
+  EXPECT_EQ(g.enclosed_count(), 1u);
+  EXPECT_STREQ(to_string(Unreachable::kProjectionOutsideQ), "projection_outside_q");
+  EXPECT_STREQ(to_string(Unreachable::kNo), "");
 }
 
 TEST(RoutingGraph, ShortestPathGoesAroundTheStandinNotThroughIt) {

@@ -234,13 +234,19 @@ TEST(Plot, CorruptResultsAreClearErrorsNamingTheFile) {
   const std::string targets = test::read_file(good / "targets.csv");
   corrupt("targets.csv", targets.substr(0, targets.rfind('\n', targets.size() - 2) + 1),
           {"131 target rows: expected 132"});
-  // The last field of the first row (the reachable flag) made 2.
+  // The second-last field of the first row (the reachable flag) made 2.
   std::string bad_flag = targets;
   const std::size_t row1_end = bad_flag.find('\n', bad_flag.find('\n') + 1);
-  bad_flag.replace(bad_flag.rfind(',', row1_end) + 1, row1_end - bad_flag.rfind(',', row1_end) - 1,
-                   "2");
+  const std::size_t before_reason = bad_flag.rfind(',', row1_end);
+  const std::size_t before_flag = bad_flag.rfind(',', before_reason - 1);
+  bad_flag.replace(before_flag + 1, before_reason - before_flag - 1, "2");
   corrupt("targets.csv", bad_flag,
           {"line 2, column reachable: value '2'", "1 (reachable), 0 (not) or -1 (not known)"});
+  // A reason given for a reachable target.
+  std::string bad_reason = targets;
+  bad_reason.insert(row1_end, "patchy");
+  corrupt("targets.csv", bad_reason,
+          {"line 2, column unreachable: value 'patchy'", "for an unreachable target only"});
   corrupt("cells_t0.json", "[]\n", {"expected the 5 Voronoi cells at t = 0"});
   corrupt("object.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", {"vertex 2: expected 3 numbers"});
 }

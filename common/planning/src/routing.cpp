@@ -144,6 +144,7 @@ void RoutingGraph::place_viewpoints(std::span<const Vec3> projected, const Stage
       {{opt_.viewpoint_reach, opt_.clearance}, {reach_max, opt_.clearance}, {reach_max, low}}};
   nodes_.reserve(targets_);
   valid_.reserve(targets_);
+  why_.reserve(targets_);
   node_clear_.reserve(targets_);
   stages.begin("viewpoints", targets_);
   for (const Vec3& q : projected) {
@@ -163,6 +164,10 @@ void RoutingGraph::place_viewpoints(std::span<const Vec3> projected, const Stage
       node_clear_.push_back(0.0);
     }
     valid_.push_back(found ? 1 : 0);
+    const Unreachable why = found                     ? Unreachable::kNo
+                            : inner_.contains(q, 0.0) ? Unreachable::kNoClearance
+                                                      : Unreachable::kProjectionOutsideQ;
+    why_.push_back(static_cast<std::uint8_t>(why));
   }
   stages.end(std::to_string(std::count(valid_.begin(), valid_.end(), 1)) + " of " +
              std::to_string(targets_) + " targets with a viewpoint");
@@ -304,7 +309,10 @@ void RoutingGraph::drop_patchy(SetupProgress* progress) {
     }
     if (patchy) {
       valid_[v] = 0;
-      if (v < targets_) ++patchy_;
+      if (v < targets_) {
+        ++patchy_;
+        why_[v] = static_cast<std::uint8_t>(Unreachable::kPatchy);
+      }
     }
   }
 }
@@ -338,9 +346,28 @@ void RoutingGraph::drop_enclosed() {
   for (std::size_t v = 0; v < nodes_.size(); ++v) {
     if (valid_[v] && comp[v] != open) {
       valid_[v] = 0;
-      if (v < targets_) ++enclosed_;
+      if (v < targets_) {
+        ++enclosed_;
+        why_[v] = static_cast<std::uint8_t>(Unreachable::kEnclosed);
+      }
     }
   }
+}
+
+const char* to_string(Unreachable u) {
+  switch (u) {
+    case Unreachable::kProjectionOutsideQ:
+      return "projection_outside_q";
+    case Unreachable::kNoClearance:
+      return "no_clearance";
+    case Unreachable::kPatchy:
+      return "patchy";
+    case Unreachable::kEnclosed:
+      return "enclosed";
+    case Unreachable::kNo:
+      break;
+  }
+  return "";
 }
 
 std::size_t RoutingGraph::unreachable_count() const {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -118,7 +119,7 @@ std::string timeseries_csv(const Scenario& world, const MissionResult& r) {
 /// targets.csv: one row per target.
 std::string targets_csv(const Scenario& world, const MissionResult& r) {
   std::ostringstream tg;
-  tg << "id,kind,x,y,z,nx,ny,nz,px,py,pz,inspected_time,inspected_by,reachable\n";
+  tg << "id,kind,x,y,z,nx,ny,nz,px,py,pz,inspected_time,inspected_by,reachable,unreachable\n";
   const TargetSet& T = world.targets;
   for (std::size_t l = 0; l < T.size(); ++l) {
     const Vec3& q = T.points[l];
@@ -128,7 +129,8 @@ std::string targets_csv(const Scenario& world, const MissionResult& r) {
        << fmt(q.y()) << ',' << fmt(q.z()) << ',' << fmt(nn.x()) << ',' << fmt(nn.y()) << ','
        << fmt(nn.z()) << ',' << fmt(pp.x()) << ',' << fmt(pp.y()) << ',' << fmt(pp.z()) << ','
        << fmt(r.target_time[l]) << ',' << r.target_by[l] << ','
-       << (world.routing ? (world.routing->reachable(l) ? 1 : 0) : -1) << '\n';
+       << (world.routing ? (world.routing->reachable(l) ? 1 : 0) : -1) << ','
+       << (world.routing ? to_string(world.routing->unreachable_reason(l)) : "") << '\n';
   }
   return tg.str();
 }
@@ -211,6 +213,21 @@ std::string ended_by(const MissionResult& r, const RunInfo& info) {
   return r.aborted ? "agents_dead" : "time_limit";
 }
 
+namespace {
+/// Unreachable targets per reason (RoutingGraph::unreachable_reason), every reason listed.
+json unreachable_by_reason(const RoutingGraph& g) {
+  std::map<std::string, std::size_t> n;
+  for (const Unreachable u : {Unreachable::kProjectionOutsideQ, Unreachable::kNoClearance,
+                              Unreachable::kPatchy, Unreachable::kEnclosed}) {
+    n[to_string(u)] = 0;
+  }
+  for (std::size_t l = 0; l < g.target_count(); ++l) {
+    if (!g.reachable(l)) ++n[to_string(g.unreachable_reason(l))];
+  }
+  return n;
+}
+}  // namespace
+
 std::string summary_json(const Scenario& world, const MissionResult& r, const RunInfo& info) {
   const ScenarioConfig& c = world.config;
   const SafetyReport& s = r.safety;
@@ -237,6 +254,7 @@ std::string summary_json(const Scenario& world, const MissionResult& r, const Ru
                                               : 100.0;
     j["reachable_mission_time_s"] =
         r.reachable_mission_time >= 0 ? json(r.reachable_mission_time) : json(nullptr);
+    if (world.routing) j["unreachable_by_reason"] = unreachable_by_reason(*world.routing);
   } else {
     j["reachable_targets"] = nullptr;
     j["reachable_completeness_percent"] = nullptr;

@@ -57,6 +57,20 @@ struct ShortestPaths {
   [[nodiscard]] GraphPath path_to(int v) const;
 };
 
+/// Why a target has no reachable viewpoint (targets.csv `unreachable`, summary.json
+/// `unreachable_by_reason`).
+enum class Unreachable : std::uint8_t {
+  kNo = 0,              ///< reachable
+  kProjectionOutsideQ,  ///< no feasible viewpoint; its projection q̄ lies outside Q's inset
+                        ///< (a face looking into the floor or out of Q)
+  kNoClearance,         ///< no feasible viewpoint though q̄ is in Q: no point within reach keeps
+                        ///< the clearance outside W (a concave part, a narrow gap)
+  kPatchy,              ///< its viewpoint lies within 2.5 m of points inside() calls inside
+  kEnclosed,            ///< its viewpoint lies in a cavity, not joined to the open space
+};
+/// "projection_outside_q", "no_clearance", "patchy", "enclosed" ("" for kNo).
+const char* to_string(Unreachable u);
+
 class RoutingGraph {
  public:
   /// Builds viewpoints for `projected` (one per target), the free-space lattice and the edges.
@@ -80,6 +94,10 @@ class RoutingGraph {
   /// the object: outside the graph's component with the most lattice nodes (the open space
   /// around the object). Such a target cannot be inspected safely.
   [[nodiscard]] bool reachable(std::size_t l) const { return valid_[l] != 0; }
+  /// Why target l is not reachable (kNo when it is).
+  [[nodiscard]] Unreachable unreachable_reason(std::size_t l) const {
+    return static_cast<Unreachable>(why_[l]);
+  }
   /// Targets that are not reachable(), in total and because their viewpoint is enclosed.
   [[nodiscard]] std::size_t unreachable_count() const;
   [[nodiscard]] std::size_t enclosed_count() const { return enclosed_; }
@@ -163,6 +181,7 @@ class RoutingGraph {
   std::size_t patchy_ = 0;
   std::vector<Vec3> nodes_;
   std::vector<char> valid_;
+  std::vector<std::uint8_t> why_;  ///< per target, an Unreachable
   std::vector<double> node_clear_;
   std::vector<std::size_t> adj_offset_;
   std::vector<int> adj_target_;
