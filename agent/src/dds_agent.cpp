@@ -339,6 +339,26 @@ void AgentApp::pump() {
   if (driver_->waiting_for_replies()) driver_->pump();  // step on the replies (or without them)
 }
 
+void AgentApp::watch_state_silence() {
+  const std::int64_t states = driver_->counters().states.received;
+  const auto now = Clock::now();
+  if (states != states_seen_ || !link_->world_present() || !driver_->alive_in_world() ||
+      driver_->node().last_step() < 0 || driver_->mission_phase() >= 2) {
+    states_seen_ = states;
+    states_at_ = now;
+    return;
+  }
+  const bool realtime = driver_->clock_mode() == runtime::ClockMode::kRealtime;
+  const double limit = (realtime ? 1.0 : 4.0) * opt_.state_silence_reconnect;
+  if (std::chrono::duration<double>(now - states_at_).count() <= limit) return;
+  // Seen after a process died holding a shared-memory port's lock: a live agent that had
+  // reconnected, matched with the world and heard by it, received no state for 80 s.
+  spdlog::warn("no state from the world for {:.1f} s at step {} while matched with it", limit,
+               driver_->node().last_step());
+  reconnect_due_ = true;
+  states_at_ = now;
+}
+
 int AgentApp::run_mission_loop() {
   std::uint64_t seen = 0;
   auto world_missing_since = Clock::now();
@@ -354,6 +374,7 @@ int AgentApp::run_mission_loop() {
       spdlog::warn("the control loop was stopped for {:.1f} s", frozen);
       reconnect_due_ = true;
     }
+    watch_state_silence();
     if (reconnect_due_) {
       reconnect_due_ = false;
       reconnect();

@@ -30,6 +30,10 @@ struct AgentOptions {
   /// world_lost_timeout more without it, it gives up (exit 5).
   double world_reconnect = 1.5;
   double world_lost_timeout = 3.0;  ///< [s] wall: without the world before giving up
+  /// [s] wall: alive in the world's view, the world matched, and no state for this long (real
+  /// time; lock-step: four times as long, past a shared stall's 5 s), the agent rejoins with a
+  /// new participant: the world's samples no longer reach it.
+  double state_silence_reconnect = 2.5;
   /// [s] wall: asking to rejoin this long without being readmitted, the agent rejoins with a new
   /// participant (docs/runtime.md, "Rejoin").
   double rejoin_reconnect = 2.0;
@@ -76,6 +80,9 @@ class AgentApp {
   void pump();
   /// Runs until the world ends the mission; kExitOk or kExitWorldLost.
   int run_mission_loop();
+  /// Asks for a reconnect() when the world is matched, has this agent alive, and no state has
+  /// come for state_silence_reconnect (docs/runtime.md, "Rejoin").
+  void watch_state_silence();
   void print_figures(double stepping_s) const;
   /// The test-only hang of the control loop (UAVINSPECT_TEST_HANG, docs/runtime.md).
   void test_hang();
@@ -107,6 +114,8 @@ class AgentApp {
   std::int64_t hang_wall_ns_ = 0;  ///< runtime::wall_ns() when the hang began (for --stats)
   std::chrono::steady_clock::time_point rejoin_first_{}, rejoin_last_{};  ///< asking since, last
   int reconnects_ = 0;
+  std::int64_t states_seen_ = -1;                      ///< states received at states_at_
+  std::chrono::steady_clock::time_point states_at_{};  ///< when they were last seen to grow
   bool reconnect_due_ = false;
   long long forge_at_ = -1;   ///< UAVINSPECT_TEST_FORGE: the step whose command is forged
   double forge_accel_ = 0.0;  ///< ... to u = (this, 0, 0) [m/s^2]

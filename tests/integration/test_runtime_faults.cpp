@@ -54,6 +54,7 @@ struct Team {
   std::vector<std::string> world_extra, agent_extra;
   std::string world_startup = "120";  ///< the world's --startup-timeout [s]
   std::function<std::vector<std::string>(int)> agent_extra_for;  ///< more arguments for agent I
+  std::string world_env;  ///< NAME=VALUE for the world's environment ("" for none)
 
   void start_world(const fs::path& cfg, const std::string& mode) {
     std::vector<std::string> a = {kWorld,
@@ -71,6 +72,7 @@ struct Team {
                                   "20"};
     if (mode == "realtime") a = cat(a, rate_args(1.0));
     a.insert(a.end(), world_extra.begin(), world_extra.end());
+    if (!world_env.empty()) a.insert(a.begin(), {"/usr/bin/env", world_env});
     world = procs.start(a, dir / "world.log");
   }
   pid_t start_agent(const fs::path& cfg, int id, const std::string& env = "") {
@@ -293,6 +295,31 @@ TEST(RuntimeFaults, EveryAgentSilentAtOnceIsASharedStallAndNobodyIsDeclaredDead)
   EXPECT_NE(slurp(tmp.path() / "world.log").find("a shared stall"), std::string::npos)
       << team.logs();
   EXPECT_EQ(rt["alive_at_end"], 5);
+  expect_reachable_done(s, team.logs());
+  expect_no_violation(s, team.logs());
+}
+
+// From step 300 on the world's states no longer reach agent 2 (a test hook in the world), while
+// both stay matched and its heartbeat goes on, real time: what a live agent met after a process
+// died holding a shared-memory port's lock (docs/reliability.md). After 2.5 s without a state the
+// agent rejoins with a new participant; the world takes the old one as gone and readmits it.
+TEST(RuntimeFaults, AgentThatHearsNoStateWhileMatchedRejoinsWithANewParticipant) {
+  TempDir tmp("ft-mute");
+  Team team;
+  team.world_env = "UAVINSPECT_TEST_MUTE=300:2";
+  team.start(tmp, 29, "realtime", 200.0);
+  nlohmann::json rt, s;
+  ASSERT_NO_FATAL_FAILURE(team.finish(400, rt, s));
+  ASSERT_GE(rt["dead_agents"].size(), 1u) << team.logs();
+  EXPECT_EQ(rt["dead_agents"][0]["uav"], 2) << team.logs();
+  ASSERT_GE(rt["rejoined_agents"].size(), 1u) << team.logs();
+  EXPECT_EQ(rt["rejoined_agents"][0]["uav"], 2);
+  EXPECT_EQ(rt["alive_at_end"], 5) << team.logs();
+  EXPECT_NE(slurp(tmp.path() / "agent-2.log").find("no state from the world for 2.5 s"),
+            std::string::npos)
+      << team.logs();
+  const nlohmann::json stats = nlohmann::json::parse(slurp(tmp.path() / "agent-2.stats.json"));
+  EXPECT_GE(stats["reconnects"].get<int>(), 1);
   expect_reachable_done(s, team.logs());
   expect_no_violation(s, team.logs());
 }

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -46,6 +47,16 @@ WorldApp::WorldApp(WorldAppOptions options) : opt_(std::move(options)) {
     throw InputError("--rate: value '" + std::to_string(opt_.rate) + "': expected a number > 0");
   }
   core_ = std::make_unique<WorldCore>(world_, opt_.world);
+  // Test-only (docs/runtime.md): UAVINSPECT_TEST_MUTE=STEP:UAV stops sending UAV its states from
+  // STEP on until it is declared dead, as a broken path from this participant to its one would.
+  if (const char* v = std::getenv("UAVINSPECT_TEST_MUTE")) {
+    if (std::sscanf(v, "%lld:%d", &mute_from_, &mute_uav_) != 2 || mute_from_ < 0 ||
+        mute_uav_ < 0 || mute_uav_ >= world_->config.uav_count) {
+      throw InputError(std::string("UAVINSPECT_TEST_MUTE: value '") + v +
+                       "': expected STEP:UAV with a UAV id in [0, " +
+                       std::to_string(world_->config.uav_count - 1) + "] (a test hook)");
+    }
+  }
 }
 
 void WorldApp::check_out_dir(const std::filesystem::path& dir) {
@@ -66,6 +77,7 @@ void WorldApp::declare_dead(int uav, const std::string& reason) {
   if (!core_->alive(uav)) return;
   death_wall_ns_[uav].push_back(runtime::wall_ns());
   core_->declare_dead(uav, reason);
+  if (uav == mute_uav_) mute_uav_ = -1;  // the test hook's mute ends with the death
   link_->forget(uav);  // a later hello for this id may take it back (docs/runtime.md, "Rejoin")
   spdlog::warn("agent {} declared dead at step {} (t = {:.2f} s): {}", uav, core_->step(),
                core_->time(), reason);
@@ -278,6 +290,7 @@ void WorldApp::judge_silence() {
 void WorldApp::publish_states() {
   const std::int64_t stamp = runtime::wall_ns();
   for (runtime::StateMsg& s : core_->states()) {
+    if (s.uav == mute_uav_ && s.step >= mute_from_) continue;  // UAVINSPECT_TEST_MUTE
     s.stamp_ns = stamp;
     link_->send(s);
   }

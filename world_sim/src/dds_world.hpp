@@ -131,6 +131,10 @@ class WorldApp {
   /// (watch_failsafe()).
   std::int64_t all_held_steps_ = 0, all_held_streak_ = 0, all_held_long_ = 0;
   std::vector<std::int64_t> failsafe_before_;
+  /// UAVINSPECT_TEST_MUTE=STEP:UAV (test only): UAV's states not sent from STEP on until it is
+  /// declared dead; -1: none.
+  int mute_uav_ = -1;
+  long long mute_from_ = 0;
 };
 
 /// runtime.json's "autopilot" object: the options and what each UAV's autopilot did.

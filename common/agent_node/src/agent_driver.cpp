@@ -58,6 +58,7 @@ void AgentDriver::take(runtime::AgentInbox& in) {
   for (runtime::StateMsg& s : in.states) {
     if (s.uav != id_) continue;
     state_in_.on(s.seq, counters_.states);
+    clock_mode_ = s.mode;
     if (!node_.plausibility().accept_state(s)) continue;  // counted there
     if (s.step <= rejoin_asked_) {
       // Written before the world declared this agent dead (it sends a dead UAV no state), read
@@ -97,8 +98,9 @@ void AgentDriver::take(runtime::AgentInbox& in) {
     }
     // The world declared this agent dead (it was stopped, hung or too slow): ask to come back.
     const auto self = static_cast<std::size_t>(id_);
-    if (s.phase == runtime::Phase::kRunning && self < s.alive.size() && s.alive[self] == 0) {
-      dead_at_ = std::max(dead_at_, s.step);
+    if (s.phase == runtime::Phase::kRunning && self < s.alive.size()) {
+      alive_in_world_ = s.alive[self] != 0;
+      if (!alive_in_world_) dead_at_ = std::max(dead_at_, s.step);
     }
   }
   for (const int j : in.peers_lost) node_.on_peer_lost(j);

@@ -61,6 +61,10 @@ class AgentDriver {
   [[nodiscard]] const StepResult* last() const { return last_ ? &*last_ : nullptr; }
   /// Phase of the newest mission status received (-1: none yet).
   [[nodiscard]] int mission_phase() const { return mission_phase_; }
+  /// False while the newest running status has this agent dead (it asks to rejoin).
+  [[nodiscard]] bool alive_in_world() const { return alive_in_world_; }
+  /// The clock mode of the newest state received (lock-step before the first).
+  [[nodiscard]] runtime::ClockMode clock_mode() const { return clock_mode_; }
   /// Peers the world, still waiting, has given up on (never started, or left before the start:
   /// docs/runtime.md, "Start-up with a missing agent"): they are not waited for.
   [[nodiscard]] std::size_t peers_absent() const { return world_absent_.size(); }
@@ -90,6 +94,8 @@ class AgentDriver {
   std::int64_t queried_step_ = -2;  ///< the state step whose query was sent
   double query_sent_at_ = 0.0;
   int mission_phase_ = -1;
+  bool alive_in_world_ = true;
+  runtime::ClockMode clock_mode_ = runtime::ClockMode::kLockstep;
   std::set<int> world_absent_;  ///< peers dead in the world's newest waiting status
   std::int64_t dead_at_ = -1;   ///< status step at which the world had this agent dead
   /// Status step of the last rejoin request; states up to it are from before the death (the
