@@ -169,6 +169,49 @@ TEST(SurfaceDistanceTest, AirborneScanUsesTheUpwardRayNotTheWindingNumber) {
   EXPECT_FALSE(by_ray.inside(Vec3(0, 0, 45)));    // above the walls
   EXPECT_TRUE(by_ray.inside(Vec3(0, 0, -1)));     // under the courtyard's floor
   EXPECT_TRUE(by_ray.inside(Vec3(50, -30, -2)));  // under the open ground
+  const SurfaceDistance covered(m, InsideRule::kCoveredFromAbove);  // the scan's own rule agrees
+  EXPECT_FALSE(covered.inside(courtyard));
+  EXPECT_FALSE(covered.inside(Vec3(50, 50, 1)));
+  EXPECT_FALSE(covered.inside(Vec3(0, 0, 45)));
+  EXPECT_TRUE(covered.inside(Vec3(0, 0, -1)));
+  EXPECT_TRUE(covered.inside(Vec3(50, -30, -2)));
+}
+
+// What the b9 airborne scan's reconstruction does to some roofs: the roof comes out as a thin slab
+// (a lower sheet at 14.3 m facing down, an upper one at 17 m facing up) over the ground, with no
+// walls. An upward ray from the building's inside crosses both sheets, so the parity calls it
+// air; the scan's rule calls everything under any surface inside, as a sensor above could not
+// see it.
+TEST(SurfaceDistanceTest, AirborneScanIsSolidUnderARoofReconstructedAsASlab) {
+  SurfaceMesh m;
+  const auto quad = [&m](double z, double h, double up) {
+    const int k = static_cast<int>(m.vertices.size());
+    m.vertices.insert(m.vertices.end(), {Vec3(-h, -h, z), Vec3(h, -h, z), Vec3(h, h, z),
+                                         Vec3(-h, h, z)});
+    if (up > 0) {
+      m.faces.push_back({k, k + 1, k + 2});
+      m.faces.push_back({k, k + 2, k + 3});
+    } else {
+      m.faces.push_back({k, k + 2, k + 1});
+      m.faces.push_back({k, k + 3, k + 2});
+    }
+  };
+  quad(0.0, 60.0, 1.0);    // the ground
+  quad(14.3, 10.0, -1.0);  // the slab's underside
+  quad(17.0, 10.0, 1.0);   // the roof
+  const SurfaceDistance parity(m, InsideRule::kUpwardParity);
+  const SurfaceDistance covered(m, InsideRule::kCoveredFromAbove);
+  EXPECT_EQ(covered.rule(), InsideRule::kCoveredFromAbove);
+  const Vec3 in_the_building(2, -3, 8);
+  EXPECT_FALSE(parity.inside(in_the_building)) << "two crossings: the parity's mistake";
+  EXPECT_TRUE(covered.inside(in_the_building));
+  EXPECT_TRUE(covered.inside(Vec3(9.9, 9.9, 0.5)));  // just under the roof's corner
+  EXPECT_TRUE(covered.inside(Vec3(0, 0, 15.5)));     // inside the slab
+  EXPECT_FALSE(covered.inside(Vec3(10.1, 0, 8)));    // just beside the building
+  EXPECT_FALSE(covered.inside(Vec3(0, 0, 17.5)));    // above the roof
+  EXPECT_FALSE(covered.inside(Vec3(30, 30, 1)));     // over open ground
+  EXPECT_TRUE(covered.inside(Vec3(30, 30, -1)));     // under the ground
+  EXPECT_FALSE(covered.inside(Vec3(80, 0, -1)));     // beyond the scan, nothing above
 }
 
 // The stand-in's kind of open mesh (open only along the ground) keeps the ray parity with the

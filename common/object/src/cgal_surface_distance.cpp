@@ -140,6 +140,11 @@ bool SurfaceDistance::inside(const Vec3& x) const {
   // airborne scan's solid is by definition what the upward ray finds covered (kUpwardParity).
   if (impl_->rule == InsideRule::kGroundParity && x.z() < impl_->zmin) return false;
   const Point o(x.x(), x.y(), x.z());
+  if (impl_->rule == InsideRule::kCoveredFromAbove) {
+    // Whether the ray meets a triangle at all is an exact predicate (EPICK): no parity to spoil.
+    const Vec3 d = Vec3(kTilts[0][0], kTilts[0][1], 1.0).normalized();
+    return impl_->tree.do_intersect(Ray(o, K::Vector_3(d.x(), d.y(), d.z())));
+  }
   int votes_inside = 0, votes = 0;
   std::vector<Primitive::Id> candidates;
   for (const auto& tilt : kTilts) {

@@ -27,10 +27,18 @@ std::string mesh_counts(const SurfaceMesh& m, const MeshReport& r) {
          (r.reoriented ? ", reoriented" : "") + (r.closed ? ", closed)" : ", open)");
 }
 
-/// The inside rule for the object and its reference mesh: an airborne scan's solid is what lies
-/// under the surface seen from above (docs/algorithm.md, "Inside the object"); otherwise the
-/// mesh's own (inside_rule_of).
+/// The inside rule for the object: an airborne scan's solid is all that lies under the surface
+/// seen from above (docs/algorithm.md, "Inside the object"); otherwise the mesh's own
+/// (inside_rule_of).
 std::optional<InsideRule> inside_rule(const ScenarioConfig& config) {
+  if (config.object.sensor_side == SensorSide::kAbove) return InsideRule::kCoveredFromAbove;
+  return std::nullopt;
+}
+
+/// The reference mesh of an airborne scan is a model of the truth, open along the ground and
+/// around courtyards: the parity of an upward ray (the winding number would call a courtyard's
+/// air inside); otherwise its own rule.
+std::optional<InsideRule> reference_inside_rule(const ScenarioConfig& config) {
   if (config.object.sensor_side == SensorSide::kAbove) return InsideRule::kUpwardParity;
   return std::nullopt;
 }
@@ -41,7 +49,8 @@ void check_scenario_normals(Scenario& w) {
   const double probe = normals_probe(w.mesh);
   w.normals = check_normals(w.targets, w.projected, *w.surface, probe);
   if (w.reference_mesh) {
-    w.reference = std::make_unique<SurfaceDistance>(*w.reference_mesh, inside_rule(w.config));
+    w.reference =
+        std::make_unique<SurfaceDistance>(*w.reference_mesh, reference_inside_rule(w.config));
     w.normals_reference = check_normals(w.targets, w.projected, *w.reference, probe);
   }
 }

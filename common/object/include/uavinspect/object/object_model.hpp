@@ -118,9 +118,12 @@ enum class InsideRule {
   kWindingNumber,  ///< holes away from the ground (a scan's reconstruction): |generalised
                    ///< winding number| >= 1/2; below the ground or outside the bounding box
                    ///< is outside
-  kUpwardParity,   ///< an airborne scan (object.sensor_side: above), open or not: parity of an
-                   ///< upward ray's crossings, so the solid is what lies under the surface as
-                   ///< the sensor saw it (below the ground is inside)
+  kUpwardParity,   ///< a modelled open mesh an airborne scan was taken of (its reference
+                   ///< mesh): parity of an upward ray's crossings (below the ground is inside)
+  kCoveredFromAbove,  ///< an airborne scan's reconstruction (object.sensor_side: above): inside
+                      ///< when an upward ray meets the surface at all, so the solid is all the
+                      ///< sensor could not see from above; a roof reconstructed as a thin slab
+                      ///< (two sheets, an even count) still covers what lies under it
 };
 /// The rule for a mesh: kRayParity when closed (every edge in two faces), kGroundParity when
 /// every boundary edge lies on the plane z = min z (within 1e-9 of the mesh's size), otherwise
