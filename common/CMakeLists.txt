@@ -66,7 +66,7 @@ uavinspect_component(agent_node SOURCES agent_node.cpp agent_driver.cpp peer_wat
   plausibility.cpp
   DEPS uavinspect_transport)
 # The world simulator's logic without DDS (dynamics, clock bookkeeping, the recorder).
-uavinspect_component(world_core SOURCES world_core.cpp DEPS uavinspect_recorder)
+uavinspect_component(world_core SOURCES world_core.cpp hold_watch.cpp DEPS uavinspect_recorder)
 # The in-process runner: the world core and the agent drivers over the in-memory bus.
 uavinspect_component(mission SOURCES mission.cpp DEPS uavinspect_agent_node uavinspect_world_core)
 # What every binary shares: the command line (errors exit 2), the log (spdlog), signals in a

@@ -52,6 +52,7 @@ uavinspect_test(mission test_faults LIBS uavinspect_mission)
 uavinspect_test(nodes test_agent_node LIBS uavinspect_mission)
 uavinspect_test(nodes test_plausibility LIBS uavinspect_mission)
 uavinspect_test(nodes test_agent_driver LIBS uavinspect_mission)
+uavinspect_test(nodes test_hold_watch LIBS uavinspect_world_core)
 # What the launcher adds to runtime.json (no DDS in the library itself).
 uavinspect_test(launcher test_launcher_report LIBS uavinspect_launcher_core)
 uavinspect_test(launcher test_launcher_restart LIBS uavinspect_launcher_core)

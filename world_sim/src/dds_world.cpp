@@ -47,6 +47,7 @@ WorldApp::WorldApp(WorldAppOptions options) : opt_(std::move(options)) {
     throw InputError("--rate: value '" + std::to_string(opt_.rate) + "': expected a number > 0");
   }
   core_ = std::make_unique<WorldCore>(world_, opt_.world);
+  hold_watch_ = FleetHoldWatch(std::llround(1.0 / world_->config.dt));  // 1 s of steps
   // Test-only (docs/runtime.md): UAVINSPECT_TEST_MUTE=STEP:UAV stops sending UAV its states from
   // STEP on until it is declared dead, as a broken path from this participant to its one would.
   if (const char* v = std::getenv("UAVINSPECT_TEST_MUTE")) {
@@ -401,25 +402,9 @@ void WorldApp::await_rejoin() {
 }
 
 void WorldApp::watch_failsafe() {
-  const std::vector<AutopilotCounters>& ap = core_->autopilot();
-  failsafe_before_.resize(ap.size(), 0);
-  int live = 0, held = 0;
-  for (std::size_t i = 0; i < ap.size(); ++i) {
-    if (core_->alive(static_cast<int>(i))) {
-      ++live;
-      held += ap[i].failsafe_steps > failsafe_before_[i] ? 1 : 0;
-    }
-    failsafe_before_[i] = ap[i].failsafe_steps;
-  }
-  if (live == 0 || held < live) {
-    all_held_streak_ = 0;
-    return;
-  }
-  ++all_held_steps_;
   // Said once per streak, a simulated second into it: the mission then stands still while the
   // run goes on (measured: ten agents at rate 1 on two cores ended at 0 %, "stalled").
-  if (++all_held_streak_ == std::max<std::int64_t>(1, std::llround(1.0 / world_->config.dt))) {
-    ++all_held_long_;
+  if (hold_watch_.after_step(core_->alive_mask(), core_->autopilot())) {
     spdlog::warn(
         "every live UAV has been held by the failsafe for 1 s at step {}: their commands come "
         "more than {} steps late (the agents cannot keep up with --rate {} here; a lower --rate "
@@ -469,8 +454,8 @@ void WorldApp::write_runtime_json(const MissionResult& r, double wall,
   j["wall_per_simulated_second"] = r.end_time > 0 ? wall / r.end_time : 0.0;
   j["realtime_overruns"] = overruns;
   // Real time: steps with every live UAV in the failsafe hold, and such streaks of 1 s or more.
-  j["all_held_steps"] = all_held_steps_;
-  j["all_held_streaks"] = all_held_long_;
+  j["all_held_steps"] = hold_watch_.held_steps();
+  j["all_held_streaks"] = hold_watch_.long_streaks();
   j["peak_tilt_rad"] = core_->peak_tilt();
   nlohmann::json deaths = nlohmann::json::array();
   std::map<int, std::size_t> nth;  // the how-many-th death of each UAV

@@ -14,6 +14,7 @@
 #include "uavinspect/dds/process.hpp"
 #include "uavinspect/dds/world_link.hpp"
 #include "uavinspect/recorder/partial_results.hpp"
+#include "uavinspect/world_core/hold_watch.hpp"
 #include "uavinspect/world_core/world_core.hpp"
 
 namespace uavinspect::worldsim {
@@ -126,11 +127,8 @@ class WorldApp {
   /// dead_agents[].wall_ns, so a test that killed an agent can measure how long the world took to
   /// see it.
   std::map<int, std::vector<std::int64_t>> death_wall_ns_;
-  /// Real time: steps in which every live UAV was in the failsafe hold, the current such streak,
-  /// the streaks that lasted 1 s, and each UAV's failsafe_steps before the step
-  /// (watch_failsafe()).
-  std::int64_t all_held_steps_ = 0, all_held_streak_ = 0, all_held_long_ = 0;
-  std::vector<std::int64_t> failsafe_before_;
+  /// Real time: the steps in which every live UAV was in the failsafe hold (watch_failsafe()).
+  FleetHoldWatch hold_watch_{1};
   /// UAVINSPECT_TEST_MUTE=STEP:UAV (test only): UAV's states not sent from STEP on until it is
   /// declared dead; -1: none.
   int mute_uav_ = -1;
