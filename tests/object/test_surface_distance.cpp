@@ -165,10 +165,10 @@ TEST(SurfaceDistanceTest, AirborneScanUsesTheUpwardRayNotTheWindingNumber) {
   const SurfaceDistance by_ray(m, InsideRule::kUpwardParity);
   EXPECT_EQ(by_ray.rule(), InsideRule::kUpwardParity);
   EXPECT_FALSE(by_ray.inside(courtyard));
-  EXPECT_FALSE(by_ray.inside(Vec3(50, 50, 1)));   // open ground
-  EXPECT_FALSE(by_ray.inside(Vec3(0, 0, 45)));    // above the walls
-  EXPECT_TRUE(by_ray.inside(Vec3(0, 0, -1)));     // under the courtyard's floor
-  EXPECT_TRUE(by_ray.inside(Vec3(50, -30, -2)));  // under the open ground
+  EXPECT_FALSE(by_ray.inside(Vec3(50, 50, 1)));                     // open ground
+  EXPECT_FALSE(by_ray.inside(Vec3(0, 0, 45)));                      // above the walls
+  EXPECT_TRUE(by_ray.inside(Vec3(0, 0, -1)));                       // under the courtyard's floor
+  EXPECT_TRUE(by_ray.inside(Vec3(50, -30, -2)));                    // under the open ground
   const SurfaceDistance covered(m, InsideRule::kCoveredFromAbove);  // the scan's own rule agrees
   EXPECT_FALSE(covered.inside(courtyard));
   EXPECT_FALSE(covered.inside(Vec3(50, 50, 1)));
@@ -186,8 +186,8 @@ TEST(SurfaceDistanceTest, AirborneScanIsSolidUnderARoofReconstructedAsASlab) {
   SurfaceMesh m;
   const auto quad = [&m](double z, double h, double up) {
     const int k = static_cast<int>(m.vertices.size());
-    m.vertices.insert(m.vertices.end(), {Vec3(-h, -h, z), Vec3(h, -h, z), Vec3(h, h, z),
-                                         Vec3(-h, h, z)});
+    m.vertices.insert(m.vertices.end(),
+                      {Vec3(-h, -h, z), Vec3(h, -h, z), Vec3(h, h, z), Vec3(-h, h, z)});
     if (up > 0) {
       m.faces.push_back({k, k + 1, k + 2});
       m.faces.push_back({k, k + 2, k + 3});

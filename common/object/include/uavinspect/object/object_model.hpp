@@ -112,14 +112,14 @@ std::vector<Vec3> project_targets(const TargetSet& targets, double offset);
 
 /// How SurfaceDistance::inside() decides (docs/algorithm.md, "Inside the object").
 enum class InsideRule {
-  kRayParity,      ///< closed mesh: parity of an upward ray's crossings
-  kGroundParity,   ///< open only along the ground z = min z (the stand-in): the same parity,
-                   ///< the ground closing the volume; below it is outside
-  kWindingNumber,  ///< holes away from the ground (a scan's reconstruction): |generalised
-                   ///< winding number| >= 1/2; below the ground or outside the bounding box
-                   ///< is outside
-  kUpwardParity,   ///< a modelled open mesh an airborne scan was taken of (its reference
-                   ///< mesh): parity of an upward ray's crossings (below the ground is inside)
+  kRayParity,         ///< closed mesh: parity of an upward ray's crossings
+  kGroundParity,      ///< open only along the ground z = min z (the stand-in): the same parity,
+                      ///< the ground closing the volume; below it is outside
+  kWindingNumber,     ///< holes away from the ground (a scan's reconstruction): |generalised
+                      ///< winding number| >= 1/2; below the ground or outside the bounding box
+                      ///< is outside
+  kUpwardParity,      ///< a modelled open mesh an airborne scan was taken of (its reference
+                      ///< mesh): parity of an upward ray's crossings (below the ground is inside)
   kCoveredFromAbove,  ///< an airborne scan's reconstruction (object.sensor_side: above): inside
                       ///< when an upward ray meets the surface at all, so the solid is all the
                       ///< sensor could not see from above; a roof reconstructed as a thin slab
