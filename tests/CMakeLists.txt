@@ -6,6 +6,18 @@ include(GoogleTest)
 # library it tests, so that editing one area does not relink the others; tests/support holds the
 # helpers they share.
 
+# Per-test time limits [s]: hang guards, not timing assertions. The sanitizer builds run 3-10x
+# slower (the airborne-scan test took > 600 s under ASan+UBSan on a loaded 2-core machine), so
+# their limits are 4x.
+if(UAVINSPECT_SANITIZE OR UAVINSPECT_TSAN)
+  set(UAVINSPECT_TIMEOUT_SCALE 4)
+else()
+  set(UAVINSPECT_TIMEOUT_SCALE 1)
+endif()
+foreach(t 300 600 900)
+  math(EXPR UAVINSPECT_TIMEOUT_${t} "${t} * ${UAVINSPECT_TIMEOUT_SCALE}")
+endforeach()
+
 # uavinspect_test(FOLDER NAME LIBS ...): tests/FOLDER/NAME.cpp as the executable NAME.
 function(uavinspect_test folder name)
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
@@ -15,7 +27,7 @@ function(uavinspect_test folder name)
   target_compile_definitions(${name} PRIVATE
     UAVINSPECT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     UAVINSPECT_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${UAVINSPECT_TIMEOUT_600})
 endfunction()
 
 uavinspect_test(geometry test_polytope_voronoi LIBS uavinspect_geometry)
@@ -66,7 +78,7 @@ add_test(NAME Tools.SimFaultsLossDelayReproducibleAndPartitionHealed
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/sim_faults_reproducible.sh $<TARGET_FILE:uavinspect-sim>
           ${CMAKE_CURRENT_BINARY_DIR}/sim-faults)
 set_tests_properties(Tools.SimFaultsLossDelayReproducibleAndPartitionHealed PROPERTIES
-  TIMEOUT 300 LABELS faults)
+  TIMEOUT ${UAVINSPECT_TIMEOUT_300} LABELS faults)
 
 # uavinspect-view: the page's data and its errors (test_viewer), and the page in headless
 # chromium (test_viewer_browser, label `browser`; skips where chromium is not installed).
@@ -88,7 +100,7 @@ target_compile_definitions(test_viewer_browser PRIVATE
   UAVINSPECT_VIEW_EXE="$<TARGET_FILE:uavinspect-view>"
   UAVINSPECT_SIM_EXE="$<TARGET_FILE:uavinspect-sim>")
 gtest_discover_tests(test_viewer_browser DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT 300 LABELS browser)
+                     PROPERTIES TIMEOUT ${UAVINSPECT_TIMEOUT_300} LABELS browser)
 
 # The launcher's DDS-free pieces and its live server (cpp-httplib, also the test's client).
 uavinspect_test(launcher test_launcher_live LIBS uavinspect_launcher_core uavinspect_live_server

@@ -11,7 +11,7 @@ add_dependencies(test_runtime uavinspect uavinspect-world uavinspect-agent)
 # Each case runs the processes of a whole (short) mission; RUN_SERIAL keeps two of them from
 # sharing the 2 cores of CI at once, which would only make them slower.
 gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS integration)
+  PROPERTIES TIMEOUT ${UAVINSPECT_TIMEOUT_600} RUN_SERIAL TRUE LABELS integration)
 
 # One bounded test per fault class (crash, hang, stop/continue, restart, datagram
 # loss), each on its own domain; also label `faults`.
@@ -24,7 +24,7 @@ target_compile_definitions(test_runtime_faults PRIVATE
   UAVINSPECT_AGENT_BIN="$<TARGET_FILE:uavinspect-agent>")
 add_dependencies(test_runtime_faults uavinspect uavinspect-world uavinspect-agent)
 gtest_discover_tests(test_runtime_faults DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE LABELS "integration;faults")
+  PROPERTIES TIMEOUT ${UAVINSPECT_TIMEOUT_900} RUN_SERIAL TRUE LABELS "integration;faults")
 # `uavinspect run --view`: byte-identical lock-step results with and without watching, the server
 # on 127.0.0.1 only, the stream's content (test_live_view); the live page in headless chromium
 # against a running mission (test_live_browser, label browser, run serially like the integration tests; skips without chromium).
@@ -43,9 +43,9 @@ foreach(t test_live_view test_live_browser)
   add_dependencies(${t} uavinspect uavinspect-world uavinspect-agent)
 endforeach()
 gtest_discover_tests(test_live_view DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS integration)
+  PROPERTIES TIMEOUT ${UAVINSPECT_TIMEOUT_600} RUN_SERIAL TRUE LABELS integration)
 gtest_discover_tests(test_live_browser DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS browser)
+  PROPERTIES TIMEOUT ${UAVINSPECT_TIMEOUT_600} RUN_SERIAL TRUE LABELS browser)
 # The attacker of the security tests: forges and eavesdrops on a mission's domain.
 add_executable(uavinspect-rogue rogue.cpp)
 target_link_libraries(uavinspect-rogue PRIVATE uavinspect_dds CLI11::CLI11
@@ -61,7 +61,7 @@ target_compile_definitions(test_security PRIVATE
   UAVINSPECT_ROGUE_BIN="$<TARGET_FILE:uavinspect-rogue>")
 add_dependencies(test_security uavinspect uavinspect-world uavinspect-agent uavinspect-rogue)
 gtest_discover_tests(test_security DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE LABELS integration)
+  PROPERTIES TIMEOUT ${UAVINSPECT_TIMEOUT_900} RUN_SERIAL TRUE LABELS integration)
 # A run signalled half way (the launcher, the world, uavinspect-sim) leaves a complete results
 # directory.
 add_executable(test_signalled_runs test_signalled_runs.cpp)
@@ -75,4 +75,4 @@ target_compile_definitions(test_signalled_runs PRIVATE
   UAVINSPECT_SIM_BIN="$<TARGET_FILE:uavinspect-sim>")
 add_dependencies(test_signalled_runs uavinspect uavinspect-world uavinspect-agent uavinspect-sim)
 gtest_discover_tests(test_signalled_runs DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS integration)
+  PROPERTIES TIMEOUT ${UAVINSPECT_TIMEOUT_600} RUN_SERIAL TRUE LABELS integration)
