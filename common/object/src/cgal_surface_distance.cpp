@@ -136,8 +136,9 @@ bool SurfaceDistance::inside(const Vec3& x) const {
   }
   // An open mesh standing on the ground bounds a volume together with the plane z = zmin;
   // below that plane is outside. For either kind, a ray going up from x crosses the boundary an
-  // odd number of times iff x is inside (the ground plane is never crossed going up). An
-  // airborne scan's solid is by definition what the upward ray finds covered (kUpwardParity).
+  // odd number of times iff x is inside (the ground plane is never crossed going up). The
+  // reference mesh of an airborne scan uses the same parity (kUpwardParity); the scan itself
+  // calls inside whatever the upward ray finds covered at all (kCoveredFromAbove).
   if (impl_->rule == InsideRule::kGroundParity && x.z() < impl_->zmin) return false;
   const Point o(x.x(), x.y(), x.z());
   if (impl_->rule == InsideRule::kCoveredFromAbove) {

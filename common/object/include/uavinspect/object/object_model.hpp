@@ -147,7 +147,8 @@ class SurfaceDistance {
   /// For a closed mesh: inside the solid. For an open mesh standing on the ground (the stand-in):
   /// inside the volume bounded by the mesh and the plane z = min z (ray cast upward, odd count).
   /// For a mesh with holes elsewhere: |winding(x)| >= 1/2 (see InsideRule), decided in about
-  /// O(log faces) by WindingTree::at_least_half with the brute force's answer.
+  /// O(log faces) by WindingTree::at_least_half with the brute force's answer. For an airborne
+  /// scan (kCoveredFromAbove): an upward ray meets the surface.
   [[nodiscard]] bool inside(const Vec3& x) const;
   /// The rule inside() uses for this mesh.
   [[nodiscard]] InsideRule rule() const;
