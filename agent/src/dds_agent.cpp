@@ -449,12 +449,14 @@ void AgentApp::print_figures(double stepping_s) const {
       stepping_s, 1e3 * stepping_s / steps, 1e3 * dc.compute_s / steps, 1e3 * lc.ack_s / steps,
       1e3 * dc.query_s / steps, lc.sent_samples, lc.sent_bytes);
   spdlog::info(
-      "{} steps; positions received {}, used {}; bitsets received {}, used {}; box changes {}, box "
-      "uncovered {}, radius misses {}, ack timeouts {}, write refusals {}, lost writes {}, dropped "
-      "peers {}",
-      c.steps, c.positions_received, c.positions_used, c.bitsets_received, c.bitsets_used,
-      c.box_changes, c.box_uncovered, c.radius_misses, lc.ack_timeouts,
-      lc.write_refusals + hello_refusals_, lc.lost_writes + hello_lost_,
+      "{} steps; positions received {}, used {} (per step {:.2f} and {:.2f}, mean Voronoi degree "
+      "{:.2f}); bitsets received {}, used {}; box changes {}, box uncovered {}, radius misses {}, "
+      "ack timeouts {}, write refusals {}, lost writes {}, dropped peers {}",
+      c.steps, c.positions_received, c.positions_used,
+      static_cast<double>(c.positions_received) / steps,
+      static_cast<double>(c.positions_used) / steps, static_cast<double>(c.voronoi_degree) / steps,
+      c.bitsets_received, c.bitsets_used, c.box_changes, c.box_uncovered, c.radius_misses,
+      lc.ack_timeouts, lc.write_refusals + hello_refusals_, lc.lost_writes + hello_lost_,
       driver_->node().dropped().size());
   spdlog::info(
       "position queries {}, replies received {} (with a position {}), replies sent {}, query "
@@ -491,12 +493,19 @@ void AgentApp::write_stats(const char* outcome) const {
   if (opt_.stats_file.empty() || !driver_) return;
   const NodeCounters& c = driver_->node().counters();
   const runtime::DdsLinkCounters& lc = link_->counters();
+  const auto per_step = [&c](std::int64_t n) {
+    return c.steps > 0 ? static_cast<double>(n) / static_cast<double>(c.steps) : 0.0;
+  };
   nlohmann::json j = {
       {"id", opt_.id},
       {"outcome", outcome},
       {"steps", c.steps},
       {"positions_received", c.positions_received},
       {"positions_used", c.positions_used},
+      {"voronoi_degree", c.voronoi_degree},
+      {"positions_received_per_step", per_step(c.positions_received)},
+      {"positions_used_per_step", per_step(c.positions_used)},
+      {"voronoi_degree_mean", per_step(c.voronoi_degree)},
       {"bitsets_received", c.bitsets_received},
       {"bitsets_used", c.bitsets_used},
       {"box_changes", c.box_changes},

@@ -171,6 +171,7 @@ msgs::Command to_wire(const CommandMsg& m) {
   s.positions_used(m.positions_used);
   s.bitsets_used(m.bitsets_used);
   s.bitset_words_used(m.bitset_words_used);
+  s.voronoi_degree(m.voronoi_degree);
   s.seq(m.seq);
   s.problems(m.problems);
   s.stamp_ns(m.stamp_ns);
@@ -189,6 +190,7 @@ CommandMsg from_wire(const msgs::Command& s) {
   m.positions_used = s.positions_used();
   m.bitsets_used = s.bitsets_used();
   m.bitset_words_used = s.bitset_words_used();
+  m.voronoi_degree = s.voronoi_degree();
   m.seq = s.seq();
   m.problems = s.problems();
   m.stamp_ns = s.stamp_ns();

@@ -94,6 +94,10 @@ TEST(Mission, EveryCellEqualsTheCellFromAllPositionsAndBitsetsComeOnlyFromNeighb
   std::vector<Vec3> prev_positions = world->starts;  // what was published before this step
   std::vector<std::vector<int>> prev_neighbours(static_cast<std::size_t>(c.uav_count));
   std::int64_t checked = 0, bitsets = 0;
+  // summary.json's locality figures, counted here from the all-positions cells (independent of
+  // the world's count from the agents' commands).
+  const auto n = static_cast<std::size_t>(c.uav_count);
+  std::vector<std::int64_t> degree(n, 0), positions(n, 0);
   const auto observer = [&](std::int64_t, const std::vector<AgentInput>& ins,
                             const std::vector<AgentOutput>& outs) {
     for (std::size_t i = 0; i < outs.size(); ++i) {
@@ -105,6 +109,8 @@ TEST(Mission, EveryCellEqualsTheCellFromAllPositionsAndBitsetsComeOnlyFromNeighb
       EXPECT_EQ(outs[i].diag.cell.neighbours, full.neighbours);
       EXPECT_NEAR(outs[i].diag.cell.polytope.volume(), full.polytope.volume(), 1e-6);
       EXPECT_TRUE(outs[i].diag.radius_sufficient);
+      degree[i] += static_cast<std::int64_t>(full.neighbours.size());
+      positions[i] += static_cast<std::int64_t>(ins[i].positions.size());
       for (const BitsetMsg& b : ins[i].bitsets) {
         // Sent at the previous step to that step's Voronoi neighbours.
         EXPECT_TRUE(
@@ -122,6 +128,15 @@ TEST(Mission, EveryCellEqualsTheCellFromAllPositionsAndBitsetsComeOnlyFromNeighb
   EXPECT_EQ(r.radius_misses, 0);
   EXPECT_GT(checked, 5 * 500);
   EXPECT_GT(bitsets, 0);
+  EXPECT_EQ(r.locality.voronoi_degree, degree);
+  EXPECT_EQ(r.locality.positions_used, positions);
+  ASSERT_EQ(r.locality.answered_steps.size(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(r.locality.answered_steps[i], r.steps) << "UAV " << i;
+    // Five UAVs in the paper's region: each cell touches at most the four others.
+    EXPECT_LE(degree[i], 4 * r.steps);
+    EXPECT_GT(degree[i], 0);
+  }
 }
 
 TEST(Mission, VoronoiNeighbourhoodIsSymmetric) {
@@ -155,6 +170,21 @@ TEST(Mission, ResultsDirectoryHasEveryFileAndTheSummaryFields) {
   }
   EXPECT_EQ(j["path_length_m"].size(), 5U);
   EXPECT_DOUBLE_EQ(j["wall_time_s"].get<double>(), 1.5);
+  // The locality of the position exchange: means over the answered steps.
+  const auto& m = j["messages"];
+  ASSERT_EQ(m["per_uav"].size(), 5U);
+  std::int64_t degree = 0, steps = 0;
+  for (std::size_t i = 0; i < 5; ++i) {
+    degree += r.locality.voronoi_degree[i];
+    steps += r.locality.answered_steps[i];
+    EXPECT_DOUBLE_EQ(m["per_uav"][i]["voronoi_degree_mean"].get<double>(),
+                     static_cast<double>(r.locality.voronoi_degree[i]) /
+                         static_cast<double>(r.locality.answered_steps[i]));
+  }
+  EXPECT_DOUBLE_EQ(m["voronoi_degree_mean"].get<double>(),
+                   static_cast<double>(degree) / static_cast<double>(steps));
+  EXPECT_DOUBLE_EQ(m["positions_per_step"].get<double>(),
+                   static_cast<double>(r.positions_delivered) / static_cast<double>(steps));
   const std::string ts = slurp(dir / "timeseries.csv");
   EXPECT_EQ(ts.substr(0, 18), "t,completeness,H,p");
   const auto rows = std::count(ts.begin(), ts.end(), '\n');

@@ -403,6 +403,7 @@ std::optional<StepResult> AgentNode::finish(const runtime::StateMsg& state, Agen
   counters_.positions_used += static_cast<std::int64_t>(in.positions.size());
   counters_.bitsets_used += static_cast<std::int64_t>(in.bitsets.size());
   counters_.bitset_words_used += words;
+  counters_.voronoi_degree += static_cast<std::int64_t>(r.out.diag.cell.neighbours.size());
   counters_.sensed_used += static_cast<std::int64_t>(in.sensed.size());
   counters_.lost_used += static_cast<std::int64_t>(in.lost.size());
 
@@ -417,6 +418,7 @@ std::optional<StepResult> AgentNode::finish(const runtime::StateMsg& state, Agen
   c.positions_used = static_cast<std::uint32_t>(in.positions.size());
   c.bitsets_used = static_cast<std::uint32_t>(in.bitsets.size());
   c.bitset_words_used = words;
+  c.voronoi_degree = static_cast<std::uint32_t>(r.out.diag.cell.neighbours.size());
 
   if (debug_) {
     *debug_ << "cell," << k << ',' << fmt17(c.cell_volume) << ',';

@@ -181,6 +181,35 @@ json reference_json(const Scenario& world, const SafetyReport& s) {
   return j;
 }
 
+/// The messages delivered, and the locality of the position exchange (MessageLocality): per UAV
+/// and over the fleet, the mean positions given to a core per answered step against the mean
+/// Voronoi degree of its cells.
+json messages_json(const MissionResult& r) {
+  json messages = {{"positions_delivered", r.positions_delivered},
+                   {"bitsets_delivered", r.bitsets_delivered},
+                   {"bitset_words_delivered", r.bitset_words_delivered}};
+  const MessageLocality& m = r.locality;
+  const auto ratio = [](std::int64_t a, std::int64_t b) {
+    return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
+  };
+  json per = json::array();
+  std::int64_t steps = 0, positions = 0, degree = 0;
+  for (std::size_t i = 0; i < m.answered_steps.size(); ++i) {
+    per.push_back({{"uav", i},
+                   {"answered_steps", m.answered_steps[i]},
+                   {"positions_per_step", ratio(m.positions_used[i], m.answered_steps[i])},
+                   {"voronoi_degree_mean", ratio(m.voronoi_degree[i], m.answered_steps[i])}});
+    steps += m.answered_steps[i];
+    positions += m.positions_used[i];
+    degree += m.voronoi_degree[i];
+  }
+  messages["positions_per_step"] = ratio(positions, steps);
+  messages["voronoi_degree_mean"] = ratio(degree, steps);
+  messages["positions_per_neighbour"] = ratio(positions, degree);
+  messages["per_uav"] = std::move(per);
+  return messages;
+}
+
 }  // namespace
 
 std::string cells_series_json(const Scenario& world, const MissionResult& r) {
@@ -279,9 +308,7 @@ std::string summary_json(const Scenario& world, const MissionResult& r, const Ru
                  {"a_max_mps2", c.a_max}};
   j["path_length_m"] = r.path_length;
   j["radius_misses"] = r.radius_misses;
-  j["messages"] = {{"positions_delivered", r.positions_delivered},
-                   {"bitsets_delivered", r.bitsets_delivered},
-                   {"bitset_words_delivered", r.bitset_words_delivered}};
+  j["messages"] = messages_json(r);
   if (!info.network.empty()) {
     j["network"] = {{"model", info.network}};
     for (const auto& [k, v] : info.network_counters) j["network"][k] = v;

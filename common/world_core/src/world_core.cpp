@@ -24,6 +24,9 @@ WorldCore::WorldCore(std::shared_ptr<const Scenario> world, WorldOptions options
   autopilot_.resize(n);
   state_seq_.assign(n, 0);
   last_command_.assign(n, -1);
+  locality_.answered_steps.assign(n, 0);
+  locality_.positions_used.assign(n, 0);
+  locality_.voronoi_degree.assign(n, 0);
   using Clamp = AutopilotOptions::Clamp;
   clamp_ = opt_.autopilot.clamp == Clamp::kOn ||
            (opt_.autopilot.clamp == Clamp::kAuto && uses_goal_layer(world_->config.law));
@@ -197,6 +200,9 @@ Vec3 WorldCore::applied(std::size_t i, double& cost) {
     positions_ += m.positions_used;
     bitsets_ += m.bitsets_used;
     words_ += m.bitset_words_used;
+    ++locality_.answered_steps[i];
+    locality_.positions_used[i] += m.positions_used;
+    locality_.voronoi_degree[i] += m.voronoi_degree;
   }
   if (hold_[i]) {
     ++ap.failsafe_steps;
@@ -262,6 +268,7 @@ MissionResult WorldCore::with_counters(MissionResult r) const {
   r.positions_delivered = positions_;
   r.bitsets_delivered = bitsets_;
   r.bitset_words_delivered = words_;
+  r.locality = locality_;
   return r;
 }
 

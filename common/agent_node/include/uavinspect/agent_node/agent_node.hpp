@@ -74,6 +74,7 @@ struct NodeCounters {
   std::int64_t radius_misses = 0;       ///< steps whose filter did not cover the adaptive radius
   std::int64_t positions_received = 0, bitsets_received = 0;
   std::int64_t positions_used = 0, bitsets_used = 0, bitset_words_used = 0;
+  std::int64_t voronoi_degree = 0;    ///< sum over steps of |N_i| (mean: / steps)
   std::int64_t stale_states = 0;      ///< states older than the last one stepped (ignored)
   std::int64_t stale_positions = 0;   ///< real time: peer-steps whose newest position was too
                                       ///< old to be a generator (LossPolicy::silent_steps)

@@ -61,6 +61,15 @@ struct SafetyReport {
   }
 };
 
+/// How local the position exchange was, per UAV, summed over the steps it answered: the positions
+/// its core was given against the Voronoi degree |N_i| of the cell it built (issue 14: "only with
+/// Voronoi neighbours"). summary.json "messages" gives the means per step.
+struct MessageLocality {
+  std::vector<std::int64_t> answered_steps;
+  std::vector<std::int64_t> positions_used;
+  std::vector<std::int64_t> voronoi_degree;
+};
+
 struct MissionResult {
   std::int64_t steps = 0;
   double end_time = 0.0;       ///< [s] simulated time when the run stopped
@@ -86,6 +95,7 @@ struct MissionResult {
   SafetyReport safety;
   std::int64_t radius_misses = 0;  ///< agent steps whose filter did not cover the needed radius
   std::int64_t positions_delivered = 0, bitsets_delivered = 0, bitset_words_delivered = 0;
+  MessageLocality locality;
 };
 
 /// The world side of a mission, shared by every runner (the in-process one and the world

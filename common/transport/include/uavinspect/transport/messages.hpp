@@ -62,7 +62,8 @@ struct CommandMsg {
   double cell_volume = 0.0;  ///< [m^3]
   bool radius_sufficient = true;
   std::uint32_t positions_used = 0, bitsets_used = 0, bitset_words_used = 0;
-  std::uint32_t seq = 0;  ///< the agent's command number
+  std::uint32_t voronoi_degree = 0;  ///< |N_i|: the cell's neighbours this step
+  std::uint32_t seq = 0;             ///< the agent's command number
   /// Message problems of the agent so far (lost writes, acknowledgement and query timeouts,
   /// unverified steps, certain-box misses), for observers; the mission does not read it.
   std::uint32_t problems = 0;

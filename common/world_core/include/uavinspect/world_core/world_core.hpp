@@ -206,6 +206,7 @@ class WorldCore {
   std::int64_t k_ = 0;
   bool begun_ = false;
   std::int64_t radius_misses_ = 0, positions_ = 0, bitsets_ = 0, words_ = 0;
+  MessageLocality locality_;  ///< per UAV: answered steps, positions used, Voronoi degree
   std::vector<std::uint32_t> problems_;  ///< per UAV, from its newest command
   // take_truth(): its sample count, the targets already queued, the queue, the events taken.
   std::uint64_t truth_seq_ = 0;
