@@ -126,6 +126,10 @@ if(UAVINSPECT_CLANG_FORMAT)
 endif()
 add_test(NAME Style.NoFunctionOver80Lines COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/long-functions)
 
+# scripts/experiments' tables (docs/results.md): ratios and shares from made-up runs, by hand.
+add_test(NAME Scripts.ExperimentsTablesGiveTheTourRatioPerPlacementAndItsMean
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_experiments_tables.py)
+
 # The dependency order of docs/architecture.md, checked by text on the source tree, and the check
 # itself on a tree with deliberately wrong includes (it must fail there).
 add_test(NAME Architecture.LayerOrder
