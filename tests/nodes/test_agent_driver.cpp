@@ -94,5 +94,39 @@ TEST(AgentDriver, StatesFromBeforeTheDeathAreSkippedAfterTheRejoinRequest) {
   EXPECT_EQ(link.commands.back().step, 43);
 }
 
+TEST(AgentDriver, TheWorldsRejoinStatusArrivingWithTheFirstNewStateDoesNotDropIt) {
+  const auto world = Scenario::build(test::paper_scenario(5.0, LawVariant::kComplete));
+  ScriptedLink link;
+  agent::AgentDriver driver(world, 0, link);
+  driver.start();
+  runtime::AgentInbox first;
+  first.states.push_back(state(*world, 0));
+  link.script.push_back(std::move(first));
+  driver.pump();
+  ASSERT_EQ(link.commands.size(), 1u);
+  // Declared dead at step 10; the agent asks to rejoin.
+  runtime::AgentInbox dead;
+  dead.status.push_back(running_with_self_dead(*world, 10));
+  link.script.push_back(std::move(dead));
+  driver.pump();
+  ASSERT_EQ(link.hellos.size(), 1u);
+  // The world readmits it from step 13 and says so in a status of step 12, in which it is still
+  // dead; that status comes in one read with state 13 (states are taken first).
+  runtime::AgentInbox readmitted;
+  readmitted.states = {state(*world, 13)};
+  readmitted.status.push_back(running_with_self_dead(*world, 12));
+  link.script.push_back(std::move(readmitted));
+  EXPECT_EQ(driver.pump(), 1) << "state 13 is stepped on";
+  ASSERT_EQ(link.commands.size(), 2u);
+  EXPECT_EQ(link.commands.back().step, 13);
+  EXPECT_EQ(link.hellos.size(), 1u) << "no second rejoin request for a stale status";
+  // A real death later (a status at or after the newest state) is still acted on.
+  runtime::AgentInbox again;
+  again.status.push_back(running_with_self_dead(*world, 20));
+  link.script.push_back(std::move(again));
+  driver.pump();
+  EXPECT_EQ(link.hellos.size(), 2u);
+}
+
 }  // namespace
 }  // namespace uavinspect

@@ -69,6 +69,7 @@ void AgentDriver::take(runtime::AgentInbox& in) {
       continue;
     }
     if (s.mode == runtime::ClockMode::kRealtime) pending_.clear();  // the newest only
+    newest_state_ = std::max(newest_state_, s.step);
     pending_.push_back(std::move(s));
   }
   for (const PositionMsg& m : in.positions) {
@@ -97,8 +98,12 @@ void AgentDriver::take(runtime::AgentInbox& in) {
       }
     }
     // The world declared this agent dead (it was stopped, hung or too slow): ask to come back.
+    // Not on a status older than a state already taken: the world's "rejoins" status of step k
+    // still says dead (the readmission counts from step k + 1) and can arrive with state k + 1;
+    // asking again then would clear that state from pending_, and the lock-step world would wait
+    // for its command until its timeout (a cascade of deaths in a CI run, 2026-12-24).
     const auto self = static_cast<std::size_t>(id_);
-    if (s.phase == runtime::Phase::kRunning && self < s.alive.size()) {
+    if (s.phase == runtime::Phase::kRunning && self < s.alive.size() && s.step >= newest_state_) {
       alive_in_world_ = s.alive[self] != 0;
       if (!alive_in_world_) dead_at_ = std::max(dead_at_, s.step);
     }

@@ -101,6 +101,9 @@ class AgentDriver {
   /// Status step of the last rejoin request; states up to it are from before the death (the
   /// world sends none to a dead UAV) and are skipped (docs/runtime.md, "Rejoin").
   std::int64_t rejoin_asked_ = -1;
+  /// Step of the newest state taken (not skipped). The world writes no state to a dead UAV, so a
+  /// status calling this agent dead at an older step is stale: the readmission came after it.
+  std::int64_t newest_state_ = -1;
   DriverCounters counters_;
   // Sequence numbers: written (per link) and read.
   std::uint32_t position_seq_ = 0, command_seq_ = 0;
