@@ -20,6 +20,7 @@
 #include <stdexcept>
 
 #include "fleet_documents.hpp"
+#include "uavinspect/dds/content_filter.hpp"
 #include "uavinspect/dds/security.hpp"
 #include "uavinspect/transport/messages.hpp"
 #include "uavinspect_msgsPubSubTypes.h"
@@ -186,6 +187,7 @@ Participant::Participant(const TransportOptions& o, const std::string& name) {
   }
   senders_ = std::make_unique<SenderCheck>(registry_, participant_->guid().guidPrefix, o.identity);
   try {
+    register_content_filters(participant_);
     const std::vector<std::pair<const char*, dds::TypeSupport>> types = {
         {topic::kState, dds::TypeSupport(new msgs::MeasuredStatePubSubType())},
         {topic::kCommand, dds::TypeSupport(new msgs::CommandPubSubType())},
@@ -245,7 +247,7 @@ dds::ContentFilteredTopic* Participant::filtered(const std::string& name, dds::T
                                                  const std::string& expression,
                                                  const std::vector<std::string>& parameters) {
   dds::ContentFilteredTopic* t =
-      participant_->create_contentfilteredtopic(name, base, expression, parameters);
+      participant_->create_contentfilteredtopic(name, base, expression, parameters, kFilterClass);
   if (t == nullptr) {
     throw std::runtime_error("could not create the content-filtered topic " + name + " (" +
                              expression + ")");
