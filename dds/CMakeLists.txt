@@ -15,6 +15,7 @@ configure_file(src/embedded_qos.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_qos.
 add_library(uavinspect_dds STATIC
   src/participant.cpp
   src/content_filter.cpp
+  src/discovery_server.cpp
   src/agent_link.cpp
   src/world_link.cpp
   src/convert.cpp

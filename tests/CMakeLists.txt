@@ -110,6 +110,8 @@ uavinspect_test(launcher test_launcher_live LIBS uavinspect_launcher_core uavins
 if(UAVINSPECT_BUILD_DDS)
   # The project's content filters on serialized samples (no participant, no network).
   uavinspect_test(dds test_content_filter LIBS uavinspect_dds)
+  # The Discovery Server's address checks (the server itself: Runtime.TwentyAgentProcesses...).
+  uavinspect_test(dds test_discovery LIBS uavinspect_dds)
   # The `uavinspect` command line: subcommands, aliases, and the table of bad invocations.
   uavinspect_test(launcher test_launcher_cli)
   add_dependencies(test_launcher_cli uavinspect uavinspect-sim uavinspect-view)

@@ -1,6 +1,7 @@
 #include "dds_agent.hpp"
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -21,6 +22,11 @@ using eprosima::fastrtps::types::ReturnCode_t;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+long peak_rss_kib() {
+  rusage u{};
+  return getrusage(RUSAGE_SELF, &u) == 0 ? u.ru_maxrss : 0;  // KiB on Linux
+}
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -298,6 +304,7 @@ bool AgentApp::wait_ready() {
       }
       publish_hello(runtime::AgentPhase::kReady, static_cast<std::uint32_t>(matched));
       ready_sent = true;
+      ready_s_ = seconds_since(created_);
     }
     if (seconds_since(t0) > opt_.startup_timeout) {
       if (!world) return false;
@@ -308,6 +315,7 @@ bool AgentApp::wait_ready() {
             opt_.startup_timeout, matched, peers, link_->matched_summary(), announced);
         publish_hello(runtime::AgentPhase::kReady, static_cast<std::uint32_t>(matched));
         ready_sent = true;
+        ready_s_ = seconds_since(created_);
       }
     }
     wake_.wait(seen, std::chrono::milliseconds(20));
@@ -536,6 +544,9 @@ void AgentApp::write_stats(const char* outcome) const {
       {"sender_mismatch_detail", dds_->p->senders().to_json()},
       {"plausibility_rejections", driver_->node().plausibility().total()},
       {"plausibility_detail", plausibility_json(driver_->node().plausibility())},
+      {"ready_s", ready_s_},
+      {"peak_rss_kib", peak_rss_kib()},
+      {"discovery", opt_.transport.discovery_server.empty() ? "simple" : "server"},
   };
   if (hang_wall_ns_ > 0) j["test_hang_wall_ns"] = hang_wall_ns_;  // when the hook's hang began
   std::ofstream f(opt_.stats_file);

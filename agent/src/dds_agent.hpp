@@ -117,6 +117,9 @@ class AgentApp {
   std::int64_t states_seen_ = -1;                      ///< states received at states_at_
   std::chrono::steady_clock::time_point states_at_{};  ///< when they were last seen to grow
   bool reconnect_due_ = false;
+  /// When this process's AgentApp was made, and how long after that it said ready [s] (-1: not).
+  std::chrono::steady_clock::time_point created_ = std::chrono::steady_clock::now();
+  double ready_s_ = -1.0;
   long long forge_at_ = -1;   ///< UAVINSPECT_TEST_FORGE: the step whose command is forged
   double forge_accel_ = 0.0;  ///< ... to u = (this, 0, 0) [m/s^2]
 };

@@ -21,6 +21,7 @@
 
 #include "fleet_documents.hpp"
 #include "uavinspect/dds/content_filter.hpp"
+#include "uavinspect/dds/discovery_server.hpp"
 #include "uavinspect/dds/security.hpp"
 #include "uavinspect/transport/messages.hpp"
 #include "uavinspect_msgsPubSubTypes.h"
@@ -174,6 +175,7 @@ Participant::Participant(const TransportOptions& o, const std::string& name) {
     }
   }
   if (o.inject_loss > 0.0) inject_loss(q, o, wanted);
+  if (!o.discovery_server.empty()) make_discovery_client(q, o.discovery_server);
   if (!o.secure_dir.empty()) add_security(q, o);  // checks the identity first (InputError)
   if (q.wire_protocol().participant_id < 0) {
     q.wire_protocol().participant_id = participant_id_clear_of_stale_ports(o.domain);

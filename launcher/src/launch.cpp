@@ -9,6 +9,7 @@
 
 #include "live_view.hpp"
 #include "observer.hpp"
+#include "uavinspect/dds/discovery_server.hpp"
 #include "uavinspect/dds/participant.hpp"
 #include "uavinspect/dds/security.hpp"
 #include "uavinspect/launcher/report.hpp"
@@ -73,6 +74,7 @@ int Launch::run() {
   out_.info(world_->config.source + ": " + std::to_string(n_) + " agents, " + o_.mode +
             ", DDS domain " + std::to_string(domain_) + ", results in " + o_.out);
   if (live_) out_.info("live view: " + live_->url());
+  start_discovery();
   observer_ = std::make_unique<Observer>(o_, domain_, n_);
   start_children();
   const auto t0 = Clock::now();
@@ -80,11 +82,23 @@ int Launch::run() {
   out_.clear();
   const double wall = seconds(Clock::now() - t0);
   observer_.reset();  // the launcher's own participant: its files are this domain's too
+  discovery_.reset();
   clean_shared_memory();
   const bool complete = report_summary(wall);
   report_runtime();
   if (live_) live_->finish(fs::path(o_.out) / "summary.json");
   return exit_code(complete);
+}
+
+void Launch::start_discovery() {
+  if (resolve_discovery(o_, n_) != "server") return;
+  runtime::TransportOptions t;
+  t.domain = domain_;
+  t.qos_file = o_.qos;
+  t.profile = o_.profile;
+  discovery_ = std::make_unique<runtime::DiscoveryServer>(t, runtime::free_loopback_port());
+  o_.discovery_server = discovery_->address();
+  out_.info("discovery: the launcher's Discovery Server on " + o_.discovery_server);
 }
 
 void Launch::start_children() {
@@ -260,6 +274,9 @@ void Launch::report_runtime() {
     }
     j = merge_agent_stats(std::move(j), agents);
     j["launcher_restarts"] = restarts_->total();
+    j["discovery"] = {{"mode", o_.discovery_server.empty() ? "simple" : "server"},
+                      {"server", o_.discovery_server}};
+    j["agent_processes"] = agent_process_summary(agents);
     if (!j["messages_complete"].get<bool>()) {
       out_.warn(
           std::string("warning: messages were lost") +

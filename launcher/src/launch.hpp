@@ -23,6 +23,11 @@ namespace uavinspect::launcher {
 
 class Observer;
 class LiveView;
+}  // namespace uavinspect::launcher
+namespace uavinspect::runtime {
+class DiscoveryServer;
+}
+namespace uavinspect::launcher {
 
 class Launch {
  public:
@@ -36,6 +41,8 @@ class Launch {
 
  private:
   using Clock = std::chrono::steady_clock;
+  /// --discovery server (or auto with many agents): starts the server, tells the children.
+  void start_discovery();
   void start_children();
   void supervise();
   void on_signal(int sig);
@@ -61,6 +68,7 @@ class Launch {
   Console out_;
   MissionWatch watch_;
   std::unique_ptr<Supervisor> sup_;
+  std::unique_ptr<runtime::DiscoveryServer> discovery_;  ///< --discovery server: its participant
   std::unique_ptr<Observer> observer_;
   std::unique_ptr<LiveView> live_;
   std::unique_ptr<Restarts> restarts_;

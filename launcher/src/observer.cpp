@@ -23,6 +23,7 @@ Observer::Observer(const RunOptions& o, int domain, int agents) : e_(std::make_u
   t.expected_participants = agents + 2;
   t.identity = runtime::kLauncherIdentity;
   t.secure_dir = o.secure;
+  t.discovery_server = o.discovery_server;
   e_->p = std::make_unique<runtime::Participant>(t, "uavinspect-launcher");
   runtime::Participant& p = *e_->p;
   e_->status_r = p.reader(p.topic(runtime::topic::kStatus), "uavinspect_mission_status_reader");

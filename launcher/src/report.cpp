@@ -1,5 +1,6 @@
 #include "uavinspect/launcher/report.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 
@@ -69,6 +70,31 @@ std::int64_t link_gaps(const nlohmann::json& agent) {
     if (l.contains(key)) gaps += l[key].value("gaps", std::int64_t{0});
   }
   return gaps;
+}
+
+nlohmann::json agent_process_summary(const std::vector<nlohmann::json>& agents) {
+  int reporting = 0, rss_count = 0;
+  double ready_max = -1.0, rss_sum = 0.0, rss_max = 0.0;
+  for (const nlohmann::json& a : agents) {
+    if (!a.is_object()) continue;
+    ++reporting;
+    const auto ready = a.find("ready_s");
+    if (ready != a.end() && ready->is_number() && ready->get<double>() >= 0.0) {
+      ready_max = std::max(ready_max, ready->get<double>());
+    }
+    const auto rss = a.find("peak_rss_kib");
+    if (rss != a.end() && rss->is_number() && rss->get<double>() > 0.0) {
+      const double mib = rss->get<double>() / 1024.0;
+      rss_sum += mib;
+      rss_max = std::max(rss_max, mib);
+      ++rss_count;
+    }
+  }
+  nlohmann::json j = {{"reporting", reporting}};
+  j["ready_s_max"] = ready_max >= 0.0 ? nlohmann::json(ready_max) : nlohmann::json();
+  j["peak_rss_mib_mean"] = rss_count > 0 ? nlohmann::json(rss_sum / rss_count) : nlohmann::json();
+  j["peak_rss_mib_max"] = rss_count > 0 ? nlohmann::json(rss_max) : nlohmann::json();
+  return j;
 }
 
 nlohmann::json merge_agent_stats(nlohmann::json runtime,

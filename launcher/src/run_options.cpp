@@ -96,6 +96,12 @@ void add_run_options(CLI::App& r, RunOptions& o, CLI::Option*& view_option) {
   r.add_option("--secure", o.secure,
                "run every process with DDS Security from this fleet directory (uavinspect keys "
                "init; docs/security.md)");
+  r.add_option("--discovery", o.discovery,
+               "simple, server (a Discovery Server on 127.0.0.1, run by the launcher) or auto "
+               "(server from " +
+                   std::to_string(kDiscoveryServerFrom) + " agents on)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"simple", "server", "auto"}));
   r.add_option("--world-bin", o.world_bin, "uavinspect-world executable")->capture_default_str();
   r.add_option("--agent-bin", o.agent_bin, "uavinspect-agent executable")->capture_default_str();
   r.add_option(
@@ -118,8 +124,30 @@ RestartPolicy restart_policy(const RunOptions& o) {
   return p;
 }
 
+std::string resolve_discovery(const RunOptions& o, int agents) {
+  const bool loopback =
+      o.profile == "uavinspect_loopback" || o.profile == "uavinspect_loopback_udp";
+  if (o.discovery == "server") {
+    if (!o.secure.empty()) {
+      throw InputError(
+          "--discovery: value 'server': expected simple or auto with --secure (the Discovery "
+          "Server is not set up for DDS Security here)");
+    }
+    if (!loopback) {
+      throw InputError("--discovery: value 'server': expected simple or auto with --profile " +
+                       o.profile + " (the Discovery Server listens on 127.0.0.1 only)");
+    }
+    return "server";
+  }
+  if (o.discovery == "auto" && agents >= kDiscoveryServerFrom && o.secure.empty() && loopback) {
+    return "server";
+  }
+  return "simple";
+}
+
 void check_run_options(const RunOptions& o) {
   (void)restart_policy(o);
+  (void)resolve_discovery(o, 1);
   check_executable("--world-bin", o.world_bin);
   check_executable("--agent-bin", o.agent_bin);
   // A missing file here, before Fast DDS would print its own three lines about it.
@@ -157,6 +185,7 @@ std::vector<std::string> shared_arguments(const RunOptions& o, int domain) {
   if (!o.qos.empty()) a.insert(a.end(), {"--qos", o.qos});
   a.insert(a.end(), {"--profile", o.profile, "--log-level", o.log_level});
   if (!o.secure.empty()) a.insert(a.end(), {"--secure", o.secure});
+  if (!o.discovery_server.empty()) a.insert(a.end(), {"--discovery-server", o.discovery_server});
   return a;
 }
 }  // namespace

@@ -41,6 +41,8 @@ struct LockstepRun {
   std::vector<AgentFigures> agents;
   double wall_s = 0.0;
   int n = 0;
+  fs::path dist;           // the distributed run's results (removed with the test's directory)
+  nlohmann::json runtime;  // its runtime.json
   // Positions received per agent per step (the announcements included).
   [[nodiscard]] double received_per_step() const {
     std::int64_t sum = 0;
@@ -63,6 +65,7 @@ void check_lockstep_run(const std::string& tag, const std::string& yaml, int dom
       {kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "lockstep", "--out",
        dist.string(), "--domain", std::to_string(domain), "--agent-debug", "--stall-window", "30"},
       tmp.path() / "launcher.log");
+  run.dist = dist;
   const int st = procs.wait(l, 400);
   ASSERT_NE(st, -1) << "launcher timed out\n" << slurp(tmp.path() / "launcher.log");
   // 5 s do not complete the inspection: exit code 3 (incomplete).
@@ -166,6 +169,7 @@ void check_lockstep_run(const std::string& tag, const std::string& yaml, int dom
   // every query answered by every live peer.
   run.n = n;
   const nlohmann::json rt = nlohmann::json::parse(slurp(dist / "runtime.json"));
+  run.runtime = rt;
   run.wall_s = rt["wall_seconds"].get<double>();
   // The launcher's verdict (launcher/report.hpp) agrees with the counters checked below.
   EXPECT_TRUE(rt["messages_complete"].get<bool>()) << rt["message_problems"].dump();
@@ -232,6 +236,32 @@ TEST(Runtime, LockstepCorridorRunNarrowsPositionsAndEqualsInProcessRun) {
   if (HasFatalFailure()) return;
   EXPECT_GT(total_box_changes(run), 0);
   EXPECT_LT(run.received_per_step(), 0.7 * (run.n - 1));
+}
+
+// Twenty agent processes: the launcher chooses its Discovery Server (--discovery auto from 12
+// agents on), and the run is still byte-identical to the in-process one with every cell exact;
+// the start-up and the agents' memory are reported (runtime.json "agent_processes").
+TEST(Runtime, TwentyAgentProcessesThroughTheDiscoveryServerEqualTheInProcessRun) {
+  LockstepRun run;
+  check_lockstep_run("twenty",
+                     "uavs:\n  count: 20\n  random:\n    seed: 1\n    box: {min: [0, 0, 0], "
+                     "max: [90, 90, 30]}\n    min_separation: 5.0\n"
+                     "simulation:\n  dt: 0.05\n  time_limit: 1.5\n",
+                     13, run);
+  if (HasFatalFailure()) return;
+  const nlohmann::json& rt = run.runtime;
+  EXPECT_EQ(rt["discovery"]["mode"], "server") << rt["discovery"].dump();
+  EXPECT_EQ(rt["discovery"]["server"].get<std::string>().rfind("127.0.0.1:", 0), 0u);
+  const nlohmann::json& ap = rt["agent_processes"];
+  EXPECT_EQ(ap["reporting"], 20) << ap.dump();
+  ASSERT_TRUE(ap["ready_s_max"].is_number()) << ap.dump();
+  EXPECT_GT(ap["ready_s_max"].get<double>(), 0.0);
+  ASSERT_TRUE(ap["peak_rss_mib_max"].is_number()) << ap.dump();
+  EXPECT_GE(ap["peak_rss_mib_max"].get<double>(), ap["peak_rss_mib_mean"].get<double>());
+  EXPECT_GT(ap["peak_rss_mib_mean"].get<double>(), 1.0);
+  std::printf("twenty: ready after at most %.1f s, peak RSS per agent %.1f MiB (max %.1f)\n",
+              ap["ready_s_max"].get<double>(), ap["peak_rss_mib_mean"].get<double>(),
+              ap["peak_rss_mib_max"].get<double>());
 }
 
 TEST(Runtime, RealtimeRunCompletesTheInspection) {
@@ -471,17 +501,21 @@ TEST(Runtime, RunSendsNothingOnNonLoopbackInterfaces) {
     s >> a >> b;
     return a + b;
   };
-  const long long before = tx();
-  Processes procs;
-  const pid_t l =
-      procs.start({"/usr/bin/env", "ip", "netns", "exec", ns, kLauncher, "run",
-                   "--progress-interval", "0.2", cfg.string(), "--out", (tmp.path() / "o").string(),
-                   "--domain", std::to_string(test_domain(9))},
-                  tmp.path() / "launcher.log");
-  const int st = procs.wait(l, 300);
-  ASSERT_NE(st, -1) << slurp(tmp.path() / "launcher.log");
-  EXPECT_EQ(exit_code(st), 3) << slurp(tmp.path() / "launcher.log");  // 1 s: incomplete
-  EXPECT_EQ(tx(), before) << "packets left on a non-loopback interface";
+  // Simple discovery, and the launcher's Discovery Server (--discovery server).
+  for (const char* discovery : {"simple", "server"}) {
+    const long long before = tx();
+    Processes procs;
+    const fs::path log = tmp.path() / (std::string("launcher-") + discovery + ".log");
+    const pid_t l = procs.start(
+        {"/usr/bin/env", "ip", "netns", "exec", ns, kLauncher, "run", "--progress-interval", "0.2",
+         cfg.string(), "--out", (tmp.path() / discovery).string(), "--domain",
+         std::to_string(test_domain(9)), "--discovery", discovery},
+        log);
+    const int st = procs.wait(l, 300);
+    ASSERT_NE(st, -1) << slurp(log);
+    EXPECT_EQ(exit_code(st), 3) << slurp(log);  // 1 s: incomplete
+    EXPECT_EQ(tx(), before) << discovery << ": packets left on a non-loopback interface";
+  }
 }
 
 }  // namespace

@@ -140,6 +140,11 @@ TEST(LauncherCli, EveryBadInvocationOfRunExitsTwoWithOneLineBeforeAnythingStarts
        "--qos: value '/no/such/qos.xml': expected a readable Fast DDS XML profile file"},
       {"--profile nope", "--profile: value 'nope': expected a participant profile"},
       {"--bogus", "The following argument was not expected: --bogus"},
+      {"--discovery maybe", "--discovery: maybe not in {simple,server,auto}"},
+      {"--discovery server --profile uavinspect_multihost",
+       "--discovery: value 'server': expected simple or auto with --profile uavinspect_multihost"},
+      {"--discovery server --secure /no/such/fleet",
+       "--discovery: value 'server': expected simple or auto with --secure"},
       {"--secure /no/such/fleet", "/no/such/fleet"},
   };
   const fs::path cfg = config();

@@ -2,7 +2,13 @@
 // and the verdict on lost messages.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "uavinspect/base/types.hpp"
 #include "uavinspect/launcher/report.hpp"
+#include "uavinspect/launcher/run_options.hpp"
 
 namespace uavinspect::launcher {
 namespace {
@@ -122,6 +128,79 @@ TEST(LauncherReport, DroppedSamplesAreCountedAndWarnedAboutWithoutBreakingComple
   const nlohmann::json clean = merge_agent_stats(world(), {clean_agent(0)});
   EXPECT_EQ(clean["samples_rejected"], 0);
   EXPECT_TRUE(clean["security_warnings"].empty());
+}
+
+TEST(LauncherReport, AgentProcessesGiveTheSlowestStartUpAndTheMemoryOfThoseThatReported) {
+  nlohmann::json a = clean_agent(0), b = clean_agent(1), c = clean_agent(2);
+  a["ready_s"] = 2.5;
+  a["peak_rss_kib"] = 30 * 1024;
+  b["ready_s"] = 4.0;
+  b["peak_rss_kib"] = 40 * 1024;
+  c["ready_s"] = -1.0;  // never said ready; no memory figure (an older agent)
+  const nlohmann::json j = agent_process_summary({a, b, c, nullptr});
+  EXPECT_EQ(j["reporting"], 3);
+  EXPECT_DOUBLE_EQ(j["ready_s_max"].get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(j["peak_rss_mib_mean"].get<double>(), 35.0);
+  EXPECT_DOUBLE_EQ(j["peak_rss_mib_max"].get<double>(), 40.0);
+  const nlohmann::json none = agent_process_summary({nullptr, c});
+  EXPECT_EQ(none["reporting"], 1);
+  EXPECT_TRUE(none["ready_s_max"].is_null());
+  EXPECT_TRUE(none["peak_rss_mib_mean"].is_null());
+}
+
+TEST(LauncherReport, DiscoveryAutoChoosesTheServerFromTwelveAgentsOnLoopbackUnsecured) {
+  RunOptions o;  // --discovery auto, the loopback profile
+  EXPECT_EQ(resolve_discovery(o, 1), "simple");
+  EXPECT_EQ(resolve_discovery(o, kDiscoveryServerFrom - 1), "simple");
+  EXPECT_EQ(resolve_discovery(o, kDiscoveryServerFrom), "server");
+  EXPECT_EQ(resolve_discovery(o, 100), "server");
+  o.profile = "uavinspect_loopback_udp";
+  EXPECT_EQ(resolve_discovery(o, 100), "server");
+  o.profile = "uavinspect_multihost";
+  EXPECT_EQ(resolve_discovery(o, 100), "simple");
+  o.profile = "uavinspect_loopback";
+  o.secure = "/fleet";
+  EXPECT_EQ(resolve_discovery(o, 100), "simple");
+  o.secure.clear();
+  o.discovery = "simple";
+  EXPECT_EQ(resolve_discovery(o, 100), "simple");
+  o.discovery = "server";
+  EXPECT_EQ(resolve_discovery(o, 2), "server");
+}
+
+TEST(LauncherReport, DiscoveryServerWithSecurityOrAMultiHostProfileIsRefusedNamingTheOption) {
+  RunOptions o;
+  o.discovery = "server";
+  o.secure = "/fleet";
+  try {
+    (void)resolve_discovery(o, 5);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--discovery: value 'server'"), std::string::npos)
+        << e.what();
+  }
+  o.secure.clear();
+  o.profile = "uavinspect_multihost_udp";
+  EXPECT_THROW((void)resolve_discovery(o, 5), InputError);
+}
+
+TEST(LauncherReport, ChildrenGetTheDiscoveryServerOnlyWhenOneRuns) {
+  RunOptions o;
+  o.config = "c.yaml";
+  o.world_bin = "/bin/true";
+  o.agent_bin = "/bin/true";
+  const auto has = [](const std::vector<std::string>& a, const std::string& flag) {
+    return std::find(a.begin(), a.end(), flag) != a.end();
+  };
+  EXPECT_FALSE(has(world_command(o, 7), "--discovery-server"));
+  EXPECT_FALSE(has(agent_command(o, 7, 0), "--discovery-server"));
+  o.discovery_server = "127.0.0.1:40000";
+  for (const auto& a : {world_command(o, 7), agent_command(o, 7, 3)}) {
+    const auto it = std::find(a.begin(), a.end(), "--discovery-server");
+    ASSERT_NE(it, a.end());
+    ASSERT_NE(it + 1, a.end());
+    EXPECT_EQ(*(it + 1), "127.0.0.1:40000");
+  }
 }
 
 }  // namespace

@@ -69,6 +69,11 @@ struct TransportOptions {
   /// Empty: unsecured. Else the fleet directory (keys_init()) whose `identity` this process uses
   /// with DDS Security (authentication, encryption, access control; docs/security.md).
   std::string secure_dir;
+  /// Empty: the profile's discovery (simple discovery on the loopback profiles). Else
+  /// "127.0.0.1:PORT": discover every other participant through the Discovery Server there, as
+  /// its CLIENT (--discovery-server; the launcher's --discovery server starts one,
+  /// discovery_server.hpp).
+  std::string discovery_server;
 };
 
 /// What the test transport of --inject-loss did in this process so far (since it was armed).

@@ -1,8 +1,10 @@
 #pragma once
 /// @file transport_cli.hpp The command-line options every DDS process shares (--domain, --qos,
-/// --profile, --secure, --inject-loss, --inject-seed), written once for the agent and the world.
+/// --profile, --secure, --inject-loss, --inject-seed, --discovery-server), written once for the
+/// agent and the world.
 #include <CLI/CLI.hpp>
 
+#include "uavinspect/dds/discovery_server.hpp"
 #include "uavinspect/dds/participant.hpp"
 #include "uavinspect/process/app.hpp"
 
@@ -24,6 +26,19 @@ inline void add_transport_options(CLI::App& app, TransportOptions& t) {
       ->check(process::non_negative_number())
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--inject-seed", t.inject_seed, "test only: seed of --inject-loss");
+  app.add_option("--discovery-server", t.discovery_server,
+                 "discover the other processes through the Discovery Server at 127.0.0.1:PORT "
+                 "(uavinspect run --discovery server starts one; docs/runtime.md)")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            try {
+              (void)discovery_server_port(v);
+              return std::string();
+            } catch (const InputError& e) {
+              return std::string(e.what());
+            }
+          },
+          "127.0.0.1:PORT"));
 }
 
 }  // namespace uavinspect::runtime

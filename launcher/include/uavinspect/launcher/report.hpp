@@ -30,6 +30,12 @@ namespace uavinspect::launcher {
 ///    break it too.
 nlohmann::json merge_agent_stats(nlohmann::json runtime, const std::vector<nlohmann::json>& agents);
 
+/// runtime.json's "agent_processes": how many agents wrote their counters ("reporting"), the
+/// slowest start-up to ready ("ready_s_max", from each process's own start; null when none said
+/// ready) and the agents' peak resident memory ("peak_rss_mib_mean", "peak_rss_mib_max"; null
+/// when none reported it). Objects without the keys (older agents, crashes) are left out.
+nlohmann::json agent_process_summary(const std::vector<nlohmann::json>& agents);
+
 /// The samples an agent's --stats object says it never received (0 without "links").
 std::int64_t link_gaps(const nlohmann::json& agent);
 /// The launcher's last line from summary.json: "inspection complete: 100.0 % inspected, mission

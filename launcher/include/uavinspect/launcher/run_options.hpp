@@ -35,10 +35,24 @@ struct RunOptions {
   bool view = false;  ///< --view given: serve the live page (docs/viewer.md, "Live")
   int view_port = 0;  ///< its port; 0: a free one
   std::string log_level = "info";
+  /// --discovery: simple, server (a Discovery Server the launcher runs on 127.0.0.1) or auto
+  /// (server from kDiscoveryServerFrom agents on, unless --secure or a multi-host profile).
+  std::string discovery = "auto";
+  /// The server's "127.0.0.1:PORT" once the launcher started it (given to every child); empty:
+  /// simple discovery.
+  std::string discovery_server;
   std::string restart = "never";  ///< --restart: never or on-failure (restart.hpp)
   int restart_limit = 3;
   double restart_delay = 4.0;  ///< [s]
 };
+
+/// --discovery auto chooses the Discovery Server from this many agents on (docs/runtime.md,
+/// "Many processes").
+inline constexpr int kDiscoveryServerFrom = 12;
+
+/// "simple" or "server": what --discovery means for `agents` agents (auto resolved). InputError
+/// for server with --secure or with a profile other than the loopback ones.
+std::string resolve_discovery(const RunOptions& o, int agents);
 
 /// Adds run's options to `app` (the `run` subcommand); `o` holds the defaults and receives the
 /// values. `--view` is read through `view_option` (its count tells whether it was given).
