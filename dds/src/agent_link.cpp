@@ -15,10 +15,13 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
-/// Takes every valid sample of `r` and hands it to `f(sample, info)`.
+/// Takes every valid sample of `r` and hands it to `f(sample, info)`. The sample object is kept
+/// per thread and type: the agent's loop calls this for six readers at every wake-up, mostly
+/// finding nothing, and constructing the wire types (bounded sequences) each time was 5 % of an
+/// agent's CPU at 16 agents (perf).
 template <class Sample, class F>
 void take_all(dds::DataReader* r, F&& f) {
-  Sample s;
+  thread_local Sample s;
   dds::SampleInfo info;
   while (r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
     if (info.valid_data) f(s, info);
