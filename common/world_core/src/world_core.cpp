@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include "uavinspect/config/config.hpp"
 #include "uavinspect/planning/velocity_filter.hpp"
@@ -197,7 +198,6 @@ Vec3 WorldCore::applied(std::size_t i, double& cost) {
   const runtime::CommandMsg& m = *cmd_[i];
   if (m.step == k_) {  // count each answer once (real time holds old ones)
     if (!m.radius_sufficient) ++radius_misses_;
-    positions_ += m.positions_used;
     bitsets_ += m.bitsets_used;
     words_ += m.bitset_words_used;
     ++locality_.answered_steps[i];
@@ -265,7 +265,9 @@ MissionResult WorldCore::snapshot() const { return with_counters(rec_.snapshot()
 
 MissionResult WorldCore::with_counters(MissionResult r) const {
   r.radius_misses = radius_misses_;
-  r.positions_delivered = positions_;
+  // Every position a core was given: the sum over the UAVs of what MessageLocality counts.
+  r.positions_delivered = std::accumulate(locality_.positions_used.begin(),
+                                          locality_.positions_used.end(), std::int64_t{0});
   r.bitsets_delivered = bitsets_;
   r.bitset_words_delivered = words_;
   r.locality = locality_;

@@ -205,7 +205,7 @@ class WorldCore {
   std::vector<VoronoiCell> cells_t0_;
   std::int64_t k_ = 0;
   bool begun_ = false;
-  std::int64_t radius_misses_ = 0, positions_ = 0, bitsets_ = 0, words_ = 0;
+  std::int64_t radius_misses_ = 0, bitsets_ = 0, words_ = 0;
   MessageLocality locality_;  ///< per UAV: answered steps, positions used, Voronoi degree
   std::vector<std::uint32_t> problems_;  ///< per UAV, from its newest command
   // take_truth(): its sample count, the targets already queued, the queue, the events taken.
