@@ -16,12 +16,6 @@ double process_cpu_seconds() {
   return sec(u.ru_utime) + sec(u.ru_stime);
 }
 
-long peak_rss_kib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss;  // KiB on Linux
-}
-
 StderrSetupProgress::StderrSetupProgress(std::string prefix) : prefix_(std::move(prefix)) {}
 
 void StderrSetupProgress::begin(const std::string& name, std::size_t total) {

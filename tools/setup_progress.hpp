@@ -30,8 +30,7 @@ class StderrSetupProgress final : public SetupProgress {
   double cpu_start_ = 0.0;
 };
 
-/// Process CPU time (user + system) [s] and peak resident memory [KiB] (getrusage).
+/// Process CPU time (user + system) [s] (getrusage; the peak memory: process::peak_rss_kib()).
 double process_cpu_seconds();
-long peak_rss_kib();
 
 }  // namespace uavinspect

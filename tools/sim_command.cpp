@@ -147,7 +147,7 @@ int simulate(const SimOptions& o, const std::atomic<int>& stop, std::atomic<bool
       std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
   RunInfo info;
   info.setup = progress.stages();
-  info.peak_rss_kib_setup = peak_rss_kib();
+  info.peak_rss_kib_setup = process::peak_rss_kib();
   std::fprintf(stderr, "uavinspect-sim: set-up: %.2f s wall, peak memory %.1f MiB\n", setup_wall,
                static_cast<double>(info.peak_rss_kib_setup) / 1024.0);
   std::fprintf(stderr, "uavinspect-sim: %s, %d UAVs, %zu targets, law %s, rule %s, dt %.4g s\n",
@@ -174,7 +174,7 @@ int simulate(const SimOptions& o, const std::atomic<int>& stop, std::atomic<bool
   if (run.stopped != 0) info.ended = runtime::ended_by_signal(run.stopped);
   if (!info.network.empty()) info.network_counters = fault_figures(run);
   info.wall_seconds = wall();
-  info.peak_rss_kib_end = peak_rss_kib();
+  info.peak_rss_kib_end = process::peak_rss_kib();
   write_results(o.out_dir, *world, r, info);
   print_end_line(*world, r, info, o.out_dir);
   if (run.stopped != 0) return 128 + run.stopped;

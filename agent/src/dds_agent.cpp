@@ -1,7 +1,6 @@
 #include "dds_agent.hpp"
 
 #include <spdlog/spdlog.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -13,6 +12,7 @@
 
 #include "uavinspect/dds/convert.hpp"
 #include "uavinspect/dds/security.hpp"
+#include "uavinspect/process/app.hpp"
 #include "uavinspect_msgsPubSubTypes.h"
 
 namespace uavinspect::agent {
@@ -22,11 +22,6 @@ using eprosima::fastrtps::types::ReturnCode_t;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-long peak_rss_kib() {
-  rusage u{};
-  return getrusage(RUSAGE_SELF, &u) == 0 ? u.ru_maxrss : 0;  // KiB on Linux
-}
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -545,7 +540,7 @@ void AgentApp::write_stats(const char* outcome) const {
       {"plausibility_rejections", driver_->node().plausibility().total()},
       {"plausibility_detail", plausibility_json(driver_->node().plausibility())},
       {"ready_s", ready_s_},
-      {"peak_rss_kib", peak_rss_kib()},
+      {"peak_rss_kib", uavinspect::process::peak_rss_kib()},
       {"discovery", opt_.transport.discovery_server.empty() ? "simple" : "server"},
   };
   if (hang_wall_ns_ > 0) j["test_hang_wall_ns"] = hang_wall_ns_;  // when the hook's hang began

@@ -1,12 +1,8 @@
 #include "uavinspect/dds/discovery_server.hpp"
 
-#include <arpa/inet.h>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <charconv>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -60,20 +56,6 @@ int discovery_server_port(const std::string& address) {
     throw InputError("--discovery-server: value '" + address + expected);
   }
   return port;
-}
-
-int free_loopback_port() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  if (fd < 0) throw std::runtime_error("no UDP socket for the Discovery Server's port");
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof a;
-  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
-                  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0;
-  ::close(fd);
-  if (!ok) throw std::runtime_error("no free UDP port on 127.0.0.1 for the Discovery Server");
-  return ntohs(a.sin_port);
 }
 
 void make_discovery_client(dds::DomainParticipantQos& q, const std::string& address) {

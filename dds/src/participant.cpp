@@ -135,19 +135,30 @@ void inject_loss(dds::DomainParticipantQos& q, const TransportOptions& o, std::u
 
 namespace {
 
-bool port_bindable(std::uint32_t addr, int port) {
+// Binds a UDP socket to addr:port (0: any free port) and releases it: the port it got, or -1.
+int bind_udp(std::uint32_t addr, int port) {
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  if (fd < 0) return false;
+  if (fd < 0) return -1;
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(static_cast<std::uint16_t>(port));
   a.sin_addr.s_addr = htonl(addr);
-  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  socklen_t len = sizeof a;
+  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+                  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0;
   ::close(fd);
-  return ok;
+  return ok ? ntohs(a.sin_port) : -1;
 }
 
+bool port_bindable(std::uint32_t addr, int port) { return bind_udp(addr, port) >= 0; }
+
 }  // namespace
+
+int free_loopback_port() {
+  const int port = bind_udp(INADDR_LOOPBACK, 0);
+  if (port <= 0) throw std::runtime_error("no free UDP port on 127.0.0.1 for the Discovery Server");
+  return port;
+}
 
 InjectedLoss injected_loss() { return {g_datagrams.load(), g_dropped.load()}; }
 

@@ -1,10 +1,17 @@
 #include "uavinspect/process/app.hpp"
 
+#include <sys/resource.h>
+
 #include <cmath>
 #include <cstdio>
 #include <string>
 
 namespace uavinspect::process {
+
+long peak_rss_kib() {
+  rusage u{};
+  return getrusage(RUSAGE_SELF, &u) == 0 ? u.ru_maxrss : 0;  // KiB on Linux
+}
 
 namespace {
 

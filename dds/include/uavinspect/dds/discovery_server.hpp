@@ -17,10 +17,6 @@ namespace uavinspect::runtime {
 /// simple discovery).
 int discovery_server_port(const std::string& address);
 
-/// A free UDP port on 127.0.0.1 for a server (bound and released: another process could take
-/// it in between, and the server's creation would then fail with a clear error).
-int free_loopback_port();
-
 /// Makes `q` a CLIENT of the server at `address` (discovery_server_port()).
 void make_discovery_client(eprosima::fastdds::dds::DomainParticipantQos& q,
                            const std::string& address);

@@ -162,6 +162,9 @@ std::vector<std::string> shared_memory_files(int domain);
 /// first id with free UDP ports has stale shared-memory port files, then the first id without.
 int participant_id_clear_of_stale_ports(int domain);
 
+/// A free UDP port on 127.0.0.1 (bound and released: another process could take it in between,
+/// and whoever binds it next then fails with a clear error); for the Discovery Server.
+int free_loopback_port();
 /// True when no participant of `domain` with participant id 0..3 is bound on this host (probed
 /// by binding its UDP metatraffic unicast ports on 127.0.0.1 and on every address).
 bool domain_free_locally(int domain);

@@ -35,6 +35,9 @@ CLI::Validator integer_at_least(long lo);
 /// stderr (CLI11's own codes, 104-109, are not the documented ones).
 std::optional<int> parse(CLI::App& app, int argc, char** argv, const std::string& prog);
 
+/// This process's peak resident memory [KiB] (getrusage ru_maxrss; 0 if it fails).
+long peak_rss_kib();
+
 /// Stops `app`, telling it the signal when it has a stop(int).
 template <class App>
 void stop_app(App& app, int signal) {
