@@ -38,6 +38,8 @@ complete:                               # complete law and its baselines
   brake_fraction: 0.8                   # (0, 1] of a_max for braking
   claim_weight: 0.5                     # [0, 10] empty-cell goal choice
   replan_period: 0.5                    # > 0 [s]
+exchange:                               # positions asked of the peers
+  positions: adaptive-radius            # adaptive-radius | flower
 uavs:
   count: 5                              # 1 to 256
   start:                                # [m] inside Q, outside W (Section VI-B)

@@ -40,6 +40,7 @@ void expect_same(const ScenarioConfig& a, const ScenarioConfig& b) {
   EXPECT_EQ(a.alpha, b.alpha);
   EXPECT_EQ(a.beta, b.beta);
   EXPECT_EQ(a.inspection_rule, b.inspection_rule);
+  EXPECT_EQ(a.position_exchange, b.position_exchange);
   EXPECT_EQ(a.inspection_r, b.inspection_r);
   EXPECT_EQ(a.kp, b.kp);
   EXPECT_EQ(a.kd, b.kd);
@@ -132,6 +133,7 @@ TEST(ConfigDefaults, ToYamlRoundTripsEveryField) {
   c.alpha = 2;
   c.beta = 0.01;
   c.inspection_rule = InspectionRule::kPaperHalfSquare;
+  c.position_exchange = PositionExchange::kFlower;
   c.inspection_r = 50;
   c.kp = 0.1;
   c.kd = 0.2;
@@ -172,6 +174,12 @@ TEST(ConfigDefaults, NamesOfLawsAndRules) {
   EXPECT_EQ(parse("control: {law: complete}").law, LawVariant::kComplete);
   EXPECT_EQ(parse("inspection: {rule: paper-half-square}").inspection_rule,
             InspectionRule::kPaperHalfSquare);
+  EXPECT_STREQ(to_string(PositionExchange::kAdaptiveRadius), "adaptive-radius");
+  EXPECT_STREQ(to_string(PositionExchange::kFlower), "flower");
+  EXPECT_EQ(default_scenario().position_exchange, PositionExchange::kAdaptiveRadius);
+  EXPECT_EQ(parse("exchange: {positions: flower}").position_exchange, PositionExchange::kFlower);
+  EXPECT_EQ(parse("exchange: {positions: adaptive-radius}").position_exchange,
+            PositionExchange::kAdaptiveRadius);
 }
 
 TEST(ConfigParse, StartCountAndRandom) {
@@ -223,7 +231,8 @@ TEST_P(ConfigRejects, WithFileKeyValueAndExpectation) {
 }
 
 const std::string kTop =
-    "region, object, targets, density, inspection, control, limits, complete, uavs, simulation";
+    "region, object, targets, density, inspection, control, limits, complete, exchange, uavs, "
+    "simulation";
 const std::string kQ = "{min: [0, 0, 0], max: [180, 180, 40]}";
 
 INSTANTIATE_TEST_SUITE_P(
@@ -231,6 +240,10 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         // unknown keys, at every level
         BadCase{"regoin: {}", "regoin", "{}", "a known key (one of " + kTop + ")"},
+        BadCase{"exchange: {positions: all}", "exchange.positions", "all",
+                "one of adaptive-radius, flower"},
+        BadCase{"exchange: {radius: 3}", "exchange.radius", "3",
+                "a known key of exchange (one of positions)"},
         BadCase{"control: {kq: 1}", "control.kq", "1",
                 "a known key of control (one of law, kp, kd, mu_o, d_o)"},
         BadCase{"uavs: {random: {sed: 3}}", "uavs.random.sed", "3",

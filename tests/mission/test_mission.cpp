@@ -2,9 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <random>
 #include <sstream>
 
@@ -88,33 +91,37 @@ TEST(Mission, SeededFaultyNetworkGivesTheSameBytesTwiceAndAnotherSeedOtherBytes)
   EXPECT_NE(results_bytes(dir / "ideal"), a);
 }
 
-TEST(Mission, EveryCellEqualsTheCellFromAllPositionsAndBitsetsComeOnlyFromNeighbours) {
-  const auto world = Scenario::build(short_paper(6.0));
-  const ScenarioConfig& c = world->config;
-  std::vector<Vec3> prev_positions = world->starts;  // what was published before this step
-  std::vector<std::vector<int>> prev_neighbours(static_cast<std::size_t>(c.uav_count));
-  std::int64_t checked = 0, bitsets = 0;
-  // summary.json's locality figures, counted here from the all-positions cells (independent of
-  // the world's count from the agents' commands).
-  const auto n = static_cast<std::size_t>(c.uav_count);
-  std::vector<std::int64_t> degree(n, 0), positions(n, 0);
-  const auto observer = [&](std::int64_t, const std::vector<AgentInput>& ins,
-                            const std::vector<AgentOutput>& outs) {
+/// Every agent's cell against the cell of all the positions published at the step before
+/// (computed here, independent of the agents' filters), with summary.json's locality figures
+/// counted from those cells (independent of the world's count from the agents' commands).
+struct AllPositionsCheck {
+  explicit AllPositionsCheck(const Scenario& world)
+      : c(world.config),
+        prev_positions(world.starts),
+        prev_neighbours(world.starts.size()),
+        degree(world.starts.size(), 0),
+        positions(world.starts.size(), 0) {}
+
+  void operator()(const std::vector<AgentInput>& ins, const std::vector<AgentOutput>& outs) {
     for (std::size_t i = 0; i < outs.size(); ++i) {
       std::vector<Generator> all;
       for (std::size_t j = 0; j < outs.size(); ++j) {
         if (j != i) all.push_back({static_cast<int>(j), prev_positions[j]});
       }
       const VoronoiCell full = voronoi_cell(c.region, prev_positions[i], static_cast<int>(i), all);
-      EXPECT_EQ(outs[i].diag.cell.neighbours, full.neighbours);
-      EXPECT_NEAR(outs[i].diag.cell.polytope.volume(), full.polytope.volume(), 1e-6);
-      EXPECT_TRUE(outs[i].diag.radius_sufficient);
+      const VoronoiCell& cell = outs[i].diag.cell;
+      if (cell.neighbours != full.neighbours ||
+          std::abs(cell.polytope.volume() - full.polytope.volume()) > 1e-6) {
+        ++differing;
+      }
+      if (!outs[i].diag.radius_sufficient) ++misses;
       degree[i] += static_cast<std::int64_t>(full.neighbours.size());
       positions[i] += static_cast<std::int64_t>(ins[i].positions.size());
       for (const BitsetMsg& b : ins[i].bitsets) {
         // Sent at the previous step to that step's Voronoi neighbours.
-        EXPECT_TRUE(
-            std::binary_search(prev_neighbours[i].begin(), prev_neighbours[i].end(), b.sender));
+        if (!std::binary_search(prev_neighbours[i].begin(), prev_neighbours[i].end(), b.sender)) {
+          ++stray_bitsets;
+        }
         ++bitsets;
       }
       ++checked;
@@ -123,19 +130,84 @@ TEST(Mission, EveryCellEqualsTheCellFromAllPositionsAndBitsetsComeOnlyFromNeighb
       prev_positions[i] = outs[i].position.position;
       prev_neighbours[i] = outs[i].diag.cell.neighbours;
     }
-  };
+  }
+  [[nodiscard]] double positions_per_neighbour() const {
+    const auto sum = [](const std::vector<std::int64_t>& v) {
+      return static_cast<double>(std::accumulate(v.begin(), v.end(), std::int64_t{0}));
+    };
+    return sum(positions) / sum(degree);
+  }
+
+  const ScenarioConfig& c;
+  std::vector<Vec3> prev_positions;  ///< what was published before this step
+  std::vector<std::vector<int>> prev_neighbours;
+  std::vector<std::int64_t> degree, positions;
+  std::int64_t checked = 0, bitsets = 0, stray_bitsets = 0, differing = 0, misses = 0;
+};
+
+TEST(Mission, EveryCellEqualsTheCellFromAllPositionsAndBitsetsComeOnlyFromNeighbours) {
+  const auto world = Scenario::build(short_paper(6.0));
+  const auto n = static_cast<std::size_t>(world->config.uav_count);
+  AllPositionsCheck check(*world);
+  const auto observer = [&](std::int64_t, const std::vector<AgentInput>& ins,
+                            const std::vector<AgentOutput>& outs) { check(ins, outs); };
   const MissionResult r = run_in_process(world, {}, {}, observer).result;
   EXPECT_EQ(r.radius_misses, 0);
-  EXPECT_GT(checked, 5 * 500);
-  EXPECT_GT(bitsets, 0);
-  EXPECT_EQ(r.locality.voronoi_degree, degree);
-  EXPECT_EQ(r.locality.positions_used, positions);
+  EXPECT_EQ(check.misses, 0);
+  EXPECT_EQ(check.differing, 0);
+  EXPECT_EQ(check.stray_bitsets, 0);
+  EXPECT_GT(check.checked, 5 * 500);
+  EXPECT_GT(check.bitsets, 0);
+  EXPECT_EQ(r.locality.voronoi_degree, check.degree);
+  EXPECT_EQ(r.locality.positions_used, check.positions);
   ASSERT_EQ(r.locality.answered_steps.size(), n);
   for (std::size_t i = 0; i < n; ++i) {
     EXPECT_EQ(r.locality.answered_steps[i], r.steps) << "UAV " << i;
     // Five UAVs in the paper's region: each cell touches at most the four others.
-    EXPECT_LE(degree[i], 4 * r.steps);
-    EXPECT_GT(degree[i], 0);
+    EXPECT_LE(check.degree[i], 4 * r.steps);
+    EXPECT_GT(check.degree[i], 0);
+  }
+}
+
+// Issue 14's locality target: under the flower rule 50 agents are given at most 1.5 positions per
+// Voronoi neighbour (the adaptive radius gives about 4 here), and every cell is still exact.
+TEST(Mission, FlowerExchangeGivesFiftyAgentsTheirNeighboursAndExactCells) {
+  ScenarioConfig cfg = test::paper_scenario(8.0, LawVariant::kComplete, 0.05);
+  cfg.uav_count = 50;
+  cfg.start.random = true;
+  cfg.start.seed = 1;
+  cfg.start.random_box = Box{{0, 0, 0}, {50, 40, 20}};
+  cfg.start.min_separation = 5.0;
+  double adaptive = 0.0;
+  for (const PositionExchange rule :
+       {PositionExchange::kAdaptiveRadius, PositionExchange::kFlower}) {
+    cfg.position_exchange = rule;
+    const auto world = Scenario::build(cfg);
+    AllPositionsCheck check(*world);
+    const auto observer = [&](std::int64_t, const std::vector<AgentInput>& ins,
+                              const std::vector<AgentOutput>& outs) { check(ins, outs); };
+    const InProcessRun run = run_in_process(world, {}, {}, observer);
+    const MissionResult& r = run.result;
+    EXPECT_EQ(check.checked, 50 * r.steps);
+    EXPECT_EQ(check.differing, 0) << to_string(rule);
+    EXPECT_EQ(check.stray_bitsets, 0);
+    EXPECT_EQ(r.radius_misses, check.misses);
+    EXPECT_LE(check.misses, check.checked / 100);  // a miss only widens the next request
+    EXPECT_EQ(r.locality.positions_used, check.positions);
+    std::int64_t transported = 0;
+    for (const agent::NodeCounters& a : run.agents) transported += a.positions_received;
+    std::printf(
+        "%s, 50 UAVs: %.3f positions per neighbour given, %.2f transported per step, "
+        "%lld misses in %lld cells\n",
+        to_string(rule), check.positions_per_neighbour(),
+        static_cast<double>(transported) / static_cast<double>(check.checked),
+        static_cast<long long>(check.misses), static_cast<long long>(check.checked));
+    if (rule == PositionExchange::kAdaptiveRadius) {
+      adaptive = check.positions_per_neighbour();
+    } else {
+      EXPECT_LE(check.positions_per_neighbour(), 1.5);
+      EXPECT_LT(check.positions_per_neighbour(), 0.5 * adaptive);
+    }
   }
 }
 

@@ -347,6 +347,60 @@ TEST(AgentNode, BoxCoversTheRequestWithHysteresis) {
   EXPECT_TRUE(agent::box_contains(b0, agent::filter_box(f)));
 }
 
+TEST(PositionFilter, BallsCutTheBoxAndShrinkAndBound) {
+  PositionFilter f;
+  f.centre = Vec3(0, 0, 0);
+  f.half_width = 10;
+  EXPECT_TRUE(f.passes(Vec3(9, -9, 9)));
+  EXPECT_FALSE(f.passes(Vec3(10.5, 0, 0)));
+  f.flower = true;  // no balls: nothing passes
+  EXPECT_FALSE(f.passes(Vec3(0, 0, 0)));
+  f.balls = {{Vec3(5, 0, 0), 2.0}, {Vec3(-5, 0, 0), 1.0}};
+  EXPECT_TRUE(f.passes(Vec3(6.9, 0, 0)));
+  EXPECT_TRUE(f.passes(Vec3(-5, 0.99, 0)));
+  EXPECT_FALSE(f.passes(Vec3(0, 0, 0)));     // inside the box, in no ball
+  EXPECT_FALSE(f.passes(Vec3(5, 2.01, 0)));  // just outside the first ball
+  const Box b = f.bounds();
+  EXPECT_EQ(b.lo, Vec3(-6, -2, -2));
+  EXPECT_EQ(b.hi, Vec3(7, 2, 2));
+  const PositionFilter s = f.shrunk(1.5);
+  EXPECT_DOUBLE_EQ(s.half_width, 8.5);
+  ASSERT_EQ(s.balls.size(), 1u);  // the 1 m ball vanished
+  EXPECT_DOUBLE_EQ(s.balls[0].radius, 0.5);
+  EXPECT_FALSE(s.passes(Vec3(-5, 0, 0)));
+}
+
+// Three UAVs on a line: UAV 2, 140 m behind UAV 1, cannot cut UAV 0's cell {x <= 20} (every ball
+// of its flower, centred at a vertex at x = 0 or 20 and through p_0, has a radius of at most
+// |(20, 0, 0) - p_0| = 97.1 m and lies at least 150 m from p_2), so the flower rule does not ask
+// for it; Cortes et al.'s radius (2 x 97.1 m) does.
+TEST(PositionFilter, FlowerRuleLeavesOutAGeneratorThatCannotCutTheCell) {
+  for (const PositionExchange rule :
+       {PositionExchange::kAdaptiveRadius, PositionExchange::kFlower}) {
+    ScenarioConfig c = test::paper_scenario(1.0, LawVariant::kPaperNormalised);
+    c.position_exchange = rule;
+    c.uav_count = 3;
+    c.start.positions = {Vec3(10, 90, 35), Vec3(30, 90, 35), Vec3(170, 90, 35)};
+    const auto world = Scenario::build(c);
+    AgentCore core(world, 0);
+    KinematicState s;
+    s.p = c.start.positions[0];
+    core.announce(s);
+    AgentInput in;
+    in.step = 0;
+    in.measured = s;
+    in.positions = {PositionMsg{1, -1, 0.0, c.start.positions[1]},
+                    PositionMsg{2, -1, 0.0, c.start.positions[2]}};
+    const AgentOutput out = core.step(in);
+    EXPECT_TRUE(out.diag.radius_sufficient);
+    EXPECT_EQ(out.diag.cell.neighbours, std::vector<int>{1});
+    EXPECT_TRUE(out.filter.passes(c.start.positions[1])) << to_string(rule);
+    EXPECT_EQ(out.filter.passes(c.start.positions[2]), rule == PositionExchange::kAdaptiveRadius)
+        << to_string(rule);
+    EXPECT_EQ(out.filter.flower, rule == PositionExchange::kFlower);
+  }
+}
+
 TEST(AgentNode, LockstepDropsADeadPeerOnlyFromTheWorldsMask) {
   const auto world = paper_world(1.0);
   agent::AgentNode a(world, 0);

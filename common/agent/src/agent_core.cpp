@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -9,6 +10,56 @@
 #include "uavinspect/planning/complete_law.hpp"
 
 namespace uavinspect {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// The flower rule's growth of a ball of radius r [m]: max(min, fraction r) plus the peers'
+// prediction error (docs/algorithm.md; chosen at N = 50, docs/performance.md).
+constexpr double kFlowerMarginMin = 0.5;
+constexpr double kFlowerMarginFraction = 0.05;
+// ... times this for the step after a miss.
+constexpr double kFlowerRetryFactor = 4.0;
+
+/// The flower rule's certificate: the cell is exact when every ball of its own flower (centred at
+/// a vertex v, through the generator g) lies inside one ball of the request its positions passed:
+/// a generator that could cut the cell lies in that flower, and every generator inside the
+/// request was delivered.
+bool flower_covers(const ConvexPolytope& cell, const Vec3& g, const std::vector<FilterBall>& f) {
+  for (const Vec3& v : cell.vertices) {
+    const double r = (v - g).norm();
+    const bool inside = std::any_of(f.begin(), f.end(), [&](const FilterBall& b) {
+      return (v - b.centre).norm() + r <= b.radius;
+    });
+    if (!inside) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Box PositionFilter::bounds() const {
+  const Vec3 h = Vec3::Constant(half_width);
+  Box b{centre - h, centre + h};
+  if (!flower) return b;
+  Box f{Vec3::Constant(kInf), Vec3::Constant(-kInf)};  // lo > hi: nothing
+  for (const FilterBall& ball : balls) {
+    const Vec3 r = Vec3::Constant(ball.radius);
+    f.lo = f.lo.cwiseMin(ball.centre - r);
+    f.hi = f.hi.cwiseMax(ball.centre + r);
+  }
+  return Box{b.lo.cwiseMax(f.lo), b.hi.cwiseMin(f.hi)};
+}
+
+PositionFilter PositionFilter::shrunk(double d) const {
+  PositionFilter f = *this;
+  f.half_width -= d;
+  f.balls.clear();
+  for (const FilterBall& b : balls) {
+    if (b.radius > d) f.balls.push_back({b.centre, b.radius - d});
+  }
+  return f;
+}
 
 std::int64_t bitset_period_steps(double dt) {
   return std::max<std::int64_t>(1, std::llround(1.0 / dt));
@@ -116,13 +167,44 @@ void AgentCore::build_cell(const AgentInput& in, AgentDiagnostics& d) {
   }
   std::sort(others_.begin(), others_.end(),
             [](const Generator& a, const Generator& b) { return a.id < b.id; });
+  if (c.position_exchange == PositionExchange::kFlower) track_fixes(in);
   d.cell = voronoi_cell(c.region, generator_, id_, others_);
   d.needed_radius =
       d.cell.polytope.empty() ? 0.0 : 2.0 * d.cell.polytope.max_distance_from(generator_);
   // Sufficient when the box in force held every generator within needed_radius of ours: either
   // it reaches that far around the generator (the box was centred on it), or it covers all of Q.
+  // Under the flower rule, when the request's balls held the cell's own flower.
   const bool covers_region = filter_.passes(c.region.lo) && filter_.passes(c.region.hi);
-  d.radius_sufficient = covers_region || d.needed_radius <= filter_.half_width;
+  if (filter_.flower) {
+    d.radius_sufficient =
+        d.cell.polytope.empty() || flower_covers(d.cell.polytope, generator_, filter_.balls);
+  } else {
+    d.radius_sufficient = covers_region || d.needed_radius <= filter_.half_width;
+  }
+}
+
+void AgentCore::track_fixes(const AgentInput& in) {
+  // The peers' velocities for the flower rule's prediction, from consecutive fixes of the same
+  // sender one to two steps apart (older fixes are too stale); peers not heard are forgotten.
+  const double dt = world_->config.dt;
+  std::unordered_map<int, Fix> next;
+  for (const PositionMsg& m : in.positions) {
+    if (m.sender == id_ || dropped(m.sender) || !m.position.allFinite()) continue;
+    Fix f{m.t, m.position, Vec3::Zero(), false};
+    const auto it = fixes_.find(m.sender);
+    if (it != fixes_.end()) {
+      const double span = m.t - it->second.t;
+      if (span > 0.5 * dt && span <= 2.0 * dt + 1e-9) {
+        f.v = (m.position - it->second.p) / span;
+        f.has_v = true;
+      } else if (span == 0.0) {
+        f = it->second;
+      }
+    }
+    auto [slot, fresh] = next.emplace(m.sender, f);
+    if (!fresh && m.t > slot->second.t) slot->second = f;
+  }
+  fixes_ = std::move(next);
 }
 
 void AgentCore::integrate(AgentDiagnostics& d) {
@@ -162,13 +244,52 @@ void AgentCore::publish(const AgentInput& in, AgentOutput& out) {
 
 void AgentCore::adapt_filter(const AgentInput& in, const AgentDiagnostics& d) {
   const ScenarioConfig& c = world_->config;
+  const bool was_flower = filter_.flower, was_retry = flower_retry_;
   // Adaptive radius (Cortes et al.): the next cell is exact if every generator within
   // 2 max|p_i - v| is known. The margin covers how far the cell can grow in one step; if the
   // filter in force was too small, listen to all of Q for one step to recover.
   const double speed = std::max(c.v_max, in.measured.v.norm());
   const double margin = std::max(5.0, 0.25 * d.needed_radius) + 4.0 * speed * c.dt;
-  filter_.centre = in.measured.p;
+  const Vec3& next = in.measured.p;  // the generator of the next cell
+  filter_.centre = next;
   filter_.half_width = d.radius_sufficient ? d.needed_radius + margin : c.region.diameter();
+  filter_.flower = false;
+  filter_.balls.clear();
+  flower_retry_ = false;
+  if (c.position_exchange != PositionExchange::kFlower || d.cell.polytope.empty()) return;
+  // Flower rule: one ball per vertex v of this cell, through the next generator, grown by a
+  // margin for the vertices' motion in one step (kFlowerMargin*). After a miss the cell may
+  // lack a generator, but then it is larger than the true cell and so is its flower: one retry
+  // with a wider margin, then the adaptive radius (docs/algorithm.md).
+  double factor = 1.0;
+  if (!d.radius_sufficient) {
+    if (!was_flower || was_retry) return;
+    factor = kFlowerRetryFactor;
+    flower_retry_ = true;
+  }
+  filter_.flower = true;
+  // The cell of the next step as predicted: the next generator is known; each peer moves on by
+  // its velocity from its last two fixes (a_max dt^2 off at most), or stays (v_max dt off).
+  std::vector<Generator> predicted = others_;
+  bool unknown_velocity = false;
+  for (Generator& g : predicted) {
+    const auto it = fixes_.find(g.id);
+    if (it != fixes_.end() && it->second.has_v) {
+      g.position += it->second.v * c.dt;
+    } else {
+      unknown_velocity = true;
+    }
+  }
+  const VoronoiCell cell = voronoi_cell(c.region, next, id_, predicted);
+  const double err = 2.0 * c.a_max * c.dt * c.dt + (unknown_velocity ? 2.0 * c.v_max * c.dt : 0.0);
+  double reach = 0.0;
+  for (const Vec3& v : cell.polytope.vertices) {
+    const double r = (v - next).norm();
+    const double grow = factor * (std::max(kFlowerMarginMin, kFlowerMarginFraction * r) + err);
+    filter_.balls.push_back({v, r + grow});
+    reach = std::max(reach, (v - next).cwiseAbs().maxCoeff() + filter_.balls.back().radius);
+  }
+  filter_.half_width = reach;  // the cube around the generator that holds every ball
 }
 
 Vec3 AgentCore::command(const AgentInput& in, AgentDiagnostics& d) {

@@ -131,7 +131,7 @@ void AgentNode::rejoin() {
 Box AgentNode::relevant(const PositionFilter& request) const {
   const Box& q = world_->config.region;
   const Box limit = grown(q, policy_.region_margin_fraction * q.diameter());
-  const Box r = filter_box(request);
+  const Box r = request.bounds();
   Box c{r.lo.cwiseMax(limit.lo), r.hi.cwiseMin(limit.hi)};
   c.hi = c.hi.cwiseMax(c.lo);  // empty intersections collapse to a point
   return c;
@@ -300,7 +300,10 @@ bool AgentNode::positions_ready(std::int64_t k, const PositionFilter& filter, bo
       Pending p;
       p.query.sender = id_;
       p.query.step = k - 1;
-      p.query.filter = filter;
+      // The wire's query holds the box only (the IDL's PositionFilter): the flower rule's balls
+      // cut the replies here (collect_positions), in process and over DDS alike.
+      p.query.filter.centre = filter.centre;
+      p.query.filter.half_width = filter.half_width;
       for (int j = 0; j < world_->config.uav_count; ++j) {
         if (j != id_ && !dropped_.count(j)) p.awaited.insert(j);
       }
@@ -340,7 +343,8 @@ void AgentNode::collect_positions(std::int64_t k, const PositionFilter& filter, 
             (per == positions_.end() || !per->second.count(k - 1))) {
           ++counters_.certain_box_misses;
         }
-        if (a.inside) in.positions.push_back(a.position);
+        // The query carries only the request's box (the flower rule's balls stay here).
+        if (a.inside && filter.passes(a.position.position)) in.positions.push_back(a.position);
         continue;
       }
     }

@@ -6,7 +6,12 @@
 namespace uavinspect::agent {
 
 PeerWatch::PeerWatch(const ScenarioConfig& config, int id, LossPolicy policy)
-    : dt_(config.dt), a_max_(config.a_max), v_max_(config.v_max), id_(id), policy_(policy) {}
+    : dt_(config.dt),
+      a_max_(config.a_max),
+      v_max_(config.v_max),
+      flower_(config.position_exchange == PositionExchange::kFlower),
+      id_(id),
+      policy_(policy) {}
 
 void PeerWatch::heard(const PositionMsg& m) {
   if (m.sender == id_ || !m.position.allFinite()) return;
@@ -71,8 +76,7 @@ bool PeerWatch::silent(const Known& k, std::int64_t step, const PositionFilter& 
   const std::int64_t age = step - k.heard_step;
   if (age <= policy_.silent_steps) return false;
   // It cannot have left the filter since: its last fix lies deeper inside than v_max allows.
-  PositionFilter inner = f;
-  inner.half_width -= v_max_ * static_cast<double>(age) * dt_;
+  const PositionFilter inner = f.shrunk(v_max_ * static_cast<double>(age) * dt_);
   return inner.half_width > 0.0 && inner.passes(k.p);
 }
 
@@ -103,6 +107,9 @@ void PeerWatch::inputs(const runtime::StateMsg& state, runtime::ClockMode mode,
       unheard =
           sensed_step_ == k - 1 && before != sensed_before_.end() && filter.passes(before->second);
     }
+    // The flower rule delivers only the peers that can cut the cell: a nearby one it left out is
+    // kept apart through the sensor (a separation constraint on its sensed state).
+    if (!unheard && flower_) unheard = true;
     if (!unheard) continue;
     SensedPeer p = s;
     p.cooperates = s.cooperates && !dropped.count(s.id) && mode == runtime::ClockMode::kLockstep;

@@ -165,7 +165,7 @@ class Parser {
     c.source = source_;
     const Section top(source_, root, "",
                       {"region", "object", "targets", "density", "inspection", "control", "limits",
-                       "complete", "uavs", "simulation"});
+                       "complete", "exchange", "uavs", "simulation"});
     // Q first: later checks (starts, random box) need it, whatever the order in the file.
     if (const auto* n = top.find("region")) c.region = box(*n, "region", "region Q", c.region);
     if (const auto* n = top.find("object")) parse_object(*n, c.object);
@@ -175,6 +175,7 @@ class Parser {
     if (const auto* n = top.find("control")) parse_control(*n, c);
     if (const auto* n = top.find("limits")) parse_limits(*n, c);
     if (const auto* n = top.find("complete")) parse_complete(*n, c);
+    if (const auto* n = top.find("exchange")) parse_exchange(*n, c);
     if (const auto* n = top.find("simulation")) parse_simulation(*n, c);
     parse_uavs(top.find("uavs"), c);
     return c;
@@ -441,6 +442,20 @@ class Parser {
     real(s, "brake_fraction", Range{0.0, 1.0, true, false}, c.brake_fraction);
     real(s, "claim_weight", Range{0.0, 10.0, false, false}, c.claim_weight);
     real(s, "replan_period", kPositive, c.replan_period);
+  }
+
+  void parse_exchange(const YAML::Node& n, ScenarioConfig& c) const {
+    const Section s(source_, n, "exchange", {"positions"});
+    if (const auto* v = s.find("positions")) {
+      const std::string name = text(*v, s.path("positions"));
+      if (name == to_string(PositionExchange::kAdaptiveRadius)) {
+        c.position_exchange = PositionExchange::kAdaptiveRadius;
+      } else if (name == to_string(PositionExchange::kFlower)) {
+        c.position_exchange = PositionExchange::kFlower;
+      } else {
+        fail(source_, s.path("positions"), name, "one of adaptive-radius, flower");
+      }
+    }
   }
 
   void parse_simulation(const YAML::Node& n, ScenarioConfig& c) const {

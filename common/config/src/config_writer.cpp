@@ -51,6 +51,22 @@ void object_frame_lines(std::ostringstream& os, const ObjectConfig& o) {
   }
 }
 
+void uav_lines(std::ostringstream& os, const ScenarioConfig& c) {
+  line(os, "uavs:");
+  line(os, "  count: " + std::to_string(c.uav_count), "1 to 256");
+  if (c.start.random) {
+    line(os, "  random:");
+    line(os, "    seed: " + std::to_string(c.start.seed), "std::mt19937_64 seed");
+    line(os, "    box: " + fmt(c.start.random_box), "[m], inside Q");
+    line(os, "    min_separation: " + fmt_real(c.start.min_separation), ">= 0 [m]");
+  } else {
+    line(os, "  start:", "[m] inside Q, outside W (Section VI-B)");
+    for (const Vec3& p : c.start.positions) line(os, "    - " + fmt(p));
+    line(os,
+         "  # random: {seed: 1, box: {min: [0, 0, 0], max: [50, 40, 20]}, min_separation: 2.0}");
+  }
+}
+
 }  // namespace
 
 std::string to_yaml(const ScenarioConfig& c) {
@@ -114,19 +130,10 @@ std::string to_yaml(const ScenarioConfig& c) {
   line(os, "  brake_fraction: " + fmt_real(c.brake_fraction), "(0, 1] of a_max for braking");
   line(os, "  claim_weight: " + fmt_real(c.claim_weight), "[0, 10] empty-cell goal choice");
   line(os, "  replan_period: " + fmt_real(c.replan_period), "> 0 [s]");
-  line(os, "uavs:");
-  line(os, "  count: " + std::to_string(c.uav_count), "1 to 256");
-  if (c.start.random) {
-    line(os, "  random:");
-    line(os, "    seed: " + std::to_string(c.start.seed), "std::mt19937_64 seed");
-    line(os, "    box: " + fmt(c.start.random_box), "[m], inside Q");
-    line(os, "    min_separation: " + fmt_real(c.start.min_separation), ">= 0 [m]");
-  } else {
-    line(os, "  start:", "[m] inside Q, outside W (Section VI-B)");
-    for (const Vec3& p : c.start.positions) line(os, "    - " + fmt(p));
-    line(os,
-         "  # random: {seed: 1, box: {min: [0, 0, 0], max: [50, 40, 20]}, min_separation: 2.0}");
-  }
+  line(os, "exchange:", "positions asked of the peers");
+  line(os, std::string("  positions: ") + to_string(c.position_exchange),
+       "adaptive-radius | flower");
+  uav_lines(os, c);
   line(os, "simulation:");
   line(os, "  dt: " + fmt_real(c.dt), "(0, 1] [s]");
   line(os, "  time_limit: " + fmt_real(c.time_limit), "> 0 [s] simulated");

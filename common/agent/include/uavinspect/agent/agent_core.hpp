@@ -8,12 +8,15 @@
 /// step k-1. Every agent builds its cell at step k from the positions published at step k-1
 /// (its own included), so the team's cells at a step are one consistent Voronoi partition;
 /// the control then uses the fresh measured state of step k.
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "uavinspect/density/density.hpp"
+#include "uavinspect/geometry/box.hpp"
 #include "uavinspect/geometry/voronoi.hpp"
 #include "uavinspect/paper/dynamics.hpp"
 #include "uavinspect/paper/inspection.hpp"
@@ -59,15 +62,34 @@ struct AgentInput {
   bool peers_may_brake = false;  ///< real time (LawInput::peers_may_brake)
 };
 
+/// A ball of the flower rule's request (PositionFilter::balls).
+struct FilterBall {
+  Vec3 centre = Vec3::Zero();
+  double radius = 0.0;  ///< [m]
+};
+
 /// What the agent asks of the transport for the next step: positions inside the axis-aligned box
 /// centre +- half_width (a superset of the ball of radius R of Cortes et al.'s adaptive-radius
-/// rule), and bitsets addressed to its id.
+/// rule), and bitsets addressed to its id. Under the flower rule (exchange.positions: flower,
+/// docs/algorithm.md "Which positions an agent needs") a position must also lie inside one of
+/// `balls`: the balls through the own generator centred at the cell's vertices, grown by a
+/// margin. No generator outside them can cut the cell.
 struct PositionFilter {
   Vec3 centre = Vec3::Zero();
-  double half_width = 0.0;  ///< [m]
+  double half_width = 0.0;        ///< [m]
+  bool flower = false;            ///< also inside one of `balls` (none: nothing passes)
+  std::vector<FilterBall> balls;  ///< the flower rule's balls, each inside the box
   [[nodiscard]] bool passes(const Vec3& x) const {
-    return ((x - centre).cwiseAbs().array() <= half_width).all();
+    if (!((x - centre).cwiseAbs().array() <= half_width).all()) return false;
+    if (!flower) return true;
+    return std::any_of(balls.begin(), balls.end(), [&](const FilterBall& b) {
+      return (x - b.centre).squaredNorm() <= b.radius * b.radius;
+    });
   }
+  /// The smallest axis-aligned box holding every position that passes (lo > hi: none does).
+  [[nodiscard]] Box bounds() const;
+  /// The filter with the box and every ball shrunk by d >= 0 [m] (balls that vanish dropped).
+  [[nodiscard]] PositionFilter shrunk(double d) const;
 };
 
 struct AgentDiagnostics {
@@ -127,6 +149,8 @@ class AgentCore {
   void publish(const AgentInput& in, AgentOutput& out);
   /// The position filter for the next step (adaptive radius).
   void adapt_filter(const AgentInput& in, const AgentDiagnostics& d);
+  /// The flower rule: the delivered peers' fixes and velocities (fixes_).
+  void track_fixes(const AgentInput& in);
 
   std::shared_ptr<const Scenario> world_;
   int id_;
@@ -135,7 +159,15 @@ class AgentCore {
   IntegrationOptions integration_;
   ExclusionFn exclusion_;
   PositionFilter filter_;
-  Vec3 generator_ = Vec3::Zero();  ///< own position published at the previous step
+  bool flower_retry_ = false;  ///< filter_ is the flower rule's wider retry after a miss
+  struct Fix {
+    double t = 0.0;
+    Vec3 p = Vec3::Zero();
+    Vec3 v = Vec3::Zero();
+    bool has_v = false;
+  };
+  std::unordered_map<int, Fix> fixes_;  ///< flower rule: the peers' newest fixes and velocities
+  Vec3 generator_ = Vec3::Zero();       ///< own position published at the previous step
   Vec3 last_position_ = Vec3::Zero();
   bool have_last_ = false;
   std::uint32_t version_ = 0;

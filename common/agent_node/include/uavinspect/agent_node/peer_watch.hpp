@@ -65,6 +65,7 @@ class PeerWatch {
   [[nodiscard]] bool silent(const Known& k, std::int64_t step, const PositionFilter& f) const;
 
   double dt_, a_max_, v_max_;
+  bool flower_;  ///< exchange.positions: flower
   int id_;
   LossPolicy policy_;
   std::map<int, Known> known_;

@@ -17,6 +17,13 @@ enum class InspectionRule {
   kRadius,           ///< |qbar - p| <= r
 };
 
+/// Which peers' positions an agent asks for (exchange.positions, docs/algorithm.md "Which
+/// positions an agent needs").
+enum class PositionExchange {
+  kAdaptiveRadius,  ///< Cortes et al.: every generator within 2 max |p_i - v| (a box around it)
+  kFlower,          ///< only generators inside the balls through p_i centred at V_i's vertices
+};
+
 /// The config's spelling of each choice (docs/config.md).
 inline const char* to_string(LawVariant v) {
   switch (v) {
@@ -40,6 +47,16 @@ inline const char* to_string(InspectionRule r) {
       return "paper-half-square";
     case InspectionRule::kRadius:
       return "radius";
+  }
+  return "unknown";
+}
+
+inline const char* to_string(PositionExchange e) {
+  switch (e) {
+    case PositionExchange::kAdaptiveRadius:
+      return "adaptive-radius";
+    case PositionExchange::kFlower:
+      return "flower";
   }
   return "unknown";
 }

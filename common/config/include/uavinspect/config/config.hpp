@@ -74,6 +74,8 @@ struct ScenarioConfig {
   double d_o = 12.0;            ///< eqs. (19)-(20) [m]
   LawVariant law = LawVariant::kComplete;
   bool exclude_object_from_density = false;  ///< integrate over Q - W instead of Q (7c)
+  /// exchange.positions: the positions each agent asks its peers for.
+  PositionExchange position_exchange = PositionExchange::kAdaptiveRadius;
   int uav_count = 5;
   StartConfig start;
   double dt = 0.01;           ///< [s] control and integration step
