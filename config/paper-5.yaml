@@ -40,6 +40,7 @@ complete:                               # complete law and its baselines
   replan_period: 0.5                    # > 0 [s]
 exchange:                               # positions asked of the peers
   positions: adaptive-radius            # adaptive-radius | flower
+  filter: box                           # box | balls (the flower rule's reader filter)
 uavs:
   count: 5                              # 1 to 256
   start:                                # [m] inside Q, outside W (Section VI-B)

@@ -221,7 +221,7 @@ void AgentApp::create_data_path() {
   // The node's first box is the reader's creation filter; the driver's start() sets it again
   // (no change, so no parameter update) and announces.
   const BoxPolicy policy;
-  const Box first = AgentNode(world_, opt_.id, policy).first_box();
+  const runtime::PositionRegion first(AgentNode(world_, opt_.id, policy).first_box());
   link_ = std::make_unique<runtime::DdsAgentLink>(*dds_->p, opt_.id, n, world_->targets.size(),
                                                   first, wake_,
                                                   std::chrono::duration<double>(opt_.ack_timeout));

@@ -58,9 +58,10 @@ struct DdsAgentLink::Entities {
 };
 
 DdsAgentLink::DdsAgentLink(Participant& p, int id, int agents, std::size_t target_count,
-                           const Box& box, Wakeup& wake, std::chrono::duration<double> retry)
+                           const PositionRegion& region, Wakeup& wake,
+                           std::chrono::duration<double> retry)
     : id_(id), agents_(agents), target_count_(target_count), retry_(retry), wake_(wake) {
-  box_params_ = box_parameters(box);
+  box_params_ = region_parameters(region);
   create(p);
 }
 
@@ -152,8 +153,8 @@ void DdsAgentLink::send(const AgentHello& m) {
   if (hello_) hello_(m);
 }
 
-void DdsAgentLink::set_position_box(const Box& box) {
-  std::vector<std::string> params = box_parameters(box);
+void DdsAgentLink::set_position_region(const PositionRegion& region) {
+  std::vector<std::string> params = region_parameters(region);
   if (params == box_params_) return;  // no change: no parameter update to the writers
   box_params_ = params;
   if (e_->pos_cft->set_expression_parameters(params) != ReturnCode_t::RETCODE_OK) {

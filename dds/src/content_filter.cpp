@@ -15,8 +15,10 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "uavinspect/dds/participant.hpp"
+#include "uavinspect/transport/messages.hpp"
 
 namespace uavinspect::runtime {
 namespace {
@@ -35,12 +37,12 @@ class Filter final : public dds::IContentFilter {
  public:
   explicit Filter(Kind kind) : kind_(kind) {}
 
-  // Parameters as DDSSQL takes them: an integer for the keys, six numbers for the box.
+  // Parameters as DDSSQL takes them: an integer for the keys, six numbers for the box; then,
+  // for the box only, up to kMaxRegionBalls balls "x y z r" (participant.hpp).
   [[nodiscard]] bool set(const dds::IContentFilterFactory::ParameterSeq& params) {
     using Size = eprosima::fastdds::dds::LoanableCollection::size_type;
-    const Size want = kind_ == Kind::kBox ? 6 : 1;
-    if (params.length() != want) return false;
     if (kind_ != Kind::kBox) {
+      if (params.length() != 1) return false;
       const std::string_view s = params[0];
       std::int32_t v = 0;
       const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
@@ -48,13 +50,19 @@ class Filter final : public dds::IContentFilter {
       key_ = v;
       return true;
     }
+    if (params.length() < 6 || params.length() > 6 + kMaxRegionBalls) return false;
     double box[6];
     for (Size i = 0; i < 6; ++i) {
-      const std::string_view s = params[i];
-      const auto r = std::from_chars(s.data(), s.data() + s.size(), box[i]);
-      if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return false;
+      if (!numbers(params[i], &box[i], 1)) return false;
+    }
+    std::vector<double> balls;
+    for (Size i = 6; i < params.length(); ++i) {
+      double b[4];
+      if (!numbers(params[i], b, 4) || !(b[3] >= 0.0)) return false;
+      balls.insert(balls.end(), b, b + 4);
     }
     std::memcpy(box_, box, sizeof box);
+    balls_ = std::move(balls);
     return true;
   }
 
@@ -79,16 +87,38 @@ class Filter final : public dds::IContentFilter {
       for (int i = 0; i < 3; ++i) {
         if (!(p[i] >= box_[2 * i] && p[i] <= box_[2 * i + 1])) return false;
       }
-      return true;
+      if (balls_.empty()) return true;
+      for (std::size_t b = 0; b < balls_.size(); b += 4) {
+        const double dx = p[0] - balls_[b], dy = p[1] - balls_[b + 1], dz = p[2] - balls_[b + 2];
+        if (dx * dx + dy * dy + dz * dz <= balls_[b + 3] * balls_[b + 3]) return true;
+      }
+      return false;
     } catch (const std::exception&) {
       return false;  // a truncated sample passes no filter
     }
   }
 
  private:
+  // `count` numbers separated by single spaces, nothing else.
+  static bool numbers(std::string_view s, double* out, int count) {
+    const char* at = s.data();
+    const char* end = s.data() + s.size();
+    for (int i = 0; i < count; ++i) {
+      if (i > 0) {
+        if (at == end || *at != ' ') return false;
+        ++at;
+      }
+      const auto r = std::from_chars(at, end, out[i]);
+      if (r.ec != std::errc()) return false;
+      at = r.ptr;
+    }
+    return at == end;
+  }
+
   Kind kind_;
   std::int32_t key_ = 0;
   double box_[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  std::vector<double> balls_;  ///< x, y, z, r per ball; empty: the box alone
 };
 
 // The filter for `expression` on `type`, or nothing when this factory does not know the pair.

@@ -50,6 +50,18 @@ std::vector<std::string> box_parameters(const Box& b) {
           fmt_mm(b.hi.y(), true),  fmt_mm(b.lo.z(), false), fmt_mm(b.hi.z(), true)};
 }
 
+std::vector<std::string> region_parameters(const PositionRegion& region) {
+  std::vector<std::string> p = box_parameters(region.box);
+  for (const FilterBall& b : region.balls) {
+    // A centre rounded to 1 mm moves by at most sqrt(3) * 0.5 mm: the radius grows by 2 mm.
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "%.3f %.3f %.3f %s", b.centre.x(), b.centre.y(), b.centre.z(),
+                  fmt_mm(b.radius + 0.002, true).c_str());
+    p.emplace_back(buf);
+  }
+  return p;
+}
+
 void check_domain(int domain) {
   if (domain < 0 || domain > kMaxDomain) {
     throw InputError("--domain: value '" + std::to_string(domain) +

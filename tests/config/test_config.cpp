@@ -41,6 +41,7 @@ void expect_same(const ScenarioConfig& a, const ScenarioConfig& b) {
   EXPECT_EQ(a.beta, b.beta);
   EXPECT_EQ(a.inspection_rule, b.inspection_rule);
   EXPECT_EQ(a.position_exchange, b.position_exchange);
+  EXPECT_EQ(a.exchange_filter, b.exchange_filter);
   EXPECT_EQ(a.inspection_r, b.inspection_r);
   EXPECT_EQ(a.kp, b.kp);
   EXPECT_EQ(a.kd, b.kd);
@@ -134,6 +135,7 @@ TEST(ConfigDefaults, ToYamlRoundTripsEveryField) {
   c.beta = 0.01;
   c.inspection_rule = InspectionRule::kPaperHalfSquare;
   c.position_exchange = PositionExchange::kFlower;
+  c.exchange_filter = ExchangeFilter::kBalls;
   c.inspection_r = 50;
   c.kp = 0.1;
   c.kd = 0.2;
@@ -180,6 +182,10 @@ TEST(ConfigDefaults, NamesOfLawsAndRules) {
   EXPECT_EQ(parse("exchange: {positions: flower}").position_exchange, PositionExchange::kFlower);
   EXPECT_EQ(parse("exchange: {positions: adaptive-radius}").position_exchange,
             PositionExchange::kAdaptiveRadius);
+  EXPECT_STREQ(to_string(ExchangeFilter::kBox), "box");
+  EXPECT_STREQ(to_string(ExchangeFilter::kBalls), "balls");
+  EXPECT_EQ(default_scenario().exchange_filter, ExchangeFilter::kBox);
+  EXPECT_EQ(parse("exchange: {filter: balls}").exchange_filter, ExchangeFilter::kBalls);
 }
 
 TEST(ConfigParse, StartCountAndRandom) {
@@ -243,7 +249,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"exchange: {positions: all}", "exchange.positions", "all",
                 "one of adaptive-radius, flower"},
         BadCase{"exchange: {radius: 3}", "exchange.radius", "3",
-                "a known key of exchange (one of positions)"},
+                "a known key of exchange (one of positions, filter)"},
+        BadCase{"exchange: {filter: sphere}", "exchange.filter", "sphere", "one of box, balls"},
         BadCase{"control: {kq: 1}", "control.kq", "1",
                 "a known key of control (one of law, kp, kd, mu_o, d_o)"},
         BadCase{"uavs: {random: {sed: 3}}", "uavs.random.sed", "3",

@@ -160,6 +160,50 @@ TEST_F(ContentFilter, NewParametersMoveTheBoxAndBadOnesKeepTheOldOne) {
   }
 }
 
+// The flower rule's region: balls "x y z r" after the box; a position passes when it lies in the
+// box and in one ball, and region_parameters() rounds the region outwards.
+TEST_F(ContentFilter, BallParametersCutTheBoxToTheirUnion) {
+  PositionRegion region(Box{{0, 0, 0}, {100, 100, 100}});
+  region.balls = {{Vec3(10, 10, 10), 5.0}, {Vec3(30.0004, 10, 10), 2.0}};
+  const std::vector<std::string> params = region_parameters(region);
+  ASSERT_EQ(params.size(), 8u);
+  EXPECT_EQ(params[6], "10.000 10.000 10.000 5.002");
+  EXPECT_EQ(params[7], "30.000 10.000 10.000 2.002");
+  auto* f = make("uavinspect::msgs::PositionSample", kPositionFilter, params);
+  ASSERT_NE(f, nullptr);
+  struct Case {
+    double x, y, z;
+    bool in;
+  };
+  for (const Case& c : {Case{10, 10, 10, true}, Case{15, 10, 10, true}, Case{10, 14.9, 10, true},
+                        Case{20, 10, 10, false}, Case{32.0004, 10, 10, true},
+                        Case{30, 12.5, 10, false}, Case{50, 50, 50, false}}) {
+    EXPECT_EQ(passes(f, serialized<msgs::PositionSamplePubSubType>(position(c.x, c.y, c.z))), c.in)
+        << c.x << " " << c.y << " " << c.z;
+    // Whatever the region holds passes the rounded filter.
+    if (region.contains(Vec3(c.x, c.y, c.z))) EXPECT_TRUE(c.in);
+  }
+  // Back to the box alone, then bad balls: refused, the box kept.
+  dds::IContentFilter* g = f;
+  ASSERT_EQ(code(update(g, {"0", "100", "0", "100", "0", "100"})), kOk);
+  const auto outside_balls = serialized<msgs::PositionSamplePubSubType>(position(50, 50, 50));
+  EXPECT_TRUE(passes(f, outside_balls));
+  const std::vector<std::string> box{"0", "100", "0", "100", "0", "100"};
+  for (const std::string& ball :
+       {"1 2 3", "1 2 3 -1", "1 2 3 4 5", "1  2 3 4", "a b c d", "1 2 3 4 "}) {
+    std::vector<std::string> bad = box;
+    bad.push_back(ball);
+    EXPECT_EQ(code(update(g, bad)), kBad) << ball;
+    EXPECT_TRUE(passes(f, outside_balls)) << ball;
+  }
+  std::vector<std::string> too_many = box;
+  too_many.resize(6 + kMaxRegionBalls + 1, "1 1 1 1");
+  EXPECT_EQ(code(update(g, too_many)), kBad);
+  too_many.pop_back();
+  EXPECT_EQ(code(update(g, too_many)), kOk);
+  EXPECT_FALSE(passes(f, outside_balls));
+}
+
 TEST_F(ContentFilter, UnknownExpressionsTypesAndParametersAreRefused) {
   const auto bad = ReturnCode_t::RETCODE_BAD_PARAMETER;
   EXPECT_EQ(make("uavinspect::msgs::MeasuredState", "uav > %0", {"1"}, bad), nullptr);

@@ -242,11 +242,12 @@ TEST(Runtime, LockstepCorridorRunNarrowsPositionsAndEqualsInProcessRun) {
 // agents on), and the run is still byte-identical to the in-process one with every cell exact;
 // the start-up and the agents' memory are reported (runtime.json "agent_processes"). The agents
 // ask for positions by the flower rule (the rule for large teams; the tests above keep the
-// default adaptive radius), whose balls cut the query replies inside the agent.
+// default adaptive radius) and filter at the writers with its balls (exchange.filter: balls);
+// the balls also cut the query replies inside the agent.
 TEST(Runtime, TwentyAgentProcessesThroughTheDiscoveryServerEqualTheInProcessRun) {
   LockstepRun run;
   check_lockstep_run("twenty",
-                     "exchange: {positions: flower}\n"
+                     "exchange: {positions: flower, filter: balls}\n"
                      "uavs:\n  count: 20\n  random:\n    seed: 1\n    box: {min: [0, 0, 0], "
                      "max: [90, 90, 30]}\n    min_separation: 5.0\n"
                      "simulation:\n  dt: 0.05\n  time_limit: 1.5\n",

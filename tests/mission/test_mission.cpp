@@ -10,6 +10,8 @@
 #include <numeric>
 #include <random>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "test_support.hpp"
 #include "uavinspect/mission/mission.hpp"
@@ -170,7 +172,8 @@ TEST(Mission, EveryCellEqualsTheCellFromAllPositionsAndBitsetsComeOnlyFromNeighb
 }
 
 // Issue 14's locality target: under the flower rule 50 agents are given at most 1.5 positions per
-// Voronoi neighbour (the adaptive radius gives about 4 here), and every cell is still exact.
+// Voronoi neighbour (the adaptive radius gives about 4.7 here), and every cell is still exact;
+// with the balls as the reader's filter (exchange.filter: balls) they also receive far fewer.
 TEST(Mission, FlowerExchangeGivesFiftyAgentsTheirNeighboursAndExactCells) {
   ScenarioConfig cfg = test::paper_scenario(8.0, LawVariant::kComplete, 0.05);
   cfg.uav_count = 50;
@@ -178,35 +181,44 @@ TEST(Mission, FlowerExchangeGivesFiftyAgentsTheirNeighboursAndExactCells) {
   cfg.start.seed = 1;
   cfg.start.random_box = Box{{0, 0, 0}, {50, 40, 20}};
   cfg.start.min_separation = 5.0;
-  double adaptive = 0.0;
-  for (const PositionExchange rule :
-       {PositionExchange::kAdaptiveRadius, PositionExchange::kFlower}) {
+  double adaptive = 0.0, boxed = 0.0;
+  for (const auto& [rule, filter] :
+       {std::pair{PositionExchange::kAdaptiveRadius, ExchangeFilter::kBox},
+        std::pair{PositionExchange::kFlower, ExchangeFilter::kBox},
+        std::pair{PositionExchange::kFlower, ExchangeFilter::kBalls}}) {
     cfg.position_exchange = rule;
+    cfg.exchange_filter = filter;
     const auto world = Scenario::build(cfg);
     AllPositionsCheck check(*world);
     const auto observer = [&](std::int64_t, const std::vector<AgentInput>& ins,
                               const std::vector<AgentOutput>& outs) { check(ins, outs); };
     const InProcessRun run = run_in_process(world, {}, {}, observer);
     const MissionResult& r = run.result;
+    const std::string name = std::string(to_string(rule)) + "/" + to_string(filter);
     EXPECT_EQ(check.checked, 50 * r.steps);
-    EXPECT_EQ(check.differing, 0) << to_string(rule);
+    EXPECT_EQ(check.differing, 0) << name;
     EXPECT_EQ(check.stray_bitsets, 0);
     EXPECT_EQ(r.radius_misses, check.misses);
     EXPECT_LE(check.misses, check.checked / 100);  // a miss only widens the next request
     EXPECT_EQ(r.locality.positions_used, check.positions);
-    std::int64_t transported = 0;
-    for (const agent::NodeCounters& a : run.agents) transported += a.positions_received;
+    std::int64_t received = 0;
+    for (const agent::NodeCounters& a : run.agents) received += a.positions_received;
+    const double per_step = static_cast<double>(received) / static_cast<double>(check.checked);
     std::printf(
-        "%s, 50 UAVs: %.3f positions per neighbour given, %.2f transported per step, "
+        "%s, 50 UAVs: %.3f positions per neighbour given, %.2f received per step, "
         "%lld misses in %lld cells\n",
-        to_string(rule), check.positions_per_neighbour(),
-        static_cast<double>(transported) / static_cast<double>(check.checked),
+        name.c_str(), check.positions_per_neighbour(), per_step,
         static_cast<long long>(check.misses), static_cast<long long>(check.checked));
     if (rule == PositionExchange::kAdaptiveRadius) {
       adaptive = check.positions_per_neighbour();
+      continue;
+    }
+    EXPECT_LE(check.positions_per_neighbour(), 1.5);
+    EXPECT_LT(check.positions_per_neighbour(), 0.5 * adaptive);
+    if (filter == ExchangeFilter::kBox) {
+      boxed = per_step;
     } else {
-      EXPECT_LE(check.positions_per_neighbour(), 1.5);
-      EXPECT_LT(check.positions_per_neighbour(), 0.5 * adaptive);
+      EXPECT_LT(per_step, 0.5 * boxed);
     }
   }
 }

@@ -24,7 +24,7 @@ class ScriptedLink : public runtime::AgentLink {
   void send(const runtime::PositionReplyMsg&) override {}
   void send(const runtime::CommandMsg& m) override { commands.push_back(m); }
   void send(const runtime::AgentHello& m) override { hellos.push_back(m); }
-  void set_position_box(const Box&) override {}
+  void set_position_region(const runtime::PositionRegion&) override {}
   void flush() override {}
   void receive(runtime::AgentInbox& inbox) override {
     if (script.empty()) return;

@@ -108,6 +108,26 @@ TEST(AgentNode, LockstepBusRunIsBitIdenticalToRunMission) {
     const BusFigures f = check_bus_run(world, 4, 0.012);
     EXPECT_GT(f.queries, 0);
   }
+  // Twenty UAVs under the flower rule (regions of balls): regions four steps late, trusted after
+  // 2 s at 0.1 s of wall per step; still bit-identical, and the readers receive fewer positions
+  // than the team has.
+  {
+    SCOPED_TRACE("twenty UAVs, flower, lag 4");
+    const auto world = Scenario::build(parse_config(
+        "exchange: {positions: flower, filter: balls}\nuavs:\n  count: 20\n  random: {seed: 1, "
+        "box: {min: [0, "
+        "0, 0], max: [180, 180, 40]}, min_separation: 5.0}\nsimulation:\n  dt: 0.05\n  "
+        "time_limit: 6.0\n",
+        "twenty.yaml"));
+    const BusFigures f = check_bus_run(world, 4, 0.1);
+    EXPECT_GT(f.box_changes, 0);
+    EXPECT_LT(f.received_per_step, 0.8 * (world->config.uav_count - 1));
+    std::printf(
+        "twenty UAVs, flower, lag 4: %.2f positions received per step, %lld region "
+        "changes, %lld queries\n",
+        f.received_per_step, static_cast<long long>(f.box_changes),
+        static_cast<long long>(f.queries));
+  }
   // The corridor: the boxes narrow to the nearer neighbours.
   {
     SCOPED_TRACE("corridor, lag 4");
@@ -174,7 +194,7 @@ TEST(AgentNode, LockstepQueriesWhenTheRequestLeavesTheCertainBoxAndStepsOnTheRep
   KinematicState s0;
   s0.p = world->starts[0];
   ref.announce(s0);
-  const Box creation = a.box();
+  const Box creation = a.region().box;
 
   std::vector<PositionMsg> peers;
   for (int j = 1; j < n; ++j)
@@ -189,8 +209,8 @@ TEST(AgentNode, LockstepQueriesWhenTheRequestLeavesTheCertainBoxAndStepsOnTheRep
   AgentOutput o0 = ref.step(reference_input(ref, st, peers));
   EXPECT_EQ(r0->out.u, o0.u);
   EXPECT_EQ(r0->command.positions_used, 6u);
-  const Box b0 = a.box();
-  ASSERT_TRUE(r0->new_box.has_value());
+  const Box b0 = a.region().box;
+  ASSERT_TRUE(r0->new_region.has_value());
   EXPECT_LT(b0.volume(), 0.01 * creation.volume());
   // The narrowed box: a writer still on the creation box or already on b0 delivers everything
   // inside b0, so b0 is certain for the next step.
@@ -338,7 +358,7 @@ TEST(AgentNode, BoxCoversTheRequestWithHysteresis) {
   const auto world = paper_world(1.0);
   agent::AgentNode a(world, 0);
   a.announce();
-  const Box b0 = a.box();
+  const Box b0 = a.region().box;
   // The first request is all of Q (nothing known yet); the box holds it with a margin.
   EXPECT_TRUE(agent::box_contains(b0, world->config.region));
   PositionFilter f;

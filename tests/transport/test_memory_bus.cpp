@@ -26,7 +26,7 @@ AgentInbox receive(MemoryBus& bus, int id) {
 TEST(MemoryBus, PositionsArriveOneStepLaterOnlyInsideTheReadersBox) {
   MemoryBus bus(3);
   bus.set_step(0);
-  bus.agent(1).set_position_box(Box{{0, 0, 0}, {10, 10, 10}});
+  bus.agent(1).set_position_region(Box{{0, 0, 0}, {10, 10, 10}});
   bus.agent(0).send(position(0, 0, {5, 5, 5}));
   bus.agent(2).send(position(2, 0, {50, 5, 5}));
   EXPECT_TRUE(receive(bus, 1).positions.empty());  // the step it was sent in: not yet
@@ -94,9 +94,9 @@ TEST(MemoryBus, ABoxReachesTheWritersBoxLagStepsLate) {
   f.box_lag_steps = 2;
   MemoryBus bus(2, f);
   bus.set_step(0);
-  bus.agent(1).set_position_box(Box{{0, 0, 0}, {10, 10, 10}});
+  bus.agent(1).set_position_region(Box{{0, 0, 0}, {10, 10, 10}});
   bus.set_step(5);
-  bus.agent(1).set_position_box(Box{{100, 0, 0}, {110, 10, 10}});
+  bus.agent(1).set_position_region(Box{{100, 0, 0}, {110, 10, 10}});
   // Sent at steps 5, 6, 7 from inside the old box: the new one applies from step 5 + 2 on.
   for (std::int64_t s = 5; s <= 7; ++s) {
     bus.set_step(s);

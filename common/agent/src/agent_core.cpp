@@ -27,11 +27,9 @@ constexpr double kFlowerRetryFactor = 4.0;
 /// request was delivered.
 bool flower_covers(const ConvexPolytope& cell, const Vec3& g, const std::vector<FilterBall>& f) {
   for (const Vec3& v : cell.vertices) {
-    const double r = (v - g).norm();
-    const bool inside = std::any_of(f.begin(), f.end(), [&](const FilterBall& b) {
-      return (v - b.centre).norm() + r <= b.radius;
-    });
-    if (!inside) return false;
+    const FilterBall own{v, (v - g).norm()};
+    if (std::none_of(f.begin(), f.end(), [&](const FilterBall& b) { return ball_inside(own, b); }))
+      return false;
   }
   return true;
 }

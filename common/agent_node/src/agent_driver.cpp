@@ -14,7 +14,7 @@ AgentDriver::AgentDriver(std::shared_ptr<const Scenario> scenario, int id, runti
 
 void AgentDriver::start(bool rejoining) {
   PositionMsg announcement = node_.announce();
-  link_.set_position_box(node_.box());
+  link_.set_position_region(node_.region());
   if (rejoining) {
     ask_to_rejoin();
     return;
@@ -42,11 +42,9 @@ void AgentDriver::count_position(const PositionMsg& m) {
     // per step, so if both lie that far inside the box certainly in force, none was filtered.
     const double reach =
         travel_per_step_ * static_cast<double>(std::max<std::int64_t>(1, m.step - last.step));
-    Box inner = node_.certain_box(node_.last_step() + 1);
-    inner.lo += Vec3::Constant(reach);
-    inner.hi -= Vec3::Constant(reach);
-    const bool inside = (inner.lo.array() <= inner.hi.array()).all() &&
-                        inner.contains(last.position) && inner.contains(m.position);
+    const std::int64_t k = node_.last_step() + 1;
+    const bool inside = node_.certainly_inside(k, last.position, reach) &&
+                        node_.certainly_inside(k, m.position, reach);
     if (!inside) tracker.filtered(skipped, counters_.positions[m.sender]);
   }
   if (m.seq > last.seq) last = m;
@@ -159,7 +157,7 @@ bool AgentDriver::step_on(const runtime::StateMsg& state) {
 }
 
 void AgentDriver::publish(const StepResult& r, runtime::ClockMode mode) {
-  if (r.new_box) link_.set_position_box(*r.new_box);
+  if (r.new_region) link_.set_position_region(*r.new_region);
   PositionMsg position = r.out.position;
   position.seq = ++position_seq_;
   link_.send(position);

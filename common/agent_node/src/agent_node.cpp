@@ -29,6 +29,50 @@ Box intersection(const Box& a, const Box& b) {
 }
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The request's balls grown by `grow`, without those inside another, merged pairwise (nearest
+// centres first, into the smallest ball holding both) down to runtime::kMaxRegionBalls.
+std::vector<FilterBall> merged_balls(const std::vector<FilterBall>& request, double grow) {
+  std::vector<FilterBall> in;
+  for (const FilterBall& b : request) in.push_back({b.centre, b.radius + grow});
+  std::vector<FilterBall> out;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    bool inside = false;
+    for (std::size_t j = 0; j < in.size() && !inside; ++j) {
+      // Of two equal balls the first stays.
+      inside = j != i && ball_inside(in[i], in[j]) && (!ball_inside(in[j], in[i]) || j < i);
+    }
+    if (!inside) out.push_back(in[i]);
+  }
+  while (out.size() > runtime::kMaxRegionBalls) {
+    std::size_t a = 0, b = 1;
+    double best = kInf;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      for (std::size_t j = i + 1; j < out.size(); ++j) {
+        const double d = (out[i].centre - out[j].centre).norm();
+        if (d < best) {
+          best = d;
+          a = i;
+          b = j;
+        }
+      }
+    }
+    const FilterBall& x = out[a];
+    const FilterBall& y = out[b];
+    FilterBall m;
+    if (ball_inside(y, x)) {
+      m = x;
+    } else if (ball_inside(x, y)) {
+      m = y;
+    } else {
+      m.radius = 0.5 * (best + x.radius + y.radius);
+      m.centre = x.centre + (y.centre - x.centre) * ((m.radius - x.radius) / best);
+    }
+    out[a] = m;
+    out.erase(out.begin() + static_cast<std::ptrdiff_t>(b));
+  }
+  return out;
+}
 // The reader's first box is in its creation QoS: every writer filters with it from the match on.
 constexpr std::int64_t kCreation = std::numeric_limits<std::int64_t>::min() / 2;
 
@@ -62,8 +106,8 @@ PositionMsg AgentNode::announce() {
   KinematicState s;
   s.p = world_->starts[static_cast<std::size_t>(id_)];
   PositionMsg m = core_.announce(s);
-  box_ = first_box();
-  box_history_.assign(1, BoxEntry{kCreation, -kInf, box_});
+  region_ = first_box();
+  box_history_.assign(1, BoxEntry{kCreation, -kInf, region_});
   published_[m.step] = m;
   announced_ = true;
   return m;
@@ -138,16 +182,61 @@ Box AgentNode::relevant(const PositionFilter& request) const {
 }
 
 void AgentNode::update_box(const PositionFilter& request, std::int64_t k) {
+  if (request.flower && world_->config.exchange_filter == ExchangeFilter::kBalls) {
+    update_flower_region(request, k);
+    return;
+  }
   const Box r = relevant(request);
   const double margin = std::max(policy_.grow_min, policy_.grow_fraction * request.half_width);
   const double keep = policy_.keep_fraction * margin;
-  const bool near_edge = !box_contains(grown(box_, -keep), r);
-  const bool too_big = box_.volume() > policy_.shrink_ratio * grown(r, margin).volume();
-  if (near_edge || too_big) {
-    box_ = grown(r, margin);
-    box_history_.push_back(BoxEntry{k, kInf, box_});
+  const Box& box = region_.box;
+  const bool near_edge = !box_contains(grown(box, -keep), r);
+  const bool too_big = box.volume() > policy_.shrink_ratio * grown(r, margin).volume();
+  if (near_edge || too_big || !region_.balls.empty()) {
+    region_ = runtime::PositionRegion(grown(r, margin));
+    box_history_.push_back(BoxEntry{k, kInf, region_});
     ++counters_.box_changes;
   }
+}
+
+double AgentNode::settle_window() const {
+  const double dt = world_->config.dt;
+  double window = static_cast<double>(policy_.settle_steps + 1) * dt;
+  if (step_wall_.size() >= 2 && policy_.settle_wall_s > 0.0) {
+    const auto first = step_wall_.begin(), last = std::prev(step_wall_.end());
+    const double wall_per_step =
+        (last->second - first->second) / static_cast<double>(last->first - first->first);
+    if (wall_per_step > 0.0) {
+      window = std::max(window, (policy_.settle_wall_s / wall_per_step + 1.0) * dt);
+    }
+  } else if (policy_.settle_wall_s > 0.0) {
+    window = kInf;  // no pace seen yet
+  }
+  return window;
+}
+
+void AgentNode::update_flower_region(const PositionFilter& request, std::int64_t k) {
+  // The request's balls grown by how far they may move before a new region settles at every
+  // writer; kept while every request ball lies inside one of them shrunk by the keep margin.
+  const double v = world_->config.v_max;
+  const double grow = std::max(
+      policy_.flower_grow_min,
+      std::min(policy_.flower_grow_speeds * v * settle_window(), world_->config.region.diameter()));
+  const double keep = policy_.keep_fraction * grow;
+  const Box r = relevant(request);
+  const bool inside =
+      !region_.balls.empty() && box_contains(grown(region_.box, -keep), r) &&
+      std::all_of(request.balls.begin(), request.balls.end(), [&](const FilterBall& b) {
+        return std::any_of(region_.balls.begin(), region_.balls.end(),
+                           [&](const FilterBall& o) { return ball_inside(b, o, keep); });
+      });
+  const bool too_big = region_.box.volume() > policy_.shrink_ratio * grown(r, grow).volume();
+  if (inside && !too_big) return;
+  runtime::PositionRegion next(grown(r, grow));
+  next.balls = merged_balls(request.balls, grow);
+  region_ = std::move(next);
+  box_history_.push_back(BoxEntry{k, kInf, region_});
+  ++counters_.box_changes;
 }
 
 std::size_t AgentNode::settled_index(std::int64_t k) const {
@@ -171,11 +260,38 @@ Box AgentNode::certain_box(std::int64_t k) const {
   // surely received one on may be the one a writer applied (or, when it filtered with an older
   // one, the one this reader re-evaluated with on arrival).
   const std::size_t s = settled_index(k);
-  Box c = box_history_[s].box;
+  Box c = box_history_[s].region.box;
   for (std::size_t i = s + 1; i < box_history_.size(); ++i) {
-    if (box_history_[i].set_at <= k - 1) c = intersection(c, box_history_[i].box);
+    if (box_history_[i].set_at <= k - 1) c = intersection(c, box_history_[i].region.box);
   }
   return c;
+}
+
+bool AgentNode::certainly_inside(std::int64_t k, const Vec3& x, double margin) const {
+  const std::size_t s = settled_index(k);
+  for (std::size_t i = s; i < box_history_.size(); ++i) {
+    if (i > s && box_history_[i].set_at > k - 1) continue;
+    if (!box_history_[i].region.shrunk(margin).contains(x)) return false;
+  }
+  return true;
+}
+
+bool AgentNode::covered(std::int64_t k, const PositionFilter& request) const {
+  if (!box_contains(certain_box(k), relevant(request))) return false;
+  const std::size_t s = settled_index(k);
+  for (std::size_t i = s; i < box_history_.size(); ++i) {
+    const BoxEntry& e = box_history_[i];
+    if ((i > s && e.set_at > k - 1) || e.region.balls.empty()) continue;
+    // A region of balls holds a flower request whose every ball lies inside one of its balls;
+    // it certifies no cube request.
+    if (!request.flower) return false;
+    for (const FilterBall& b : request.balls) {
+      const bool held = std::any_of(e.region.balls.begin(), e.region.balls.end(),
+                                    [&](const FilterBall& o) { return ball_inside(b, o); });
+      if (!held) return false;
+    }
+  }
+  return true;
 }
 
 const runtime::PositionQueryMsg* AgentNode::pending_query() const {
@@ -248,17 +364,16 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state, double
   // request must lie inside every box that may have been in force then.
   const std::int64_t k = state.step;
   const PositionFilter filter = core_.filter();
-  const Box certain = certain_box(k);
-  const bool covered = box_contains(certain, relevant(filter));
+  const bool inside = covered(k, filter);
   box_history_.erase(box_history_.begin(),
                      box_history_.begin() + static_cast<std::ptrdiff_t>(settled_index(k)));
-  if (!positions_ready(k, filter, covered)) return std::nullopt;
+  if (!positions_ready(k, filter, inside)) return std::nullopt;
   AgentInput in;
   in.step = k;
   in.t = state.t;
   in.measured = state.s;
   in.peers_may_brake = mode_ == Mode::kRealtime;
-  collect_positions(k, filter, certain, in);
+  collect_positions(k, filter, in);
   collect_bitsets(k, in);
   peers_.inputs(
       state,
@@ -325,8 +440,7 @@ bool AgentNode::positions_ready(std::int64_t k, const PositionFilter& filter, bo
   return true;
 }
 
-void AgentNode::collect_positions(std::int64_t k, const PositionFilter& filter, const Box& certain,
-                                  AgentInput& in) {
+void AgentNode::collect_positions(std::int64_t k, const PositionFilter& filter, AgentInput& in) {
   const bool answered = pending_.has_value();
   for (int j = 0; j < world_->config.uav_count; ++j) {
     if (j == id_ || dropped_.count(j)) continue;
@@ -339,7 +453,7 @@ void AgentNode::collect_positions(std::int64_t k, const PositionFilter& filter, 
         // come through the reader as well; if not, a box took longer than settle_wall_s to reach
         // that writer, and steps without a query may have missed positions too.
         const runtime::PositionReplyMsg& a = rep->second;
-        if (a.inside && certain.contains(a.position.position) &&
+        if (a.inside && certainly_inside(k, a.position.position) &&
             (per == positions_.end() || !per->second.count(k - 1))) {
           ++counters_.certain_box_misses;
         }
@@ -441,9 +555,9 @@ std::optional<StepResult> AgentNode::finish(const runtime::StateMsg& state, Agen
 
   // Both modes follow the request (hysteresis); in lock-step a box that may not have reached
   // every writer yet is covered by the query above, never guessed.
-  const Box before = box_;
+  const runtime::PositionRegion before = region_;
   update_box(r.out.filter, k);
-  if (!box_contains(box_, before) || !box_contains(before, box_)) r.new_box = box_;
+  if (!runtime::same_region(region_, before)) r.new_region = region_;
   r.input = std::move(in);
   return r;
 }

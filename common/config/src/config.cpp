@@ -445,7 +445,7 @@ class Parser {
   }
 
   void parse_exchange(const YAML::Node& n, ScenarioConfig& c) const {
-    const Section s(source_, n, "exchange", {"positions"});
+    const Section s(source_, n, "exchange", {"positions", "filter"});
     if (const auto* v = s.find("positions")) {
       const std::string name = text(*v, s.path("positions"));
       if (name == to_string(PositionExchange::kAdaptiveRadius)) {
@@ -454,6 +454,16 @@ class Parser {
         c.position_exchange = PositionExchange::kFlower;
       } else {
         fail(source_, s.path("positions"), name, "one of adaptive-radius, flower");
+      }
+    }
+    if (const auto* v = s.find("filter")) {
+      const std::string name = text(*v, s.path("filter"));
+      if (name == to_string(ExchangeFilter::kBox)) {
+        c.exchange_filter = ExchangeFilter::kBox;
+      } else if (name == to_string(ExchangeFilter::kBalls)) {
+        c.exchange_filter = ExchangeFilter::kBalls;
+      } else {
+        fail(source_, s.path("filter"), name, "one of box, balls");
       }
     }
   }

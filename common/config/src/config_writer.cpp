@@ -133,6 +133,8 @@ std::string to_yaml(const ScenarioConfig& c) {
   line(os, "exchange:", "positions asked of the peers");
   line(os, std::string("  positions: ") + to_string(c.position_exchange),
        "adaptive-radius | flower");
+  line(os, std::string("  filter: ") + to_string(c.exchange_filter),
+       "box | balls (the flower rule's reader filter)");
   uav_lines(os, c);
   line(os, "simulation:");
   line(os, "  dt: " + fmt_real(c.dt), "(0, 1] [s]");

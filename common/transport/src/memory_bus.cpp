@@ -58,7 +58,7 @@ class MemoryBus::AgentEnd : public AgentLink {
   }
   void send(const CommandMsg& m) override { bus_.post(id_, kWorld, m, 0); }
   void send(const AgentHello& m) override { bus_.post(id_, kWorld, m, 0); }
-  void set_position_box(const Box& box) override { bus_.set_box(id_, box); }
+  void set_position_region(const PositionRegion& region) override { bus_.set_region(id_, region); }
   void flush() override {}
   void receive(AgentInbox& in) override {
     for (Envelope& e : bus_.take_due(id_)) {
@@ -229,12 +229,12 @@ std::vector<MemoryBus::Envelope> MemoryBus::take_due(int to) {
   return due;
 }
 
-void MemoryBus::set_box(int reader, const Box& box) {
+void MemoryBus::set_region(int reader, const PositionRegion& region) {
   auto& h = boxes_[static_cast<std::size_t>(reader)];
   if (!h.empty() && h.back().step == step_) {
-    h.back().box = box;
+    h.back().region = region;
   } else {
-    h.push_back({step_, box});
+    h.push_back({step_, region});
   }
   // Keep the newest box that every queued position may still need, and the later ones.
   const std::int64_t oldest =
@@ -248,12 +248,12 @@ bool MemoryBus::inside_box(int reader, const Envelope& e) const {
   const auto& h = boxes_[static_cast<std::size_t>(reader)];
   if (h.empty()) return true;  // no filter set yet: everything
   const std::int64_t applies = e.sent_at - faults_.box_lag_steps;
-  const Box_at* in_force = &h.front();
-  for (const Box_at& b : h) {
+  const Region_at* in_force = &h.front();
+  for (const Region_at& b : h) {
     if (b.step <= applies) in_force = &b;
   }
   const auto& m = std::get<PositionMsg>(e.payload);
-  return in_force->box.contains(m.position);
+  return in_force->region.contains(m.position);
 }
 
 }  // namespace uavinspect::runtime

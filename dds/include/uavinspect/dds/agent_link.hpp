@@ -29,8 +29,8 @@ class DdsAgentLink : public AgentLink {
   /// Creates the data-path entities of agent `id` of `agents` on `p`; the position reader starts
   /// with `box`; bitsets carry `target_count` bits. `retry` bounds every write retry and every
   /// flush. Listeners notify `wake`.
-  DdsAgentLink(Participant& p, int id, int agents, std::size_t target_count, const Box& box,
-               Wakeup& wake, std::chrono::duration<double> retry);
+  DdsAgentLink(Participant& p, int id, int agents, std::size_t target_count,
+               const PositionRegion& region, Wakeup& wake, std::chrono::duration<double> retry);
   ~DdsAgentLink() override;
   DdsAgentLink(const DdsAgentLink&) = delete;
   DdsAgentLink& operator=(const DdsAgentLink&) = delete;
@@ -48,7 +48,7 @@ class DdsAgentLink : public AgentLink {
   /// not readmit it (docs/runtime.md, "Rejoin"). Counters, sequence numbers and the position
   /// box in force are kept.
   void reconnect(Participant& p);
-  void set_position_box(const Box& box) override;
+  void set_position_region(const PositionRegion& region) override;
   void flush() override;
   void receive(AgentInbox& inbox) override;
 

@@ -23,6 +23,7 @@
 #include "uavinspect/dds/sender_check.hpp"
 #include "uavinspect/geometry/box.hpp"
 #include "uavinspect/scenario/scenario.hpp"
+#include "uavinspect/transport/messages.hpp"
 
 namespace uavinspect::runtime {
 
@@ -41,11 +42,17 @@ inline constexpr const char* kTruth = "uavinspect/truth";
 }  // namespace topic
 
 /// The position reader's content filter (docs/topics.md): an axis-aligned box on the fields
-/// px, py, pz with parameters %0..%5 = x_lo, x_hi, y_lo, y_hi, z_lo, z_hi.
+/// px, py, pz with parameters %0..%5 = x_lo, x_hi, y_lo, y_hi, z_lo, z_hi; the project's filter
+/// class (content_filter.hpp) also takes balls "x y z r" as parameters %6 on, of which a
+/// position must then lie in one (the flower rule's region).
 inline constexpr const char* kPositionFilter =
     "px >= %0 AND px <= %1 AND py >= %2 AND py <= %3 AND pz >= %4 AND pz <= %5";
 /// The box as filter parameters, rounded outwards to 1 mm so the box in force contains `box`.
 std::vector<std::string> box_parameters(const Box& box);
+/// The region as filter parameters: box_parameters(), then one "x y z r" per ball, the centre
+/// to 1 mm and the radius rounded up by 2 mm more, so the region in force contains `region`.
+/// Precondition: at most kMaxRegionBalls balls.
+std::vector<std::string> region_parameters(const PositionRegion& region);
 
 /// The compiled-in copy of config/qos.xml.
 const char* embedded_qos_xml();

@@ -68,6 +68,11 @@ struct FilterBall {
   double radius = 0.0;  ///< [m]
 };
 
+/// True when `inner` lies inside `outer` shrunk by `shrink` [m].
+inline bool ball_inside(const FilterBall& inner, const FilterBall& outer, double shrink = 0.0) {
+  return (inner.centre - outer.centre).norm() + inner.radius <= outer.radius - shrink;
+}
+
 /// What the agent asks of the transport for the next step: positions inside the axis-aligned box
 /// centre +- half_width (a superset of the ball of radius R of Cortes et al.'s adaptive-radius
 /// rule), and bitsets addressed to its id. Under the flower rule (exchange.positions: flower,

@@ -55,6 +55,11 @@ struct BoxPolicy {
   /// step k-1 position was written). Until then every box set since is a candidate too.
   int settle_steps = 2;
   double settle_wall_s = 2.0;  ///< [s] wall; parameter changes travel through discovery
+  /// The flower rule's region (docs/topics.md): the request's balls grown by
+  /// max(flower_grow_min, flower_grow_speeds * v_max * window), window = how long a region takes
+  /// to settle (settle_steps + 1 steps, or settle_wall_s at the wall time per step seen).
+  double flower_grow_min = 2.0;  ///< [m]
+  double flower_grow_speeds = 3.0;
 };
 
 struct NodeCounters {
@@ -88,7 +93,8 @@ struct StepResult {
   AgentInput input;  ///< what the core was given (for observers and tests)
   AgentOutput out;
   runtime::CommandMsg command;
-  std::optional<Box> new_box;  ///< set the position reader's filter parameters to this box
+  /// Set the position reader's filter parameters to this region.
+  std::optional<runtime::PositionRegion> new_region;
 };
 
 class AgentNode {
@@ -101,8 +107,8 @@ class AgentNode {
 
   /// The announcement (step -1) at the start position; call once before anything else.
   PositionMsg announce();
-  /// The box the position reader filters with now.
-  [[nodiscard]] const Box& box() const { return box_; }
+  /// The region the position reader filters with now.
+  [[nodiscard]] const runtime::PositionRegion& region() const { return region_; }
   /// The box announce() sets: the core's first request (all of Q) grown by the policy's margin.
   [[nodiscard]] Box first_box() const;
 
@@ -146,6 +152,10 @@ class AgentNode {
   /// The box certainly in force at every writer for the positions of step k-1, given the boxes
   /// set so far (the intersection of the candidates; see BoxPolicy::settle_*).
   [[nodiscard]] Box certain_box(std::int64_t k) const;
+  /// True when x, and every point within `margin` of it, lies inside every region that may have
+  /// been in force at the writers for the positions of step k-1 (the certain box and, for
+  /// regions of balls, one ball of each).
+  [[nodiscard]] bool certainly_inside(std::int64_t k, const Vec3& x, double margin = 0.0) const;
 
   [[nodiscard]] int id() const { return id_; }
   [[nodiscard]] const NodeCounters& counters() const { return counters_; }
@@ -171,11 +181,17 @@ class AgentNode {
   /// positions and bitsets for the core; the core's step and the messages it makes.
   void begin(const runtime::StateMsg& state, double wall_s);
   bool positions_ready(std::int64_t k, const PositionFilter& filter, bool covered);
-  void collect_positions(std::int64_t k, const PositionFilter& filter, const Box& certain,
-                         AgentInput& in);
+  void collect_positions(std::int64_t k, const PositionFilter& filter, AgentInput& in);
   void collect_bitsets(std::int64_t k, AgentInput& in);
   std::optional<StepResult> finish(const runtime::StateMsg& state, AgentInput in);
   void update_box(const PositionFilter& request, std::int64_t k);
+  /// The flower rule's region for `request` (a union of balls) and whether it must replace the
+  /// one in force.
+  void update_flower_region(const PositionFilter& request, std::int64_t k);
+  /// True when `request` lies inside every region that may have been in force for step k-1.
+  [[nodiscard]] bool covered(std::int64_t k, const PositionFilter& request) const;
+  /// How long [simulated s] a region takes to settle at the wall time per step seen lately.
+  [[nodiscard]] double settle_window() const;
   /// Index in box_history_ of the newest box surely applied for the positions of step k-1.
   [[nodiscard]] std::size_t settled_index(std::int64_t k) const;
   /// The part of a request that can hold positions: clipped to Q grown by the region margin.
@@ -189,11 +205,11 @@ class AgentNode {
   AgentCore core_;
   PeerWatch peers_;
   Plausibility plausible_;
-  Box box_;
+  runtime::PositionRegion region_;
   struct BoxEntry {
     std::int64_t set_at;  ///< step at whose end the box was set (the first box: before step 0)
     double stamp;         ///< [s] wall at the first step() call after it was set (+inf: not yet)
-    Box box;
+    runtime::PositionRegion region;
   };
   std::vector<BoxEntry> box_history_;         ///< newest last; pruned below the newest settled one
   std::map<std::int64_t, double> step_wall_;  ///< step -> wall [s] of its first step() call

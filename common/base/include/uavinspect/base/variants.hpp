@@ -24,6 +24,12 @@ enum class PositionExchange {
   kFlower,          ///< only generators inside the balls through p_i centred at V_i's vertices
 };
 
+/// How the position reader's filter follows the flower rule's request (exchange.filter).
+enum class ExchangeFilter {
+  kBox,    ///< the request's bounding box, grown (few parameter updates)
+  kBalls,  ///< the request's balls, grown: less traffic, more parameter updates
+};
+
 /// The config's spelling of each choice (docs/config.md).
 inline const char* to_string(LawVariant v) {
   switch (v) {
@@ -57,6 +63,16 @@ inline const char* to_string(PositionExchange e) {
       return "adaptive-radius";
     case PositionExchange::kFlower:
       return "flower";
+  }
+  return "unknown";
+}
+
+inline const char* to_string(ExchangeFilter f) {
+  switch (f) {
+    case ExchangeFilter::kBox:
+      return "box";
+    case ExchangeFilter::kBalls:
+      return "balls";
   }
   return "unknown";
 }

@@ -76,6 +76,8 @@ struct ScenarioConfig {
   bool exclude_object_from_density = false;  ///< integrate over Q - W instead of Q (7c)
   /// exchange.positions: the positions each agent asks its peers for.
   PositionExchange position_exchange = PositionExchange::kAdaptiveRadius;
+  /// exchange.filter: the reader's filter under the flower rule (the adaptive radius: a box).
+  ExchangeFilter exchange_filter = ExchangeFilter::kBox;
   int uav_count = 5;
   StartConfig start;
   double dt = 0.01;           ///< [s] control and integration step

@@ -45,9 +45,9 @@ class AgentLink {
   /// The agent's hello to the world (topic uavinspect/agent); after a gap it asks the world to
   /// take it back (docs/runtime.md, "Rejoin").
   virtual void send(const AgentHello& m) = 0;
-  /// The positions this agent wants from now on: those inside `box` (a content filter applied
-  /// by the writers; a change reaches them after some delay).
-  virtual void set_position_box(const Box& box) = 0;
+  /// The positions this agent wants from now on: those inside `region` (a content filter
+  /// applied by the writers; a change reaches them after some delay).
+  virtual void set_position_region(const PositionRegion& region) = 0;
   /// Lock-step: returns once what was sent so far is in its readers' caches (or a bounded wait
   /// ran out), so that the command that follows cannot overtake it. Real time: no-op.
   virtual void flush() = 0;

@@ -8,8 +8,8 @@
 /// due = s + 1 + delay for positions and bitsets (the one-step delay between agents of
 /// docs/architecture.md), and due = s + delay for everything else (states, commands, queries and
 /// replies belong to the step they are sent in). delay = 0 on an ideal bus.
-/// Positions: a sample sent at step s reaches a reader when it lies inside the reader's box set
-/// at the latest step <= s - box_lag_steps (its first box when none is that old), judged at
+/// Positions: a sample sent at step s reaches a reader when it lies inside the reader's region set
+/// at the latest step <= s - box_lag_steps (its first one when none is that old), judged at
 /// delivery. With box_lag_steps = 0 that is the box the reader set during step s itself: the
 /// exchange of run_mission before the seam, where every agent sees exactly what passes its
 /// newest request.
@@ -112,9 +112,9 @@ class MemoryBus {
     std::int64_t sent_at = 0;  ///< step the sample was sent in (the box lookup of positions)
     Payload payload;
   };
-  struct Box_at {
+  struct Region_at {
     std::int64_t step = 0;
-    Box box;
+    PositionRegion region;
   };
   static constexpr int kWorld = -1;
 
@@ -128,7 +128,7 @@ class MemoryBus {
   /// Moves the samples due by now for `to` out of its queue, in (due, send) order.
   std::vector<Envelope> take_due(int to);
   [[nodiscard]] bool inside_box(int reader, const Envelope& e) const;
-  void set_box(int reader, const Box& box);
+  void set_region(int reader, const PositionRegion& region);
 
   int agents_;
   FaultModel faults_;
@@ -136,7 +136,7 @@ class MemoryBus {
   std::int64_t step_ = -1;
   std::int64_t seq_ = 0;
   std::vector<std::vector<Envelope>> queues_;  ///< per receiver; the world's is the last
-  std::vector<std::vector<Box_at>> boxes_;     ///< per agent, the boxes it set, oldest first
+  std::vector<std::vector<Region_at>> boxes_;  ///< per agent, the regions it set, oldest first
   std::vector<char> gone_;
   std::vector<std::unique_ptr<AgentEnd>> ends_;
   std::unique_ptr<WorldEnd> world_end_;

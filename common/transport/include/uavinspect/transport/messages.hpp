@@ -3,6 +3,7 @@
 /// define (idl/uavinspect_msgs.idl is the wire contract; docs/topics.md the table). The agent and
 /// world cores see only these structs and the agent's PositionMsg / BitsetMsg; the Fast DDS
 /// transport converts at the border (dds/include/uavinspect/dds/convert.hpp).
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -19,6 +20,53 @@ inline constexpr int kWorldSender = -1;
 using uavinspect::kMaxUavs;
 /// Bound of the bitset's word sequence (the IDL's MAX_BITSET_WORDS): 262144 targets.
 inline constexpr std::size_t kMaxBitsetWords = 4096;
+
+/// Most balls a position region carries (the DDS filter takes at most 100 parameters: six for
+/// the box, one per ball).
+inline constexpr std::size_t kMaxRegionBalls = 94;
+
+/// What a position reader lets through, applied by the writers: positions inside `box` and, when
+/// `balls` is not empty, inside one of them too (the flower rule's region, docs/topics.md).
+struct PositionRegion {
+  PositionRegion() = default;
+  PositionRegion(const Box& b) : box(b) {}  // NOLINT(google-explicit-constructor): a box alone
+  Box box;
+  std::vector<FilterBall> balls;
+  bool empty = false;  ///< set by shrunk(): nothing is inside
+
+  [[nodiscard]] bool contains(const Vec3& x) const {
+    if (empty || !box.contains(x)) return false;
+    if (balls.empty()) return true;
+    return std::any_of(balls.begin(), balls.end(), [&](const FilterBall& b) {
+      return (x - b.centre).squaredNorm() <= b.radius * b.radius;
+    });
+  }
+  /// The box and every ball shrunk by d >= 0 [m]; a ball that vanishes is dropped, and when all
+  /// of them do, nothing is inside (`empty`).
+  [[nodiscard]] PositionRegion shrunk(double d) const {
+    PositionRegion r(Box{box.lo + Vec3::Constant(d), box.hi - Vec3::Constant(d)});
+    for (const FilterBall& b : balls) {
+      if (b.radius > d) r.balls.push_back({b.centre, b.radius - d});
+    }
+    r.empty = empty || (!balls.empty() && r.balls.empty()) ||
+              !(r.box.lo.array() <= r.box.hi.array()).all();
+    return r;
+  }
+};
+
+/// True when the two regions are the same box and the same balls in the same order.
+inline bool same_region(const PositionRegion& a, const PositionRegion& b) {
+  if (a.box.lo != b.box.lo || a.box.hi != b.box.hi || a.balls.size() != b.balls.size() ||
+      a.empty != b.empty) {
+    return false;
+  }
+  for (std::size_t i = 0; i < a.balls.size(); ++i) {
+    if (a.balls[i].centre != b.balls[i].centre || a.balls[i].radius != b.balls[i].radius) {
+      return false;
+    }
+  }
+  return true;
+}
 
 /// Mission phases (MissionStatus::phase).
 enum class Phase : std::uint8_t {
