@@ -387,36 +387,17 @@ class Parser {
 
   void parse_inspection(const YAML::Node& n, ScenarioConfig& c) const {
     const Section s(source_, n, "inspection", {"rule", "r"});
-    if (const auto* v = s.find("rule")) {
-      const std::string name = text(*v, s.path("rule"));
-      if (name == to_string(InspectionRule::kRadius)) {
-        c.inspection_rule = InspectionRule::kRadius;
-      } else if (name == to_string(InspectionRule::kPaperHalfSquare)) {
-        c.inspection_rule = InspectionRule::kPaperHalfSquare;
-      } else {
-        fail(source_, s.path("rule"), name, "one of radius, paper-half-square");
-      }
-    }
+    choice(s, "rule", {InspectionRule::kRadius, InspectionRule::kPaperHalfSquare},
+           c.inspection_rule);
     real(s, "r", kPositive, c.inspection_r);  // eq. (13)
   }
 
   void parse_control(const YAML::Node& n, ScenarioConfig& c) const {
     const Section s(source_, n, "control", {"law", "kp", "kd", "mu_o", "d_o"});
-    if (const auto* v = s.find("law")) {
-      const std::string name = text(*v, s.path("law"));
-      bool known = false;
-      for (const LawVariant law :
+    choice(s, "law",
            {LawVariant::kPaperLiteral, LawVariant::kPaperNormalised, LawVariant::kComplete,
-            LawVariant::kGreedy, LawVariant::kCentralisedTour}) {
-        if (name == to_string(law)) {
-          c.law = law;
-          known = true;
-        }
-      }
-      if (!known)
-        fail(source_, s.path("law"), name,
-             "one of paper-literal, paper-normalised, complete, greedy, centralised-tour");
-    }
+            LawVariant::kGreedy, LawVariant::kCentralisedTour},
+           c.law);
     real(s, "kp", kPositive, c.kp);  // eq. (15): k_p, k_d > 0
     real(s, "kd", kPositive, c.kd);
     real(s, "mu_o", kNonNegative, c.mu_o);  // eq. (19); 0 switches avoidance off
@@ -446,26 +427,26 @@ class Parser {
 
   void parse_exchange(const YAML::Node& n, ScenarioConfig& c) const {
     const Section s(source_, n, "exchange", {"positions", "filter"});
-    if (const auto* v = s.find("positions")) {
-      const std::string name = text(*v, s.path("positions"));
-      if (name == to_string(PositionExchange::kAdaptiveRadius)) {
-        c.position_exchange = PositionExchange::kAdaptiveRadius;
-      } else if (name == to_string(PositionExchange::kFlower)) {
-        c.position_exchange = PositionExchange::kFlower;
-      } else {
-        fail(source_, s.path("positions"), name, "one of adaptive-radius, flower");
+    choice(s, "positions", {PositionExchange::kAdaptiveRadius, PositionExchange::kFlower},
+           c.position_exchange);
+    choice(s, "filter", {ExchangeFilter::kBox, ExchangeFilter::kBalls}, c.exchange_filter);
+  }
+
+  /// A key naming one of `choices` as to_string() spells it; anything else fails with the list.
+  template <class E>
+  void choice(const Section& s, const char* key, std::initializer_list<E> choices, E& out) const {
+    const auto* v = s.find(key);
+    if (v == nullptr) return;
+    const std::string name = text(*v, s.path(key));
+    std::string names;
+    for (const E e : choices) {
+      if (name == to_string(e)) {
+        out = e;
+        return;
       }
+      names += (names.empty() ? "" : ", ") + std::string(to_string(e));
     }
-    if (const auto* v = s.find("filter")) {
-      const std::string name = text(*v, s.path("filter"));
-      if (name == to_string(ExchangeFilter::kBox)) {
-        c.exchange_filter = ExchangeFilter::kBox;
-      } else if (name == to_string(ExchangeFilter::kBalls)) {
-        c.exchange_filter = ExchangeFilter::kBalls;
-      } else {
-        fail(source_, s.path("filter"), name, "one of box, balls");
-      }
-    }
+    fail(source_, s.path(key), name, "one of " + names);
   }
 
   void parse_simulation(const YAML::Node& n, ScenarioConfig& c) const {
