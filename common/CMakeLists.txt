@@ -42,7 +42,7 @@ uavinspect_component(object
 uavinspect_component(camera SOURCES camera.cpp DEPS uavinspect_object)
 # The scenario schema: strict YAML in, YAML out.
 uavinspect_component(config SOURCES config.cpp config_writer.cpp text.cpp
-  DEPS uavinspect_geometry PRIVATE_DEPS yaml-cpp)
+  DEPS uavinspect_geometry uavinspect_camera PRIVATE_DEPS yaml-cpp)
 # The paper's pieces: inspection (13), the paper laws (15), (18)-(20), dynamics (1)-(6).
 uavinspect_component(paper SOURCES inspection.cpp control.cpp dynamics.cpp quadrotor.cpp
   DEPS uavinspect_base)
@@ -53,6 +53,7 @@ uavinspect_component(planning
   DEPS uavinspect_paper uavinspect_config uavinspect_object)
 # A scenario built from a config: the object, targets, projections, starts, routing graph.
 uavinspect_component(scenario SOURCES scenario.cpp load_object.cpp start_positions.cpp
+  camera_rule.cpp
   DEPS uavinspect_planning)
 # The per-agent step of Algorithm 1 and its messages.
 uavinspect_component(agent SOURCES agent_core.cpp

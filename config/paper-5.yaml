@@ -17,8 +17,17 @@ density:                                # eq. (12)
   beta: 0.0075                          # > 0 [1/m^2]
   exclude_object: false                 # integrate over Q - W (7c)
 inspection:                             # eq. (13)
-  rule: radius                          # radius | paper-half-square
+  rule: radius                          # radius | paper-half-square | camera
   r: 10.0                               # > 0 [m] (radius) or [m^2] (paper-half-square)
+  camera:                               # the camera rule's camera (docs/config.md)
+    d_min: 1.0                          # >= 0 [m] nearest range to q
+    d_max: 25.0                         # > d_min [m] farthest range
+    max_incidence_deg: 60.0             # (0, 90] view ray to normal
+    fov_h_deg: 71.6                     # (0, 180) horizontal field of view
+    fov_v_deg: 56.8                     # (0, 180) vertical field of view
+    occlusion_tolerance: 0.25           # >= 0 [m] sight line stops short of q
+    gimbal_pitch_min_deg: -35.0         # [-90, 90] below the horizontal
+    gimbal_pitch_max_deg: 90.0          # [min, 90]
 control:                                # eqs. (15), (18)-(20)
   law: complete                         # paper-literal | paper-normalised | complete | greedy | centralised-tour
   kp: 0.32                              # > 0
@@ -30,6 +39,7 @@ limits:
   a_max: 10.0                           # > 0 [m/s^2]
   clearance_margin: 3.0                 # >= 0 [m] to the object's surface
   separation: 3.0                       # >= 0 [m] between two UAVs
+  yaw_rate_max: 45.0                    # (0, 3600] [deg/s] autopilot
 complete:                               # complete law and its baselines
   stall_speed: 0.5                      # > 0 [m/s] stuck: slower than this
   stall_time: 2.0                       # > 0 [s] ... without progress this long

@@ -61,6 +61,7 @@ uavinspect_test(mission test_airborne_scan LIBS uavinspect_mission nlohmann_json
 # The autopilot, the proximity sensor, lost peers, and missions with crashed, hung, restarted
 # agents, loss, delay and partitions over the in-memory bus.
 uavinspect_test(mission test_faults LIBS uavinspect_mission)
+uavinspect_test(mission test_camera_rule LIBS uavinspect_mission)
 # The process logic without DDS: AgentNode and WorldCore over the in-memory bus.
 uavinspect_test(nodes test_agent_node LIBS uavinspect_mission)
 uavinspect_test(nodes test_plausibility LIBS uavinspect_mission)

@@ -15,7 +15,8 @@ namespace uavinspect::tools {
 process::Command camera_check_command() {
   return {"camera-check", "uavinspect-camera-check",
           "re-checks the inspections of results directories under a camera model (range band, "
-          "incidence angle, line of sight; the camera pointed at each target) and prints a "
+          "incidence angle, line of sight; the camera pointed at each target within the gimbal's "
+          "pitch range) and prints a "
           "Markdown table",
           [](CLI::App& app) -> std::function<int()> {
             struct Args {

@@ -161,16 +161,27 @@ Summary read_summary(const fs::path& dir) {
     if (!j["stalled"].is_boolean()) bad_value(file, "stalled", j["stalled"], "true or false");
     s.stalled = j["stalled"].get<bool>();
   }
+  s.inspection_rule = "radius";
+  if (j.contains("inspection_rule")) {
+    if (!j["inspection_rule"].is_string()) {
+      bad_value(file, "inspection_rule", j["inspection_rule"], "a string (the rule's name)");
+    }
+    s.inspection_rule = j["inspection_rule"].get<std::string>();
+  }
   return s;
 }
 
-Series read_series(const fs::path& dir, int n) {
+Series read_series(const fs::path& dir, int n, bool camera) {
   std::vector<std::string> header{"t", "completeness", "H"};
   for (int i = 0; i < n; ++i) {
     for (const char* q : {"p", "v", "u"}) {
       for (const char* a : {"x", "y", "z"})
         header.push_back(std::string(q) + a + std::to_string(i));
     }
+  }
+  for (int i = 0; camera && i < n; ++i) {
+    header.push_back("yaw" + std::to_string(i));
+    header.push_back("pitch" + std::to_string(i));
   }
   const Csv csv =
       read_csv(dir / "timeseries.csv", header,
@@ -199,6 +210,15 @@ Series read_series(const fs::path& dir, int n) {
       s.p[i].push_back({csv.number(k, c), csv.number(k, c + 1), csv.number(k, c + 2)});
       s.v[i].push_back({csv.number(k, c + 3), csv.number(k, c + 4), csv.number(k, c + 5)});
       s.u[i].push_back({csv.number(k, c + 6), csv.number(k, c + 7), csv.number(k, c + 8)});
+    }
+    for (std::size_t i = 0; camera && i < un; ++i) {
+      if (s.yaw.empty()) {
+        s.yaw.assign(un, {});
+        s.pitch.assign(un, {});
+      }
+      const std::size_t c = 3 + 9 * un + 2 * i;
+      s.yaw[i].push_back(csv.number(k, c));
+      s.pitch[i].push_back(csv.number(k, c + 1));
     }
   }
   return s;
@@ -442,7 +462,7 @@ RunFiles read_run(const fs::path& dir) {
   r.dir = dir;
   r.summary = read_summary(dir);
   const int n = r.summary.uav_count;
-  r.series = read_series(dir, n);
+  r.series = read_series(dir, n, r.summary.inspection_rule == "camera");
   r.targets = read_targets(dir, r.summary);
   r.facets = read_facets(dir, r.targets.size());
   r.cells = read_cells(dir, n);

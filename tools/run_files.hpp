@@ -24,12 +24,15 @@ struct Summary {
   double dt = 0.0, end_time = 0.0, completeness_percent = 0.0;
   std::optional<double> mission_time;  ///< null in summary.json when nothing was inspected
   bool complete = false;
-  bool stalled = false;  ///< optional key; false when absent
+  bool stalled = false;         ///< optional key; false when absent
+  std::string inspection_rule;  ///< optional key ("radius" when absent)
 };
 
 struct Series {  // timeseries.csv
   std::vector<double> t, completeness, cost;
   std::vector<std::vector<P3>> p, v, u;  // [uav][row]
+  /// Under the camera rule: each UAV's heading and gimbal pitch [rad] ([uav][row]); else empty.
+  std::vector<std::vector<double>> yaw, pitch;
 };
 
 struct Target {  // targets.csv

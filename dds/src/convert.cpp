@@ -116,6 +116,8 @@ msgs::MeasuredState to_wire(const StateMsg& m) {
   s.wx(m.omega.x());
   s.wy(m.omega.y());
   s.wz(m.omega.z());
+  s.heading(m.heading);
+  s.gimbal_pitch(m.gimbal_pitch);
   s.alive(m.alive);
   s.clock_mode(static_cast<std::uint8_t>(m.mode));
   std::vector<msgs::SensedUav> nearby;
@@ -146,6 +148,8 @@ StateMsg from_wire(const msgs::MeasuredState& s) {
   m.s.v = Vec3(s.vx(), s.vy(), s.vz());
   m.attitude = Vec3(s.roll(), s.pitch(), s.yaw());
   m.omega = Vec3(s.wx(), s.wy(), s.wz());
+  m.heading = s.heading();
+  m.gimbal_pitch = s.gimbal_pitch();
   m.alive = s.alive();
   m.mode = s.clock_mode() == 1 ? ClockMode::kRealtime : ClockMode::kLockstep;
   for (const msgs::SensedUav& u : s.nearby()) {
@@ -165,6 +169,8 @@ msgs::Command to_wire(const CommandMsg& m) {
   s.ux(m.u.x());
   s.uy(m.u.y());
   s.uz(m.u.z());
+  s.yaw_rate(m.yaw_rate);
+  s.gimbal_pitch(m.gimbal_pitch);
   s.cell_cost(m.cell_cost);
   s.cost_sampled(m.cost_sampled);
   s.cell_volume(m.cell_volume);
@@ -185,6 +191,8 @@ CommandMsg from_wire(const msgs::Command& s) {
   m.step = s.step();
   m.t = s.t();
   m.u = Vec3(s.ux(), s.uy(), s.uz());
+  m.yaw_rate = s.yaw_rate();
+  m.gimbal_pitch = s.gimbal_pitch();
   m.cell_cost = s.cell_cost();
   m.cost_sampled = s.cost_sampled();
   m.cell_volume = s.cell_volume();

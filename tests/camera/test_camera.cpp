@@ -103,6 +103,26 @@ TEST(Camera, TargetBehindAWallIsNotSeenFromTheFarSideButFromItsOwnSide) {
   EXPECT_EQ(check_view(m, Vec3(15, 0, 5), w, nw, {}, &surface), ViewVerdict::kBehind);
 }
 
+TEST(Camera, APointableCameraLooksUpOnlyAsFarAsItsGimbalTilts) {
+  // q 10 m above the camera, 5 m away horizontally: 63.4 deg above the horizontal, beyond the
+  // default gimbal's 35 deg up; a gimbal that tilts to 90 deg up sees it. q's normal points
+  // down-and-back at the camera, so only the gimbal decides.
+  const Vec3 q(5, 0, 10), n = Vec3(-1, 0, -2).normalized();
+  CameraModel m;
+  EXPECT_EQ(check_view(m, Vec3::Zero(), q, n, {}, nullptr), ViewVerdict::kOutsideFov);
+  const CameraPose aim = pose_towards(m, Vec3::Zero(), q, 0.3);
+  EXPECT_NEAR(aim.yaw, 0.0, 1e-15);
+  EXPECT_NEAR(aim.pitch, -35.0 * kDeg, 1e-15);  // clamped at the gimbal's limit
+  m.gimbal_pitch_min_deg = -90.0;
+  EXPECT_EQ(check_view(m, Vec3::Zero(), q, n, {}, nullptr), ViewVerdict::kSeen);
+  EXPECT_NEAR(pose_towards(m, Vec3::Zero(), q, 0.3).pitch, -std::atan2(10.0, 5.0), 1e-15);
+  // Straight below: the yaw is held, the pitch is 90 deg down.
+  const CameraPose down = pose_towards(m, Vec3(0, 0, 10), Vec3::Zero(), 0.3);
+  EXPECT_EQ(down.yaw, 0.3);
+  EXPECT_NEAR(down.pitch, 90.0 * kDeg, 1e-15);
+  EXPECT_NEAR(angle_difference(3.0, -3.0), 6.0 - 2.0 * 3.14159265358979323846, 1e-15);
+}
+
 TEST(Camera, BadParametersNameTheFieldAndTheRange) {
   const auto message = [](CameraModel m) {
     try {

@@ -43,6 +43,15 @@ void expect_same(const ScenarioConfig& a, const ScenarioConfig& b) {
   EXPECT_EQ(a.position_exchange, b.position_exchange);
   EXPECT_EQ(a.exchange_filter, b.exchange_filter);
   EXPECT_EQ(a.inspection_r, b.inspection_r);
+  EXPECT_EQ(a.camera.d_min, b.camera.d_min);
+  EXPECT_EQ(a.camera.d_max, b.camera.d_max);
+  EXPECT_EQ(a.camera.max_incidence_deg, b.camera.max_incidence_deg);
+  EXPECT_EQ(a.camera.fov_h_deg, b.camera.fov_h_deg);
+  EXPECT_EQ(a.camera.fov_v_deg, b.camera.fov_v_deg);
+  EXPECT_EQ(a.camera.occlusion_tolerance, b.camera.occlusion_tolerance);
+  EXPECT_EQ(a.camera.gimbal_pitch_min_deg, b.camera.gimbal_pitch_min_deg);
+  EXPECT_EQ(a.camera.gimbal_pitch_max_deg, b.camera.gimbal_pitch_max_deg);
+  EXPECT_EQ(a.yaw_rate_max_deg, b.yaw_rate_max_deg);
   EXPECT_EQ(a.kp, b.kp);
   EXPECT_EQ(a.kd, b.kd);
   EXPECT_EQ(a.mu_o, b.mu_o);
@@ -138,6 +147,8 @@ TEST(ConfigDefaults, ToYamlRoundTripsEveryField) {
   c.position_exchange = PositionExchange::kFlower;
   c.exchange_filter = ExchangeFilter::kBalls;
   c.inspection_r = 50;
+  c.camera = CameraModel{2.5, 30, 45, 60, 40, 0.5, -20, 80};
+  c.yaw_rate_max_deg = 90;
   c.kp = 0.1;
   c.kd = 0.2;
   c.mu_o = 0;
@@ -178,6 +189,8 @@ TEST(ConfigDefaults, NamesOfLawsAndRules) {
   EXPECT_EQ(parse("control: {law: complete}").law, LawVariant::kComplete);
   EXPECT_EQ(parse("inspection: {rule: paper-half-square}").inspection_rule,
             InspectionRule::kPaperHalfSquare);
+  EXPECT_STREQ(to_string(InspectionRule::kCamera), "camera");
+  EXPECT_EQ(parse("inspection: {rule: camera}").inspection_rule, InspectionRule::kCamera);
   EXPECT_STREQ(to_string(PositionExchange::kAdaptiveRadius), "adaptive-radius");
   EXPECT_STREQ(to_string(PositionExchange::kFlower), "flower");
   EXPECT_EQ(default_scenario().position_exchange, PositionExchange::kAdaptiveRadius);
@@ -253,6 +266,21 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"exchange: {radius: 3}", "exchange.radius", "3",
                 "a known key of exchange (one of positions, filter)"},
         BadCase{"exchange: {filter: sphere}", "exchange.filter", "sphere", "one of box, balls"},
+        // the camera rule's camera
+        BadCase{"inspection: {rule: eye}", "inspection.rule", "eye",
+                "one of radius, paper-half-square, camera"},
+        BadCase{"inspection: {camera: {d_max: 0.5}}", "inspection.camera.d_max", "0.5",
+                "a number > inspection.camera.d_min"},
+        BadCase{"inspection: {camera: {max_incidence_deg: 95}}",
+                "inspection.camera.max_incidence_deg", "95", "a number in (0, 90]"},
+        BadCase{"inspection: {camera: {fov_h_deg: 180}}", "inspection.camera.fov_h_deg", "180",
+                "a number in (0, 180)"},
+        BadCase{"inspection: {camera: {gimbal_pitch_min_deg: 10, gimbal_pitch_max_deg: 5}}",
+                "inspection.camera.gimbal_pitch_max_deg", "5",
+                "a number >= inspection.camera.gimbal_pitch_min_deg"},
+        BadCase{"inspection: {camera: {zoom: 2}}", "inspection.camera.zoom", "2",
+                "a known key of inspection.camera (one of d_min, d_max,"},
+        BadCase{"limits: {yaw_rate_max: 0}", "limits.yaw_rate_max", "0", "a number in (0, 3600]"},
         BadCase{"control: {kq: 1}", "control.kq", "1",
                 "a known key of control (one of law, kp, kd, mu_o, d_o)"},
         BadCase{"uavs: {random: {sed: 3}}", "uavs.random.sed", "3",

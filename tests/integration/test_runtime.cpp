@@ -238,6 +238,21 @@ TEST(Runtime, LockstepCorridorRunNarrowsPositionsAndEqualsInProcessRun) {
   EXPECT_LT(run.received_per_step(), 0.7 * (run.n - 1));
 }
 
+// The camera rule across processes (issue 15): the agents command yaw rates and gimbal pitches,
+// the world integrates the headings and sends them back in the state, and the run is still
+// byte-identical to the in-process one (timeseries.csv carries every UAV's heading and pitch).
+TEST(Runtime, LockstepCameraRuleRunEqualsInProcessRunAndTheCamerasTurn) {
+  LockstepRun run;
+  check_lockstep_run("camera", paper_yaml(3.0) + "inspection:\n  rule: camera\n", 14, run);
+  if (HasFatalFailure()) return;
+  // (run.dist is gone with the test's folder; the in-process series is byte for byte the same.)
+  ASSERT_FALSE(run.ref.series.empty());
+  const StepRecord& last = run.ref.series.back();
+  ASSERT_EQ(last.camera.size(), 5u);
+  // Every UAV's heading has turned from its start (0) by the end: each aims at a target.
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_NE(last.camera[i].yaw, 0.0) << "uav " << i;
+}
+
 // Twenty agent processes: the launcher chooses its Discovery Server (--discovery auto from 12
 // agents on), and the run is still byte-identical to the in-process one with every cell exact;
 // the start-up and the agents' memory are reported (runtime.json "agent_processes"). The agents

@@ -92,6 +92,24 @@ TEST(Quadrotor, SmallStepTracksTheDoubleIntegrator) {
   EXPECT_LT((q.state().p - ref).norm(), 1e-3);
 }
 
+TEST(Quadrotor, YawRateTurnsTheHeadingAndLeavesTheTranslationAlone) {
+  // Hover while the yaw reference turns at 0.5 rad/s for 2 s: the heading lags it by about the
+  // attitude loop's tau = 2 zeta / w = 0.072 s (0.036 rad); R_d e3 does not depend on the yaw
+  // in eq. (4)'s order, so the thrust stays vertical and the UAV stays put. Bounds: heading
+  // within 0.01 rad of 1 - 0.036, position within 1 mm (measured well below).
+  QuadrotorParams p;
+  const Vec3 p0(10, 10, 10);
+  Quadrotor q(p, p0);
+  for (int k = 0; k < 200; ++k) q.step(Vec3::Zero(), 0.01, 0.5);
+  EXPECT_NEAR(heading(q.state().R), 1.0 - 0.5 * 2.0 * p.attitude_damping / p.attitude_frequency,
+              0.01);
+  EXPECT_LT((q.state().p - p0).norm(), 1e-3);
+  EXPECT_LT(tilt_angle(q.state().R), 1e-6);
+  // Then held: the heading settles on the reference, 1 rad.
+  for (int k = 0; k < 200; ++k) q.step(Vec3::Zero(), 0.01, 0.0);
+  EXPECT_NEAR(heading(q.state().R), 1.0, 1e-4);
+}
+
 TEST(Quadrotor, LargeStepSettlesWithTiltWithinItsLimit) {
   QuadrotorParams p;
   p.max_tilt = 30.0 * M_PI / 180.0;

@@ -118,9 +118,17 @@ AgentOutput AgentCore::step(const AgentInput& in) {
   AgentDiagnostics& d = out.diag;
   if (!have_last_) announce(in.measured);
 
-  // Algorithm 1 lines 7-9 for the segment flown during the last step (eq. (13) along the path).
-  d.newly_inspected = inspect_segment(world_->projected, last_position_, in.measured.p,
-                                      world_->inspection_radius, bits_, nullptr);
+  // Algorithm 1 lines 7-9 for the segment flown during the last step (eq. (13) along the path),
+  // or, under the camera rule, for what the camera sees now (camera_rule.hpp).
+  const bool camera = world_->config.inspection_rule == InspectionRule::kCamera;
+  if (camera) {
+    const std::vector<int> seen = seen_targets(*world_, in.measured.p, in.camera, bits_);
+    for (const int l : seen) bits_.mark(static_cast<std::size_t>(l));
+    d.newly_inspected = seen.size();
+  } else {
+    d.newly_inspected = inspect_segment(world_->projected, last_position_, in.measured.p,
+                                        world_->inspection_radius, bits_, nullptr);
+  }
   last_position_ = in.measured.p;
   merge_bitsets(in, d);  // lines 2-3
   build_cell(in, d);     // line 4
@@ -129,6 +137,17 @@ AgentOutput AgentCore::step(const AgentInput& in) {
   if (!complete_ || in.step % cost_period_steps(world_->config) == 0) integrate(d);
   // Line 6: the command, eq. (18).
   out.u = command(in, d);
+  out.gimbal_pitch = in.camera.pitch;
+  if (camera) {
+    const std::optional<int> aim =
+        camera_aim(*world_, in.measured.p, complete_ ? complete_->goal() : -1, bits_);
+    if (aim) {
+      const CameraCommand c =
+          point_camera(*world_, in.measured.p, in.camera, *aim, world_->config.dt);
+      out.yaw_rate = c.yaw_rate;
+      out.gimbal_pitch = c.gimbal_pitch;
+    }
+  }
   publish(in, out);
   adapt_filter(in, d);
   out.filter = filter_;

@@ -372,6 +372,7 @@ std::optional<StepResult> AgentNode::step(const runtime::StateMsg& state, double
   in.step = k;
   in.t = state.t;
   in.measured = state.s;
+  in.camera = {state.heading, state.gimbal_pitch};
   in.peers_may_brake = mode_ == Mode::kRealtime;
   collect_positions(k, filter, in);
   collect_bitsets(k, in);
@@ -530,6 +531,8 @@ std::optional<StepResult> AgentNode::finish(const runtime::StateMsg& state, Agen
   c.step = k;
   c.t = state.t;
   c.u = r.out.u;
+  c.yaw_rate = r.out.yaw_rate;
+  c.gimbal_pitch = r.out.gimbal_pitch;
   c.cell_cost = r.out.diag.integrals.cost;
   c.cost_sampled = r.out.diag.integrated;
   c.cell_volume = r.out.diag.cell.polytope.empty() ? 0.0 : r.out.diag.cell.polytope.volume();

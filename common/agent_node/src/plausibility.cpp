@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "uavinspect/scenario/camera_rule.hpp"
+
 namespace uavinspect::agent {
 
 namespace {
@@ -78,8 +80,8 @@ void Plausibility::accept(int j, const Sample& s) {
 }
 
 void Plausibility::explain(const Sample& a, const Sample& b) {
-  const auto& q = world_->projected;
-  const double r = world_->inspection_radius;
+  const auto& q = inspected_points(*world_);
+  const double r = inspection_reach(*world_);
   if (std::abs(b.step - a.step) == 1) {
     // Consecutive steps: the UAV's own inspection segment (AgentCore::step), older end first.
     const Sample& from = a.step < b.step ? a : b;
@@ -104,12 +106,12 @@ void Plausibility::explain(const Sample& a, const Sample& b) {
 }
 
 bool Plausibility::reachable(std::size_t l, int sender, double t_sender, double t_others) const {
-  const Vec3& q = world_->projected[l];
+  const Vec3& q = inspected_points(*world_)[l];
+  const double r = inspection_reach(*world_);
   for (std::size_t j = 0; j < latest_.size(); ++j) {
     const Sample& s = latest_[j];
     const double t = static_cast<int>(j) == sender ? t_sender : t_others;
-    const double ball =
-        v_lim_ * std::max(0.0, t - time_of(s.step)) + world_->inspection_radius + limits_.tolerance;
+    const double ball = v_lim_ * std::max(0.0, t - time_of(s.step)) + r + limits_.tolerance;
     if ((q - s.p).norm() <= ball) return true;
   }
   return false;
@@ -190,7 +192,8 @@ std::vector<BitsetMsg> Plausibility::release(std::int64_t step, bool realtime) {
 }
 
 bool Plausibility::accept_state(const runtime::StateMsg& s) {
-  const bool ok = s.s.p.allFinite() && s.s.v.allFinite() && s.step >= 0 &&
+  const bool ok = s.s.p.allFinite() && s.s.v.allFinite() && std::isfinite(s.heading) &&
+                  std::isfinite(s.gimbal_pitch) && s.step >= 0 &&
                   std::abs(s.t - time_of(s.step)) <= 0.5 * world_->config.dt &&
                   s.alive.size() == static_cast<std::size_t>(world_->config.uav_count);
   if (!ok) ++rejections_[runtime::kWorldSender].states_invalid;

@@ -2,6 +2,7 @@
 #include "uavinspect/camera/camera.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -72,6 +73,30 @@ void validate(const CameraModel& m) {
   if (!(m.occlusion_tolerance >= 0.0) || !std::isfinite(m.occlusion_tolerance)) {
     bad("occlusion_tolerance", m.occlusion_tolerance, "a number >= 0 [m]");
   }
+  if (!(m.gimbal_pitch_min_deg >= -90.0 && m.gimbal_pitch_min_deg <= 90.0)) {
+    bad("gimbal_pitch_min_deg", m.gimbal_pitch_min_deg, "a number in [-90, 90] [deg]");
+  }
+  if (!(m.gimbal_pitch_max_deg >= m.gimbal_pitch_min_deg && m.gimbal_pitch_max_deg <= 90.0)) {
+    bad("gimbal_pitch_max_deg", m.gimbal_pitch_max_deg,
+        "a number in [gimbal_pitch_min_deg, 90] [deg]");
+  }
+}
+
+double angle_difference(double a, double b) {
+  constexpr double kPi = 3.14159265358979323846;
+  double d = std::remainder(a - b, 2.0 * kPi);
+  if (d <= -kPi) d += 2.0 * kPi;
+  return d;
+}
+
+CameraPose pose_towards(const CameraModel& m, const Vec3& p, const Vec3& q, double yaw_hold) {
+  const Vec3 d = q - p;
+  const double horizontal = std::hypot(d.x(), d.y());
+  CameraPose pose;
+  pose.yaw = horizontal > 1e-9 ? std::atan2(d.y(), d.x()) : yaw_hold;
+  pose.pitch = std::clamp(std::atan2(-d.z(), horizontal), m.gimbal_pitch_min_deg * kDegree,
+                          m.gimbal_pitch_max_deg * kDegree);
+  return pose;
 }
 
 ViewVerdict check_view(const CameraModel& m, const Vec3& p, const Vec3& q, const Vec3& n,
@@ -84,7 +109,9 @@ ViewVerdict check_view(const CameraModel& m, const Vec3& p, const Vec3& q, const
   const double c = w.dot(n);
   if (!(c > 0.0)) return ViewVerdict::kBehind;
   if (c < std::cos(m.max_incidence_deg * kDegree)) return ViewVerdict::kGrazing;
-  if (pose && !inside_fov(m, d, *pose)) return ViewVerdict::kOutsideFov;
+  if (pose ? !inside_fov(m, d, *pose) : !inside_fov(m, d, pose_towards(m, p, q, 0.0))) {
+    return ViewVerdict::kOutsideFov;
+  }
   // The line of sight, less the tolerance at q (the surface there is the target's own).
   if (surface && range > m.occlusion_tolerance &&
       surface->segment_meets(p, q + m.occlusion_tolerance * w)) {

@@ -386,10 +386,34 @@ class Parser {
   }
 
   void parse_inspection(const YAML::Node& n, ScenarioConfig& c) const {
-    const Section s(source_, n, "inspection", {"rule", "r"});
-    choice(s, "rule", {InspectionRule::kRadius, InspectionRule::kPaperHalfSquare},
+    const Section s(source_, n, "inspection", {"rule", "r", "camera"});
+    choice(s, "rule",
+           {InspectionRule::kRadius, InspectionRule::kPaperHalfSquare, InspectionRule::kCamera},
            c.inspection_rule);
     real(s, "r", kPositive, c.inspection_r);  // eq. (13)
+    if (const auto* m = s.find("camera")) parse_camera(*m, c.camera);
+  }
+
+  void parse_camera(const YAML::Node& n, CameraModel& m) const {
+    const std::string key = "inspection.camera";
+    const Section s(source_, n, key,
+                    {"d_min", "d_max", "max_incidence_deg", "fov_h_deg", "fov_v_deg",
+                     "occlusion_tolerance", "gimbal_pitch_min_deg", "gimbal_pitch_max_deg"});
+    real(s, "d_min", kNonNegative, m.d_min);
+    real(s, "d_max", kPositive, m.d_max);
+    real(s, "max_incidence_deg", Range{0.0, 90.0, true, false}, m.max_incidence_deg);
+    real(s, "fov_h_deg", Range{0.0, 180.0, true, true}, m.fov_h_deg);
+    real(s, "fov_v_deg", Range{0.0, 180.0, true, true}, m.fov_v_deg);
+    real(s, "occlusion_tolerance", kNonNegative, m.occlusion_tolerance);
+    real(s, "gimbal_pitch_min_deg", Range{-90.0, 90.0}, m.gimbal_pitch_min_deg);
+    real(s, "gimbal_pitch_max_deg", Range{-90.0, 90.0}, m.gimbal_pitch_max_deg);
+    if (m.d_max <= m.d_min) {
+      fail(source_, key + ".d_max", fmt(m.d_max), "a number > inspection.camera.d_min");
+    }
+    if (m.gimbal_pitch_max_deg < m.gimbal_pitch_min_deg) {
+      fail(source_, key + ".gimbal_pitch_max_deg", fmt(m.gimbal_pitch_max_deg),
+           "a number >= inspection.camera.gimbal_pitch_min_deg");
+    }
   }
 
   void parse_control(const YAML::Node& n, ScenarioConfig& c) const {
@@ -405,11 +429,13 @@ class Parser {
   }
 
   void parse_limits(const YAML::Node& n, ScenarioConfig& c) const {
-    const Section s(source_, n, "limits", {"v_max", "a_max", "clearance_margin", "separation"});
+    const Section s(source_, n, "limits",
+                    {"v_max", "a_max", "clearance_margin", "separation", "yaw_rate_max"});
     real(s, "v_max", kPositive, c.v_max);
     real(s, "a_max", kPositive, c.a_max);
     real(s, "clearance_margin", kNonNegative, c.clearance_margin);
     real(s, "separation", kNonNegative, c.separation);
+    real(s, "yaw_rate_max", Range{0.0, 3600.0, true, false}, c.yaw_rate_max_deg);
   }
 
   void parse_complete(const YAML::Node& n, ScenarioConfig& c) const {

@@ -67,6 +67,20 @@ void uav_lines(std::ostringstream& os, const ScenarioConfig& c) {
   }
 }
 
+void camera_lines(std::ostringstream& os, const CameraModel& m) {
+  line(os, "  camera:", "the camera rule's camera (docs/config.md)");
+  line(os, "    d_min: " + fmt_real(m.d_min), ">= 0 [m] nearest range to q");
+  line(os, "    d_max: " + fmt_real(m.d_max), "> d_min [m] farthest range");
+  line(os, "    max_incidence_deg: " + fmt_real(m.max_incidence_deg), "(0, 90] view ray to normal");
+  line(os, "    fov_h_deg: " + fmt_real(m.fov_h_deg), "(0, 180) horizontal field of view");
+  line(os, "    fov_v_deg: " + fmt_real(m.fov_v_deg), "(0, 180) vertical field of view");
+  line(os, "    occlusion_tolerance: " + fmt_real(m.occlusion_tolerance),
+       ">= 0 [m] sight line stops short of q");
+  line(os, "    gimbal_pitch_min_deg: " + fmt_real(m.gimbal_pitch_min_deg),
+       "[-90, 90] below the horizontal");
+  line(os, "    gimbal_pitch_max_deg: " + fmt_real(m.gimbal_pitch_max_deg), "[min, 90]");
+}
+
 }  // namespace
 
 std::string to_yaml(const ScenarioConfig& c) {
@@ -107,8 +121,10 @@ std::string to_yaml(const ScenarioConfig& c) {
   line(os, "  exclude_object: " + yes_no(c.exclude_object_from_density),
        "integrate over Q - W (7c)");
   line(os, "inspection:", "eq. (13)");
-  line(os, std::string("  rule: ") + to_string(c.inspection_rule), "radius | paper-half-square");
+  line(os, std::string("  rule: ") + to_string(c.inspection_rule),
+       "radius | paper-half-square | camera");
   line(os, "  r: " + fmt_real(c.inspection_r), "> 0 [m] (radius) or [m^2] (paper-half-square)");
+  camera_lines(os, c.camera);
   line(os, "control:", "eqs. (15), (18)-(20)");
   line(os, std::string("  law: ") + to_string(c.law),
        "paper-literal | paper-normalised | complete | greedy | centralised-tour");
@@ -122,6 +138,7 @@ std::string to_yaml(const ScenarioConfig& c) {
   line(os, "  clearance_margin: " + fmt_real(c.clearance_margin),
        ">= 0 [m] to the object's surface");
   line(os, "  separation: " + fmt_real(c.separation), ">= 0 [m] between two UAVs");
+  line(os, "  yaw_rate_max: " + fmt_real(c.yaw_rate_max_deg), "(0, 3600] [deg/s] autopilot");
   line(os, "complete:", "complete law and its baselines");
   line(os, "  stall_speed: " + fmt_real(c.stall_speed), "> 0 [m/s] stuck: slower than this");
   line(os, "  stall_time: " + fmt_real(c.stall_time), "> 0 [s] ... without progress this long");

@@ -1,5 +1,8 @@
 #include "uavinspect/paper/dynamics.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace uavinspect {
 
 KinematicState step_double_integrator(const KinematicState& s, const Vec3& u, double dt) {
@@ -7,6 +10,15 @@ KinematicState step_double_integrator(const KinematicState& s, const Vec3& u, do
   next.p = s.p + dt * s.v + (0.5 * dt * dt) * u;
   next.v = s.v + dt * u;
   return next;
+}
+
+double limit_yaw_rate(double rate, double rate_max) {
+  if (!std::isfinite(rate)) return 0.0;
+  return std::clamp(rate, -rate_max, rate_max);
+}
+
+double step_yaw(double yaw, double rate, double rate_max, double dt) {
+  return yaw + dt * limit_yaw_rate(rate, rate_max);
 }
 
 }  // namespace uavinspect

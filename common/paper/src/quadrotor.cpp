@@ -98,8 +98,8 @@ ThrustAttitude feedback_linearisation(const Vec3& u, const Mat3& R, const Quadro
 }
 
 Vec3 attitude_torque(const QuadrotorState& s, double roll_d, double pitch_d,
-                     const QuadrotorParams& p) {
-  const Mat3 Rd = rotation_from_euler(roll_d, pitch_d, 0.0);
+                     const QuadrotorParams& p, double yaw_d) {
+  const Mat3 Rd = rotation_from_euler(roll_d, pitch_d, yaw_d);
   const Vec3 e_R = 0.5 * vee(Rd.transpose() * s.R - s.R.transpose() * Rd);
   const double w = p.attitude_frequency;
   const Vec3 Iw = p.inertia.cwiseProduct(s.omega);
@@ -109,13 +109,16 @@ Vec3 attitude_torque(const QuadrotorState& s, double roll_d, double pitch_d,
 
 Quadrotor::Quadrotor(const QuadrotorParams& params, const Vec3& p) : p_(params) { s_.p = p; }
 
-void Quadrotor::step(const Vec3& u, double dt) {
+double heading(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+void Quadrotor::step(const Vec3& u, double dt, double yaw_rate) {
   const int n = std::max(1, static_cast<int>(std::ceil(dt / p_.max_substep - 1e-9)));
   const double h = dt / n;
   const Vec3 g(0, 0, p_.gravity);
   for (int i = 0; i < n; ++i) {
     last_ = feedback_linearisation(u, s_.R, p_);
-    const Vec3 tau = attitude_torque(s_, last_.roll_d, last_.pitch_d, p_);
+    yaw_ref_ += h * yaw_rate;
+    const Vec3 tau = attitude_torque(s_, last_.roll_d, last_.pitch_d, p_, yaw_ref_);
     // eq. (3): I Omega' = -Omega x I Omega + tau.
     const Vec3 Iw = p_.inertia.cwiseProduct(s_.omega);
     s_.omega += h * (tau - s_.omega.cross(Iw)).cwiseQuotient(p_.inertia);

@@ -37,6 +37,10 @@ void keep_right(const std::vector<VelocityConstraint>& cs, double v_max, Vec3& v
   }
 }
 
+/// Under the camera rule a target counts only where a camera sees it (the viewpoint), not
+/// anywhere within the inspection distance of its projection.
+bool camera_rule(const ScenarioConfig& c) { return c.inspection_rule == InspectionRule::kCamera; }
+
 }  // namespace
 
 bool uses_goal_layer(LawVariant law) {
@@ -56,13 +60,23 @@ RoutingOptions routing_options(const ScenarioConfig& c, double inspection_distan
   return o;
 }
 
+std::optional<ViewRequirement> view_requirement(const ScenarioConfig& c,
+                                                std::span<const Vec3> points,
+                                                std::span<const Vec3> normals) {
+  if (c.inspection_rule != InspectionRule::kCamera) return std::nullopt;
+  return ViewRequirement{c.camera, points, normals};
+}
+
 CompleteLaw::CompleteLaw(const PlanningView& view, int id) : view_(view), id_(id) {
   if (view_.routing != nullptr) {
     graph_ = view_.routing;
   } else {
+    const std::optional<ViewRequirement> camera =
+        view_requirement(view_.config, view_.points, view_.normals);
     own_graph_ =
         std::make_unique<RoutingGraph>(view_.surface, view_.config.region, view_.projected,
-                                       routing_options(view_.config, view_.inspection_radius));
+                                       routing_options(view_.config, view_.inspection_radius),
+                                       nullptr, camera ? &*camera : nullptr);
     graph_ = own_graph_.get();
   }
   policy_ = make_goal_policy(view_, *graph_, id);
@@ -135,8 +149,12 @@ void CompleteLaw::cut_corner(const Vec3& p) {
   const RoutingGraph& g = *graph_;
   const auto gl = static_cast<std::size_t>(goal_);
   const Vec3 w = g.viewpoint(gl);
+  // Under the camera rule only the viewpoint is known to see q (near it the view may be
+  // occluded): no cut.
   const double rho =
-      0.7 * std::max(0.0, view_.inspection_radius - (w - view_.projected[gl]).norm());
+      camera_rule(c)
+          ? 0.0
+          : 0.7 * std::max(0.0, view_.inspection_radius - (w - view_.projected[gl]).norm());
   const Vec3 prev = waypoints_.size() >= 2 ? waypoints_[waypoints_.size() - 2] : p;
   const Vec3 h = g.viewpoint(static_cast<std::size_t>(next_));
   const Vec3 seg = h - prev;
@@ -215,9 +233,13 @@ Vec3 CompleteLaw::track(const Vec3& p, const Vec3& v) {
   }
   // The target is inspected within the inspection distance of its projected point, before the
   // viewpoint is reached: brake for the point that much earlier than the viewpoint.
+  // (Not under the camera rule: there only the viewpoint is known to see the target.)
   const double slack =
-      0.8 * std::max(0.0, view_.inspection_radius -
-                              (goal_pt - view_.projected[static_cast<std::size_t>(goal_)]).norm());
+      camera_rule(c)
+          ? 0.0
+          : 0.8 * std::max(0.0,
+                           view_.inspection_radius -
+                               (goal_pt - view_.projected[static_cast<std::size_t>(goal_)]).norm());
   const double room = std::max(0.0, remaining - slack);
   const double decel = c.brake_fraction * c.a_max;
   double speed = std::min(c.v_max, std::sqrt(v_end * v_end + 2.0 * decel * room));

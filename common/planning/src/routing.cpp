@@ -59,11 +59,16 @@ GraphPath ShortestPaths::path_to(int v) const {
 
 RoutingGraph::RoutingGraph(const SurfaceDistance& surface, const Box& region,
                            std::span<const Vec3> projected, const RoutingOptions& options,
-                           SetupProgress* progress)
+                           SetupProgress* progress, const ViewRequirement* view)
     : surface_(&surface), region_(region), opt_(options), targets_(projected.size()) {
   resolve_options(region);
   const Stages stages{progress};
-  place_viewpoints(projected, stages);
+  if (view && (view->points.size() != targets_ || view->normals.size() != targets_)) {
+    throw InputError(
+        "RoutingGraph: the camera rule's targets: expected one point and normal per "
+        "projected target");
+  }
+  place_viewpoints(projected, stages, view);
   place_lattice(stages);
   build_grid();
   connect(candidate_pairs(stages), stages);
@@ -112,12 +117,18 @@ bool RoutingGraph::feasible(const Vec3& x, double clearance) const {
   return inner_.contains(x, 1e-9) && surface_->distance(x) >= clearance && outside_with_margin(x);
 }
 
+bool RoutingGraph::sees(const ViewRequirement* view, std::size_t l, const Vec3& x) const {
+  return view == nullptr || check_view(view->camera, x, view->points[l], view->normals[l],
+                                       std::nullopt, surface_) == ViewVerdict::kSeen;
+}
+
 std::optional<Vec3> RoutingGraph::nearest_feasible(const Vec3& q, const Vec3& c0, double reach,
-                                                   double clearance) const {
+                                                   double clearance, std::size_t l,
+                                                   const ViewRequirement* view) const {
   // The projected target itself (clamped into the inset region) when it is feasible, else the
   // feasible point nearest to it on a fixed set of rays, at the smallest radius that works.
   static const std::vector<Vec3> dirs = search_directions();
-  if ((c0 - q).norm() <= reach && feasible(c0, clearance)) return c0;
+  if ((c0 - q).norm() <= reach && feasible(c0, clearance) && sees(view, l, c0)) return c0;
   for (const double frac : {0.25, 0.5, 0.75, 0.875, 1.0}) {
     double best = kInf;
     Vec3 best_x = c0;
@@ -125,7 +136,7 @@ std::optional<Vec3> RoutingGraph::nearest_feasible(const Vec3& q, const Vec3& c0
       const Vec3 x = inner_.clamp(q + frac * reach * d);
       const double off = (x - q).norm();
       if (off > reach || off >= best) continue;
-      if (feasible(x, clearance)) {
+      if (feasible(x, clearance) && sees(view, l, x)) {
         best = off;
         best_x = x;
       }
@@ -135,7 +146,34 @@ std::optional<Vec3> RoutingGraph::nearest_feasible(const Vec3& q, const Vec3& c0
   return std::nullopt;
 }
 
-void RoutingGraph::place_viewpoints(std::span<const Vec3> projected, const Stages& stages) {
+std::optional<Vec3> RoutingGraph::view_of_target(const Vec3& qbar, std::size_t l, double clearance,
+                                                 const ViewRequirement& view) const {
+  static const std::vector<Vec3> dirs = search_directions();
+  const CameraModel& m = view.camera;
+  const Vec3& q = view.points[l];
+  const Vec3& n = view.normals[l];
+  // Directions a little inside the incidence cone, ranges across the band.
+  const double cos_max = std::cos(std::max(1.0, m.max_incidence_deg - 5.0) * M_PI / 180.0);
+  double best = kInf;
+  std::optional<Vec3> best_x;
+  for (const double frac : {0.25, 0.4, 0.55, 0.7, 0.85}) {
+    const double rho = m.d_min + frac * (m.d_max - m.d_min);
+    for (const Vec3& w : dirs) {
+      if (w.dot(n) < cos_max) continue;
+      const Vec3 x = q + rho * w;
+      const double off = (x - qbar).norm();
+      if (off >= best || !inner_.contains(x, 0.0)) continue;
+      if (feasible(x, clearance) && sees(&view, l, x)) {
+        best = off;
+        best_x = x;
+      }
+    }
+  }
+  return best_x;
+}
+
+void RoutingGraph::place_viewpoints(std::span<const Vec3> projected, const Stages& stages,
+                                    const ViewRequirement* view) {
   // Viewpoints, one per target: tiers of (reach, clearance) from the preferred one to the
   // fallbacks; a target none of them serves keeps an invalid node at its clamped position.
   const double reach_max = std::max(opt_.viewpoint_reach, opt_.viewpoint_reach_max);
@@ -147,24 +185,39 @@ void RoutingGraph::place_viewpoints(std::span<const Vec3> projected, const Stage
   why_.reserve(targets_);
   node_clear_.reserve(targets_);
   stages.begin("viewpoints", targets_);
-  for (const Vec3& q : projected) {
+  for (std::size_t l = 0; l < projected.size(); ++l) {
+    const Vec3& q = projected[l];
     stages.advance(nodes_.size());
     const Vec3 c0 = inner_.clamp(q);
     bool found = false;
     for (const auto& [reach, clearance] : tiers) {
-      if (const std::optional<Vec3> x = nearest_feasible(q, c0, reach, clearance)) {
+      if (const std::optional<Vec3> x = nearest_feasible(q, c0, reach, clearance, l, view)) {
         nodes_.push_back(*x);
         node_clear_.push_back(clearance);
         found = true;
         break;
       }
     }
+    // The camera rule: a view of q from elsewhere on its cone of allowed views.
+    for (const double clearance : {opt_.clearance, low}) {
+      if (found || view == nullptr) break;
+      if (const std::optional<Vec3> x = view_of_target(q, l, clearance, *view)) {
+        nodes_.push_back(*x);
+        node_clear_.push_back(clearance);
+        found = true;
+      }
+    }
+    // Occluded: a point that keeps the clearance exists (the radius rule's search finds one),
+    // but none sees q.
+    const bool occluded =
+        !found && view != nullptr && nearest_feasible(q, c0, reach_max, low, l, nullptr);
     if (!found) {
       nodes_.push_back(c0);
       node_clear_.push_back(0.0);
     }
     valid_.push_back(found ? 1 : 0);
     const Unreachable why = found                     ? Unreachable::kNo
+                            : occluded                ? Unreachable::kOccluded
                             : inner_.contains(q, 0.0) ? Unreachable::kNoClearance
                                                       : Unreachable::kProjectionOutsideQ;
     why_.push_back(static_cast<std::uint8_t>(why));
@@ -364,6 +417,8 @@ const char* to_string(Unreachable u) {
       return "patchy";
     case Unreachable::kEnclosed:
       return "enclosed";
+    case Unreachable::kOccluded:
+      return "occluded";
     case Unreachable::kNo:
       break;
   }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "uavinspect/scenario/camera_rule.hpp"
+
 namespace uavinspect {
 
 namespace {
@@ -93,6 +95,25 @@ Fresh inspect_truth(const Scenario& w, const std::vector<Vec3>& from, const std:
   return fresh;
 }
 
+// The camera rule's ground truth: what each UAV's camera sees at the start of step k (its
+// position and pose then); UAVs in id order, so a target two cameras see is the lower id's.
+Fresh inspect_truth_camera(const Scenario& w, const std::vector<Vec3>& p,
+                           const std::vector<CameraPose>& poses, double t, InspectionBits& truth,
+                           MissionResult& r) {
+  Fresh fresh;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (const int l : seen_targets(w, p[i], poses[i], truth)) {
+      const auto lu = static_cast<std::size_t>(l);
+      truth.mark(lu);
+      r.target_time[lu] = t;
+      r.target_by[lu] = static_cast<int>(i);
+      ++fresh.all;
+      if (w.routing && w.routing->reachable(lu)) ++fresh.reachable;
+    }
+  }
+  return fresh;
+}
+
 }  // namespace
 
 MissionRecorder::MissionRecorder(std::shared_ptr<const Scenario> world, MissionOptions options)
@@ -111,14 +132,18 @@ MissionRecorder::MissionRecorder(std::shared_ptr<const Scenario> world, MissionO
 }
 
 bool MissionRecorder::observe(std::int64_t k, const std::vector<Vec3>& p,
-                              const std::vector<Vec3>& v) {
+                              const std::vector<Vec3>& v, const std::vector<CameraPose>& poses) {
   const double dt = world_->config.dt;
   const double t = static_cast<double>(k) * dt;
   k_ = k;
   pos_ = p;
   vel_ = v;
-  if (k > 0) {
-    const Fresh fresh = inspect_truth(*world_, prev_, pos_, t - dt, dt, truth_, r_);
+  poses_ = poses;
+  if (poses_.size() != p.size()) poses_.assign(p.size(), CameraPose{});
+  const bool camera = world_->config.inspection_rule == InspectionRule::kCamera;
+  if (k > 0 || camera) {
+    const Fresh fresh = camera ? inspect_truth_camera(*world_, pos_, poses_, t, truth_, r_)
+                               : inspect_truth(*world_, prev_, pos_, t - dt, dt, truth_, r_);
     if (fresh.all > 0) last_new_ = t;
     if (fresh.reachable > 0) last_new_reachable_ = t;
     reachable_left_ -= fresh.reachable;
@@ -133,8 +158,8 @@ void MissionRecorder::record(std::int64_t k, double cost, const std::vector<Vec3
   if (k == 0 && cells_t0) r_.cells_t0 = *cells_t0;
   update_safety(*world_, pos_, vel_, u, r_.safety);
   if (opt_.record_series && k % std::max<std::int64_t>(1, opt_.series_stride) == 0) {
-    r_.series.push_back(
-        {static_cast<double>(k) * world_->config.dt, truth_.fraction(), cost, pos_, vel_, u});
+    r_.series.push_back({static_cast<double>(k) * world_->config.dt, truth_.fraction(), cost, pos_,
+                         vel_, u, poses_});
   }
 }
 
@@ -186,6 +211,7 @@ MissionResult MissionRecorder::finish() {
     last.completeness = truth_.fraction();
     last.p = pos_;
     last.v = vel_;
+    last.camera = poses_;
     r_.series.push_back(std::move(last));
   }
   if (world_->routing) {

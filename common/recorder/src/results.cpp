@@ -92,15 +92,20 @@ std::string cells_t0_json(const Scenario& world, const MissionResult& r) {
   return cells.dump(1) + "\n";
 }
 
-/// timeseries.csv: one row per recorded step, t, completeness, H, then p, v, u of every UAV.
+/// timeseries.csv: one row per recorded step, t, completeness, H, then p, v, u of every UAV;
+/// under the camera rule then each UAV's heading and gimbal pitch (yaw<i>, pitch<i> [rad]).
 std::string timeseries_csv(const Scenario& world, const MissionResult& r) {
   const int n = world.config.uav_count;
+  const bool camera = world.config.inspection_rule == InspectionRule::kCamera;
   std::ostringstream ts;
   ts << "t,completeness,H";
   for (int i = 0; i < n; ++i) {
     for (const char* q : {"p", "v", "u"}) {
       for (const char* a : {"x", "y", "z"}) ts << ',' << q << a << i;
     }
+  }
+  if (camera) {
+    for (int i = 0; i < n; ++i) ts << ",yaw" << i << ",pitch" << i;
   }
   ts << '\n';
   for (const StepRecord& row : r.series) {
@@ -110,6 +115,9 @@ std::string timeseries_csv(const Scenario& world, const MissionResult& r) {
       for (const Vec3* v : {&row.p[ui], &row.v[ui], &row.u[ui]}) {
         ts << ',' << fmt(v->x()) << ',' << fmt(v->y()) << ',' << fmt(v->z());
       }
+    }
+    for (std::size_t i = 0; camera && i < row.camera.size(); ++i) {
+      ts << ',' << fmt(row.camera[i].yaw) << ',' << fmt(row.camera[i].pitch);
     }
     ts << '\n';
   }

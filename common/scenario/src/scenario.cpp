@@ -104,9 +104,11 @@ std::shared_ptr<const Scenario> Scenario::build(const ScenarioConfig& config,
   w->starts = resolve_start_positions(config, *w->surface);
   w->inspection_radius = inspection_distance(config.inspection_rule, config.inspection_r);
   if (uses_goal_layer(config.law)) {
+    const std::optional<ViewRequirement> view =
+        view_requirement(config, w->targets.points, w->targets.normals);
     w->routing = std::make_shared<const RoutingGraph>(*w->surface, config.region, w->projected,
                                                       routing_options(config, w->inspection_radius),
-                                                      progress);
+                                                      progress, view ? &*view : nullptr);
     if (config.law == LawVariant::kCentralisedTour) {
       std::size_t reachable = 0;
       for (std::size_t l = 0; l < w->targets.size(); ++l) reachable += w->routing->reachable(l);
@@ -138,8 +140,8 @@ void check_tour_size(const ScenarioConfig& config, std::size_t reachable, std::s
 }
 
 PlanningView Scenario::planning_view() const {
-  return PlanningView{config,        *surface,  projected, starts, inspection_radius,
-                      routing.get(), tour.get()};
+  return PlanningView{config,        *surface,   projected,      starts,         inspection_radius,
+                      routing.get(), tour.get(), targets.points, targets.normals};
 }
 
 }  // namespace uavinspect

@@ -10,6 +10,10 @@
 
 namespace uavinspect::worldsim {
 
+namespace {
+constexpr double kRadPerDegree = 3.14159265358979323846 / 180.0;
+}  // namespace
+
 WorldCore::WorldCore(std::shared_ptr<const Scenario> world, WorldOptions options)
     : world_(std::move(world)), opt_(std::move(options)), rec_(world_, opt_.mission) {
   const auto n = static_cast<std::size_t>(world_->config.uav_count);
@@ -19,6 +23,8 @@ WorldCore::WorldCore(std::shared_ptr<const Scenario> world, WorldOptions options
     validate(opt_.quadrotor, "quadrotor");
     for (std::size_t i = 0; i < n; ++i) quad_.emplace_back(opt_.quadrotor, world_->starts[i]);
   }
+  yaw_.assign(n, 0.0);
+  gimbal_.assign(n, 0.0);
   cmd_.resize(n);
   alive_.assign(n, 1);
   hold_.assign(n, 0);
@@ -59,6 +65,11 @@ KinematicState WorldCore::kinematic(std::size_t i) const {
   return quad_.empty() ? di_[i] : quad_[i].kinematic();
 }
 
+CameraPose WorldCore::camera(std::size_t i) const {
+  const double yaw = quad_.empty() ? angle_difference(yaw_[i], 0.0) : heading(quad_[i].state().R);
+  return {yaw, gimbal_[i]};
+}
+
 int WorldCore::alive_count() const {
   return static_cast<int>(std::count(alive_.begin(), alive_.end(), std::uint8_t{1}));
 }
@@ -81,13 +92,15 @@ bool WorldCore::begin_step() {
   }
   readmit_.clear();
   std::vector<Vec3> p(n), v(n);
+  std::vector<CameraPose> poses(n);
   for (std::size_t i = 0; i < n; ++i) {
     const KinematicState s = kinematic(i);
     p[i] = s.p;
     v[i] = s.v;
+    poses[i] = camera(i);
   }
   begun_ = true;
-  if (rec_.observe(k_, p, v)) return true;
+  if (rec_.observe(k_, p, v, poses)) return true;
   if (alive_count() == 0) {
     rec_.abort("every agent is dead");
     return true;
@@ -104,6 +117,10 @@ std::vector<runtime::StateMsg> WorldCore::states() {
     m.step = k_;
     m.t = time();
     m.s = kinematic(i);
+    const CameraPose pose = camera(i);
+    m.heading = pose.yaw;
+    m.gimbal_pitch = pose.pitch;
+    m.attitude.z() = pose.yaw;
     if (!quad_.empty()) {
       m.attitude = euler_from_rotation(quad_[i].state().R);
       m.omega = quad_[i].state().omega;
@@ -133,7 +150,9 @@ void WorldCore::on_command(const runtime::CommandMsg& c) {
   // The autopilot never flies a command it cannot read: NaN or infinite fields are rejected.
   // In lock-step such an answer still answers the step (the UAV holds for it), so one bad
   // message does not stop the clock.
-  const bool finite = c.u.allFinite() && std::isfinite(c.cell_cost) && std::isfinite(c.cell_volume);
+  const bool finite = c.u.allFinite() && std::isfinite(c.cell_cost) &&
+                      std::isfinite(c.cell_volume) && std::isfinite(c.yaw_rate) &&
+                      std::isfinite(c.gimbal_pitch);
   if (!finite) ++autopilot_[i].rejected;
   problems_[i] = std::max(problems_[i], c.problems);
   if (opt_.mode == runtime::ClockMode::kLockstep) {
@@ -143,6 +162,8 @@ void WorldCore::on_command(const runtime::CommandMsg& c) {
     if (!finite) {
       cmd_[i]->u = Vec3::Zero();
       cmd_[i]->cell_cost = 0.0;
+      cmd_[i]->yaw_rate = 0.0;
+      cmd_[i]->gimbal_pitch = gimbal_[i];
     }
   } else if (finite && c.step <= k_ && (!cmd_[i] || c.step > cmd_[i]->step)) {
     cmd_[i] = c;
@@ -186,10 +207,11 @@ Vec3 brake(const Vec3& v, double dt, double a_max) {
 
 }  // namespace
 
-Vec3 WorldCore::applied(std::size_t i, double& cost, bool& cost_known) {
+Vec3 WorldCore::applied(std::size_t i, double& cost, bool& cost_known, double& yaw_rate) {
   const ScenarioConfig& c = world_->config;
   AutopilotCounters& ap = autopilot_[i];
   const Vec3 v = kinematic(i).v;
+  yaw_rate = 0.0;  // the hold keeps the heading
   if (!alive_[i]) {
     ++ap.failsafe_steps;
     return brake(v, c.dt, c.a_max);
@@ -221,6 +243,10 @@ Vec3 WorldCore::applied(std::size_t i, double& cost, bool& cost_known) {
   } else {
     cost_known = false;
   }
+  // The camera: the yaw rate within the autopilot's limit, the gimbal within its range.
+  yaw_rate = limit_yaw_rate(m.yaw_rate, c.yaw_rate_max_deg * kRadPerDegree);
+  gimbal_[i] = std::clamp(m.gimbal_pitch, c.camera.gimbal_pitch_min_deg * kRadPerDegree,
+                          c.camera.gimbal_pitch_max_deg * kRadPerDegree);
   Vec3 u = m.u;
   // 1e-9 relative: a law that keeps |u| <= a_max rounds to a few ulps above it, never more.
   bool clamped = false;
@@ -240,9 +266,10 @@ bool WorldCore::end_step() {
   const ScenarioConfig& c = world_->config;
   const std::size_t n = alive_.size();
   std::vector<Vec3> u(n, Vec3::Zero());
+  std::vector<double> yaw_rate(n, 0.0);
   double cost = 0.0;
   bool cost_known = true;
-  for (std::size_t i = 0; i < n; ++i) u[i] = applied(i, cost, cost_known);
+  for (std::size_t i = 0; i < n; ++i) u[i] = applied(i, cost, cost_known, yaw_rate[i]);
   // H of eq. (9) is known when every flown command carries its cell's term (not-a-number else).
   if (cost_known) last_cost_ = cost;
   rec_.record(k_, cost_known ? cost : std::numeric_limits<double>::quiet_NaN(), u, &cells_t0_);
@@ -250,8 +277,9 @@ bool WorldCore::end_step() {
   for (std::size_t i = 0; i < n; ++i) {
     if (quad_.empty()) {
       di_[i] = step_double_integrator(di_[i], u[i], c.dt);  // eq. (6), zero-order hold
+      yaw_[i] += c.dt * yaw_rate[i];                        // the heading (not the paper's)
     } else {
-      quad_[i].step(u[i], c.dt);  // eqs. (1)-(5), zero-order hold of u
+      quad_[i].step(u[i], c.dt, yaw_rate[i]);  // eqs. (1)-(5), zero-order hold of u
     }
     const KinematicState s = kinematic(i);
     p[i] = s.p;

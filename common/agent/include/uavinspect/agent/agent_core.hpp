@@ -21,6 +21,7 @@
 #include "uavinspect/paper/dynamics.hpp"
 #include "uavinspect/paper/inspection.hpp"
 #include "uavinspect/planning/complete_law.hpp"
+#include "uavinspect/scenario/camera_rule.hpp"
 #include "uavinspect/scenario/scenario.hpp"
 
 namespace uavinspect {
@@ -52,6 +53,7 @@ struct AgentInput {
   std::int64_t step = 0;
   double t = 0.0;                      ///< [s] simulated time of the measurement
   KinematicState measured;             ///< own measured state at step `step`
+  CameraPose camera;                   ///< own measured heading and gimbal pitch [rad]
   std::vector<PositionMsg> positions;  ///< what the position filter let through (sent at step-1)
   std::vector<BitsetMsg> bitsets;      ///< bitsets addressed to this agent (sent at step-1)
   /// Peers without a usable position this step that the UAV senses on board, and lost peers as
@@ -114,7 +116,11 @@ struct AgentDiagnostics {
 };
 
 struct AgentOutput {
-  Vec3 u = Vec3::Zero();            ///< command [m/s^2], earth frame, eq. (18)
+  Vec3 u = Vec3::Zero();  ///< command [m/s^2], earth frame, eq. (18)
+  /// The camera (camera rule only; 0 and the gimbal as measured otherwise): yaw rate [rad/s]
+  /// and gimbal pitch [rad] that point it at the goal, or the nearest target left.
+  double yaw_rate = 0.0;
+  double gimbal_pitch = 0.0;
   PositionMsg position;             ///< always published
   std::optional<BitsetMsg> bitset;  ///< published when changed, on a new neighbour, or periodically
   PositionFilter filter;            ///< positions wanted at the next step

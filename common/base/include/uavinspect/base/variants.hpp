@@ -15,6 +15,9 @@ enum class LawVariant {
 enum class InspectionRule {
   kPaperHalfSquare,  ///< eq. (13) as written: 1/2 |qbar - p|^2 <= r  (distance <= sqrt(2 r))
   kRadius,           ///< |qbar - p| <= r
+  /// Not the paper's: q itself must be seen by the UAV's camera (range band, incidence, field of
+  /// view for the UAV's yaw and gimbal pitch, line of sight; camera.hpp, issue 15).
+  kCamera,
 };
 
 /// Which peers' positions an agent asks for (exchange.positions, docs/algorithm.md "Which
@@ -53,6 +56,8 @@ inline const char* to_string(InspectionRule r) {
       return "paper-half-square";
     case InspectionRule::kRadius:
       return "radius";
+    case InspectionRule::kCamera:
+      return "camera";
   }
   return "unknown";
 }

@@ -24,6 +24,10 @@ struct CameraModel {
   double fov_h_deg = 71.6;            ///< horizontal field of view (full angle)
   double fov_v_deg = 56.8;            ///< vertical field of view (full angle)
   double occlusion_tolerance = 0.25;  ///< [m] the line of sight is checked up to this short of q
+  /// The gimbal's pitch range, below the horizontal (Mavic 3 Enterprise: 35 deg up to 90 deg
+  /// down): a free camera (no pose) sees q only when pointing at it needs a pitch in it.
+  double gimbal_pitch_min_deg = -35.0;
+  double gimbal_pitch_max_deg = 90.0;
 };
 
 /// Where the camera points: yaw about +z from +x, pitch below the horizontal (gimbal), in
@@ -50,9 +54,17 @@ std::string_view to_string(ViewVerdict v);
 /// d_max, max_incidence in (0, 90], fields of view in (0, 180), tolerance >= 0.
 void validate(const CameraModel& m);
 
+/// The pose that points the camera from p at q: yaw towards q's horizontal direction (`yaw_hold`
+/// when q is straight above or below), pitch below the horizontal clamped to the gimbal's range.
+CameraPose pose_towards(const CameraModel& m, const Vec3& p, const Vec3& q, double yaw_hold);
+
+/// The smallest signed angle a - b, in (-pi, pi] [rad].
+double angle_difference(double a, double b);
+
 /// Would a camera at p see the surface point q (unit outward normal n)? `pose` empty: the
-/// camera can be pointed at q (a gimbal free in yaw and pitch), so the field of view is not
-/// checked. `surface` null: occlusion is not checked. Precondition: n has unit length.
+/// camera can be pointed at q (free in yaw, the gimbal within its pitch range: kOutsideFov
+/// otherwise), so only that range stands for the field of view. `surface` null: occlusion is not
+/// checked. Precondition: n has unit length.
 ViewVerdict check_view(const CameraModel& m, const Vec3& p, const Vec3& q, const Vec3& n,
                        const std::optional<CameraPose>& pose, const SurfaceDistance* surface);
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "uavinspect/base/variants.hpp"
+#include "uavinspect/camera/camera.hpp"
 #include "uavinspect/geometry/box.hpp"
 
 namespace uavinspect {
@@ -68,7 +69,9 @@ struct ScenarioConfig {
   double alpha = 1.0;               ///< eq. (12)
   double beta = 0.0075;             ///< eq. (12) [1/m^2]
   InspectionRule inspection_rule = InspectionRule::kRadius;
-  double inspection_r = 10.0;   ///< r of eq. (13): [m] for kRadius, [m^2] for kPaperHalfSquare
+  double inspection_r = 10.0;  ///< r of eq. (13): [m] for kRadius, [m^2] for kPaperHalfSquare
+  /// inspection.camera: the camera of the camera rule (and of `uavinspect camera-check`).
+  CameraModel camera;
   double kp = 0.32, kd = 0.86;  ///< eq. (15)
   double mu_o = 1000.0;         ///< eq. (19)
   double d_o = 12.0;            ///< eqs. (19)-(20) [m]
@@ -92,6 +95,9 @@ struct ScenarioConfig {
   double a_max = 10.0;            ///< [m/s^2]
   double clearance_margin = 3.0;  ///< [m] minimum distance to the object's surface
   double separation = 3.0;        ///< [m] minimum distance between two UAVs
+  /// [deg/s] limits.yaw_rate_max: the autopilot's yaw-rate limit (PX4's MPC_YAWRAUTO_MAX
+  /// default); the UAVs turn only under the camera rule.
+  double yaw_rate_max_deg = 45.0;
   // Complete-law parameters (docs/algorithm.md, "The complete law"); the greedy and
   // centralised-tour baselines share them (same tracker and safety filter).
   double stall_speed = 0.5;  ///< [m/s] a UAV slower than this ...

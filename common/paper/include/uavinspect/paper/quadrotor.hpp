@@ -40,6 +40,9 @@ struct QuadrotorState {
 Mat3 rotation_from_euler(double roll, double pitch, double yaw);
 /// The roll, pitch and yaw of eq. (4) for R (pitch in [-pi/2, pi/2]).
 Vec3 euler_from_rotation(const Mat3& R);
+/// The heading of the body x axis about +z from +x [rad] (the camera's yaw: a gimbal holds the
+/// camera level in roll and pitch).
+double heading(const Mat3& R);
 /// Angle between z_B and z_E [rad].
 double tilt_angle(const Mat3& R);
 
@@ -60,21 +63,25 @@ struct ThrustAttitude {
 /// [thrust_min, thrust_max].
 ThrustAttitude feedback_linearisation(const Vec3& u, const Mat3& R, const QuadrotorParams& p);
 
-/// The attitude controller: torque tau of eq. (3) that drives R to R_d = R(phi_d, theta_d, 0)
-/// with Omega_d = 0, on SO(3): tau = -K_R e_R - K_W Omega + Omega x I Omega, with
-/// e_R = vee(R_d^T R - R^T R_d) / 2, K_R = I w^2, K_W = 2 zeta w I (w, zeta the attitude loop's
-/// frequency and damping), so the closed loop is Omega' = -w^2 e_R - 2 zeta w Omega.
+/// The attitude controller: torque tau of eq. (3) that drives R to R_d = R(phi_d, theta_d,
+/// yaw_d) with Omega_d = 0 (the paper fixes yaw_d = 0; in eq. (4)'s order Rz comes last, so
+/// R_d e3 does not depend on yaw_d and eq. (5)'s thrust direction holds for any yaw), on SO(3): tau
+/// = -K_R e_R - K_W Omega + Omega x I Omega, with e_R = vee(R_d^T R - R^T R_d) / 2, K_R = I w^2,
+/// K_W = 2 zeta w I (w, zeta the attitude loop's frequency and damping), so the closed loop is
+/// Omega' = -w^2 e_R - 2 zeta w Omega.
 Vec3 attitude_torque(const QuadrotorState& s, double roll_d, double pitch_d,
-                     const QuadrotorParams& p);
+                     const QuadrotorParams& p, double yaw_d = 0.0);
 
 /// One UAV of eqs. (1)-(3). step() holds the command u over dt (zero-order hold, as for the
 /// double integrator) and runs eq. (5) and the attitude loop at every substep of at most
-/// max_substep: semi-implicit Euler for v, p and Omega, the exponential map for R.
+/// max_substep: semi-implicit Euler for v, p and Omega, the exponential map for R. Yaw (not in
+/// the paper): the reference yaw integrates `yaw_rate` [rad/s] (already limited by the caller)
+/// and the attitude loop tracks it.
 class Quadrotor {
  public:
   /// Precondition: validate(params) passes. Starts level and at rest at `p`.
   Quadrotor(const QuadrotorParams& params, const Vec3& p);
-  void step(const Vec3& u, double dt);
+  void step(const Vec3& u, double dt, double yaw_rate = 0.0);
   [[nodiscard]] const QuadrotorState& state() const { return s_; }
   [[nodiscard]] KinematicState kinematic() const { return {s_.p, s_.v}; }
   /// The last substep's eq. (5) output.
@@ -87,6 +94,7 @@ class Quadrotor {
   QuadrotorState s_;
   ThrustAttitude last_;
   double peak_tilt_ = 0.0;
+  double yaw_ref_ = 0.0;  ///< [rad] the attitude loop's yaw reference (unwrapped)
 };
 
 }  // namespace uavinspect

@@ -21,6 +21,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -40,6 +41,12 @@ bool uses_goal_layer(LawVariant law);
 /// The RoutingGraph options a scenario's config implies (clearance_margin + complete.plan_buffer,
 /// viewpoints within 0.8 of the inspection distance, Q inset 1.5 m).
 RoutingOptions routing_options(const ScenarioConfig& config, double inspection_distance);
+
+/// The camera rule's demand on the viewpoints (RoutingGraph's `view`); none under the radius
+/// rules.
+std::optional<ViewRequirement> view_requirement(const ScenarioConfig& config,
+                                                std::span<const Vec3> points,
+                                                std::span<const Vec3> normals);
 
 /// A peer's published position as the law sees it (the agent's PositionMsg, converted).
 struct PeerFix {

@@ -22,6 +22,8 @@ struct PlanningView {
   double inspection_radius = 0.0;         ///< eq. (13) as a distance [m]
   const RoutingGraph* routing = nullptr;  ///< nullptr: the law builds its own
   const TourPlan* tour = nullptr;         ///< nullptr: centralised-tour plans its own
+  std::span<const Vec3> points;           ///< q_l (the camera rule's viewpoints need them)
+  std::span<const Vec3> normals;          ///< n_l
 };
 
 }  // namespace uavinspect

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "uavinspect/base/progress.hpp"
+#include "uavinspect/camera/camera.hpp"
 #include "uavinspect/geometry/box.hpp"
 #include "uavinspect/object/object_model.hpp"
 
@@ -38,6 +39,15 @@ struct RoutingOptions {
   double lattice_spacing = 0.0;
   int neighbours = 12;    ///< k of the k-nearest candidate edges per node
   double max_edge = 0.0;  ///< [m] longest edge; 0 = 3 x lattice spacing
+};
+
+/// The camera rule's demand on a viewpoint (inspection.rule: camera): from it the camera,
+/// pointed at the target, sees the surface point q_l (check_view without a pose: range band,
+/// incidence, the gimbal's pitch range, line of sight).
+struct ViewRequirement {
+  CameraModel camera;
+  std::span<const Vec3> points;   ///< q_l, one per target
+  std::span<const Vec3> normals;  ///< n_l, unit, outward
 };
 
 /// A path from a free point through the graph: the node ids after the start, in order.
@@ -67,8 +77,10 @@ enum class Unreachable : std::uint8_t {
                         ///< the clearance outside W (a concave part, a narrow gap)
   kPatchy,              ///< its viewpoint lies within 2.5 m of points inside() calls inside
   kEnclosed,            ///< its viewpoint lies in a cavity, not joined to the open space
+  kOccluded,  ///< camera rule: points that keep the clearance exist, but from none of them
+              ///< within reach of q̄, nor on the cone of allowed views of q, is q in sight
 };
-/// "projection_outside_q", "no_clearance", "patchy", "enclosed" ("" for kNo).
+/// "projection_outside_q", "no_clearance", "patchy", "enclosed", "occluded" ("" for kNo).
 const char* to_string(Unreachable u);
 
 class RoutingGraph {
@@ -76,8 +88,11 @@ class RoutingGraph {
   /// Builds viewpoints for `projected` (one per target), the free-space lattice and the edges.
   /// `surface` must outlive the graph. Throws InputError for non-positive options. `progress`
   /// (optional) is told the stages viewpoints, lattice, edges and reachability with counts.
+  /// `view` (the camera rule; its spans must outlive the constructor): a viewpoint must also see
+  /// its target, searched first within reach of q̄, then on views of q at the allowed angles.
   RoutingGraph(const SurfaceDistance& surface, const Box& region, std::span<const Vec3> projected,
-               const RoutingOptions& options, SetupProgress* progress = nullptr);
+               const RoutingOptions& options, SetupProgress* progress = nullptr,
+               const ViewRequirement* view = nullptr);
 
   [[nodiscard]] const RoutingOptions& options() const { return opt_; }
   [[nodiscard]] std::size_t target_count() const { return targets_; }
@@ -152,16 +167,25 @@ class RoutingGraph {
   };
   // The constructor's steps, in order.
   void resolve_options(const Box& region);
-  void place_viewpoints(std::span<const Vec3> projected, const Stages& stages);
+  void place_viewpoints(std::span<const Vec3> projected, const Stages& stages,
+                        const ViewRequirement* view);
   void place_lattice(const Stages& stages);
   [[nodiscard]] std::vector<std::pair<int, int>> candidate_pairs(const Stages& stages) const;
   void connect(const std::vector<std::pair<int, int>>& pairs, const Stages& stages);
   /// Outside W, also at kInsideMargin along each axis; feasible adds Q's inset and a clearance.
   [[nodiscard]] bool outside_with_margin(const Vec3& x) const;
   [[nodiscard]] bool feasible(const Vec3& x, double clearance) const;
-  /// The viewpoint for projected target q within `reach` keeping `clearance`, if any.
+  /// The viewpoint for projected target q within `reach` keeping `clearance`, if any; with
+  /// `view`, one that also sees target l.
   [[nodiscard]] std::optional<Vec3> nearest_feasible(const Vec3& q, const Vec3& c0, double reach,
-                                                     double clearance) const;
+                                                     double clearance, std::size_t l,
+                                                     const ViewRequirement* view) const;
+  /// The camera rule's second search: points q_l + rho w for directions w within the incidence
+  /// cone and ranges rho in the band, nearest to q̄ first, keeping `clearance` and seeing q_l.
+  [[nodiscard]] std::optional<Vec3> view_of_target(const Vec3& qbar, std::size_t l,
+                                                   double clearance,
+                                                   const ViewRequirement& view) const;
+  [[nodiscard]] bool sees(const ViewRequirement* view, std::size_t l, const Vec3& x) const;
   void build_grid();
   /// Candidate edge ends of node v (see the constructor).
   [[nodiscard]] std::vector<int> edge_candidates(int v) const;

@@ -31,6 +31,7 @@ struct StepRecord {
   double completeness = 0.0;  ///< ground truth, fraction of targets
   double cost = 0.0;          ///< H of eq. (9) for the partition the agents used this step
   std::vector<Vec3> p, v, u;
+  std::vector<CameraPose> camera;  ///< per UAV: heading and gimbal pitch [rad]
 };
 
 /// Worst safety figures over a run, and whether each configured limit was violated.
@@ -100,8 +101,9 @@ struct MissionResult {
 
 /// The world side of a mission, shared by every runner (the in-process one and the world
 /// simulator process) so that they inspect, record, judge safety and stop identically:
-///   observe(k, p, v)  at the start of step k with the true state (inspects the segments flown
-///                     since step k-1, returns true when the mission must stop now);
+///   observe(k, p, v, poses) at the start of step k with the true state (inspects the segments
+///                     flown since step k-1, or under the camera rule what each camera sees
+///                     now; returns true when the mission must stop now);
 ///   record(k, cost, u) after the agents answered step k;
 ///   after_integration(p_next, v_next) once the world integrated step k (returns true to stop:
 ///                     divergence or a settled stall);
@@ -109,7 +111,8 @@ struct MissionResult {
 class MissionRecorder {
  public:
   MissionRecorder(std::shared_ptr<const Scenario> world, MissionOptions options);
-  bool observe(std::int64_t k, const std::vector<Vec3>& p, const std::vector<Vec3>& v);
+  bool observe(std::int64_t k, const std::vector<Vec3>& p, const std::vector<Vec3>& v,
+               const std::vector<CameraPose>& poses = {});
   void record(std::int64_t k, double cost, const std::vector<Vec3>& u,
               const std::vector<VoronoiCell>* cells_t0 = nullptr);
   bool after_integration(const std::vector<Vec3>& p_next, const std::vector<Vec3>& v_next);
@@ -135,6 +138,7 @@ class MissionRecorder {
   MissionResult r_;
   InspectionBits truth_;
   std::vector<Vec3> prev_, pos_, vel_;
+  std::vector<CameraPose> poses_;
   std::int64_t k_ = 0, max_steps_ = 0;
   double last_new_ = 0.0;
   double last_new_reachable_ = 0.0;

@@ -87,8 +87,12 @@ struct StateMsg {
   std::int64_t step = 0;
   double t = 0.0;    ///< [s] simulated time
   KinematicState s;  ///< p [m], v [m/s], frame E
-  Vec3 attitude = Vec3::Constant(
-      std::numeric_limits<double>::quiet_NaN());  ///< roll, pitch, yaw [rad]; NaN under eq. (6)
+  /// roll, pitch, yaw [rad] of eq. (4); under eq. (6) roll and pitch are NaN and yaw is the
+  /// heading the world integrates (0 unless the agent turns, i.e. under the camera rule).
+  Vec3 attitude =
+      Vec3(std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(), 0.0);
+  double heading = 0.0;       ///< [rad] the camera's yaw (body x axis about +z), (-pi, pi]
+  double gimbal_pitch = 0.0;  ///< [rad] the camera's pitch below the horizontal, as flown
   Vec3 omega = Vec3::Constant(
       std::numeric_limits<double>::quiet_NaN());  ///< body rates [rad/s]; NaN under eq. (6)
   std::vector<std::uint8_t> alive;                ///< alive[j] = 1: UAV j alive in the world's view
@@ -105,8 +109,10 @@ struct CommandMsg {
   int sender = 0;
   std::int64_t step = 0;
   double t = 0.0;
-  Vec3 u = Vec3::Zero();   ///< [m/s^2] frame E, eq. (18)
-  double cell_cost = 0.0;  ///< H_i of eq. (9); meaningful only when cost_sampled
+  Vec3 u = Vec3::Zero();      ///< [m/s^2] frame E, eq. (18)
+  double yaw_rate = 0.0;      ///< [rad/s] commanded yaw rate (limited by the autopilot)
+  double gimbal_pitch = 0.0;  ///< [rad] commanded camera pitch below the horizontal
+  double cell_cost = 0.0;     ///< H_i of eq. (9); meaningful only when cost_sampled
   /// The agent integrated its cell this step (every step under the paper's laws, every
   /// simulation.cost_period under the goal-layer laws): false leaves H unknown for the step.
   bool cost_sampled = true;

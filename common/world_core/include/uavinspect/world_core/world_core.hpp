@@ -180,17 +180,22 @@ class WorldCore {
 
  private:
   [[nodiscard]] KinematicState kinematic(std::size_t i) const;
+  /// UAV i's camera: its heading (wrapped) and the gimbal pitch in force.
+  [[nodiscard]] CameraPose camera(std::size_t i) const;
   [[nodiscard]] MissionResult with_counters(MissionResult r) const;
   /// The acceleration UAV i flies this step (its command through the autopilot); adds its cell
   /// cost to `cost` (or clears `cost_known` when the command did not integrate it) and its
-  /// message counters when the command answers this step.
-  [[nodiscard]] Vec3 applied(std::size_t i, double& cost, bool& cost_known);
+  /// message counters when the command answers this step; sets the yaw rate it flies and the
+  /// gimbal pitch the command asks for (both within the limits).
+  [[nodiscard]] Vec3 applied(std::size_t i, double& cost, bool& cost_known, double& yaw_rate);
 
   std::shared_ptr<const Scenario> world_;
   WorldOptions opt_;
   MissionRecorder rec_;
   std::vector<KinematicState> di_;  ///< double-integrator states
   std::vector<Quadrotor> quad_;     ///< quadrotor states (Dynamics::kQuadrotor)
+  std::vector<double> yaw_;         ///< [rad] double-integrator headings, unwrapped
+  std::vector<double> gimbal_;      ///< [rad] gimbal pitch in force, below the horizontal
   std::vector<std::optional<runtime::CommandMsg>> cmd_;  ///< per UAV: this step's / newest
   std::vector<std::uint8_t> alive_;
   std::vector<char> hold_;  ///< lock-step: this step's answer was rejected
