@@ -6,8 +6,9 @@
 # the base's headers (uavinspect::InputError) but links none of the core's libraries.
 add_library(uavinspect_run_files STATIC run_files.cpp)
 target_include_directories(uavinspect_run_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# (planning: the routing graph's names of the unreachable reasons targets.csv carries)
 target_link_libraries(uavinspect_run_files PUBLIC uavinspect_base nlohmann_json::nlohmann_json
-                      PRIVATE uavinspect_warnings)
+                      PRIVATE uavinspect_planning uavinspect_warnings)
 
 # The 3D viewer's library (docs/viewer.md): the page, for a results directory or a live run.
 add_subdirectory(viewer)

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "uavinspect/base/types.hpp"
+#include "uavinspect/planning/routing.hpp"
 
 namespace uavinspect::runfiles {
 
@@ -255,12 +256,18 @@ std::vector<Target> read_targets(const fs::path& dir, const Summary& sum) {
     t.reachable =
         static_cast<int>(csv.integer(k, 13, -1, 1, "1 (reachable), 0 (not) or -1 (not known)"));
     t.unreachable = csv.field(k, 14);
-    const bool known = t.unreachable == "projection_outside_q" || t.unreachable == "no_clearance" ||
-                       t.unreachable == "patchy" || t.unreachable == "enclosed";
+    // The reasons RoutingGraph gives (routing.hpp), spelled as targets.csv spells them.
+    std::string reasons;
+    bool known = false;
+    for (const Unreachable u :
+         {Unreachable::kProjectionOutsideQ, Unreachable::kNoClearance, Unreachable::kPatchy,
+          Unreachable::kEnclosed, Unreachable::kOccluded}) {
+      known = known || t.unreachable == to_string(u);
+      reasons += (reasons.empty() ? "" : ", ") + std::string(to_string(u));
+    }
     if ((t.reachable == 0) != known || (!known && !t.unreachable.empty())) {
       throw InputError(csv.where(k, 14) + ": value '" + shorten(t.unreachable) +
-                       "': expected, for an unreachable target only, one of "
-                       "projection_outside_q, no_clearance, patchy, enclosed");
+                       "': expected, for an unreachable target only, one of " + reasons);
     }
     if (!std::isfinite(t.time) || (t.time < 0) != (t.by < 0)) {
       throw InputError(csv.where(k, 11) + ": value '" + csv.field(k, 11) +

@@ -27,8 +27,10 @@ const fs::path kRoot = fs::path(UAVINSPECT_BINARY_DIR) / "test-results" / "plot"
 
 /// Runs the paper scenario (or its first `uavs` UAVs) for `time_limit` s at dt 0.05 s and writes
 /// its results directory (a fresh one: the directory is removed first).
-fs::path make_run(const std::string& name, double time_limit, int uavs = 5) {
+fs::path make_run(const std::string& name, double time_limit, int uavs = 5,
+                  InspectionRule rule = InspectionRule::kRadius) {
   ScenarioConfig c = test::paper_scenario(time_limit, default_scenario().law, 0.05);
+  c.inspection_rule = rule;
   c.uav_count = uavs;
   c.start.positions.resize(static_cast<std::size_t>(uavs));
   const auto world = Scenario::build(c);
@@ -266,6 +268,23 @@ TEST(Plot, CorruptResultsAreClearErrorsNamingTheFile) {
           {"line 2, column unreachable: value 'patchy'", "for an unreachable target only"});
   corrupt("cells_t0.json", "[]\n", {"expected the 5 Voronoi cells at t = 0"});
   corrupt("object.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", {"vertex 2: expected 3 numbers"});
+}
+
+TEST(Plot, ReadsACameraRuleRunWithItsPosesAndAnOccludedTarget) {
+  // A camera-rule run has yaw<i>, pitch<i> columns after the p, v, u ones, and targets.csv may
+  // give `occluded` as a reason (no such target on the stand-in: the first row is made one).
+  const fs::path dir = make_run("camera-rule", 0.5, 5, InspectionRule::kCamera);
+  const std::string ts = test::read_file(dir / "timeseries.csv");
+  EXPECT_NE(ts.substr(0, ts.find('\n')).find(",uz4,yaw0,pitch0,"), std::string::npos);
+  std::string targets = test::read_file(dir / "targets.csv");
+  const std::size_t row1_end = targets.find('\n', targets.find('\n') + 1);
+  const std::size_t before_reason = targets.rfind(',', row1_end);
+  ASSERT_EQ(targets.substr(before_reason - 1, 2), "1,");
+  targets.replace(before_reason - 1, row1_end - before_reason + 1, "0,occluded");
+  test::write_file(dir / "targets.csv", targets);
+  const Outcome o = plot(test::q(dir) + " --out " + test::q(dir / "figures"));
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_TRUE(fs::exists(dir / "figures" / "fig4b_trajectories.png")) << o.output;
 }
 
 TEST(Plot, BadCommandLineIsAClearError) {
