@@ -30,13 +30,16 @@ struct ShortRun {
   fs::path dir;
 };
 
-/// The paper scenario for 3 s at dt 0.05 s, written to a fresh results directory.
+/// The paper scenario for 3 s at dt 0.05 s, written to a fresh results directory of this test's
+/// own (CTest runs the tests of this file in parallel processes: a shared folder was removed by
+/// one while the other read it).
 const ShortRun& short_run() {
   static const ShortRun run = [] {
     ScenarioConfig c = default_scenario();
     c.dt = 0.05;
     c.time_limit = 3.0;
-    ShortRun r{Scenario::build(c), {}, kRoot / "short"};
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    ShortRun r{Scenario::build(c), {}, kRoot / ("short-" + test)};
     r.result = run_mission(r.world);
     fs::remove_all(r.dir);
     write_results(r.dir, *r.world, r.result, RunInfo{});

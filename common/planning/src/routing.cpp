@@ -128,7 +128,8 @@ std::optional<Vec3> RoutingGraph::nearest_feasible(const Vec3& q, const Vec3& c0
   // The projected target itself (clamped into the inset region) when it is feasible, else the
   // feasible point nearest to it on a fixed set of rays, at the smallest radius that works.
   static const std::vector<Vec3> dirs = search_directions();
-  if ((c0 - q).norm() <= reach && feasible(c0, clearance) && sees(view, l, c0)) return c0;
+  // (The view first: one segment query, cheaper than feasible()'s distance and inside() calls.)
+  if ((c0 - q).norm() <= reach && sees(view, l, c0) && feasible(c0, clearance)) return c0;
   for (const double frac : {0.25, 0.5, 0.75, 0.875, 1.0}) {
     double best = kInf;
     Vec3 best_x = c0;
@@ -136,7 +137,7 @@ std::optional<Vec3> RoutingGraph::nearest_feasible(const Vec3& q, const Vec3& c0
       const Vec3 x = inner_.clamp(q + frac * reach * d);
       const double off = (x - q).norm();
       if (off > reach || off >= best) continue;
-      if (feasible(x, clearance) && sees(view, l, x)) {
+      if (sees(view, l, x) && feasible(x, clearance)) {
         best = off;
         best_x = x;
       }
@@ -163,7 +164,7 @@ std::optional<Vec3> RoutingGraph::view_of_target(const Vec3& qbar, std::size_t l
       const Vec3 x = q + rho * w;
       const double off = (x - qbar).norm();
       if (off >= best || !inner_.contains(x, 0.0)) continue;
-      if (feasible(x, clearance) && sees(&view, l, x)) {
+      if (sees(&view, l, x) && feasible(x, clearance)) {
         best = off;
         best_x = x;
       }
