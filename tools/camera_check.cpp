@@ -57,8 +57,19 @@ Vec3 at_time(const runfiles::Series& s, const std::vector<runfiles::P3>& rows, d
   return (1.0 - a) * vec(rows[j - 1]) + a * vec(rows[j]);
 }
 
-/// The camera's pose for a UAV at p flying at v, looking for q (none: pointed at q).
-std::optional<CameraPose> pose_for(CameraYaw yaw, const Vec3& p, const Vec3& v, const Vec3& q) {
+/// The recorded row nearest to time t.
+std::size_t nearest_row(const runfiles::Series& s, double t) {
+  const auto it = std::lower_bound(s.t.begin(), s.t.end(), t);
+  if (it == s.t.end()) return s.t.size() - 1;
+  const auto j = static_cast<std::size_t>(it - s.t.begin());
+  return (j > 0 && t - s.t[j - 1] < s.t[j] - t) ? j - 1 : j;
+}
+
+/// The camera's pose for UAV i at p flying at v, looking for q (none: pointed at q); `row` is
+/// the recorded row for CameraYaw::kRecorded.
+std::optional<CameraPose> pose_for(CameraYaw yaw, const runfiles::Series& s, std::size_t i,
+                                   std::size_t row, const Vec3& p, const Vec3& v, const Vec3& q) {
+  if (yaw == CameraYaw::kRecorded) return CameraPose{s.yaw[i][row], s.pitch[i][row]};
   if (yaw == CameraYaw::kFree || std::hypot(v.x(), v.y()) < 0.1) return std::nullopt;
   const Vec3 d = q - p;
   return CameraPose{std::atan2(v.y(), v.x()), std::atan2(-d.z(), std::hypot(d.x(), d.y()))};
@@ -86,8 +97,14 @@ CameraCheck camera_check(const runfiles::RunFiles& run, const CameraModel& model
                          std::size_t stride, CameraYaw yaw) {
   validate(model);
   if (stride == 0) throw InputError("camera check: stride = 0: expected an integer >= 1");
-  const SurfaceDistance surface(mesh_of(run.mesh));
   const runfiles::Series& s = run.series;
+  if (yaw == CameraYaw::kRecorded && s.yaw.size() != s.p.size()) {
+    throw InputError(run.dir.string() +
+                     ": --yaw recorded: expected a run of inspection.rule camera (timeseries.csv "
+                     "with yaw<i>, pitch<i> columns; this run's rule is " +
+                     run.summary.inspection_rule + ")");
+  }
+  const SurfaceDistance surface(mesh_of(run.mesh));
   CameraCheck c;
   c.targets = run.targets.size();
   c.rows = s.t.size();
@@ -98,8 +115,10 @@ CameraCheck camera_check(const runfiles::RunFiles& run, const CameraModel& model
     const Vec3 q = vec(target.q), n = vec(target.n).normalized();
     const auto by = static_cast<std::size_t>(target.by);
     const Vec3 p_then = at_time(s, s.p[by], target.time);
-    const ViewVerdict first = check_view(
-        model, p_then, q, n, pose_for(yaw, p_then, at_time(s, s.v[by], target.time), q), &surface);
+    const ViewVerdict first = check_view(model, p_then, q, n,
+                                         pose_for(yaw, s, by, nearest_row(s, target.time), p_then,
+                                                  at_time(s, s.v[by], target.time), q),
+                                         &surface);
     ++c.at_inspection[static_cast<std::size_t>(first)];
     if (first == ViewVerdict::kSeen) continue;
     ViewVerdict best = first;
@@ -107,7 +126,7 @@ CameraCheck camera_check(const runfiles::RunFiles& run, const CameraModel& model
       for (std::size_t i = 0; i < s.p.size() && best != ViewVerdict::kSeen; ++i) {
         const Vec3 p = vec(s.p[i][row]);
         const ViewVerdict v =
-            check_view(model, p, q, n, pose_for(yaw, p, vec(s.v[i][row]), q), &surface);
+            check_view(model, p, q, n, pose_for(yaw, s, i, row, p, vec(s.v[i][row]), q), &surface);
         if (progress(v) > progress(best)) best = v;
       }
     }

@@ -17,6 +17,8 @@ enum class CameraYaw {
   kVelocity,  ///< yawed along the UAV's horizontal velocity (free while it is slower than
               ///< 0.1 m/s), the gimbal's pitch following the target: the horizontal field of
               ///< view applies
+  kRecorded,  ///< the run's own heading and gimbal pitch (a camera-rule run's yaw<i>, pitch<i>
+              ///< columns; at the inspection instant, the nearest recorded row's)
 };
 
 struct CameraCheck {
@@ -38,8 +40,9 @@ struct CameraCheck {
 /// points and normals, timeseries.csv's positions (and velocities, for CameraYaw::kVelocity).
 /// With kFree the camera can be pointed at each target, so the figures are a lower bound on what
 /// a camera on a yawing UAV would miss; kVelocity is a forward-looking camera on a UAV that
-/// yaws along its flight. Throws InputError when stride is 0 or the model is
-/// out of range.
+/// yaws along its flight; kRecorded re-checks a camera-rule run with the poses it flew. Throws
+/// InputError when stride is 0, the model is out of range, or kRecorded is asked of a run without
+/// recorded poses.
 CameraCheck camera_check(const runfiles::RunFiles& run, const CameraModel& model,
                          std::size_t stride, CameraYaw yaw = CameraYaw::kFree);
 

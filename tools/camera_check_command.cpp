@@ -36,9 +36,10 @@ process::Command camera_check_command() {
             app.add_option("--yaw", a->yaw,
                            "free: the camera is pointed at each target; velocity: it looks along "
                            "the UAV's horizontal velocity (gimbal pitch free), so the horizontal "
-                           "field of view applies")
+                           "field of view applies; recorded: the heading and gimbal pitch a "
+                           "camera-rule run flew")
                 ->capture_default_str()
-                ->check(CLI::IsMember({"free", "velocity"}));
+                ->check(CLI::IsMember({"free", "velocity", "recorded"}));
             app.add_option("--d-min", a->m.d_min, "nearest usable distance to q [m]")
                 ->capture_default_str();
             app.add_option("--d-max", a->m.d_max, "farthest usable distance to q [m]")
@@ -60,9 +61,10 @@ process::Command camera_check_command() {
                 std::cout << camera_check_header();
                 for (std::size_t k = 0; k < a->dirs.size(); ++k) {
                   const runfiles::RunFiles run = runfiles::read_run(a->dirs[k]);
-                  const CameraCheck c =
-                      camera_check(run, a->m, a->stride,
-                                   a->yaw == "velocity" ? CameraYaw::kVelocity : CameraYaw::kFree);
+                  const CameraCheck c = camera_check(run, a->m, a->stride,
+                                                     a->yaw == "velocity"   ? CameraYaw::kVelocity
+                                                     : a->yaw == "recorded" ? CameraYaw::kRecorded
+                                                                            : CameraYaw::kFree);
                   std::cout << camera_check_row(a->labels.empty() ? a->dirs[k] : a->labels[k], c)
                             << std::flush;
                 }

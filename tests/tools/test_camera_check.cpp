@@ -2,6 +2,7 @@
 // with a wall, two UAVs, three targets whose verdicts follow from the geometry.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "camera_check.hpp"
@@ -79,6 +80,31 @@ TEST(CameraCheck, ACameraYawedAlongTheFlightMissesWhatIsBesideIt) {
   const CameraCheck f = camera_check(hover, CameraModel{}, 1, CameraYaw::kFree);
   EXPECT_EQ(h.at_inspection, f.at_inspection);
   EXPECT_EQ(h.never_seen, f.never_seen);
+}
+
+TEST(CameraCheck, TheRecordedPosesCountOnlyWhatTheCamerasFaced) {
+  // A camera-rule run's own headings and gimbal pitches. UAV 0 looks along -x, 76 deg down (at
+  // target 2, 8 m below and 2 m behind its start); UAV 1 along -x, 56.3 deg down (at target 0 from
+  // (14, 0, 6)). Target 0, counted for UAV 0, is behind UAV 0's camera then; UAV 1 sees it at row
+  // 0. Target 1 stays out of range.
+  runfiles::RunFiles run = wall_run();
+  const double pi = 3.14159265358979323846;
+  run.series.yaw = {{pi, pi, pi}, {pi, pi, pi}};
+  const double down0 = std::atan2(8.0, 2.0), down1 = std::atan2(6.0, 4.0);
+  run.series.pitch = {{down0, down0, down0}, {down1, down1, down1}};
+  const CameraCheck c = camera_check(run, CameraModel{}, 1, CameraYaw::kRecorded);
+  EXPECT_EQ(c.at_inspection[static_cast<std::size_t>(ViewVerdict::kSeen)], 1U);
+  EXPECT_EQ(c.at_inspection[static_cast<std::size_t>(ViewVerdict::kOutsideFov)], 1U);
+  EXPECT_EQ(c.at_inspection[static_cast<std::size_t>(ViewVerdict::kTooFar)], 1U);
+  EXPECT_EQ(c.never_seen, 1U);
+  EXPECT_EQ(c.never_reason[static_cast<std::size_t>(ViewVerdict::kTooFar)], 1U);
+  // UAV 1 turned the other way (+x): target 0 is behind every camera at every row.
+  run.series.yaw[1] = {0.0, 0.0, 0.0};
+  EXPECT_EQ(camera_check(run, CameraModel{}, 1, CameraYaw::kRecorded).never_seen, 2U);
+  // A run without recorded poses (the radius rule's) cannot be re-checked so.
+  runfiles::RunFiles radius = wall_run();
+  radius.summary.inspection_rule = "radius";
+  EXPECT_THROW((void)camera_check(radius, CameraModel{}, 1, CameraYaw::kRecorded), InputError);
 }
 
 TEST(CameraCheck, ABadStrideOrModelIsAnInputError) {
