@@ -67,12 +67,13 @@ std::size_t nearest_row(const runfiles::Series& s, double t) {
 
 /// The camera's pose for UAV i at p flying at v, looking for q (none: pointed at q); `row` is
 /// the recorded row for CameraYaw::kRecorded.
-std::optional<CameraPose> pose_for(CameraYaw yaw, const runfiles::Series& s, std::size_t i,
-                                   std::size_t row, const Vec3& p, const Vec3& v, const Vec3& q) {
+std::optional<CameraPose> pose_for(const CameraModel& m, CameraYaw yaw, const runfiles::Series& s,
+                                   std::size_t i, std::size_t row, const Vec3& p, const Vec3& v,
+                                   const Vec3& q) {
   if (yaw == CameraYaw::kRecorded) return CameraPose{s.yaw[i][row], s.pitch[i][row]};
   if (yaw == CameraYaw::kFree || std::hypot(v.x(), v.y()) < 0.1) return std::nullopt;
-  const Vec3 d = q - p;
-  return CameraPose{std::atan2(v.y(), v.x()), std::atan2(-d.z(), std::hypot(d.x(), d.y()))};
+  // The gimbal pitches towards q within its range.
+  return CameraPose{std::atan2(v.y(), v.x()), pose_towards(m, p, q, 0.0).pitch};
 }
 
 std::string share(std::size_t n, std::size_t of) {
@@ -116,8 +117,8 @@ CameraCheck camera_check(const runfiles::RunFiles& run, const CameraModel& model
     const auto by = static_cast<std::size_t>(target.by);
     const Vec3 p_then = at_time(s, s.p[by], target.time);
     const ViewVerdict first = check_view(model, p_then, q, n,
-                                         pose_for(yaw, s, by, nearest_row(s, target.time), p_then,
-                                                  at_time(s, s.v[by], target.time), q),
+                                         pose_for(model, yaw, s, by, nearest_row(s, target.time),
+                                                  p_then, at_time(s, s.v[by], target.time), q),
                                          &surface);
     ++c.at_inspection[static_cast<std::size_t>(first)];
     if (first == ViewVerdict::kSeen) continue;
@@ -125,8 +126,8 @@ CameraCheck camera_check(const runfiles::RunFiles& run, const CameraModel& model
     for (std::size_t row = 0; row < s.t.size() && best != ViewVerdict::kSeen; row += stride) {
       for (std::size_t i = 0; i < s.p.size() && best != ViewVerdict::kSeen; ++i) {
         const Vec3 p = vec(s.p[i][row]);
-        const ViewVerdict v =
-            check_view(model, p, q, n, pose_for(yaw, s, i, row, p, vec(s.v[i][row]), q), &surface);
+        const ViewVerdict v = check_view(
+            model, p, q, n, pose_for(model, yaw, s, i, row, p, vec(s.v[i][row]), q), &surface);
         if (progress(v) > progress(best)) best = v;
       }
     }

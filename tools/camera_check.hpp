@@ -15,8 +15,8 @@ namespace uavinspect::tools {
 enum class CameraYaw {
   kFree,      ///< pointed at each target (a gimbal free in yaw and pitch): no field of view
   kVelocity,  ///< yawed along the UAV's horizontal velocity (free while it is slower than
-              ///< 0.1 m/s), the gimbal's pitch following the target: the horizontal field of
-              ///< view applies
+              ///< 0.1 m/s), the gimbal's pitch following the target within its range: the
+              ///< horizontal field of view applies
   kRecorded,  ///< the run's own heading and gimbal pitch (a camera-rule run's yaw<i>, pitch<i>
               ///< columns; at the inspection instant, the nearest recorded row's)
 };
