@@ -17,8 +17,4 @@ double limit_yaw_rate(double rate, double rate_max) {
   return std::clamp(rate, -rate_max, rate_max);
 }
 
-double step_yaw(double yaw, double rate, double rate_max, double dt) {
-  return yaw + dt * limit_yaw_rate(rate, rate_max);
-}
-
 }  // namespace uavinspect

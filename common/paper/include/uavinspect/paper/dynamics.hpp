@@ -13,12 +13,9 @@ struct KinematicState {
 /// solution for a piecewise-constant input: p += v dt + u dt^2 / 2, v += u dt.
 KinematicState step_double_integrator(const KinematicState& s, const Vec3& u, double dt);
 
-/// Not in the paper (eq. (6) has no heading): the yaw psi of a UAV under the double integrator,
-/// psi' = r with the commanded rate limited to |r| <= rate_max [rad/s]. Returns psi after dt,
-/// unwrapped (the world publishes it wrapped to (-pi, pi]).
-double step_yaw(double yaw, double rate, double rate_max, double dt);
-
-/// `rate` limited to [-rate_max, rate_max] (a NaN rate gives 0).
+/// Not in the paper (eq. (6) has no heading): the commanded yaw rate as the autopilot flies it,
+/// limited to [-rate_max, rate_max] [rad/s] (a non-finite rate gives 0). The world integrates
+/// psi' = r with it under the double integrator, the quadrotor's yaw reference under (1)-(4).
 double limit_yaw_rate(double rate, double rate_max);
 
 }  // namespace uavinspect
