@@ -225,6 +225,7 @@ void AgentApp::create_data_path() {
   link_ = std::make_unique<runtime::DdsAgentLink>(*dds_->p, opt_.id, n, world_->targets.size(),
                                                   first, wake_,
                                                   std::chrono::duration<double>(opt_.ack_timeout));
+  link_->set_delivery(runtime::parse_delivery(opt_.lockstep_delivery, opt_.transport));
   if (forge_at_ >= 0) link_->forge_command(forge_at_, forge_accel_);
   driver_ = std::make_unique<AgentDriver>(world_, opt_.id, *link_, policy, wall_seconds);
   if (debug_.is_open()) driver_->node().set_debug_log(&debug_);
@@ -463,9 +464,10 @@ void AgentApp::print_figures(double stepping_s) const {
       driver_->node().dropped().size());
   spdlog::info(
       "position queries {}, replies received {} (with a position {}), replies sent {}, query "
-      "timeouts {}, unverified steps {}, certain-box misses {}",
+      "timeouts {}, unverified steps {}, certain-box misses {}, late samples {} ({} delivery)",
       c.queries, c.replies_received, c.reply_positions, c.replies_sent, c.query_timeouts,
-      c.unverified_steps, c.certain_box_misses);
+      c.unverified_steps, c.certain_box_misses, c.late_samples,
+      runtime::to_string(link_->delivery()));
   spdlog::info(
       "samples dropped: {} whose sender was not the identity they came through, {} implausible",
       dds_->p->senders().total(), driver_->node().plausibility().total());
@@ -516,6 +518,8 @@ void AgentApp::write_stats(const char* outcome) const {
       {"query_timeouts", c.query_timeouts},
       {"unverified_steps", c.unverified_steps},
       {"certain_box_misses", c.certain_box_misses},
+      {"late_samples", c.late_samples},
+      {"lockstep_delivery", runtime::to_string(link_->delivery())},
       {"radius_misses", c.radius_misses},
       {"ack_timeouts", lc.ack_timeouts},
       {"write_refusals", lc.write_refusals + hello_refusals_},

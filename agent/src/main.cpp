@@ -30,6 +30,12 @@ int main(int argc, char** argv) {
                  "lock-step wait for acknowledgements and for position replies [s]")
       ->capture_default_str()
       ->check(uavinspect::process::positive_number());
+  app.add_option("--lockstep-delivery", o.lockstep_delivery,
+                 "how a lock-step step's samples are known to have arrived: ordered (no wait; "
+                 "shared memory keeps the order), acknowledged (wait for every reader), or auto "
+                 "(ordered on the default loopback profile)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "ordered", "acknowledged"}));
   std::string level = "info";
   process::add_log_level(app, level);
   if (const auto rc = process::parse(app, argc, argv, "uavinspect-agent")) return *rc;

@@ -193,9 +193,32 @@ bool DdsAgentLink::acknowledged(dds::DataWriter* w) {
   }
 }
 
+LockstepDelivery default_delivery(const TransportOptions& t) {
+  return t.profile == "uavinspect_loopback" && t.inject_loss <= 0.0
+             ? LockstepDelivery::kOrdered
+             : LockstepDelivery::kAcknowledged;
+}
+
+LockstepDelivery parse_delivery(const std::string& value, const TransportOptions& t) {
+  if (value == "auto") return default_delivery(t);
+  if (value == "ordered") return LockstepDelivery::kOrdered;
+  if (value == "acknowledged") return LockstepDelivery::kAcknowledged;
+  throw InputError("--lockstep-delivery: value '" + value +
+                   "': expected auto, ordered or acknowledged");
+}
+
+const char* to_string(LockstepDelivery d) {
+  return d == LockstepDelivery::kOrdered ? "ordered" : "acknowledged";
+}
+
 void DdsAgentLink::flush() {
   // Deterministic delivery in lock-step: every sample of this step is in its readers' caches
-  // before the command lets the world write the next state.
+  // before the command lets the world write the next state. Ordered: the transport's order
+  // gives that (late samples are counted by the node).
+  if (delivery_ == LockstepDelivery::kOrdered) {
+    bits_unflushed_ = false;
+    return;
+  }
   const auto a0 = std::chrono::steady_clock::now();
   if (!acknowledged(e_->pos_w)) ++counters_.ack_timeouts;
   if (bits_unflushed_ && !acknowledged(e_->bits_w)) ++counters_.ack_timeouts;

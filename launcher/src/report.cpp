@@ -100,12 +100,13 @@ nlohmann::json agent_process_summary(const std::vector<nlohmann::json>& agents) 
 nlohmann::json merge_agent_stats(nlohmann::json runtime,
                                  const std::vector<nlohmann::json>& agents) {
   // The counters that must be zero, with what a non-zero value means.
-  static constexpr std::array<std::pair<const char*, const char*>, 5> kMustBeZero{{
+  static constexpr std::array<std::pair<const char*, const char*>, 6> kMustBeZero{{
       {"lost_writes", "writes given up after the retry (samples never sent)"},
       {"ack_timeouts", "acknowledgement waits that timed out"},
       {"query_timeouts", "position queries abandoned before every live peer answered"},
       {"unverified_steps", "steps on a position box not certainly in force"},
       {"certain_box_misses", "positions inside the certain box that had not arrived"},
+      {"late_samples", "lock-step samples that arrived after the step that needed them"},
   }};
   std::vector<std::string> problems;
   nlohmann::json list = nlohmann::json::array();

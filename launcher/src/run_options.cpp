@@ -103,6 +103,12 @@ void add_run_options(CLI::App& r, RunOptions& o, CLI::Option*& view_option) {
                    std::to_string(kDiscoveryServerFrom) + " agents on)")
       ->capture_default_str()
       ->check(CLI::IsMember({"simple", "server", "auto"}));
+  r.add_option("--lockstep-delivery", o.lockstep_delivery,
+               "how an agent knows a lock-step step's samples arrived: ordered (no wait; shared "
+               "memory keeps the order), acknowledged (waits for every reader) or auto (ordered on "
+               "the default loopback profile; docs/runtime.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "ordered", "acknowledged"}));
   r.add_option("--world-bin", o.world_bin, "uavinspect-world executable")->capture_default_str();
   r.add_option("--agent-bin", o.agent_bin, "uavinspect-agent executable")->capture_default_str();
   r.add_option(
@@ -214,8 +220,9 @@ std::vector<std::string> agent_command(const RunOptions& o, int domain, int id) 
   std::vector<std::string> a = {o.agent_bin};
   const std::vector<std::string> shared = shared_arguments(o, domain);
   a.insert(a.end(), shared.begin(), shared.end());
-  a.insert(a.end(), {"--id", std::to_string(id), "--startup-timeout", number(o.startup_timeout),
-                     "--stats", agent_stats_file(o, id).string()});
+  a.insert(a.end(),
+           {"--id", std::to_string(id), "--startup-timeout", number(o.startup_timeout), "--stats",
+            agent_stats_file(o, id).string(), "--lockstep-delivery", o.lockstep_delivery});
   if (o.agent_debug) {
     const fs::path debug =
         fs::path(o.out) / "logs" / ("agent-" + std::to_string(id) + ".debug.csv");

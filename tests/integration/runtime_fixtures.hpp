@@ -245,7 +245,8 @@ inline std::vector<std::vector<double>> read_csv(const fs::path& p) {
 struct AgentFigures {
   std::int64_t steps = -1, positions_received = -1, box_changes = -1, ack_timeouts = -1;
   std::int64_t queries = -1, query_timeouts = -1, unverified_steps = -1, certain_box_misses = -1;
-  std::int64_t write_refusals = -1, lost_writes = -1;
+  std::int64_t write_refusals = -1, lost_writes = -1, late_samples = -1;
+  std::string delivery;  ///< the agent's lock-step delivery (ordered, acknowledged)
 };
 
 inline AgentFigures agent_figures(const fs::path& stats) {
@@ -262,6 +263,8 @@ inline AgentFigures agent_figures(const fs::path& stats) {
   f.query_timeouts = get("query_timeouts");
   f.unverified_steps = get("unverified_steps");
   f.certain_box_misses = get("certain_box_misses");
+  f.late_samples = get("late_samples");
+  f.delivery = j.value("lockstep_delivery", std::string());
   return f;
 }
 

@@ -55,16 +55,28 @@ struct LockstepRun {
 // file: byte-identical results, (a) every agent's cell at every step equal to the cell computed
 // from all positions, (b) no bitset from a non-neighbour, and no step taken on an unverified box.
 void check_lockstep_run(const std::string& tag, const std::string& yaml, int domain_index,
-                        LockstepRun& run) {
+                        LockstepRun& run, const std::vector<std::string>& extra = {}) {
   TempDir tmp(tag);
   const fs::path cfg = tmp.write(tag + ".yaml", yaml);
   const int domain = test_domain(domain_index);
   Processes procs;
   const fs::path dist = tmp.path() / "dist";
-  const pid_t l = procs.start(
-      {kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "lockstep", "--out",
-       dist.string(), "--domain", std::to_string(domain), "--agent-debug", "--stall-window", "30"},
-      tmp.path() / "launcher.log");
+  std::vector<std::string> argv = {kLauncher,
+                                   "run",
+                                   "--progress-interval",
+                                   "0.2",
+                                   cfg.string(),
+                                   "--mode",
+                                   "lockstep",
+                                   "--out",
+                                   dist.string(),
+                                   "--domain",
+                                   std::to_string(domain),
+                                   "--agent-debug",
+                                   "--stall-window",
+                                   "30"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  const pid_t l = procs.start(argv, tmp.path() / "launcher.log");
   run.dist = dist;
   const int st = procs.wait(l, 400);
   ASSERT_NE(st, -1) << "launcher timed out\n" << slurp(tmp.path() / "launcher.log");
@@ -185,6 +197,8 @@ void check_lockstep_run(const std::string& tag, const std::string& yaml, int dom
     EXPECT_GE(f.write_refusals, 0) << "agent " << i;
     EXPECT_EQ(f.query_timeouts, 0) << "agent " << i;
     EXPECT_EQ(f.certain_box_misses, 0) << "agent " << i;
+    EXPECT_EQ(f.late_samples, 0) << "agent " << i;
+    EXPECT_FALSE(f.delivery.empty()) << "agent " << i;
     EXPECT_GE(f.box_changes, 0) << "agent " << i;
     EXPECT_GE(f.queries, 0) << "agent " << i;
     run.agents.push_back(f);
@@ -214,6 +228,9 @@ TEST(Runtime, LockstepRunEqualsInProcessRunAndCellsAndBitsetsAreLocal) {
   LockstepRun run;
   check_lockstep_run("lockstep", paper_yaml(5.0), 1, run);
   if (HasFatalFailure()) return;
+  // The default loopback profile: no acknowledgement waits, the transport's order (and no
+  // sample came late, checked for every agent above).
+  for (const auto& a : run.agents) EXPECT_EQ(a.delivery, "ordered");
   // The boxes follow the requests in lock-step too. With five UAVs in the paper's region every
   // request holds every other UAV (run_mission delivers 4 of 4 per step), so the narrowed box
   // still receives about N-1; the corridor test below shows the reduction.
@@ -232,8 +249,10 @@ TEST(Runtime, LockstepCorridorRunNarrowsPositionsAndEqualsInProcessRun) {
                      "    - [100, 40, 20]\n    - [250, 40, 20]\n    - [400, 40, 20]\n"
                      "    - [800, 40, 20]\n    - [950, 40, 20]\n    - [1100, 40, 20]\n"
                      "simulation:\n  time_limit: 5.0\n",
-                     11, run);
+                     11, run, {"--lockstep-delivery", "acknowledged"});
   if (HasFatalFailure()) return;
+  // The acknowledgement waits (every transport's way) give the same run.
+  for (const auto& a : run.agents) EXPECT_EQ(a.delivery, "acknowledged");
   EXPECT_GT(total_box_changes(run), 0);
   EXPECT_LT(run.received_per_step(), 0.7 * (run.n - 1));
 }

@@ -21,6 +21,7 @@ nlohmann::json clean_agent(int id) {
           {"query_timeouts", 0},
           {"unverified_steps", 0},
           {"certain_box_misses", 0},
+          {"late_samples", 0},
           {"write_refusals", 3}};
 }
 
@@ -39,7 +40,7 @@ TEST(LauncherReport, CleanAgentsMakeACompleteRunAndKeepTheWorldsFields) {
 
 TEST(LauncherReport, EachLostMessageCounterBreaksItAndNamesTheAgent) {
   for (const char* key : {"lost_writes", "ack_timeouts", "query_timeouts", "unverified_steps",
-                          "certain_box_misses"}) {
+                          "certain_box_misses", "late_samples"}) {
     nlohmann::json bad = clean_agent(1);
     bad[key] = 2;
     const nlohmann::json j = merge_agent_stats(world(), {clean_agent(0), bad});

@@ -357,6 +357,47 @@ TEST(AgentNode, AbandonedQueryStepsAndCountsAnUnverifiedStep) {
   EXPECT_EQ(a.counters().unverified_steps, 1);
 }
 
+// Ordered delivery does not wait for acknowledgements (docs/runtime.md, "Lock-step"): a sample
+// that still arrives after the step that needed it is counted, once; one the step would not have
+// used (outside its request), a repeat, or one on time, is not.
+TEST(AgentNode, LockstepCountsASampleThatArrivesAfterTheStepThatNeededIt) {
+  const auto world = cross_world();
+  const int n = world->config.uav_count;
+  agent::PlausibilityLimits anywhere;
+  anywhere.speed_factor = 1e9;
+  agent::AgentNode a(world, 0, agent::BoxPolicy{}, anywhere);
+  a.announce();
+  const auto at = [&](int j) { return world->starts[static_cast<std::size_t>(j)]; };
+  for (int j = 1; j < n; ++j) a.on_position({j, -1, 0.0, at(j)});
+  ASSERT_TRUE(a.step(lockstep_state(*world, 0, at(0)), 0.0).has_value());
+  // Step 1 on the cache, peer 6's step-0 position missing.
+  for (int j = 1; j < n - 1; ++j) a.on_position({j, 0, 0.0, at(j)});
+  const auto r1 = a.step(lockstep_state(*world, 1, at(0)), 1.0);
+  ASSERT_TRUE(r1.has_value());
+  ASSERT_EQ(a.pending_query(), nullptr);
+  EXPECT_EQ(r1->command.positions_used, static_cast<std::uint32_t>(n - 2));
+  EXPECT_EQ(a.counters().late_samples, 0);
+  a.on_position({1, 0, 0.0, at(1)});  // a repeat of one it used
+  EXPECT_EQ(a.counters().late_samples, 0);
+  a.on_position({n - 1, 0, 0.0, at(n - 1)});  // inside the request: step 1 missed it
+  EXPECT_EQ(a.counters().late_samples, 1);
+  ASSERT_TRUE(r1->input.positions.size() < static_cast<std::size_t>(n - 1));
+  const Vec3 far = at(0) + Vec3(0, 0, 5.0 * world->config.region.diameter());
+  a.on_position({n - 1, 0, 0.0, far});  // outside it: step 1 would not have used it
+  EXPECT_EQ(a.counters().late_samples, 1);
+  // Bitsets: one of step 0 after step 1 is late; one of step 1 is on time for step 2.
+  BitsetMsg b;
+  b.sender = 1;
+  b.recipients = {0};
+  b.step = 0;
+  b.words.assign((world->targets.size() + 63) / 64, 0);
+  a.on_bitset(b, 0);
+  EXPECT_EQ(a.counters().late_samples, 2);
+  b.step = 1;
+  a.on_bitset(b, 0);
+  EXPECT_EQ(a.counters().late_samples, 2);
+}
+
 TEST(AgentNode, BoxCoversTheRequestWithHysteresis) {
   const auto world = paper_world(1.0);
   agent::AgentNode a(world, 0);

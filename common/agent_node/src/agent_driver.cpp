@@ -177,8 +177,8 @@ void AgentDriver::publish(const StepResult& r, runtime::ClockMode mode) {
   runtime::CommandMsg command = r.command;
   command.seq = ++command_seq_;
   const NodeCounters& n = node_.counters();
-  command.problems =
-      static_cast<std::uint32_t>(n.query_timeouts + n.unverified_steps + n.certain_box_misses);
+  command.problems = static_cast<std::uint32_t>(n.query_timeouts + n.unverified_steps +
+                                                n.certain_box_misses + n.late_samples);
   link_.send(command);
 }
 

@@ -116,6 +116,14 @@ PositionMsg AgentNode::announce() {
 void AgentNode::on_position(const PositionMsg& m) {
   if (m.sender == id_ || m.sender < 0 || m.sender >= world_->config.uav_count) return;
   ++counters_.positions_received;
+  if (mode_ == Mode::kLockstep && m.step >= 0 && !dropped_.count(m.sender)) {
+    const auto used = cache_requests_.find(m.step + 1);
+    const auto per = positions_.find(m.sender);
+    const bool seen = per != positions_.end() && per->second.count(m.step) > 0;  // a repeat
+    if (used != cache_requests_.end() && !seen && used->second.passes(m.position)) {
+      ++counters_.late_samples;
+    }
+  }
   if (!plausible_.accept_position(m, last_step_, mode_ == Mode::kRealtime)) return;  // counted
   // Real time: a peer the transport lost that speaks again is back.
   if (m.step >= 0 && link_lost_.erase(m.sender) > 0) update_drop(m.sender);
@@ -135,6 +143,11 @@ void AgentNode::on_bitset(const BitsetMsg& m, int recipient) {
             << '\n';
   }
   if (recipient != id_) return;  // the filter should make this impossible; never use it
+  if (mode_ == Mode::kLockstep && m.step >= 0 && m.step + 1 <= last_step_ &&
+      !dropped_.count(m.sender)) {
+    const auto per = bitsets_.find(m.sender);
+    if (per == bitsets_.end() || per->second.count(m.step) == 0) ++counters_.late_samples;
+  }
   if (!plausible_.accept_bitset(m, last_step_, mode_ == Mode::kRealtime)) return;  // counted there
   auto& per = bitsets_[m.sender];
   per[m.step] = m;
@@ -443,6 +456,10 @@ bool AgentNode::positions_ready(std::int64_t k, const PositionFilter& filter, bo
 
 void AgentNode::collect_positions(std::int64_t k, const PositionFilter& filter, AgentInput& in) {
   const bool answered = pending_.has_value();
+  if (mode_ == Mode::kLockstep && !answered) {
+    cache_requests_[k] = filter;
+    while (cache_requests_.size() > 3) cache_requests_.erase(cache_requests_.begin());
+  }
   for (int j = 0; j < world_->config.uav_count; ++j) {
     if (j == id_ || dropped_.count(j)) continue;
     const PositionMsg* m = nullptr;

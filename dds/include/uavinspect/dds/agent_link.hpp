@@ -15,6 +15,27 @@
 
 namespace uavinspect::runtime {
 
+/// How a lock-step step's samples are known to be in their readers' caches before the command
+/// lets the world write the next state (docs/runtime.md, "Lock-step").
+enum class LockstepDelivery {
+  /// Each step's position and bitset writes wait for every reader's acknowledgement (one more
+  /// round trip per step): holds on any transport.
+  kAcknowledged,
+  /// No wait: on one host over shared memory a participant's samples arrive through one port in
+  /// the order they were written, and a sample is written before the command that lets the world
+  /// write the state that follows it. A sample that still comes late is counted
+  /// (NodeCounters::late_samples).
+  kOrdered,
+};
+
+/// kOrdered for the default loopback profile (shared memory between the processes of one host,
+/// no injected loss); kAcknowledged for the UDP-only and multi-host profiles and --inject-loss.
+LockstepDelivery default_delivery(const TransportOptions& t);
+/// "auto", "ordered" or "acknowledged" (the --lockstep-delivery values) for `t`; InputError
+/// naming the option otherwise.
+LockstepDelivery parse_delivery(const std::string& value, const TransportOptions& t);
+const char* to_string(LockstepDelivery d);
+
 /// What the link counted, for the agent's end-of-run figures.
 struct DdsLinkCounters {
   std::int64_t write_refusals = 0;  ///< writes Fast DDS refused and that were retried
@@ -49,8 +70,11 @@ class DdsAgentLink : public AgentLink {
   /// box in force are kept.
   void reconnect(Participant& p);
   void set_position_region(const PositionRegion& region) override;
+  /// Lock-step: waits for the acknowledgements under kAcknowledged, nothing under kOrdered.
   void flush() override;
   void receive(AgentInbox& inbox) override;
+  void set_delivery(LockstepDelivery d) { delivery_ = d; }
+  [[nodiscard]] LockstepDelivery delivery() const { return delivery_; }
 
   /// Writes a heartbeat (topic uavinspect/heartbeat, with the newest step published) when the
   /// last one is 50 ms old. The agent's control loop calls it whenever it waits, so the world
@@ -95,6 +119,7 @@ class DdsAgentLink : public AgentLink {
   Wakeup& wake_;
   std::unique_ptr<Entities> e_;
   bool bits_unflushed_ = false;
+  LockstepDelivery delivery_ = LockstepDelivery::kAcknowledged;
   std::vector<std::string> box_params_;  ///< the position filter's parameters in force
   std::function<void(const AgentHello&)> hello_;
   std::chrono::steady_clock::time_point asserted_{};

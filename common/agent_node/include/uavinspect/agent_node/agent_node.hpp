@@ -87,6 +87,11 @@ struct NodeCounters {
   std::int64_t sensed_used = 0;       ///< peer-steps separated by the proximity sensor alone
   std::int64_t lost_used = 0;         ///< peer-steps separated from a lost peer's braking region
   std::int64_t readmitted_peers = 0;  ///< dropped peers taken back (alive again, or heard again)
+  /// Lock-step: step-k samples this node would have used (a position inside the request it
+  /// stepped on, a bitset addressed to it) that arrived after it had stepped k+1 on its cache.
+  /// Each one is a step that differs from the in-process run (with ordered delivery, the
+  /// transport broke its order; docs/runtime.md, "Lock-step").
+  std::int64_t late_samples = 0;
 };
 
 struct StepResult {
@@ -229,6 +234,9 @@ class AgentNode {
   std::set<int> link_lost_;   ///< real time: the transport saw them go, not heard since
   std::map<int, std::int64_t> bitset_given_;  ///< real time: sender -> step of the newest merged
   std::int64_t last_step_ = -1;
+  /// Lock-step: the request of each of the last few steps taken on the reader's cache (not on
+  /// query replies), to recognise a sample that came too late for its step.
+  std::map<std::int64_t, PositionFilter> cache_requests_;
   bool announced_ = false;
   bool rejoining_ = false;
   NodeCounters counters_;

@@ -122,7 +122,8 @@ struct CommandMsg {
   std::uint32_t voronoi_degree = 0;  ///< |N_i|: the cell's neighbours this step
   std::uint32_t seq = 0;             ///< the agent's command number
   /// Message problems of the agent so far (lost writes, acknowledgement and query timeouts,
-  /// unverified steps, certain-box misses), for observers; the mission does not read it.
+  /// unverified steps, certain-box misses, late samples), for observers; the mission does not
+  /// read it.
   std::uint32_t problems = 0;
   std::int64_t stamp_ns = 0;
 };
