@@ -225,7 +225,7 @@ void AgentApp::create_data_path() {
   link_ = std::make_unique<runtime::DdsAgentLink>(*dds_->p, opt_.id, n, world_->targets.size(),
                                                   first, wake_,
                                                   std::chrono::duration<double>(opt_.ack_timeout));
-  link_->set_delivery(runtime::parse_delivery(opt_.lockstep_delivery, opt_.transport));
+  link_->set_delivery(runtime::parse_delivery(opt_.lockstep_delivery));
   if (forge_at_ >= 0) link_->forge_command(forge_at_, forge_accel_);
   driver_ = std::make_unique<AgentDriver>(world_, opt_.id, *link_, policy, wall_seconds);
   if (debug_.is_open()) driver_->node().set_debug_log(&debug_);

@@ -25,8 +25,8 @@ struct AgentOptions {
   double ack_timeout = 5.0;       ///< [s] wall: lock-step wait for acknowledgements (a
                                   ///< dead reader is unmatched within the 3 s lease), and
                                   ///< for the replies to a position query
-  /// --lockstep-delivery: auto, ordered or acknowledged (runtime::parse_delivery).
-  std::string lockstep_delivery = "auto";
+  /// --lockstep-delivery: acknowledged or ordered (runtime::parse_delivery).
+  std::string lockstep_delivery = "acknowledged";
   double id_check_time = 1.0;  ///< [s] wall: discovery time before the id is judged free
   /// [s] wall: the world unmatched this long, the agent rejoins with a new participant; then
   /// world_lost_timeout more without it, it gives up (exit 5).

@@ -31,11 +31,11 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(uavinspect::process::positive_number());
   app.add_option("--lockstep-delivery", o.lockstep_delivery,
-                 "how a lock-step step's samples are known to have arrived: ordered (no wait; "
-                 "shared memory keeps the order), acknowledged (wait for every reader), or auto "
-                 "(ordered on the default loopback profile)")
+                 "how a lock-step step's samples are known to have arrived: acknowledged (wait "
+                 "for every reader) or ordered (no wait, trusting shared memory's order; late "
+                 "samples counted; measured to fail at 50 agents, docs/runtime.md)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "ordered", "acknowledged"}));
+      ->check(CLI::IsMember({"acknowledged", "ordered"}));
   std::string level = "info";
   process::add_log_level(app, level);
   if (const auto rc = process::parse(app, argc, argv, "uavinspect-agent")) return *rc;

@@ -193,18 +193,10 @@ bool DdsAgentLink::acknowledged(dds::DataWriter* w) {
   }
 }
 
-LockstepDelivery default_delivery(const TransportOptions& t) {
-  return t.profile == "uavinspect_loopback" && t.inject_loss <= 0.0
-             ? LockstepDelivery::kOrdered
-             : LockstepDelivery::kAcknowledged;
-}
-
-LockstepDelivery parse_delivery(const std::string& value, const TransportOptions& t) {
-  if (value == "auto") return default_delivery(t);
+LockstepDelivery parse_delivery(const std::string& value) {
   if (value == "ordered") return LockstepDelivery::kOrdered;
   if (value == "acknowledged") return LockstepDelivery::kAcknowledged;
-  throw InputError("--lockstep-delivery: value '" + value +
-                   "': expected auto, ordered or acknowledged");
+  throw InputError("--lockstep-delivery: value '" + value + "': expected acknowledged or ordered");
 }
 
 const char* to_string(LockstepDelivery d) {
@@ -213,8 +205,8 @@ const char* to_string(LockstepDelivery d) {
 
 void DdsAgentLink::flush() {
   // Deterministic delivery in lock-step: every sample of this step is in its readers' caches
-  // before the command lets the world write the next state. Ordered: the transport's order
-  // gives that (late samples are counted by the node).
+  // before the command lets the world write the next state. Ordered: trusted to the transport's
+  // order (the node counts the samples that came late).
   if (delivery_ == LockstepDelivery::kOrdered) {
     bits_unflushed_ = false;
     return;

@@ -104,11 +104,11 @@ void add_run_options(CLI::App& r, RunOptions& o, CLI::Option*& view_option) {
       ->capture_default_str()
       ->check(CLI::IsMember({"simple", "server", "auto"}));
   r.add_option("--lockstep-delivery", o.lockstep_delivery,
-               "how an agent knows a lock-step step's samples arrived: ordered (no wait; shared "
-               "memory keeps the order), acknowledged (waits for every reader) or auto (ordered on "
-               "the default loopback profile; docs/runtime.md)")
+               "how an agent knows a lock-step step's samples arrived: acknowledged (waits for "
+               "every reader) or ordered (no wait, trusting shared memory's order; late samples "
+               "counted; measured to fail at 50 agents, docs/runtime.md)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "ordered", "acknowledged"}));
+      ->check(CLI::IsMember({"acknowledged", "ordered"}));
   r.add_option("--world-bin", o.world_bin, "uavinspect-world executable")->capture_default_str();
   r.add_option("--agent-bin", o.agent_bin, "uavinspect-agent executable")->capture_default_str();
   r.add_option(

@@ -228,9 +228,7 @@ TEST(Runtime, LockstepRunEqualsInProcessRunAndCellsAndBitsetsAreLocal) {
   LockstepRun run;
   check_lockstep_run("lockstep", paper_yaml(5.0), 1, run);
   if (HasFatalFailure()) return;
-  // The default loopback profile: no acknowledgement waits, the transport's order (and no
-  // sample came late, checked for every agent above).
-  for (const auto& a : run.agents) EXPECT_EQ(a.delivery, "ordered");
+  for (const auto& a : run.agents) EXPECT_EQ(a.delivery, "acknowledged");  // the default
   // The boxes follow the requests in lock-step too. With five UAVs in the paper's region every
   // request holds every other UAV (run_mission delivers 4 of 4 per step), so the narrowed box
   // still receives about N-1; the corridor test below shows the reduction.
@@ -249,10 +247,11 @@ TEST(Runtime, LockstepCorridorRunNarrowsPositionsAndEqualsInProcessRun) {
                      "    - [100, 40, 20]\n    - [250, 40, 20]\n    - [400, 40, 20]\n"
                      "    - [800, 40, 20]\n    - [950, 40, 20]\n    - [1100, 40, 20]\n"
                      "simulation:\n  time_limit: 5.0\n",
-                     11, run, {"--lockstep-delivery", "acknowledged"});
+                     11, run, {"--lockstep-delivery", "ordered"});
   if (HasFatalFailure()) return;
-  // The acknowledgement waits (every transport's way) give the same run.
-  for (const auto& a : run.agents) EXPECT_EQ(a.delivery, "acknowledged");
+  // Without acknowledgement waits, trusting shared memory's order: the same run here, and no
+  // sample came late (checked for every agent above).
+  for (const auto& a : run.agents) EXPECT_EQ(a.delivery, "ordered");
   EXPECT_GT(total_box_changes(run), 0);
   EXPECT_LT(run.received_per_step(), 0.7 * (run.n - 1));
 }

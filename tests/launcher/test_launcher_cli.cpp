@@ -120,7 +120,7 @@ TEST(LauncherCli, EveryBadInvocationOfRunExitsTwoWithOneLineBeforeAnythingStarts
       {"--agents many", "--agents: value 'many': expected an integer >= 1"},
       {"--mode fast", "--mode: fast not in {lockstep,realtime}"},
       {"--dynamics rocket", "--dynamics: rocket not in {double-integrator,quadrotor}"},
-      {"--lockstep-delivery fast", "--lockstep-delivery: fast not in {auto,ordered,acknowledged}"},
+      {"--lockstep-delivery fast", "--lockstep-delivery: fast not in {acknowledged,ordered}"},
       {"--rate 0", "--rate: value '0': expected a number > 0"},
       {"--step-timeout -1", "--step-timeout: value '-1': expected a number > 0"},
       {"--startup-timeout nan", "--startup-timeout: value 'nan': expected a number > 0"},

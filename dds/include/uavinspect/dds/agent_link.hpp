@@ -19,21 +19,18 @@ namespace uavinspect::runtime {
 /// lets the world write the next state (docs/runtime.md, "Lock-step").
 enum class LockstepDelivery {
   /// Each step's position and bitset writes wait for every reader's acknowledgement (one more
-  /// round trip per step): holds on any transport.
+  /// round trip per step): holds on any transport. The default.
   kAcknowledged,
-  /// No wait: on one host over shared memory a participant's samples arrive through one port in
-  /// the order they were written, and a sample is written before the command that lets the world
-  /// write the state that follows it. A sample that still comes late is counted
-  /// (NodeCounters::late_samples).
+  /// No wait, trusting that over shared memory a participant's samples arrive through one port
+  /// in the order they were written (a sample is written before the command that lets the world
+  /// write the state that follows it). Measured to hold at 5 and 16 agents and to fail at 50
+  /// (docs/runtime.md): a sample that comes late is counted (NodeCounters::late_samples).
   kOrdered,
 };
 
-/// kOrdered for the default loopback profile (shared memory between the processes of one host,
-/// no injected loss); kAcknowledged for the UDP-only and multi-host profiles and --inject-loss.
-LockstepDelivery default_delivery(const TransportOptions& t);
-/// "auto", "ordered" or "acknowledged" (the --lockstep-delivery values) for `t`; InputError
-/// naming the option otherwise.
-LockstepDelivery parse_delivery(const std::string& value, const TransportOptions& t);
+/// "acknowledged" or "ordered" (the --lockstep-delivery values); InputError naming the option
+/// otherwise.
+LockstepDelivery parse_delivery(const std::string& value);
 const char* to_string(LockstepDelivery d);
 
 /// What the link counted, for the agent's end-of-run figures.

@@ -39,8 +39,8 @@ struct RunOptions {
   /// --discovery: simple, server (a Discovery Server the launcher runs on 127.0.0.1) or auto
   /// (server from kDiscoveryServerFrom agents on, unless --secure or a multi-host profile).
   std::string discovery = "auto";
-  /// --lockstep-delivery, given to every agent: auto, ordered or acknowledged.
-  std::string lockstep_delivery = "auto";
+  /// --lockstep-delivery, given to every agent: acknowledged or ordered.
+  std::string lockstep_delivery = "acknowledged";
   /// The server's "127.0.0.1:PORT" once the launcher started it (given to every child); empty:
   /// simple discovery.
   std::string discovery_server;
