@@ -31,7 +31,7 @@ void add_timing_options(CLI::App& r, RunOptions& o) {
       ->capture_default_str()
       ->check(process::positive_number());
   r.add_option("--startup-timeout", o.startup_timeout,
-               "wait this long for every process [s] (default: max(60, 2.5 per agent))")
+               "wait this long for every process [s] (default: max(60, 4 per agent))")
       ->check(process::positive_number());
   r.add_option("--stall-window", o.stall_window,
                "stop a settled run after this long without progress [s]; 0 = never")
@@ -134,8 +134,9 @@ RestartPolicy restart_policy(const RunOptions& o) {
 double resolve_startup_timeout(const RunOptions& o, int agents) {
   if (o.startup_timeout > 0.0) return o.startup_timeout;
   // Discovery grows with the square of the participants: on 2 cores 50 agent processes were
-  // all ready after 40 s, 100 did not match the world within 60 s (docs/runtime.md).
-  return std::max(60.0, 2.5 * agents);
+  // all ready after 41-153 s in three runs within an hour (2.5 s per agent lost 11 of them),
+  // 100 did not match the world within 250 s (docs/runtime.md).
+  return std::max(60.0, 4.0 * agents);
 }
 
 std::string resolve_discovery(const RunOptions& o, int agents) {

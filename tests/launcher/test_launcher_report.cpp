@@ -190,9 +190,9 @@ TEST(LauncherReport, StartupTimeoutGrowsWithTheAgentsUnlessGiven) {
   // within 60 s on 2 cores.
   RunOptions o;
   EXPECT_EQ(resolve_startup_timeout(o, 5), 60.0);
-  EXPECT_EQ(resolve_startup_timeout(o, 24), 60.0);
-  EXPECT_EQ(resolve_startup_timeout(o, 50), 125.0);
-  EXPECT_EQ(resolve_startup_timeout(o, 100), 250.0);
+  EXPECT_EQ(resolve_startup_timeout(o, 15), 60.0);
+  EXPECT_EQ(resolve_startup_timeout(o, 50), 200.0);
+  EXPECT_EQ(resolve_startup_timeout(o, 100), 400.0);
   o.startup_timeout = 30.0;
   EXPECT_EQ(resolve_startup_timeout(o, 100), 30.0);
 }

@@ -56,7 +56,7 @@ inline constexpr int kDiscoveryServerFrom = 12;
 /// "simple" or "server": what --discovery means for `agents` agents (auto resolved). InputError
 /// for server with --secure or with a profile other than the loopback ones.
 std::string resolve_discovery(const RunOptions& o, int agents);
-/// --startup-timeout, or without it max(60 s, 2.5 s per agent): how long the world and the agents
+/// --startup-timeout, or without it max(60 s, 4 s per agent): how long the world and the agents
 /// wait for each other at the start (wall seconds).
 double resolve_startup_timeout(const RunOptions& o, int agents);
 
