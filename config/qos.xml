@@ -43,6 +43,11 @@
       <transport_descriptor>
         <transport_id>uavinspect_udp_loopback</transport_id>
         <type>UDPv4</type>
+        <!-- 4 MiB socket buffers (the kernel caps them at net.core.rmem_max / wmem_max): with
+             the default 208 KiB, the discovery of 50 agent processes overflowed the receive
+             buffers (672 375 datagrams dropped in one start-up; docs/runtime.md). -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>

@@ -5,6 +5,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <charconv>
+#include <cstdint>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <memory>
 #include <stdexcept>
@@ -19,6 +20,9 @@ namespace rtps = eprosima::fastrtps::rtps;
 using eprosima::fastrtps::types::ReturnCode_t;
 
 constexpr const char* kLoopback = "127.0.0.1";
+// [bytes] the server's UDP socket buffers (config/qos.xml gives the clients the same); the kernel
+// caps them at net.core.rmem_max / wmem_max.
+constexpr std::uint32_t kUdpBufferBytes = 4U << 20;
 
 rtps::Locator_t loopback_locator(int port) {
   rtps::Locator_t l;
@@ -90,6 +94,11 @@ DiscoveryServer::DiscoveryServer(const TransportOptions& o, int port)
   // traffic manager, OutputTrafficManager.hpp:87).
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList.emplace_back(kLoopback);
+  // Every client's discovery traffic arrives at this one socket: with the kernel's default
+  // 208 KiB receive buffer, 50 clients overflowed it (hundreds of thousands of datagrams dropped
+  // in one start-up; docs/runtime.md, "Many processes").
+  udp->receiveBufferSize = kUdpBufferBytes;
+  udp->sendBufferSize = kUdpBufferBytes;
   q.transport().use_builtin_transports = false;
   q.transport().user_transports.clear();
   q.transport().user_transports.push_back(udp);
