@@ -30,12 +30,7 @@ int main(int argc, char** argv) {
                  "lock-step wait for acknowledgements and for position replies [s]")
       ->capture_default_str()
       ->check(uavinspect::process::positive_number());
-  app.add_option("--lockstep-delivery", o.lockstep_delivery,
-                 "how a lock-step step's samples are known to have arrived: acknowledged (wait "
-                 "for every reader) or ordered (no wait, trusting shared memory's order; late "
-                 "samples counted; measured to fail at 50 agents, docs/runtime.md)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"acknowledged", "ordered"}));
+  process::add_lockstep_delivery(app, o.lockstep_delivery);
   std::string level = "info";
   process::add_log_level(app, level);
   if (const auto rc = process::parse(app, argc, argv, "uavinspect-agent")) return *rc;

@@ -103,12 +103,7 @@ void add_run_options(CLI::App& r, RunOptions& o, CLI::Option*& view_option) {
                    std::to_string(kDiscoveryServerFrom) + " agents on)")
       ->capture_default_str()
       ->check(CLI::IsMember({"simple", "server", "auto"}));
-  r.add_option("--lockstep-delivery", o.lockstep_delivery,
-               "how an agent knows a lock-step step's samples arrived: acknowledged (waits for "
-               "every reader) or ordered (no wait, trusting shared memory's order; late samples "
-               "counted; measured to fail at 50 agents, docs/runtime.md)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"acknowledged", "ordered"}));
+  process::add_lockstep_delivery(r, o.lockstep_delivery);
   r.add_option("--world-bin", o.world_bin, "uavinspect-world executable")->capture_default_str();
   r.add_option("--agent-bin", o.agent_bin, "uavinspect-agent executable")->capture_default_str();
   r.add_option(

@@ -78,6 +78,15 @@ void add_log_level(CLI::App& app, std::string& level) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
 }
 
+void add_lockstep_delivery(CLI::App& app, std::string& delivery) {
+  app.add_option("--lockstep-delivery", delivery,
+                 "how an agent knows a lock-step step's samples arrived: acknowledged (waits for "
+                 "every reader) or ordered (no wait, trusting shared memory's order; late samples "
+                 "counted; measured to fail at 50 agents, docs/runtime.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"acknowledged", "ordered"}));
+}
+
 std::optional<int> parse(CLI::App& app, int argc, char** argv, const std::string& prog) {
   try {
     app.parse(argc, argv);

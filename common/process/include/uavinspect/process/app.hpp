@@ -22,6 +22,10 @@ inline constexpr int kExitInput = 2;
 /// `level` (default: what it holds, normally "info").
 void add_log_level(CLI::App& app, std::string& level);
 
+/// Adds --lockstep-delivery (acknowledged or ordered; docs/runtime.md, "Lock-step") to `app`,
+/// for the agent and the launcher alike; its value goes to `delivery`.
+void add_lockstep_delivery(CLI::App& app, std::string& delivery);
+
 /// Option checks whose messages read like the config's: "value 'x': expected a number > 0".
 CLI::Validator positive_number();
 CLI::Validator non_negative_number();
