@@ -6,6 +6,8 @@
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 
 #include "live_view.hpp"
 #include "observer.hpp"
@@ -40,6 +42,14 @@ double seconds(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double>(d).count();
 }
 
+std::optional<UdpDrops> read_udp_drops() {
+  std::ifstream f("/proc/net/snmp");
+  if (!f) return std::nullopt;
+  std::ostringstream text;
+  text << f.rdbuf();
+  return parse_udp_snmp(text.str());
+}
+
 }  // namespace
 
 Launch::Launch(RunOptions options)
@@ -51,6 +61,7 @@ Launch::Launch(RunOptions options)
   runtime::check_runtime_limits(*world_);
   n_ = cfg.uav_count;
   o_.startup_timeout = resolve_startup_timeout(o_, n_);
+  o_.heartbeat_timeout = resolve_heartbeat_timeout(o_, n_);
   watch_ = MissionWatch(n_);
   if (o_.domain >= 0) runtime::check_domain(o_.domain);
   runtime::TransportOptions t;
@@ -75,6 +86,7 @@ int Launch::run() {
   out_.info(world_->config.source + ": " + std::to_string(n_) + " agents, " + o_.mode +
             ", DDS domain " + std::to_string(domain_) + ", results in " + o_.out);
   if (live_) out_.info("live view: " + live_->url());
+  udp_at_start_ = read_udp_drops();
   start_discovery();
   observer_ = std::make_unique<Observer>(o_, domain_, n_);
   start_children();
@@ -278,6 +290,13 @@ void Launch::report_runtime() {
     j["discovery"] = {{"mode", o_.discovery_server.empty() ? "simple" : "server"},
                       {"server", o_.discovery_server}};
     j["agent_processes"] = agent_process_summary(agents);
+    j["host_udp_drops"] = udp_drops_json(udp_at_start_, read_udp_drops());
+    if (j["host_udp_drops"].is_object() && j["host_udp_drops"]["rcvbuf_errors"] > 0) {
+      out_.warn("warning: the host dropped " +
+                std::to_string(j["host_udp_drops"]["rcvbuf_errors"].get<long long>()) +
+                " UDP datagrams on full receive buffers during the run (reliable topics repair "
+                "them; many are a sign of overload: docs/runtime.md, \"UDP socket buffers\")");
+    }
     if (!j["messages_complete"].get<bool>()) {
       out_.warn(
           std::string("warning: messages were lost") +

@@ -14,6 +14,7 @@
 
 #include "console.hpp"
 #include "supervisor.hpp"
+#include "uavinspect/launcher/report.hpp"
 #include "uavinspect/launcher/restart.hpp"
 #include "uavinspect/launcher/run_options.hpp"
 #include "uavinspect/launcher/watch.hpp"
@@ -73,6 +74,7 @@ class Launch {
   std::unique_ptr<LiveView> live_;
   std::unique_ptr<Restarts> restarts_;
   std::vector<bool> reported_exit_;
+  std::optional<UdpDrops> udp_at_start_;  ///< /proc/net/snmp before the first child
   int signal_received_ = 0;
   bool stopping_ = false, world_done_ = false;
   Clock::time_point stop_since_{}, world_exit_at_{}, last_line_{};

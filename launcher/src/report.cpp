@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <sstream>
 
 namespace uavinspect::launcher {
 
@@ -204,6 +205,39 @@ std::vector<std::string> dead_agent_lines(const nlohmann::json& runtime) {
                     d.at("reason").get<std::string>() + ")");
   }
   return lines;
+}
+
+std::optional<UdpDrops> parse_udp_snmp(const std::string& text) {
+  // Two lines start with "Udp:": the names, then the values, in the same order.
+  std::istringstream in(text);
+  std::string line;
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::vector<std::string> row;
+    for (std::string w; words >> w;) row.push_back(w);
+    if (!row.empty() && row[0] == "Udp:") rows.push_back(std::move(row));
+  }
+  if (rows.size() < 2 || rows[0].size() != rows[1].size()) return std::nullopt;
+  std::optional<long long> rcv, snd;
+  for (std::size_t k = 1; k < rows[0].size(); ++k) {
+    try {
+      if (rows[0][k] == "RcvbufErrors") rcv = std::stoll(rows[1][k]);
+      if (rows[0][k] == "SndbufErrors") snd = std::stoll(rows[1][k]);
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  }
+  if (!rcv || !snd) return std::nullopt;
+  return UdpDrops{*rcv, *snd};
+}
+
+nlohmann::json udp_drops_json(const std::optional<UdpDrops>& before,
+                              const std::optional<UdpDrops>& after) {
+  if (!before || !after) return nullptr;
+  return {{"rcvbuf_errors", after->rcvbuf_errors - before->rcvbuf_errors},
+          {"sndbuf_errors", after->sndbuf_errors - before->sndbuf_errors},
+          {"scope", "the host's UDP sockets during the run (/proc/net/snmp)"}};
 }
 
 }  // namespace uavinspect::launcher

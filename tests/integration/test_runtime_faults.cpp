@@ -268,6 +268,19 @@ TEST(RuntimeFaults, HungControlLoopIsDetectedByItsHeartbeatAndRejoinsWhenItRunsA
   for (const auto& d : rt["dead_agents"]) EXPECT_EQ(d["uav"], 1);
   for (const auto& r : rt["rejoined_agents"]) EXPECT_EQ(r["uav"], 1);
   EXPECT_EQ(rt["alive_at_end"], 5);
+  // The heartbeat rule's view, reported: agent 1 was silent at least the 1 s timeout; the others,
+  // never declared dead, less than that.
+  const nlohmann::json& hb = rt["heartbeat_links"]["agents"];
+  for (int i = 0; i < 5; ++i) {
+    const double longest = hb[std::to_string(i)]["longest_silence_s"].get<double>();
+    if (i == 1) {
+      EXPECT_GE(longest, 1.0) << hb;
+    } else {
+      EXPECT_LT(longest, 1.0) << hb;
+    }
+  }
+  EXPECT_DOUBLE_EQ(rt["heartbeat_links"]["longest_silence_s"].get<double>(),
+                   hb["1"]["longest_silence_s"].get<double>());
   ASSERT_TRUE(team.procs.wait(team.agents[1], 60) != -1);
   const nlohmann::json a1 = stats_json(tmp.path() / "agent-1.stats.json");
   ASSERT_FALSE(a1.is_discarded()) << team.logs();

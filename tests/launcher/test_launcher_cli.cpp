@@ -124,6 +124,7 @@ TEST(LauncherCli, EveryBadInvocationOfRunExitsTwoWithOneLineBeforeAnythingStarts
       {"--rate 0", "--rate: value '0': expected a number > 0"},
       {"--step-timeout -1", "--step-timeout: value '-1': expected a number > 0"},
       {"--startup-timeout nan", "--startup-timeout: value 'nan': expected a number > 0"},
+      {"--heartbeat-timeout 0", "--heartbeat-timeout: value '0': expected a number > 0"},
       {"--stall-window -2", "--stall-window: value '-2': expected a number >= 0"},
       {"--kill-timeout x", "--kill-timeout: value 'x': expected a number >= 0"},
       {"--progress-interval 0", "--progress-interval: value '0': expected a number > 0"},

@@ -197,6 +197,23 @@ TEST(LauncherReport, StartupTimeoutGrowsWithTheAgentsUnlessGiven) {
   EXPECT_EQ(resolve_startup_timeout(o, 100), 30.0);
 }
 
+TEST(LauncherReport, HeartbeatTimeoutGrowsWithTheAgentsUnlessGiven) {
+  // 1 s up to 20 agents, 50 ms per agent beyond (the loops share the cores), given to the world.
+  RunOptions o;
+  EXPECT_EQ(resolve_heartbeat_timeout(o, 5), 1.0);
+  EXPECT_EQ(resolve_heartbeat_timeout(o, 20), 1.0);
+  EXPECT_DOUBLE_EQ(resolve_heartbeat_timeout(o, 50), 2.5);
+  EXPECT_DOUBLE_EQ(resolve_heartbeat_timeout(o, 100), 5.0);
+  o.heartbeat_timeout = 0.4;
+  EXPECT_EQ(resolve_heartbeat_timeout(o, 100), 0.4);
+  o.heartbeat_timeout = resolve_heartbeat_timeout(o, 100);
+  const std::vector<std::string> w = world_command(o, 7);
+  const auto it = std::find(w.begin(), w.end(), "--heartbeat-timeout");
+  ASSERT_NE(it, w.end());
+  ASSERT_NE(it + 1, w.end());
+  EXPECT_DOUBLE_EQ(std::stod(*(it + 1)), 0.4);
+}
+
 TEST(LauncherReport, ChildrenGetTheDiscoveryServerOnlyWhenOneRuns) {
   RunOptions o;
   o.config = "c.yaml";
@@ -214,6 +231,32 @@ TEST(LauncherReport, ChildrenGetTheDiscoveryServerOnlyWhenOneRuns) {
     ASSERT_NE(it + 1, a.end());
     EXPECT_EQ(*(it + 1), "127.0.0.1:40000");
   }
+}
+
+TEST(LauncherReport, HostUdpDropsAreTheGrowthOfTheSnmpCounters) {
+  // The layout of /proc/net/snmp (Linux 6.1): a names line and a values line per protocol.
+  const std::string before =
+      "Ip: Forwarding DefaultTTL\nIp: 1 64\n"
+      "Udp: InDatagrams NoPorts InErrors OutDatagrams RcvbufErrors SndbufErrors InCsumErrors "
+      "IgnoredMulti MemErrors\n"
+      "Udp: 34098 0 0 38328 17 2 0 0 0\n"
+      "UdpLite: InDatagrams NoPorts InErrors OutDatagrams RcvbufErrors SndbufErrors InCsumErrors "
+      "IgnoredMulti MemErrors\n"
+      "UdpLite: 0 0 0 0 0 0 0 0 0\n";
+  const std::optional<UdpDrops> b = parse_udp_snmp(before);
+  ASSERT_TRUE(b);
+  EXPECT_EQ(b->rcvbuf_errors, 17);
+  EXPECT_EQ(b->sndbuf_errors, 2);
+  std::string after = before;
+  after.replace(after.find("34098 0 0 38328 17 2"), 20, "99999 0 0 99999 20017 5");
+  const nlohmann::json j = udp_drops_json(b, parse_udp_snmp(after));
+  EXPECT_EQ(j["rcvbuf_errors"], 20000);
+  EXPECT_EQ(j["sndbuf_errors"], 3);
+  // Not the table, or unreadable: nothing, and null in runtime.json.
+  EXPECT_FALSE(parse_udp_snmp(""));
+  EXPECT_FALSE(parse_udp_snmp("Udp: InDatagrams RcvbufErrors\nUdp: 1\n"));
+  EXPECT_FALSE(parse_udp_snmp("Udp: RcvbufErrors SndbufErrors\nUdp: x 1\n"));
+  EXPECT_TRUE(udp_drops_json(std::nullopt, b).is_null());
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -248,6 +249,9 @@ void WorldApp::judge_silence() {
   // stuck (docs/reliability.md, "Killed holding a shared-memory lock").
   rule.stalled_timeout = 5.0 * opt_.heartbeat_timeout;
   const std::map<int, double> ages = link_->heartbeat_ages();
+  for (const auto& [uav, age] : ages) {
+    if (core_->alive(uav)) longest_silence_[uav] = std::max(longest_silence_[uav], age);
+  }
   double since_stall =
       stall_ended_ ? seconds_since(stall_t1_) : std::numeric_limits<double>::infinity();
   since_stall = std::min(since_stall, since_writes_stuck());
@@ -476,7 +480,7 @@ void WorldApp::write_runtime_json(const MissionResult& r, double wall,
   j["alive_at_end"] = core_->alive_count();
   j["autopilot"] = autopilot_json(*core_, opt_.world);
   j["command_links"] = command_links_json(core_->command_links());
-  j["heartbeat_links"] = heartbeat_links_json(link_->heartbeat_links());
+  j["heartbeat_links"] = heartbeat_links_json(link_->heartbeat_links(), longest_silence_);
   j["injected_loss"] = {{"datagrams", runtime::injected_loss().datagrams},
                         {"dropped", runtime::injected_loss().dropped}};
   j["world_write_refusals"] = link_->write_refusals();
@@ -489,18 +493,27 @@ void WorldApp::write_runtime_json(const MissionResult& r, double wall,
 }
 
 nlohmann::json heartbeat_links_json(
-    const std::map<int, runtime::DdsWorldLink::HeartbeatLink>& links) {
+    const std::map<int, runtime::DdsWorldLink::HeartbeatLink>& links,
+    const std::map<int, double>& longest_silence) {
   nlohmann::json per = nlohmann::json::object();
   std::int64_t received = 0, expected = 0;
+  double longest = 0.0;
   for (const auto& [id, l] : links) {
     per[std::to_string(id)] = {{"received", l.received()}, {"expected", l.expected()}};
+    const auto it = longest_silence.find(id);
+    if (it != longest_silence.end()) {
+      per[std::to_string(id)]["longest_silence_s"] = it->second;
+      longest = std::max(longest, it->second);
+    }
     received += l.received();
     expected += l.expected();
   }
-  // The measured datagram loss from the agents to the world (docs/reliability.md).
+  // The measured datagram loss from the agents to the world (docs/reliability.md), and how close
+  // the slowest control loop came to the heartbeat rule's timeout.
   return {{"agents", per},
           {"received", received},
           {"expected", expected},
+          {"longest_silence_s", longest},
           {"loss_percent", expected > 0 ? 100.0 * static_cast<double>(expected - received) /
                                               static_cast<double>(expected)
                                         : 0.0}};

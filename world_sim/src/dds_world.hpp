@@ -123,6 +123,9 @@ class WorldApp {
   /// The last time each agent was in a group of agents silent together (silent_agents()).
   std::map<int, std::chrono::steady_clock::time_point> together_at_;
   std::vector<int> together_;  ///< the group last logged
+  /// The longest heartbeat silence of each agent seen by judge_silence() while it was alive [s]:
+  /// runtime.json's heartbeat_links.agents[].longest_silence_s, against --heartbeat-timeout.
+  std::map<int, double> longest_silence_;
   /// runtime::wall_ns() of each declare_dead, per UAV in order: runtime.json's
   /// dead_agents[].wall_ns, so a test that killed an agent can measure how long the world took to
   /// see it.
@@ -141,7 +144,9 @@ nlohmann::json autopilot_json(const WorldCore& core, const WorldOptions& options
 nlohmann::json command_links_json(const runtime::LinkTable& links);
 /// runtime.json's "heartbeat_links": the agents' heartbeats received and expected, and the
 /// datagram loss they measure.
+/// `longest_silence`: each agent's longest silence as the heartbeat rule saw it [s].
 nlohmann::json heartbeat_links_json(
-    const std::map<int, runtime::DdsWorldLink::HeartbeatLink>& links);
+    const std::map<int, runtime::DdsWorldLink::HeartbeatLink>& links,
+    const std::map<int, double>& longest_silence = {});
 
 }  // namespace uavinspect::worldsim

@@ -3,6 +3,7 @@
 /// each agent's end-of-run counters (uavinspect-agent --stats) and whether every message of the
 /// run arrived (docs/runtime.md, "runtime.json"). No DDS here, so it is tested on its own.
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,21 @@ nlohmann::json merge_agent_stats(nlohmann::json runtime, const std::vector<nlohm
 /// ready) and the agents' peak resident memory ("peak_rss_mib_mean", "peak_rss_mib_max"; null
 /// when none reported it). Objects without the keys (older agents, crashes) are left out.
 nlohmann::json agent_process_summary(const std::vector<nlohmann::json>& agents);
+
+/// The host's UDP datagrams dropped for a full socket buffer: /proc/net/snmp's "Udp:" counters
+/// RcvbufErrors and SndbufErrors (every process's sockets, not only the run's).
+struct UdpDrops {
+  long long rcvbuf_errors = 0;
+  long long sndbuf_errors = 0;
+};
+/// The counters from the text of /proc/net/snmp; nothing when it holds no "Udp:" header and
+/// value line with both.
+std::optional<UdpDrops> parse_udp_snmp(const std::string& text);
+/// runtime.json's "host_udp_drops": the counters' growth from `before` to `after` (a run of tens
+/// of agent processes on one host overflowed the 208 KiB default buffers: docs/runtime.md, "UDP
+/// socket buffers"); null when either is missing.
+nlohmann::json udp_drops_json(const std::optional<UdpDrops>& before,
+                              const std::optional<UdpDrops>& after);
 
 /// The samples an agent's --stats object says it never received (0 without "links").
 std::int64_t link_gaps(const nlohmann::json& agent);
