@@ -12,3 +12,9 @@ target_link_libraries(bench_geometry PRIVATE uavinspect_scenario benchmark::benc
 add_executable(bench_tour bench_tour.cpp)
 target_include_directories(bench_tour PRIVATE ${PROJECT_SOURCE_DIR}/tests/planning)
 target_link_libraries(bench_tour PRIVATE uavinspect_planning benchmark::benchmark uavinspect_warnings)
+
+# Constructing the generated wire types (the type-object registration they call).
+if(UAVINSPECT_BUILD_DDS)
+  add_executable(bench_messages bench_messages.cpp)
+  target_link_libraries(bench_messages PRIVATE uavinspect_msgs benchmark::benchmark uavinspect_warnings)
+endif()

@@ -21,7 +21,10 @@ add_custom_command(
   OUTPUT ${GEN_SOURCES} ${GEN_HEADERS}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${GEN_DIR}
   COMMAND ${FASTDDSGEN} -typeobject -replace -d ${GEN_DIR} ${UAVINSPECT_IDL}
-  DEPENDS ${UAVINSPECT_IDL}
+  # Every generated constructor re-registers all type objects; once per process is enough.
+  COMMAND ${CMAKE_COMMAND} -DFILE=${GEN_DIR}/uavinspect_msgsTypeObject.cxx
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/register_once.cmake
+  DEPENDS ${UAVINSPECT_IDL} ${CMAKE_CURRENT_SOURCE_DIR}/register_once.cmake
   COMMENT "fastddsgen uavinspect_msgs.idl"
   VERBATIM)
 

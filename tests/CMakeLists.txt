@@ -115,6 +115,8 @@ if(UAVINSPECT_BUILD_DDS)
   uavinspect_test(dds test_content_filter LIBS uavinspect_dds)
   # The Discovery Server's address checks (the server itself: Runtime.TwentyAgentProcesses...).
   uavinspect_test(dds test_discovery LIBS uavinspect_dds)
+  # The generated type objects, registered once per process (idl/register_once.cmake).
+  uavinspect_test(dds test_type_objects LIBS uavinspect_msgs)
   # The `uavinspect` command line: subcommands, aliases, and the table of bad invocations.
   uavinspect_test(launcher test_launcher_cli)
   add_dependencies(test_launcher_cli uavinspect uavinspect-sim uavinspect-view)
