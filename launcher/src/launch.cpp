@@ -61,7 +61,6 @@ Launch::Launch(RunOptions options)
   runtime::check_runtime_limits(*world_);
   n_ = cfg.uav_count;
   o_.startup_timeout = resolve_startup_timeout(o_, n_);
-  o_.heartbeat_timeout = resolve_heartbeat_timeout(o_, n_);
   watch_ = MissionWatch(n_);
   if (o_.domain >= 0) runtime::check_domain(o_.domain);
   runtime::TransportOptions t;

@@ -138,14 +138,6 @@ double resolve_startup_timeout(const RunOptions& o, int agents) {
   return std::max(60.0, 4.0 * agents);
 }
 
-double resolve_heartbeat_timeout(const RunOptions& o, int agents) {
-  if (o.heartbeat_timeout > 0.0) return o.heartbeat_timeout;
-  // The agents' loops share the cores: at 50 agent processes on 2 cores the longest heartbeat
-  // silence of a healthy lock-step run was 0.87 s (runtime.json heartbeat_links), too close to
-  // 1 s; a bench run at 50 (cc2f678) lost byte-identity to a starved agent declared dead.
-  return std::max(1.0, 0.05 * agents);
-}
-
 std::string resolve_discovery(const RunOptions& o, int agents) {
   const bool loopback =
       o.profile == "uavinspect_loopback" || o.profile == "uavinspect_loopback_udp";
@@ -218,8 +210,10 @@ std::vector<std::string> world_command(const RunOptions& o, int domain) {
   a.insert(a.end(), shared.begin(), shared.end());
   a.insert(a.end(), {"--mode", o.mode, "--out", o.out, "--rate", number(o.rate), "--dynamics",
                      o.dynamics, "--step-timeout", number(o.step_timeout), "--startup-timeout",
-                     number(o.startup_timeout), "--stall-window", number(o.stall_window),
-                     "--heartbeat-timeout", number(o.heartbeat_timeout)});
+                     number(o.startup_timeout), "--stall-window", number(o.stall_window)});
+  if (o.heartbeat_timeout > 0) {
+    a.insert(a.end(), {"--heartbeat-timeout", number(o.heartbeat_timeout)});
+  }
   if (o.exit_reports) a.push_back("--exit-reports");
   a.insert(a.end(), o.world_args.begin(), o.world_args.end());
   return a;

@@ -23,7 +23,8 @@ TEST(TypeObjects, EveryTopicTypeIsRegisteredOnceASampleWasConstructed) {
         "uavinspect::msgs::PositionSample", "uavinspect::msgs::BitsetSample",
         "uavinspect::msgs::PositionQuery", "uavinspect::msgs::PositionReply",
         "uavinspect::msgs::AgentStatus", "uavinspect::msgs::MissionStatus",
-        "uavinspect::msgs::Heartbeat", "uavinspect::msgs::GroundTruth", "uavinspect::msgs::Clock"}) {
+        "uavinspect::msgs::Heartbeat", "uavinspect::msgs::GroundTruth",
+        "uavinspect::msgs::Clock"}) {
     // Complete and minimal, as the generated registration adds both.
     EXPECT_NE(f->get_type_object(name, true), nullptr) << name;
     EXPECT_NE(f->get_type_object(name, false), nullptr) << name;
@@ -47,9 +48,9 @@ TEST(TypeObjects, SamplesConstructedOnManyThreadsAtOnceAreDefaultInitialised) {
   }
   for (std::thread& t : threads) t.join();
   for (std::size_t k = 0; k < ok.size(); ++k) EXPECT_EQ(ok[k], 1) << "thread " << k;
-  EXPECT_NE(TypeObjectFactory::get_instance()->get_type_object("uavinspect::msgs::PositionSample",
-                                                               true),
-            nullptr);
+  EXPECT_NE(
+      TypeObjectFactory::get_instance()->get_type_object("uavinspect::msgs::PositionSample", true),
+      nullptr);
 }
 
 }  // namespace

@@ -197,17 +197,13 @@ TEST(LauncherReport, StartupTimeoutGrowsWithTheAgentsUnlessGiven) {
   EXPECT_EQ(resolve_startup_timeout(o, 100), 30.0);
 }
 
-TEST(LauncherReport, HeartbeatTimeoutGrowsWithTheAgentsUnlessGiven) {
-  // 1 s up to 20 agents, 50 ms per agent beyond (the loops share the cores), given to the world.
+TEST(LauncherReport, TheWorldGetsAHeartbeatTimeoutOnlyWhenOneIsGiven) {
+  // Without one the world chooses by the team's size (worldsim::default_heartbeat_timeout).
   RunOptions o;
-  EXPECT_EQ(resolve_heartbeat_timeout(o, 5), 1.0);
-  EXPECT_EQ(resolve_heartbeat_timeout(o, 20), 1.0);
-  EXPECT_DOUBLE_EQ(resolve_heartbeat_timeout(o, 50), 2.5);
-  EXPECT_DOUBLE_EQ(resolve_heartbeat_timeout(o, 100), 5.0);
+  std::vector<std::string> w = world_command(o, 7);
+  EXPECT_EQ(std::find(w.begin(), w.end(), "--heartbeat-timeout"), w.end());
   o.heartbeat_timeout = 0.4;
-  EXPECT_EQ(resolve_heartbeat_timeout(o, 100), 0.4);
-  o.heartbeat_timeout = resolve_heartbeat_timeout(o, 100);
-  const std::vector<std::string> w = world_command(o, 7);
+  w = world_command(o, 7);
   const auto it = std::find(w.begin(), w.end(), "--heartbeat-timeout");
   ASSERT_NE(it, w.end());
   ASSERT_NE(it + 1, w.end());

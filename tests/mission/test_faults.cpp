@@ -247,6 +247,16 @@ TEST(Silence, AgentSilentForTheTimeoutIsDeadWhileOthersAreHeard) {
   EXPECT_TRUE(dead_of({}, rule).empty());
 }
 
+TEST(Silence, TheDefaultTimeoutIsOneSecondUpToTwentyAgentsAndFiftyMillisecondsEachBeyond) {
+  // The agents' loops share the host's cores (docs/runtime.md, "Detection").
+  EXPECT_EQ(worldsim::default_heartbeat_timeout(1), 1.0);
+  EXPECT_EQ(worldsim::default_heartbeat_timeout(5), 1.0);
+  EXPECT_EQ(worldsim::default_heartbeat_timeout(20), 1.0);
+  EXPECT_DOUBLE_EQ(worldsim::default_heartbeat_timeout(21), 1.05);
+  EXPECT_DOUBLE_EQ(worldsim::default_heartbeat_timeout(50), 2.5);
+  EXPECT_DOUBLE_EQ(worldsim::default_heartbeat_timeout(100), 5.0);
+}
+
 TEST(Silence, EveryAgentSilentAtOnceIsAStallAndOnlyTheLongTimeoutCounts) {
   const worldsim::SilenceRule rule;
   // The seed-1 pattern: silent from within 20 ms of each other, 1.0x s ago.

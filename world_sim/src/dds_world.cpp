@@ -47,6 +47,9 @@ WorldApp::WorldApp(WorldAppOptions options) : opt_(std::move(options)) {
   if (!(opt_.rate > 0)) {
     throw InputError("--rate: value '" + std::to_string(opt_.rate) + "': expected a number > 0");
   }
+  if (!(opt_.heartbeat_timeout > 0)) {
+    opt_.heartbeat_timeout = default_heartbeat_timeout(world_->config.uav_count);
+  }
   core_ = std::make_unique<WorldCore>(world_, opt_.world);
   hold_watch_ = FleetHoldWatch(std::llround(1.0 / world_->config.dt));  // 1 s of steps
   // Test-only (docs/runtime.md): UAVINSPECT_TEST_MUTE=STEP:UAV stops sending UAV its states from

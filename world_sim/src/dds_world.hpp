@@ -25,12 +25,13 @@ struct WorldAppOptions {
   runtime::TransportOptions transport;
   std::filesystem::path out_dir = "results/run";
   WorldOptions world;
-  double rate = 1.0;               ///< real time: simulated seconds per wall second
-  double step_timeout = 10.0;      ///< [s] wall: lock-step wait for one step's commands
-  double startup_timeout = 60.0;   ///< [s] wall: waiting for the agents to be ready
-  double startup_grace = 30.0;     ///< [s] wall: after it, for agents that are still starting
-  double status_period = 0.1;      ///< [s] wall: status and clock publication period
-  double heartbeat_timeout = 1.0;  ///< [s] wall: no heartbeat this long: dead
+  double rate = 1.0;              ///< real time: simulated seconds per wall second
+  double step_timeout = 10.0;     ///< [s] wall: lock-step wait for one step's commands
+  double startup_timeout = 60.0;  ///< [s] wall: waiting for the agents to be ready
+  double startup_grace = 30.0;    ///< [s] wall: after it, for agents that are still starting
+  double status_period = 0.1;     ///< [s] wall: status and clock publication period
+  /// [s] wall: no heartbeat this long: dead; 0: worldsim::default_heartbeat_timeout(N).
+  double heartbeat_timeout = 0.0;
   /// [s] wall: every agent dead, wait this long for one that asks to rejoin before the run ends
   /// (an agent declared dead in a shared stall asks within a heartbeat; docs/runtime.md, "Rejoin")
   double rejoin_grace = 3.0;

@@ -19,8 +19,8 @@ void add_timing_options(CLI::App& app, uavinspect::worldsim::WorldAppOptions& o)
       ->capture_default_str()
       ->check(uavinspect::process::positive_number());
   app.add_option("--heartbeat-timeout", o.heartbeat_timeout,
-                 "an agent whose control loop sent no heartbeat for this long is dead [s]")
-      ->capture_default_str()
+                 "an agent whose control loop sent no heartbeat for this long is dead [s] "
+                 "(default: max(1, 0.05 per agent))")
       ->check(uavinspect::process::positive_number());
   app.add_option(
          "--startup-timeout", o.startup_timeout,

@@ -362,6 +362,8 @@ bool WorldCore::truth_pending() const {
   return !truth_queue_.empty() || rec_.truth().count() != truth_seen_;
 }
 
+double default_heartbeat_timeout(int agents) { return std::max(1.0, 0.05 * agents); }
+
 SilenceVerdict silent_agents(const std::map<int, double>& age, const SilenceRule& rule,
                              double since_stall, const std::map<int, double>& since_together) {
   double youngest = std::numeric_limits<double>::infinity();

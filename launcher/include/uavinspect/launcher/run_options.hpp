@@ -22,7 +22,8 @@ struct RunOptions {
   double step_timeout = 10.0;
   /// [s] wall; 0 (the default): resolve_startup_timeout() from the number of agents.
   double startup_timeout = 0.0;
-  /// [s] wall, given to the world; 0 (the default): resolve_heartbeat_timeout().
+  /// [s] wall, given to the world when > 0; 0 (the default): the world's own default,
+  /// worldsim::default_heartbeat_timeout() of the number of agents.
   double heartbeat_timeout = 0.0;
   double stall_window = 30.0;
   double kill_timeout = 5.0;
@@ -61,11 +62,6 @@ std::string resolve_discovery(const RunOptions& o, int agents);
 /// --startup-timeout, or without it max(60 s, 4 s per agent): how long the world and the agents
 /// wait for each other at the start (wall seconds).
 double resolve_startup_timeout(const RunOptions& o, int agents);
-/// --heartbeat-timeout, or without it max(1 s, 50 ms per agent): how long the world lets an
-/// agent's control loop go unheard before it declares the agent dead (wall seconds). On 2 cores
-/// the slowest of 50 agent processes went 0.87 s unheard while the run was healthy
-/// (docs/runtime.md, "Many processes").
-double resolve_heartbeat_timeout(const RunOptions& o, int agents);
 
 /// Adds run's options to `app` (the `run` subcommand); `o` holds the defaults and receives the
 /// values. `--view` is read through `view_option` (its count tells whether it was given).
