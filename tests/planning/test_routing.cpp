@@ -108,6 +108,40 @@ TEST(RoutingGraph, ShortestPathGoesAroundTheStandinNotThroughIt) {
   EXPECT_GT(path.length, 120.0);
 }
 
+TEST(RoutingGraph, DistancesToTargetsEqualTheFullDijkstraFromEverySourceInTurn) {
+  // distances_to stops once its targets are settled and reuses its state across calls: each
+  // answer must be the full search's (from_node), whatever was asked before, also with a target
+  // repeated, out of range or unreachable.
+  const auto world = Scenario::build(standin(LawVariant::kComplete, 1.0));
+  const RoutingGraph& g = *world->routing;
+  const int n = static_cast<int>(g.node_count());
+  ASSERT_GT(n, 100);
+  std::vector<int> targets;
+  for (int k = 0; k < 40; ++k) targets.push_back((k * 7919) % n);
+  targets.push_back(targets[3]);
+  targets.push_back(-1);
+  targets.push_back(n + 5);
+  int compared = 0;
+  for (int k = 0; k < 25; ++k) {
+    const int src = (k * 104729 + 11) % n;
+    const std::vector<double> near = g.distances_to(src, targets);
+    const std::vector<double> full = g.from_node(src);
+    ASSERT_EQ(near.size(), targets.size());
+    for (std::size_t j = 0; j < targets.size(); ++j) {
+      const int t = targets[j];
+      const double want = t >= 0 && t < n ? full[static_cast<std::size_t>(t)]
+                                          : std::numeric_limits<double>::infinity();
+      if (std::isfinite(want)) {
+        EXPECT_NEAR(near[j], want, 1e-9 * (1.0 + want)) << "from " << src << " to " << t;
+        ++compared;
+      } else {
+        EXPECT_FALSE(std::isfinite(near[j])) << "from " << src << " to " << t;
+      }
+    }
+  }
+  EXPECT_GT(compared, 500);
+}
+
 // --- tour planner -------------------------------------------------------------------------------
 
 TEST(OrderOpenPath, PointsOnALineAreVisitedInOrder) {

@@ -8,7 +8,6 @@
 #include <limits>
 #include <queue>
 #include <string>
-#include <unordered_map>
 #include <utility>
 
 namespace uavinspect {
@@ -602,39 +601,73 @@ ShortestPaths RoutingGraph::from_point(const Vec3& x) const {
 
 std::vector<double> RoutingGraph::distances_to(int s, std::span<const int> targets) const {
   std::vector<double> out(targets.size(), kInf);
-  if (s < 0 || static_cast<std::size_t>(s) >= nodes_.size() || !valid_[static_cast<std::size_t>(s)])
-    return out;
-  // Sparse Dijkstra state: only touched nodes are stored.
-  std::unordered_map<int, double> dist;
-  std::unordered_map<int, std::size_t> wanted;  // node -> count of target slots
-  for (const int t : targets) ++wanted[t];
-  std::size_t remaining = wanted.size();
+  const std::size_t n = nodes_.size();
+  if (s < 0 || static_cast<std::size_t>(s) >= n || !valid_[static_cast<std::size_t>(s)]) return out;
+  // Dense Dijkstra state kept per thread across calls (the complete law runs kCellTour of these
+  // per step; hash maps made them a sixth of the step at 10^4 targets, docs/performance.md); only
+  // the entries this call touched are reset, so a call costs what it explores.
+  struct Scratch {
+    std::vector<double> dist;
+    std::vector<unsigned char> flags;
+    std::vector<std::size_t> touched;
+  };
+  thread_local Scratch w;
+  if (w.dist.size() < n) {
+    w.dist.resize(n, kInf);
+    w.flags.resize(n, 0);
+  }
+  constexpr unsigned char kTouched = 1, kWanted = 2, kDone = 4;
+  const auto touch = [&](std::size_t v) {
+    if ((w.flags[v] & kTouched) == 0) {
+      w.flags[v] |= kTouched;
+      w.touched.push_back(v);
+    }
+  };
+  std::size_t remaining = 0;
+  for (const int t : targets) {
+    if (t < 0 || static_cast<std::size_t>(t) >= n) continue;  // never settled: +inf
+    const auto u = static_cast<std::size_t>(t);
+    touch(u);
+    if ((w.flags[u] & kWanted) == 0) {
+      w.flags[u] |= kWanted;
+      ++remaining;
+    }
+  }
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
-  dist[s] = 0.0;
+  touch(static_cast<std::size_t>(s));
+  w.dist[static_cast<std::size_t>(s)] = 0.0;
   heap.emplace(0.0, s);
-  std::unordered_map<int, double> done;
   while (!heap.empty() && remaining > 0) {
     const auto [d, v] = heap.top();
     heap.pop();
-    if (done.count(v)) continue;
-    done[v] = d;
-    if (wanted.count(v)) --remaining;
+    const auto u = static_cast<std::size_t>(v);
+    if ((w.flags[u] & kDone) != 0) continue;
+    w.flags[u] |= kDone;  // d == w.dist[u]: the first pop is the smallest push
+    if ((w.flags[u] & kWanted) != 0) --remaining;
     const auto adj = adjacent(v);
     const auto len = adjacent_lengths(v);
     for (std::size_t e = 0; e < adj.size(); ++e) {
       const double nd = d + len[e];
-      auto it = dist.find(adj[e]);
-      if (it == dist.end() || nd < it->second) {
-        dist[adj[e]] = nd;
+      const auto a = static_cast<std::size_t>(adj[e]);
+      touch(a);
+      if (nd < w.dist[a]) {
+        w.dist[a] = nd;
         heap.emplace(nd, adj[e]);
       }
     }
   }
   for (std::size_t k = 0; k < targets.size(); ++k) {
-    const auto it = done.find(targets[k]);
-    if (it != done.end()) out[k] = it->second;
+    const int t = targets[k];
+    if (t < 0 || static_cast<std::size_t>(t) >= n) continue;
+    const auto u = static_cast<std::size_t>(t);
+    if ((w.flags[u] & kDone) != 0) out[k] = w.dist[u];
   }
+  for (const std::size_t v : w.touched) {
+    w.dist[v] = kInf;
+    w.flags[v] = 0;
+  }
+  w.touched.clear();
   return out;
 }
 
