@@ -402,6 +402,7 @@ int AgentApp::run_mission_loop() {
       world_missing_since = Clock::now();
     } else if (world_reconnected && seconds_since(world_missing_since) > opt_.world_lost_timeout) {
       spdlog::error("the world simulator disappeared at step {}", driver_->node().last_step());
+      flush_debug_log();
       write_stats("world lost");
       return kExitWorldLost;
     }
@@ -438,6 +439,7 @@ int AgentApp::run_checked() {
   const int rc = run_mission_loop();
   if (rc != kExitOk) return rc;
   print_figures(seconds_since(run0));
+  flush_debug_log();
   write_stats(stop_.load() ? "stopped" : "mission ended");
   return kExitOk;
 }
@@ -492,6 +494,13 @@ nlohmann::json link_json(const DriverCounters& d) {
   j["positions_total"] = link_json(runtime::total(d.positions));
   j["bitsets_total"] = link_json(runtime::total(d.bitsets));
   return j;
+}
+
+void AgentApp::flush_debug_log() {
+  // Before the counters, which say the run is over: a process killed while its participant is
+  // torn down (slow on a loaded machine; the launcher kills after --agent-grace) keeps its
+  // --debug-log whole (Runtime.TwentyAgentProcesses... once found one agent's cells missing).
+  if (debug_.is_open()) debug_.flush();
 }
 
 void AgentApp::write_stats(const char* outcome) const {

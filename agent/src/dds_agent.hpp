@@ -96,6 +96,8 @@ class AgentApp {
   /// The agent-status reader and writer on dds_->p.
   void create_status_entities();
   /// Writes opt_.stats_file (when set); `outcome` says why the agent stopped.
+  /// Writes out what --debug-log buffered.
+  void flush_debug_log();
   void write_stats(const char* outcome) const;
 
   AgentOptions opt_;
