@@ -48,7 +48,7 @@ uavinspect_component(paper SOURCES inspection.cpp control.cpp dynamics.cpp quadr
   DEPS uavinspect_base)
 # The goal-seeking laws: routing graph, tours, the velocity safety filter, the complete law.
 uavinspect_component(planning
-  SOURCES routing.cpp tour.cpp tour_sparse.cpp tour_sparse_costs.cpp tour_sparse_giant.cpp
+  SOURCES routing.cpp routing_search.cpp tour.cpp tour_sparse.cpp tour_sparse_costs.cpp tour_sparse_giant.cpp
           velocity_filter.cpp goal_policy.cpp complete_law.cpp complete_law_constraints.cpp
   DEPS uavinspect_paper uavinspect_config uavinspect_object)
 # A scenario built from a config: the object, targets, projections, starts, routing graph.
