@@ -11,7 +11,8 @@
   lost while another writer of the same kind and lease keeps asserting on the reader's side
   (Fast-DDS #4373, fixed in later releases; MANUAL_BY_TOPIC behaves the same here), so the world
   learns that an agent died or hung from uavinspect/heartbeat, written by the agent's control
-  loop itself.
+  loop itself. Beyond 20 agents every process raises the writer and reader leases to 50 ms per
+  agent and the participant lease to twice that (docs/topics.md, "Liveliness and leases").
 
   Participant profiles:
     uavinspect_loopback   (default) DDS traffic never leaves the host: no builtin transports,

@@ -117,6 +117,8 @@ if(UAVINSPECT_BUILD_DDS)
   uavinspect_test(dds test_discovery LIBS uavinspect_dds)
   # The generated type objects, registered once per process (idl/register_once.cmake).
   uavinspect_test(dds test_type_objects LIBS uavinspect_msgs)
+  # The liveliness and lease a participant derives from the team's size; the writer registry.
+  uavinspect_test(dds test_team_qos LIBS uavinspect_dds)
   # The `uavinspect` command line: subcommands, aliases, and the table of bad invocations.
   uavinspect_test(launcher test_launcher_cli)
   add_dependencies(test_launcher_cli uavinspect uavinspect-sim uavinspect-view)

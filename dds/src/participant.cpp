@@ -24,6 +24,7 @@
 #include "uavinspect/dds/discovery_server.hpp"
 #include "uavinspect/dds/security.hpp"
 #include "uavinspect/transport/messages.hpp"
+#include "uavinspect/transport/team_timeouts.hpp"
 #include "uavinspect_msgsPubSubTypes.h"
 
 namespace uavinspect::runtime {
@@ -35,6 +36,26 @@ void add_security(dds::DomainParticipantQos& q, const TransportOptions& o);  // 
 using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
+
+using eprosima::fastrtps::Duration_t;
+
+double seconds_of(const Duration_t& d) {
+  return static_cast<double>(d.seconds) + 1e-9 * static_cast<double>(d.nanosec);
+}
+
+/// Raises a writer's or a reader's liveliness to the team's (team_lease); a writer also asserts
+/// every fifth of the new lease (the shipped ratio, 200 ms of 1 s) when that is longer.
+void raise_liveliness(dds::LivelinessQosPolicy& l, int team, bool writer) {
+  if (l.lease_duration == eprosima::fastrtps::c_TimeInfinite) return;
+  const double lease = seconds_of(l.lease_duration);
+  const double raised = team_lease(lease, team);
+  if (raised <= lease) return;
+  l.lease_duration = Duration_t(raised);
+  if (writer && l.announcement_period != eprosima::fastrtps::c_TimeInfinite &&
+      seconds_of(l.announcement_period) < raised / 5.0) {
+    l.announcement_period = Duration_t(raised / 5.0);
+  }
+}
 
 std::string fmt_mm(double v, bool up) {
   const double r = up ? std::ceil(v * 1000.0) / 1000.0 : std::floor(v * 1000.0) / 1000.0;
@@ -176,16 +197,15 @@ InjectedLoss injected_loss() { return {g_datagrams.load(), g_dropped.load()}; }
 
 void arm_injected_loss() { g_loss_armed.store(true); }
 
-Participant::Participant(const TransportOptions& o, const std::string& name) {
-  check_domain(o.domain);
-  register_type_objects();
-  auto* factory = dds::DomainParticipantFactory::get_instance();
-  dds::DomainParticipantQos q;
-  if (factory->get_participant_qos_from_profile(o.profile, q) != ReturnCode_t::RETCODE_OK) {
-    throw InputError("--profile: value '" + o.profile + "': expected a loaded participant profile");
+namespace {
+/// The participant lease raised for the team (team_participant_lease), and every participant of
+/// a run on one host within the initial-peer probe range; returns that range.
+std::uint32_t fit_to_team(dds::DomainParticipantQos& q, const TransportOptions& o) {
+  auto& discovery = q.wire_protocol().builtin.discovery_config;
+  if (o.team_size > 0 && discovery.leaseDuration != eprosima::fastrtps::c_TimeInfinite &&
+      seconds_of(discovery.leaseDuration) < team_participant_lease(o.team_size)) {
+    discovery.leaseDuration = Duration_t(team_participant_lease(o.team_size));
   }
-  q.name(name);
-  // Every participant of a run on one host must be within the initial-peer probe range.
   const auto wanted = static_cast<std::uint32_t>(std::max(4, o.expected_participants + 8));
   for (auto& t : q.transport().user_transports) {
     if (auto udp =
@@ -197,6 +217,21 @@ Participant::Participant(const TransportOptions& o, const std::string& name) {
       }
     }
   }
+  return wanted;
+}
+}  // namespace
+
+Participant::Participant(const TransportOptions& o, const std::string& name) {
+  check_domain(o.domain);
+  register_type_objects();
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos q;
+  if (factory->get_participant_qos_from_profile(o.profile, q) != ReturnCode_t::RETCODE_OK) {
+    throw InputError("--profile: value '" + o.profile + "': expected a loaded participant profile");
+  }
+  q.name(name);
+  team_size_ = o.team_size;
+  const std::uint32_t wanted = fit_to_team(q, o);
   if (o.inject_loss > 0.0) inject_loss(q, o, wanted);
   if (!o.discovery_server.empty()) make_discovery_client(q, o.discovery_server);
   if (!o.secure_dir.empty()) add_security(q, o);  // checks the identity first (InputError)
@@ -287,6 +322,7 @@ dds::DataWriter* Participant::writer(dds::Topic* t, const std::string& profile,
   if (publisher_->get_datawriter_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("the QoS file has no data_writer profile " + profile);
   }
+  raise_liveliness(q.liveliness(), team_size_, true);
   if (reader_filters > 32) {
     q.writer_resource_limits().reader_filters_allocation =
         eprosima::fastrtps::ResourceLimitedContainerConfig(0, reader_filters, 1);
@@ -311,6 +347,7 @@ dds::DataReader* Participant::reader(dds::TopicDescription* t, const std::string
   if (subscriber_->get_datareader_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("the QoS file has no data_reader profile " + profile);
   }
+  raise_liveliness(q.liveliness(), team_size_, false);
   {
     const auto& tm = q.reliable_reader_qos().times;
     spdlog::debug("qos {}: reliability {} history {} depth {} hb-response {}.{:09} s", profile,
@@ -321,6 +358,11 @@ dds::DataReader* Participant::reader(dds::TopicDescription* t, const std::string
   dds::DataReader* r = subscriber_->create_datareader(t, q, listener, dds::StatusMask::all());
   if (r == nullptr) throw std::runtime_error("could not create the reader of " + t->get_name());
   return r;
+}
+
+double team_lease(double lease, int team) {
+  if (team <= 0 || !std::isfinite(lease)) return lease;
+  return std::max(lease, team_silence_timeout(team));
 }
 
 std::int64_t wall_ns() {
@@ -379,6 +421,7 @@ std::shared_ptr<const Scenario> load_runtime_scenario(
   auto scenario = Scenario::build(cfg);
   check_runtime_limits(*scenario);
   transport.expected_participants = cfg.uav_count + 2;
+  transport.team_size = cfg.uav_count;
   load_qos(transport);
   return scenario;
 }

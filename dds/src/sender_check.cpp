@@ -27,13 +27,15 @@ void WriterRegistry::on_publisher_discovery(eprosima::fastdds::dds::DomainPartic
       participant == nullptr || info.info.guid().guidPrefix != participant->guid().guidPrefix;
   if (remote && info.status == WriterDiscoveryInfo::DISCOVERED_WRITER) ++writers_;
   try {
+    // A removed writer's entry stays: its samples can still be in a reader's history when its
+    // participant is dropped (a lease expired under load), and they came through the partitions
+    // it had. At 100 agent processes the world dropped an agent's only hello so, as from a
+    // "(writer not discovered)". A GUID is never reused, and a new participant's writers are
+    // discovered afresh; the map grows by the writers a run sees (7 per agent incarnation).
+    if (info.status == WriterDiscoveryInfo::REMOVED_WRITER) return;
     const InstanceHandle_t h(info.info.guid());
     std::lock_guard<std::mutex> lock(m_);
-    if (info.status == WriterDiscoveryInfo::REMOVED_WRITER) {
-      partitions_.erase(h);
-    } else {
-      partitions_[h] = info.info.m_qos.m_partition.names();
-    }
+    partitions_[h] = info.info.m_qos.m_partition.names();
   } catch (...) {
     // Never throw out of a listener; a writer not recorded has its samples dropped and counted.
   }

@@ -21,6 +21,7 @@ Observer::Observer(const RunOptions& o, int domain, int agents) : e_(std::make_u
   t.qos_file = o.qos;
   t.profile = o.profile;
   t.expected_participants = agents + 2;
+  t.team_size = agents;
   t.identity = runtime::kLauncherIdentity;
   t.secure_dir = o.secure;
   t.discovery_server = o.discovery_server;

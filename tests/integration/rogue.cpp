@@ -91,6 +91,7 @@ struct Rogue {
     t.identity = o.identity;
     t.secure_dir = o.secure;
     t.expected_participants = world->config.uav_count + 4;
+    t.team_size = world->config.uav_count;
     runtime::load_qos(t);
     p = std::make_unique<runtime::Participant>(t, "uavinspect-rogue");
     own_ = eprosima::fastrtps::rtps::InstanceHandle_t(p->get()->guid());

@@ -7,6 +7,7 @@
 
 #include "uavinspect/config/config.hpp"
 #include "uavinspect/planning/velocity_filter.hpp"
+#include "uavinspect/transport/team_timeouts.hpp"
 
 namespace uavinspect::worldsim {
 
@@ -362,7 +363,7 @@ bool WorldCore::truth_pending() const {
   return !truth_queue_.empty() || rec_.truth().count() != truth_seen_;
 }
 
-double default_heartbeat_timeout(int agents) { return std::max(1.0, 0.05 * agents); }
+double default_heartbeat_timeout(int agents) { return runtime::team_silence_timeout(agents); }
 
 SilenceVerdict silent_agents(const std::map<int, double>& age, const SilenceRule& rule,
                              double since_stall, const std::map<int, double>& since_together) {

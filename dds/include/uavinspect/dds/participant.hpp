@@ -65,6 +65,12 @@ struct TransportOptions {
   std::string qos_file;                         ///< empty: the compiled-in config/qos.xml
   std::string profile = "uavinspect_loopback";  ///< participant profile name
   int expected_participants = 8;  ///< participants on one host; maxInitialPeersRange >= this + 8
+  /// The team's size N (0: unknown). Every writer's liveliness lease is raised to at least
+  /// team_silence_timeout(N) (asserted every fifth of it), every reader's requested lease alike,
+  /// and the participant lease to at least team_participant_lease(N) (team_timeouts.hpp); up to
+  /// 20 agents the profiles' own values stand. Every process of a run knows N from the config, so
+  /// readers and writers agree (a reader requests at least what a writer offers).
+  int team_size = 0;
   /// Test only (--inject-loss): drop this fraction of the datagrams the participant sends, with
   /// Fast DDS's test UDP transport in place of every other one (no shared memory, so everything
   /// goes through it), from arm_injected_loss() on (the mission's start). 0: off.
@@ -134,6 +140,7 @@ class Participant {
   [[nodiscard]] const WriterRegistry& writers() const { return registry_; }
 
  private:
+  int team_size_ = 0;
   WriterRegistry registry_;  // the participant's listener: outlives the participant
   std::unique_ptr<SenderCheck> senders_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
@@ -141,6 +148,10 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::vector<std::pair<std::string, eprosima::fastdds::dds::Topic*>> topics_;
 };
+
+/// A liveliness lease `lease` [s] of a profile raised for a team of `team` agents: at least
+/// team_silence_timeout(team); an infinite lease (or team 0) stays as it is.
+double team_lease(double lease, int team);
 
 /// Wall clock [ns since the Unix epoch] for message stamps (never used for control).
 std::int64_t wall_ns();

@@ -22,8 +22,9 @@ namespace uavinspect::runtime {
 
 /// The participant's listener: records the partitions of every remote writer from discovery.
 /// Fast DDS calls on_publisher_discovery before it matches the writer with any local reader, so
-/// the partitions are known before the writer's first sample can arrive. Logs participants that
-/// fail authentication. Never throws.
+/// the partitions are known before the writer's first sample can arrive; a removed writer's stay
+/// known (its samples can outlive it in a reader's history). Logs participants that fail
+/// authentication. Never throws.
 class WriterRegistry : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
@@ -33,7 +34,8 @@ class WriterRegistry : public eprosima::fastdds::dds::DomainParticipantListener 
   void onParticipantAuthentication(
       eprosima::fastdds::dds::DomainParticipant*,
       eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
-  /// The partitions of remote writer `writer`; nullopt for a writer never discovered.
+  /// The partitions of remote writer `writer` (also after it was removed); nullopt for a writer
+  /// never discovered.
   [[nodiscard]] std::optional<std::vector<std::string>> partitions(
       const eprosima::fastrtps::rtps::InstanceHandle_t& writer) const;
   /// Remote participants that failed authentication (foreign CA, expired certificate, ...).

@@ -102,9 +102,9 @@ struct SilenceVerdict {
   std::vector<int> together;       ///< silent agents in a group (increasing id)
 };
 /// The heartbeat timeout [s] for a team of `agents` when none is given: max(1 s, 50 ms per
-/// agent). The agents' loops share the host's cores: at 50 agent processes on 2 cores the
-/// slowest agent of a healthy lock-step run went 0.87 s unheard, and a bench run there lost
-/// byte-identity to a starved agent declared dead at 1 s (docs/runtime.md, "Detection").
+/// agent), runtime::team_silence_timeout (also every DDS writer's least liveliness lease): a
+/// bench run at 50 agents lost byte-identity to a starved agent declared dead at 1 s
+/// (docs/runtime.md, "Detection").
 double default_heartbeat_timeout(int agents);
 SilenceVerdict silent_agents(const std::map<int, double>& age, const SilenceRule& rule,
                              double since_stall = std::numeric_limits<double>::infinity(),
