@@ -282,7 +282,7 @@ bool AgentApp::wait_ready() {
   const std::size_t peers = static_cast<std::size_t>(world_->config.uav_count - 1);
   const auto t0 = Clock::now();
   std::uint64_t seen = 0;
-  bool ready_sent = false;
+  bool ready_sent = false, world_wait_logged = false;
   while (!stop_.load()) {
     pump();
     if (driver_->node().last_step() >= 0 || driver_->mission_phase() >= 2) return true;
@@ -303,7 +303,23 @@ bool AgentApp::wait_ready() {
       ready_s_ = seconds_since(created_);
     }
     if (seconds_since(t0) > opt_.startup_timeout) {
-      if (!world) return false;
+      // The world's own wait ends at the same time and it starts with the agents it has: one
+      // that sees the world but not yet its data path keeps waiting (up to twice the time) and
+      // joins late as a rejoin, instead of leaving (at 100 agent processes 72 left so).
+      if (!world && !(link_->world_heard() && seconds_since(t0) < 2.0 * opt_.startup_timeout)) {
+        return false;
+      }
+      if (!world) {
+        if (!world_wait_logged) {
+          spdlog::info(
+              "after {:.0f} s: the world is there but its state and command endpoints "
+              "are not matched yet ({}); waiting up to {:.0f} s more",
+              opt_.startup_timeout, link_->matched_summary(), opt_.startup_timeout);
+          world_wait_logged = true;
+        }
+        wake_.wait(seen, std::chrono::milliseconds(20));
+        continue;
+      }
       if (!ready_sent) {
         spdlog::info(
             "after {:.0f} s: {} of {} peers matched ({}), {} announcements; waiting for the world "
@@ -428,8 +444,15 @@ int AgentApp::run_checked() {
           refused_by_, opt_.transport.domain);
       return kExitRefused;
     }
-    spdlog::error("no world simulator on domain {} after {:.0f} s", opt_.transport.domain,
-                  opt_.startup_timeout);
+    if (link_->world_heard()) {
+      spdlog::error(
+          "the world simulator on domain {} had not matched this agent's state and command "
+          "endpoints after {:.0f} s ({})",
+          opt_.transport.domain, 2.0 * opt_.startup_timeout, link_->matched_summary());
+    } else {
+      spdlog::error("no world simulator on domain {} after {:.0f} s", opt_.transport.domain,
+                    opt_.startup_timeout);
+    }
     return kExitWorldLost;
   }
   publish_hello(runtime::AgentPhase::kRunning, static_cast<std::uint32_t>(n - 1));

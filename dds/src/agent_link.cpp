@@ -259,6 +259,11 @@ bool DdsAgentLink::world_matched() const {
 
 bool DdsAgentLink::world_present() const { return matched_count(e_->state_r) >= 1; }
 
+bool DdsAgentLink::world_heard() const {
+  return matched_count(e_->state_r) >= 1 || matched_count(e_->cmd_w) >= 1 ||
+         matched_count(e_->status_r) >= 1;
+}
+
 std::size_t DdsAgentLink::peers_matched() const {
   const Entities& d = *e_;
   const std::size_t all =

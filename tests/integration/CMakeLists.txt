@@ -6,8 +6,9 @@ target_link_libraries(test_runtime PRIVATE uavinspect_dds uavinspect_mission nlo
 target_compile_definitions(test_runtime PRIVATE
   UAVINSPECT_LAUNCHER_BIN="$<TARGET_FILE:uavinspect>"
   UAVINSPECT_WORLD_BIN="$<TARGET_FILE:uavinspect-world>"
-  UAVINSPECT_AGENT_BIN="$<TARGET_FILE:uavinspect-agent>")
-add_dependencies(test_runtime uavinspect uavinspect-world uavinspect-agent)
+  UAVINSPECT_AGENT_BIN="$<TARGET_FILE:uavinspect-agent>"
+  UAVINSPECT_ROGUE_BIN="$<TARGET_FILE:uavinspect-rogue>")
+add_dependencies(test_runtime uavinspect uavinspect-world uavinspect-agent uavinspect-rogue)
 # Each case runs the processes of a whole (short) mission; RUN_SERIAL keeps two of them from
 # sharing the 2 cores of CI at once, which would only make them slower.
 gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60

@@ -35,6 +35,7 @@ namespace {
 using namespace uavinspect::it;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+const std::string kRogue = UAVINSPECT_ROGUE_BIN;  // here only a listener on every topic
 
 struct LockstepRun {
   MissionResult ref;
@@ -447,6 +448,44 @@ TEST(Runtime, SecondAgentWithALiveIdIsRefused) {
             std::string::npos)
       << slurp(log);
   EXPECT_EQ(kill(first, 0), 0) << "the first agent must still run";
+}
+
+TEST(Runtime, AgentThatSeesOnlyPartOfTheWorldWaitsTwiceItsStartUpTimeout) {
+  // Alone the agent gives up after --startup-timeout; when something on the world's topics
+  // matches it (here a listener's command reader, as a world whose state writer is not matched
+  // yet under load) it waits up to twice that before it leaves (docs/runtime.md, "Start-up with a
+  // missing agent"). Both exit 5; the messages name the wait.
+  TempDir tmp("halfworld");
+  const fs::path cfg = tmp.write("paper.yaml", paper_yaml(5.0));
+  const int domain = test_domain(11);
+  const std::string d = std::to_string(domain);
+  Processes procs;
+  const std::vector<std::string> agent = {kAgent,     "--config", cfg.string(),        "--id", "1",
+                                          "--domain", d,          "--startup-timeout", "3"};
+  const fs::path alone = tmp.path() / "alone.log";
+  EXPECT_EQ(exit_code(procs.wait(procs.start(agent, alone), 60)), 5) << slurp(alone);
+  EXPECT_NE(slurp(alone).find("no world simulator on domain " + d + " after 3 s"),
+            std::string::npos)
+      << slurp(alone);
+  const pid_t rogue =
+      procs.start({kRogue, "--domain", d, "--config", cfg.string(), "--out",
+                   (tmp.path() / "listener.json").string(), "--duration", "120", "--listen"},
+                  tmp.path() / "listener.log");
+  const fs::path waited = tmp.path() / "waited.log";
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(exit_code(procs.wait(procs.start(agent, waited), 60)), 5) << slurp(waited);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_NE(slurp(waited).find("the world is there but its state and command endpoints are not "
+                               "matched yet"),
+            std::string::npos)
+      << slurp(waited);
+  EXPECT_NE(slurp(waited).find("had not matched this agent's state and command endpoints after "
+                               "6 s"),
+            std::string::npos)
+      << slurp(waited);
+  EXPECT_GE(took, 6.0) << slurp(waited);  // the code's bound, not a performance figure
+  kill(rogue, SIGTERM);
+  EXPECT_NE(procs.wait(rogue, 30), -1) << slurp(tmp.path() / "listener.log");
 }
 
 TEST(Runtime, QuadrotorDynamicsRunKeepsTheTiltLimit) {

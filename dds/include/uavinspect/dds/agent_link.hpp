@@ -90,6 +90,9 @@ class DdsAgentLink : public AgentLink {
   [[nodiscard]] std::size_t peers_matched() const;
   /// The state reader still sees the world.
   [[nodiscard]] bool world_present() const;
+  /// Any of the world's endpoints (state, command, mission status) is matched: the world exists,
+  /// though its data path may not be matched yet.
+  [[nodiscard]] bool world_heard() const;
   /// Matched counts, for the start-up diagnostics.
   [[nodiscard]] std::string matched_summary() const;
   [[nodiscard]] const DdsLinkCounters& counters() const { return counters_; }
