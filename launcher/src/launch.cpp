@@ -93,12 +93,16 @@ int Launch::run() {
   supervise();
   out_.clear();
   const double wall = seconds(Clock::now() - t0);
-  observer_.reset();  // the launcher's own participant: its files are this domain's too
-  discovery_.reset();
-  clean_shared_memory();
+  // The reports first: they read the children's files only. Fast DDS once aborted the launcher
+  // after the world's end of a loaded 50-agent run (an assertion in PDP.cpp, in one of the
+  // launcher's own participants; where exactly is not known), which lost runtime.json's merge
+  // of the agents' counters: their teardown no longer comes before it.
   const bool complete = report_summary(wall);
   report_runtime();
   if (live_) live_->finish(fs::path(o_.out) / "summary.json");
+  observer_.reset();  // the launcher's own participant: its files are this domain's too
+  discovery_.reset();
+  clean_shared_memory();
   return exit_code(complete);
 }
 
