@@ -329,11 +329,13 @@ TEST(Runtime, KillNineOfOneAgentTheOthersFinishAndTheLauncherReportsIt) {
   const int domain = test_domain(3);
   Processes procs;
   const fs::path out = tmp.path() / "k";
-  const pid_t l =
-      procs.start(cat({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode",
-                       "realtime", "--out", out.string(), "--domain", std::to_string(domain)},
-                      rate_args(1.5)),
-                  tmp.path() / "launcher.log");
+  // A 3 s heartbeat timeout: the launcher's report must come first unless it is seconds late (in
+  // one CI run at b94f962 the 1 s default won the race, "no heartbeat for 1.0 s").
+  const pid_t l = procs.start(
+      cat({kLauncher, "run", "--progress-interval", "0.2", cfg.string(), "--mode", "realtime",
+           "--out", out.string(), "--domain", std::to_string(domain), "--heartbeat-timeout", "3"},
+          rate_args(1.5)),
+      tmp.path() / "launcher.log");
   // Kill agent 2 once the mission runs (the launcher's progress line shows t > 3 s).
   pid_t victim = -1;
   for (int i = 0; i < 1500 && victim < 0; ++i) {
