@@ -14,6 +14,11 @@
   loop itself. Beyond 20 agents every process raises the writer and reader leases to 50 ms per
   agent and the participant lease to twice that (docs/topics.md, "Liveliness and leases").
 
+  Readers' initialAcknackDelay is 10 ms, never 0: Fast DDS 2.9 repeats a reader's initial
+  ACKNACK to a matched writer, doubling the interval each time, until that writer's first
+  heartbeat arrives, and 0 doubled stays 0, so a reader whose first heartbeat was lost (a full
+  UDP buffer) re-sent it without pause (docs/topics.md, "Initial acknowledgements").
+
   Participant profiles:
     uavinspect_loopback   (default) DDS traffic never leaves the host: no builtin transports,
                           shared memory plus UDPv4 whitelisted to 127.0.0.1, discovery by unicast
@@ -183,7 +188,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
-        <initialAcknackDelay><sec>0</sec><nanosec>0</nanosec></initialAcknackDelay>
+        <initialAcknackDelay><sec>0</sec><nanosec>10000000</nanosec></initialAcknackDelay>
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </data_reader>
@@ -231,7 +236,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
-        <initialAcknackDelay><sec>0</sec><nanosec>0</nanosec></initialAcknackDelay>
+        <initialAcknackDelay><sec>0</sec><nanosec>10000000</nanosec></initialAcknackDelay>
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </data_reader>
@@ -280,7 +285,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
-        <initialAcknackDelay><sec>0</sec><nanosec>0</nanosec></initialAcknackDelay>
+        <initialAcknackDelay><sec>0</sec><nanosec>10000000</nanosec></initialAcknackDelay>
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </data_reader>
@@ -328,7 +333,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
-        <initialAcknackDelay><sec>0</sec><nanosec>0</nanosec></initialAcknackDelay>
+        <initialAcknackDelay><sec>0</sec><nanosec>10000000</nanosec></initialAcknackDelay>
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </data_reader>
@@ -377,7 +382,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
-        <initialAcknackDelay><sec>0</sec><nanosec>0</nanosec></initialAcknackDelay>
+        <initialAcknackDelay><sec>0</sec><nanosec>10000000</nanosec></initialAcknackDelay>
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </data_reader>
@@ -425,7 +430,7 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
-        <initialAcknackDelay><sec>0</sec><nanosec>0</nanosec></initialAcknackDelay>
+        <initialAcknackDelay><sec>0</sec><nanosec>10000000</nanosec></initialAcknackDelay>
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </data_reader>
